@@ -1,0 +1,72 @@
+//! `armplan inspect ROBOT.urdf [--q …] [--base-link L] [--tip-link L]`.
+
+use std::path::PathBuf;
+
+use armplan::{ChainSpec, Robot};
+
+/// Arguments of `armplan inspect`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The URDF file.
+    urdf: PathBuf,
+    /// Configuration, comma-separated, one value per active joint (default: all zero).
+    #[arg(long, allow_hyphen_values = true)]
+    q: Option<String>,
+    /// First link of the chain (default: the root).
+    #[arg(long)]
+    base_link: Option<String>,
+    /// Last link of the chain (default: the end of the longest chain).
+    #[arg(long)]
+    tip_link: Option<String>,
+}
+
+pub fn run(a: Args) -> armplan::Result<()> {
+    let spec = ChainSpec {
+        base_link: a.base_link,
+        tip_link: a.tip_link,
+    };
+    let robot = Robot::from_urdf_file_with(&a.urdf, &spec)?;
+    let q = match &a.q {
+        Some(s) => crate::parse_list(s, "--q")?,
+        None => vec![0.0; robot.dof()],
+    };
+    let pose = robot.end_effector_pose(&q)?;
+    let links = robot.links();
+    let chain = robot.chain();
+    println!("robot: {}", robot.name());
+    println!("dof: {}", robot.dof());
+    println!("joints:");
+    for j in robot.active_joints() {
+        println!(
+            "  {:<24} {:<10} [{:+.4}, {:+.4}]  vel {:.3}  effort {:.1}",
+            j.name,
+            j.kind.as_str(),
+            j.limits.lower,
+            j.limits.upper,
+            j.limits.velocity,
+            j.limits.effort
+        );
+    }
+    let names: Vec<&str> = links.iter().map(|l| l.name.as_str()).collect();
+    println!("links ({}): {}", links.len(), names.join(" "));
+    let mut chain_links = vec![links[chain.base].name.as_str()];
+    for &j in &chain.joints {
+        chain_links.push(links[robot.joints()[j].child].name.as_str());
+    }
+    println!("chain: {}", chain_links.join(" -> "));
+    let t = pose.translation.vector;
+    let (r, p, y) = pose.rotation.euler_angles();
+    let qt = pose.rotation.quaternion();
+    println!(
+        "q: [{}]",
+        q.iter()
+            .map(|v| format!("{v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    println!(
+        "end effector ({}): position [{:.6}, {:.6}, {:.6}] rpy [{:.6}, {:.6}, {:.6}] quat_xyzw [{:.6}, {:.6}, {:.6}, {:.6}]",
+        links[chain.tip].name, t.x, t.y, t.z, r, p, y, qt.i, qt.j, qt.k, qt.w
+    );
+    Ok(())
+}

@@ -1,0 +1,22 @@
+//! # armplan
+//!
+//! Collision-free motion planning for robot arms with many joints, and the 2D
+//! grid and graph planners a mobile base needs.
+//!
+//! ```
+//! use armplan::Robot;
+//!
+//! // Load the bundled 7-DoF Panda and put its flange where its published
+//! // kinematics say it is at the zero configuration.
+//! let panda = Robot::from_urdf_file("robots/panda/panda.urdf")?;
+//! let tip = panda.end_effector_pose(&[0.0; 7])?;
+//! assert!((tip.translation.vector.z - 0.926).abs() < 1e-6);
+//! # Ok::<(), armplan::Error>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod robot;
+
+pub use error::{Error, Result};
+pub use robot::{ChainSpec, Robot};

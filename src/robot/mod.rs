@@ -1,0 +1,11 @@
+//! Robot models: URDF loading and validation, the link tree and chain, forward
+//! kinematics and the Jacobian.
+
+pub mod generate;
+pub mod kinematics;
+pub mod model;
+pub mod urdf;
+
+pub use kinematics::Pose32;
+pub use model::{Chain, Geometry, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
+pub use urdf::ChainSpec;
