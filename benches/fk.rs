@@ -1,1 +1,42 @@
-fn main() {}
+//! Forward kinematics of every link frame: shipped Panda (f64 checked, f64
+//! unchecked, f32 fast path) and generated spatial arms of 2..30 DoF (f32).
+
+use std::hint::black_box;
+
+use armplan::Robot;
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn panda(c: &mut Criterion) {
+    let r = Robot::from_urdf_file(format!("{ROOT}/robots/panda/panda.urdf")).unwrap();
+    let q = [0.1, -0.4, 0.2, -2.0, 0.3, 1.6, 0.7];
+    let q32 = q.map(|v| v as f32);
+    let mut frames = r.new_frames();
+    let mut frames32 = r.new_frames32();
+    let mut g = c.benchmark_group("fk/panda");
+    g.bench_function("f64_checked", |b| {
+        b.iter(|| r.fk(black_box(&q), &mut frames).unwrap())
+    });
+    g.bench_function("f64_unchecked", |b| {
+        b.iter(|| r.fk_unchecked(black_box(&q), &mut frames))
+    });
+    g.bench_function("f32", |b| b.iter(|| r.fk32(black_box(&q32), &mut frames32)));
+    g.finish();
+}
+
+fn generated(c: &mut Criterion) {
+    let mut g = c.benchmark_group("fk/gen_f32");
+    for dof in [2, 4, 7, 14, 30] {
+        let r = Robot::from_urdf_file(format!("{ROOT}/robots/gen/arm_{dof}dof.urdf")).unwrap();
+        let q = vec![0.3f32; dof];
+        let mut frames = r.new_frames32();
+        g.bench_with_input(BenchmarkId::from_parameter(dof), &dof, |b, _| {
+            b.iter(|| r.fk32(black_box(&q), &mut frames))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, panda, generated);
+criterion_main!(benches);

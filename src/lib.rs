@@ -16,7 +16,14 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod math;
+pub mod mesh;
 pub mod robot;
 
 pub use error::{Error, Result};
 pub use robot::{ChainSpec, Robot};
+
+/// The README's Rust examples, compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -20,15 +20,17 @@ use nalgebra::{Isometry3, Matrix6xX, Translation3, UnitQuaternion, Vector3};
 use crate::error::{Error, Result};
 use crate::robot::model::{JointKind, Robot, ValueSource};
 
-/// A rigid transform in `f32`: rotation `r` (row-major 3×3) and translation `t`.
+/// A rigid transform in `f32`, column-major 4×4 with padded columns:
+/// `m[0..3]` are the rotation's columns `(x, y, z, 0)`, `m[3]` the
+/// translation `(x, y, z, 1)`. The layout lets every product run on 4-lane
+/// vectors (LLVM turns the column loops into SSE/AVX code).
 ///
-/// Applies as `p' = r·p + t`.
+/// Applies as `p' = m[0]·p.x + m[1]·p.y + m[2]·p.z + m[3]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(16))]
 pub struct Pose32 {
-    /// Rotation matrix, row-major.
-    pub r: [f32; 9],
-    /// Translation (m).
-    pub t: [f32; 3],
+    /// Columns: rotation x, y, z axes, then translation (m).
+    pub m: [[f32; 4]; 4],
 }
 
 impl Default for Pose32 {
@@ -37,77 +39,88 @@ impl Default for Pose32 {
     }
 }
 
+#[inline(always)]
+fn axpy4(acc: &mut [f32; 4], a: &[f32; 4], s: f32) {
+    for k in 0..4 {
+        acc[k] += a[k] * s;
+    }
+}
+
 impl Pose32 {
     /// The identity transform.
     pub const IDENTITY: Pose32 = Pose32 {
-        r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-        t: [0.0; 3],
+        m: [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ],
     };
 
     /// Converts from an `f64` isometry.
     pub fn from_isometry(iso: &Isometry3<f64>) -> Self {
-        let m = iso.rotation.to_rotation_matrix();
-        let m = m.matrix();
-        let mut r = [0.0f32; 9];
-        for i in 0..3 {
-            for j in 0..3 {
-                r[3 * i + j] = m[(i, j)] as f32;
-            }
-        }
+        let rot = iso.rotation.to_rotation_matrix();
+        let r = rot.matrix();
         let t = iso.translation.vector;
-        Pose32 {
-            r,
-            t: [t.x as f32, t.y as f32, t.z as f32],
+        let mut m = Pose32::IDENTITY.m;
+        for j in 0..3 {
+            for i in 0..3 {
+                m[j][i] = r[(i, j)] as f32;
+            }
+            m[3][j] = t[j] as f32;
         }
+        Pose32 { m }
     }
 
-    /// Converts to an `f64` isometry.
+    /// Converts to an `f64` isometry (re-orthonormalizing the rotation).
     pub fn to_isometry(&self) -> Isometry3<f64> {
-        let r = &self.r;
-        let m = nalgebra::Matrix3::new(
-            r[0] as f64,
-            r[1] as f64,
-            r[2] as f64,
-            r[3] as f64,
-            r[4] as f64,
-            r[5] as f64,
-            r[6] as f64,
-            r[7] as f64,
-            r[8] as f64,
-        );
-        let rot = nalgebra::Rotation3::from_matrix(&m);
+        let m = &self.m;
+        let r = nalgebra::Matrix3::from_fn(|i, j| m[j][i] as f64);
+        let rot = nalgebra::Rotation3::from_matrix(&r);
         Isometry3::from_parts(
-            Translation3::new(self.t[0] as f64, self.t[1] as f64, self.t[2] as f64),
+            Translation3::new(m[3][0] as f64, m[3][1] as f64, m[3][2] as f64),
             UnitQuaternion::from_rotation_matrix(&rot),
         )
+    }
+
+    /// Rotation entry at row `i`, column `j`.
+    #[inline(always)]
+    pub fn rot(&self, i: usize, j: usize) -> f32 {
+        self.m[j][i]
+    }
+
+    /// The translation (m).
+    #[inline(always)]
+    pub fn translation(&self) -> [f32; 3] {
+        [self.m[3][0], self.m[3][1], self.m[3][2]]
     }
 
     /// `self · other`.
     #[inline(always)]
     pub fn mul(&self, o: &Pose32) -> Pose32 {
-        let a = &self.r;
-        let b = &o.r;
-        let mut r = [0.0f32; 9];
-        for i in 0..3 {
-            for j in 0..3 {
-                r[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+        // Rotation columns have w = 0, so they take three terms; the
+        // translation column (w = 1) takes the fourth too.
+        let mut out = [[0.0f32; 4]; 4];
+        for (j, col) in out.iter_mut().enumerate().take(3) {
+            for k in 0..3 {
+                axpy4(col, &self.m[k], o.m[j][k]);
             }
         }
-        Pose32 {
-            r,
-            t: self.transform_point(o.t),
+        out[3] = self.m[3];
+        for k in 0..3 {
+            axpy4(&mut out[3], &self.m[k], o.m[3][k]);
         }
+        Pose32 { m: out }
     }
 
-    /// `r·p + t`.
+    /// `R·p + t`.
     #[inline(always)]
     pub fn transform_point(&self, p: [f32; 3]) -> [f32; 3] {
-        let r = &self.r;
-        [
-            r[0] * p[0] + r[1] * p[1] + r[2] * p[2] + self.t[0],
-            r[3] * p[0] + r[4] * p[1] + r[5] * p[2] + self.t[1],
-            r[6] * p[0] + r[7] * p[1] + r[8] * p[2] + self.t[2],
-        ]
+        let mut acc = self.m[3];
+        for (col, &pk) in self.m.iter().zip(&p) {
+            axpy4(&mut acc, col, pk);
+        }
+        [acc[0], acc[1], acc[2]]
     }
 }
 
@@ -216,54 +229,66 @@ fn value32(s: &ValueSource, q: &[f32]) -> f32 {
     }
 }
 
-/// `origin · M(v)` in f32.
+/// Columns `(a, b) ← (a·c + b·s, b·c − a·s)`: a rotation about the third axis.
 #[inline(always)]
-fn local32(origin: &Pose32, motion: Motion, v: f32) -> Pose32 {
+fn mix_columns<const A: usize, const B: usize>(frame: &Pose32, s: f32, c: f32) -> Pose32 {
+    let mut p = *frame;
+    let (ca, cb) = (frame.m[A], frame.m[B]);
+    for k in 0..4 {
+        p.m[A][k] = ca[k] * c + cb[k] * s;
+        p.m[B][k] = cb[k] * c - ca[k] * s;
+    }
+    p
+}
+
+/// `frame · M(v)` in f32: the joint frame moved by the joint value.
+#[inline(always)]
+fn apply_motion(frame: &Pose32, motion: Motion, v: f32) -> Pose32 {
     match motion {
-        Motion::Fixed => *origin,
+        Motion::Fixed => *frame,
         Motion::RevolvePrincipal { axis, sign } => {
-            let (s, c) = (sign * v).sin_cos();
-            let mut p = *origin;
-            let r = &mut p.r;
-            // Columns (a, b) rotate: R·R_k(θ) mixes the two columns orthogonal to k.
-            let (a, b) = match axis {
-                0 => (1, 2),
-                1 => (2, 0),
-                _ => (0, 1),
-            };
-            for row in 0..3 {
-                let ca = r[3 * row + a];
-                let cb = r[3 * row + b];
-                r[3 * row + a] = ca * c + cb * s;
-                r[3 * row + b] = cb * c - ca * s;
+            let (s, c) = crate::math::sin_cos_f32(sign * v);
+            // R·R_k(θ) mixes the two columns orthogonal to axis k.
+            match axis {
+                0 => mix_columns::<1, 2>(frame, s, c),
+                1 => mix_columns::<2, 0>(frame, s, c),
+                _ => mix_columns::<0, 1>(frame, s, c),
             }
-            p
         }
         Motion::Revolve { axis: k } => {
-            let (s, c) = v.sin_cos();
+            let (s, c) = crate::math::sin_cos_f32(v);
             let t = 1.0 - c;
-            // Rodrigues: R = cI + s[k]× + t k kᵀ
+            // Rodrigues: R = cI + s[k]× + t k kᵀ, stored by columns.
             let rot = Pose32 {
-                r: [
-                    c + t * k[0] * k[0],
-                    t * k[0] * k[1] - s * k[2],
-                    t * k[0] * k[2] + s * k[1],
-                    t * k[1] * k[0] + s * k[2],
-                    c + t * k[1] * k[1],
-                    t * k[1] * k[2] - s * k[0],
-                    t * k[2] * k[0] - s * k[1],
-                    t * k[2] * k[1] + s * k[0],
-                    c + t * k[2] * k[2],
+                m: [
+                    [
+                        c + t * k[0] * k[0],
+                        t * k[1] * k[0] + s * k[2],
+                        t * k[2] * k[0] - s * k[1],
+                        0.0,
+                    ],
+                    [
+                        t * k[0] * k[1] - s * k[2],
+                        c + t * k[1] * k[1],
+                        t * k[2] * k[1] + s * k[0],
+                        0.0,
+                    ],
+                    [
+                        t * k[0] * k[2] + s * k[1],
+                        t * k[1] * k[2] - s * k[0],
+                        c + t * k[2] * k[2],
+                        0.0,
+                    ],
+                    [0.0, 0.0, 0.0, 1.0],
                 ],
-                t: [0.0; 3],
             };
-            origin.mul(&rot)
+            frame.mul(&rot)
         }
         Motion::Slide { axis: k } => {
-            let mut p = *origin;
-            let r = &origin.r;
-            for row in 0..3 {
-                p.t[row] += v * (r[3 * row] * k[0] + r[3 * row + 1] * k[1] + r[3 * row + 2] * k[2]);
+            let mut p = *frame;
+            for (j, &kj) in k.iter().enumerate() {
+                let col = frame.m[j];
+                axpy4(&mut p.m[3], &col, v * kj);
             }
             p
         }
@@ -354,8 +379,8 @@ impl Robot {
         frames[plan.root] = Pose32::IDENTITY;
         for s in &plan.steps {
             let v = value32(&s.source, q);
-            let local = local32(&s.origin32, s.motion, v);
-            frames[s.link] = frames[s.parent].mul(&local);
+            let joint_frame = frames[s.parent].mul(&s.origin32);
+            frames[s.link] = apply_motion(&joint_frame, s.motion, v);
         }
     }
 

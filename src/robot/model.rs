@@ -372,3 +372,32 @@ impl Robot {
         })
     }
 }
+
+impl Shape {
+    /// `true` when point `p` (in the shape's own frame) lies inside the
+    /// primitive, grown by `tol` metres. Meshes have no interior here: `false`.
+    pub fn contains_local(&self, p: [f64; 3], tol: f64) -> bool {
+        match *self {
+            Shape::Box { size } => (0..3).all(|k| p[k].abs() <= size[k] / 2.0 + tol),
+            Shape::Sphere { radius } => {
+                (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() <= radius + tol
+            }
+            Shape::Cylinder { radius, length } => {
+                p[2].abs() <= length / 2.0 + tol && p[0].hypot(p[1]) <= radius + tol
+            }
+            Shape::Capsule { radius, length } => {
+                let z = p[2].clamp(-length / 2.0, length / 2.0);
+                (p[0] * p[0] + p[1] * p[1] + (p[2] - z) * (p[2] - z)).sqrt() <= radius + tol
+            }
+            Shape::Mesh { .. } => false,
+        }
+    }
+}
+
+impl Geometry {
+    /// `true` when point `p` (in the link frame) lies inside this primitive grown by `tol`.
+    pub fn contains(&self, p: &nalgebra::Point3<f64>, tol: f64) -> bool {
+        let l = self.origin.inverse_transform_point(p);
+        self.shape.contains_local([l.x, l.y, l.z], tol)
+    }
+}

@@ -367,8 +367,13 @@ fn build(text: &str, file: &str, base_dir: PathBuf, spec: &ChainSpec) -> Result<
             if target == i {
                 return Err(bad("itself"));
             }
-            if !joints[target].kind.is_movable() || !joints[i].kind.is_movable() {
-                return Err(bad("but both joints must be movable"));
+            if !joints[i].kind.is_movable() {
+                // A fixed joint never moves: its <mimic> has no effect (seen in
+                // URDFs whose gripper fingers were frozen by changing the type).
+                continue;
+            }
+            if !joints[target].kind.is_movable() {
+                return Err(bad("which is a fixed joint"));
             }
             let multiplier = m.multiplier.unwrap_or(1.0);
             let offset = m.offset.unwrap_or(0.0);

@@ -20,6 +20,21 @@ pub struct Args {
     tip_link: Option<String>,
 }
 
+impl Args {
+    /// The bundled Panda at its zero configuration.
+    pub fn bundled_default() -> Args {
+        Args {
+            urdf: PathBuf::from(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/robots/panda/panda.urdf"
+            )),
+            q: None,
+            base_link: None,
+            tip_link: None,
+        }
+    }
+}
+
 pub fn run(a: Args) -> armplan::Result<()> {
     let spec = ChainSpec {
         base_link: a.base_link,
@@ -54,9 +69,12 @@ pub fn run(a: Args) -> armplan::Result<()> {
         chain_links.push(links[robot.joints()[j].child].name.as_str());
     }
     println!("chain: {}", chain_links.join(" -> "));
-    let t = pose.translation.vector;
+    // Print tiny values as 0 rather than -0.000000.
+    let c = |v: f64| if v.abs() < 5e-7 { 0.0 } else { v };
+    let t = pose.translation.vector.map(c);
     let (r, p, y) = pose.rotation.euler_angles();
-    let qt = pose.rotation.quaternion();
+    let (r, p, y) = (c(r), c(p), c(y));
+    let qt = pose.rotation.quaternion().coords.map(c);
     println!(
         "q: [{}]",
         q.iter()
@@ -66,7 +84,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
     );
     println!(
         "end effector ({}): position [{:.6}, {:.6}, {:.6}] rpy [{:.6}, {:.6}, {:.6}] quat_xyzw [{:.6}, {:.6}, {:.6}, {:.6}]",
-        links[chain.tip].name, t.x, t.y, t.z, r, p, y, qt.i, qt.j, qt.k, qt.w
+        links[chain.tip].name, t.x, t.y, t.z, r, p, y, qt.x, qt.y, qt.z, qt.w
     );
     Ok(())
 }

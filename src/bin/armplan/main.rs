@@ -14,8 +14,9 @@ mod inspect;
 #[derive(Debug, Parser)]
 #[command(name = "armplan", version, about)]
 struct Cli {
+    /// With no subcommand, armplan runs its main job on the bundled default.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -29,8 +30,9 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Inspect(a) => inspect::run(a),
-        Command::GenArm(a) => gen_arm::run(a),
+        Some(Command::Inspect(a)) => inspect::run(a),
+        Some(Command::GenArm(a)) => gen_arm::run(a),
+        None => inspect::run(inspect::Args::bundled_default()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
