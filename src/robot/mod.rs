@@ -4,8 +4,10 @@
 pub mod generate;
 pub mod kinematics;
 pub mod model;
+pub mod spheres;
 pub mod urdf;
 
 pub use kinematics::Pose32;
+pub use spheres::{Sphere, SphereModel};
 pub use model::{Chain, Geometry, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
 pub use urdf::ChainSpec;
