@@ -207,6 +207,28 @@ pub enum Error {
         reason: String,
     },
 
+    // ---------------------------------------------------------------- collision
+    /// An obstacle has a bad size, pose or shape.
+    #[error("{file}: obstacle '{obstacle}': {message}")]
+    InvalidObstacle {
+        /// The scene file (or `<world>` when built in code).
+        file: String,
+        /// The obstacle's name.
+        obstacle: String,
+        /// What is wrong, with the value.
+        message: String,
+    },
+    /// A request names a joint the robot lacks.
+    #[error("{file}: joint '{joint}' is not a joint of robot '{robot}'")]
+    UnknownJoint {
+        /// The file with the name.
+        file: String,
+        /// The joint name.
+        joint: String,
+        /// The robot.
+        robot: String,
+    },
+
     // ---------------------------------------------------------------- files of our own formats
     /// A TOML / JSON / YAML file of one of our formats is malformed.
     #[error("{file}: {message}")]

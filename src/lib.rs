@@ -15,10 +15,12 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod collision;
 pub mod error;
 pub mod math;
 pub mod mesh;
 pub mod robot;
+pub mod space;
 
 pub use error::{Error, Result};
 pub use robot::{ChainSpec, Robot};

@@ -8,6 +8,6 @@ pub mod spheres;
 pub mod urdf;
 
 pub use kinematics::Pose32;
-pub use spheres::{Sphere, SphereModel};
 pub use model::{Chain, Geometry, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
+pub use spheres::{Sphere, SphereModel};
 pub use urdf::ChainSpec;

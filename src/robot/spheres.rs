@@ -86,7 +86,9 @@ impl SphereModel {
                 link: name.clone(),
             })?;
             for (i, s) in spheres.iter().enumerate() {
-                let ok = s.center.iter().all(|v| v.is_finite()) && s.radius.is_finite() && s.radius >= 0.0;
+                let ok = s.center.iter().all(|v| v.is_finite())
+                    && s.radius.is_finite()
+                    && s.radius >= 0.0;
                 if !ok {
                     return Err(Error::Format {
                         file: file.into(),
@@ -218,7 +220,11 @@ impl SphereModel {
 
     /// Links (by index) that carry spheres.
     pub fn links_with_spheres(&self) -> impl Iterator<Item = usize> + '_ {
-        self.ranges.iter().enumerate().filter(|(_, r)| !r.is_empty()).map(|(l, _)| l)
+        self.ranges
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| !r.is_empty())
+            .map(|(l, _)| l)
     }
 }
 
@@ -251,7 +257,10 @@ pub fn bounding_sphere(spheres: &[Sphere]) -> Sphere {
     let radius = spheres
         .iter()
         .map(|s| {
-            let d = (0..3).map(|k| (s.center[k] - c[k]).powi(2)).sum::<f64>().sqrt();
+            let d = (0..3)
+                .map(|k| (s.center[k] - c[k]).powi(2))
+                .sum::<f64>()
+                .sqrt();
             d + s.radius
         })
         .fold(0.0, f64::max);
@@ -262,17 +271,23 @@ pub fn bounding_sphere(spheres: &[Sphere]) -> Sphere {
 pub fn read_sphere_file(path: &Path) -> Result<SphereMap> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
     let bad = |m: String| Error::Format {
         file: file.clone(),
         message: m,
     };
     let parsed: SphereFile = match ext.as_str() {
         "toml" => toml::from_str(&text).map_err(|e| bad(format!("malformed sphere file: {e}")))?,
-        "json" => serde_json::from_str(&text).map_err(|e| bad(format!("malformed sphere file: {e}")))?,
+        "json" => {
+            serde_json::from_str(&text).map_err(|e| bad(format!("malformed sphere file: {e}")))?
+        }
         "yml" | "yaml" => {
-            let v: serde_json::Value =
-                serde_norway::from_str(&text).map_err(|e| bad(format!("malformed sphere file: {e}")))?;
+            let v: serde_json::Value = serde_norway::from_str(&text)
+                .map_err(|e| bad(format!("malformed sphere file: {e}")))?;
             let found = find_key(&v, "collision_spheres")
                 .ok_or_else(|| bad("no 'collision_spheres' map in the YAML file".into()))?;
             let map: SphereMap = serde_json::from_value(found.clone())
@@ -283,7 +298,11 @@ pub fn read_sphere_file(path: &Path) -> Result<SphereMap> {
                 meta: None,
             }
         }
-        other => return Err(bad(format!("unknown sphere-file extension '{other}' (toml, json, yaml)"))),
+        other => {
+            return Err(bad(format!(
+                "unknown sphere-file extension '{other}' (toml, json, yaml)"
+            )))
+        }
     };
     let mut map = parsed
         .collision_spheres

@@ -1,0 +1,113 @@
+//! Sphere-vs-primitive kernels, one file per shape pair.
+//!
+//! Obstacles of one type are stored struct-of-arrays in blocks of
+//! [`LANES`] = 8, padded with entries that can never be hit, so each kernel
+//! tests one robot sphere against 8 obstacles with straight-line code that
+//! LLVM turns into 8-lane AVX instructions. Each kernel also has a scalar
+//! form (`*_one`) used to name what was hit and for tests.
+
+pub mod sphere_capsule;
+pub mod sphere_cuboid;
+pub mod sphere_cylinder;
+pub mod sphere_points;
+pub mod sphere_sphere;
+
+/// Lanes per block.
+pub const LANES: usize = 8;
+
+/// Coordinate of padding entries: far from anything a robot reaches.
+pub(crate) const FAR: f32 = 1.0e6;
+
+/// One block of 8 lanes.
+pub type Lane = [f32; LANES];
+
+/// Rounds `n` up to a multiple of [`LANES`].
+pub(crate) fn padded_len(n: usize) -> usize {
+    n.div_ceil(LANES) * LANES
+}
+
+/// Pushes `v` to `dst` and pads the vector to a multiple of [`LANES`] with `pad`.
+pub(crate) fn to_blocks(src: &[f32], pad: f32) -> Vec<Lane> {
+    let n = padded_len(src.len());
+    let mut out = vec![[pad; LANES]; n / LANES];
+    for (i, &v) in src.iter().enumerate() {
+        out[i / LANES][i % LANES] = v;
+    }
+    out
+}
+
+#[cfg(test)]
+pub(crate) mod tests_support {
+    //! Random cases and parry3d's answer, for the kernels' tests.
+    use rand::{RngExt, SeedableRng};
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    use crate::collision::mesh::parry_pose;
+    pub use crate::collision::mesh::ParryShapeKind;
+
+    #[derive(Debug, Clone, Copy)]
+    pub struct Case {
+        pub c: [f32; 3],
+        pub r: f32,
+        pub pos: [f32; 3],
+        pub rot: [f32; 4],
+        pub size: [f32; 3],
+    }
+
+    pub type ParryShape = ParryShapeKind;
+
+    /// Random robot spheres around random obstacles: penetrating, touching and separated.
+    pub fn random_cases(n: usize, seed: u64) -> Vec<Case> {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        (0..n)
+            .map(|_| {
+                let mut q: [f32; 4] = std::array::from_fn(|_| rng.random_range(-1.0f32..1.0));
+                let n = q.iter().map(|v| v * v).sum::<f32>().sqrt().max(1e-3);
+                q.iter_mut().for_each(|v| *v /= n);
+                Case {
+                    c: std::array::from_fn(|_| rng.random_range(-0.8f32..0.8)),
+                    r: rng.random_range(0.01f32..0.3),
+                    pos: std::array::from_fn(|_| rng.random_range(-0.3f32..0.3)),
+                    rot: q,
+                    size: std::array::from_fn(|_| rng.random_range(-0.6f32..0.6)),
+                }
+            })
+            .collect()
+    }
+
+    /// Columns of the rotation of unit quaternion `q = [x, y, z, w]`.
+    pub fn axes_of(q: [f32; 4]) -> [[f32; 3]; 3] {
+        let quat = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            q[3], q[0], q[1], q[2],
+        ));
+        let m = quat.to_rotation_matrix();
+        std::array::from_fn(|j| std::array::from_fn(|i| m[(i, j)]))
+    }
+
+    /// parry3d's verdict on a ball `(c, r)` against `shape` at `(pos, rot)`;
+    /// `None` when the distance is within 1e-4 m of touching (float noise decides).
+    pub fn parry_intersects(
+        c: [f32; 3],
+        r: f32,
+        shape: &ParryShapeKind,
+        pos: [f32; 3],
+        rot: [f32; 4],
+    ) -> Option<bool> {
+        let ball = parry3d::shape::Ball::new(r);
+        let ball_pose = parry_pose(
+            [c[0] as f64, c[1] as f64, c[2] as f64],
+            [0.0, 0.0, 0.0, 1.0],
+        );
+        let p = [pos[0] as f64, pos[1] as f64, pos[2] as f64];
+        let q = [rot[0] as f64, rot[1] as f64, rot[2] as f64, rot[3] as f64];
+        let (shape, pose) = shape.build(p, q);
+        let d = parry3d::query::distance(&ball_pose, &ball, &pose, shape.as_ref())
+            .ok()?
+            .distance;
+        if d.abs() < 1e-4 {
+            None
+        } else {
+            Some(d <= 0.0)
+        }
+    }
+}

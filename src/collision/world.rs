@@ -1,0 +1,381 @@
+//! The world: named obstacles, kept per primitive type in struct-of-arrays
+//! blocks for the sphere kernels, and as parry3d shapes for exact checks.
+
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use crate::collision::kernels::sphere_capsule::{Capsule, CapsuleSoa};
+use crate::collision::kernels::sphere_cuboid::{Cuboid, CuboidSoa};
+use crate::collision::kernels::sphere_cylinder::{Cylinder, CylinderSoa};
+use crate::collision::kernels::sphere_points::PointCloud;
+use crate::collision::kernels::sphere_sphere::SphereSoa;
+use crate::collision::mesh::{parry_trimesh, to_parry, ParryShapeKind};
+use crate::error::{Error, Result};
+use crate::mesh::TriangleMesh;
+
+/// An obstacle's geometry, in its own frame (cylinders and capsules along z).
+#[derive(Debug, Clone)]
+pub enum ObstacleShape {
+    /// A sphere.
+    Sphere {
+        /// Radius (m).
+        radius: f64,
+    },
+    /// A box with full edge lengths.
+    Cuboid {
+        /// Full edge lengths (m).
+        size: [f64; 3],
+    },
+    /// A capsule along z: cylinder part of `length`, hemispherical caps.
+    Capsule {
+        /// Radius (m).
+        radius: f64,
+        /// Length of the cylindrical part (m).
+        length: f64,
+    },
+    /// A solid cylinder along z.
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Full length (m).
+        length: f64,
+    },
+    /// A triangle mesh.
+    Mesh {
+        /// The mesh (vertices in the obstacle frame).
+        mesh: Arc<TriangleMesh>,
+        /// Where it came from (for messages).
+        file: String,
+    },
+    /// Points, each a ball of `radius`.
+    Points {
+        /// The points in the obstacle frame (m).
+        points: Arc<Vec<[f32; 3]>>,
+        /// Radius around each point (m).
+        radius: f64,
+    },
+}
+
+/// A named obstacle placed in the world.
+#[derive(Debug, Clone)]
+pub struct Obstacle {
+    /// Name, as used in messages (`panda_hand <-> table`).
+    pub name: String,
+    /// Pose of the obstacle frame in the world.
+    pub pose: Isometry3<f64>,
+    /// Geometry.
+    pub shape: ObstacleShape,
+}
+
+impl Obstacle {
+    /// An obstacle at `pose`.
+    pub fn new(name: impl Into<String>, pose: Isometry3<f64>, shape: ObstacleShape) -> Obstacle {
+        Obstacle {
+            name: name.into(),
+            pose,
+            shape,
+        }
+    }
+
+    /// The parry3d shape kind of this obstacle (`None` for point clouds).
+    pub fn parry_kind(&self) -> Result<Option<ParryShapeKind>> {
+        Ok(Some(match &self.shape {
+            ObstacleShape::Sphere { radius } => ParryShapeKind::Ball(*radius as f32),
+            ObstacleShape::Cuboid { size } => {
+                ParryShapeKind::Cuboid(size.map(|v| (v / 2.0) as f32))
+            }
+            ObstacleShape::Capsule { radius, length } => {
+                ParryShapeKind::Capsule((*length / 2.0) as f32, *radius as f32)
+            }
+            ObstacleShape::Cylinder { radius, length } => {
+                ParryShapeKind::Cylinder((*length / 2.0) as f32, *radius as f32)
+            }
+            ObstacleShape::Mesh { mesh, file } => ParryShapeKind::Mesh(parry_trimesh(mesh, file)?),
+            ObstacleShape::Points { .. } => return Ok(None),
+        }))
+    }
+}
+
+/// A placed parry3d shape.
+pub type PlacedShape = (Arc<dyn parry3d::shape::Shape>, parry3d::math::Pose);
+
+/// The obstacles of a scene, with per-type SoA blocks.
+#[derive(Clone, Default)]
+pub struct World {
+    obstacles: Vec<Obstacle>,
+    spheres: SphereSoa,
+    sphere_ids: Vec<usize>,
+    cuboids: CuboidSoa,
+    cuboid_ids: Vec<usize>,
+    capsules: CapsuleSoa,
+    capsule_ids: Vec<usize>,
+    cylinders: CylinderSoa,
+    cylinder_ids: Vec<usize>,
+    clouds: Vec<(usize, PointCloud)>,
+    /// Exact shapes per obstacle (`None` for point clouds).
+    exact: Vec<Option<PlacedShape>>,
+    mesh_ids: Vec<usize>,
+    prims: Vec<Prim>,
+}
+
+impl std::fmt::Debug for World {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("World")
+            .field("obstacles", &self.obstacles)
+            .finish()
+    }
+}
+
+/// Largest robot sphere radius a point-cloud distance grid is built for (m).
+pub const POINT_GRID_PAD: f32 = 0.2;
+
+fn check_len(file: &str, o: &Obstacle, what: &str, v: f64) -> Result<()> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidObstacle {
+            file: file.into(),
+            obstacle: o.name.clone(),
+            message: format!("{what} is {v}, expected a finite number ≥ 0"),
+        })
+    }
+}
+
+impl World {
+    /// An empty world.
+    pub fn empty() -> World {
+        World::default()
+    }
+
+    /// Builds a world; `file` names the source in errors (`<world>` in code).
+    ///
+    /// Errors: negative or non-finite sizes, non-finite poses, empty or
+    /// non-finite point clouds, malformed meshes ([`Error::InvalidObstacle`]).
+    pub fn new(obstacles: Vec<Obstacle>, file: &str) -> Result<World> {
+        let mut w = World::default();
+        let mut spheres = Vec::new();
+        let mut boxes = Vec::new();
+        let mut caps = Vec::new();
+        let mut cyls = Vec::new();
+        for (id, o) in obstacles.iter().enumerate() {
+            let t = o.pose.translation.vector;
+            let q = o.pose.rotation.coords;
+            if !(t.iter().all(|v| v.is_finite()) && q.iter().all(|v| v.is_finite())) {
+                return Err(Error::InvalidObstacle {
+                    file: file.into(),
+                    obstacle: o.name.clone(),
+                    message: format!("pose {:?} is not finite", o.pose),
+                });
+            }
+            let c = [t.x as f32, t.y as f32, t.z as f32];
+            let rot = o.pose.rotation.to_rotation_matrix();
+            let axes: [[f32; 3]; 3] =
+                std::array::from_fn(|j| std::array::from_fn(|i| rot[(i, j)] as f32));
+            match &o.shape {
+                ObstacleShape::Sphere { radius } => {
+                    check_len(file, o, "radius", *radius)?;
+                    spheres.push((c, *radius as f32));
+                    w.sphere_ids.push(id);
+                    w.prims.push(Prim::Sphere(c, *radius as f32));
+                }
+                ObstacleShape::Cuboid { size } => {
+                    for (k, v) in size.iter().enumerate() {
+                        check_len(file, o, &format!("size[{k}]"), *v)?;
+                    }
+                    let cub = Cuboid {
+                        center: c,
+                        axes,
+                        half: size.map(|v| (v / 2.0) as f32),
+                    };
+                    boxes.push(cub);
+                    w.prims.push(Prim::Cuboid(cub));
+                    w.cuboid_ids.push(id);
+                }
+                ObstacleShape::Capsule { radius, length } => {
+                    check_len(file, o, "radius", *radius)?;
+                    check_len(file, o, "length", *length)?;
+                    let hl = (*length / 2.0) as f32;
+                    let z = axes[2];
+                    let cap = Capsule {
+                        p0: std::array::from_fn(|k| c[k] - z[k] * hl),
+                        d: z.map(|v| v * 2.0 * hl),
+                        radius: *radius as f32,
+                    };
+                    caps.push(cap);
+                    w.prims.push(Prim::Capsule(cap));
+                    w.capsule_ids.push(id);
+                }
+                ObstacleShape::Cylinder { radius, length } => {
+                    check_len(file, o, "radius", *radius)?;
+                    check_len(file, o, "length", *length)?;
+                    let cyl = Cylinder {
+                        center: c,
+                        axis: axes[2],
+                        half_length: (*length / 2.0) as f32,
+                        radius: *radius as f32,
+                    };
+                    cyls.push(cyl);
+                    w.prims.push(Prim::Cylinder(cyl));
+                    w.cylinder_ids.push(id);
+                }
+                ObstacleShape::Mesh { mesh, .. } => {
+                    if mesh.triangles.is_empty() {
+                        return Err(Error::InvalidObstacle {
+                            file: file.into(),
+                            obstacle: o.name.clone(),
+                            message: "mesh has no triangles".into(),
+                        });
+                    }
+                    w.mesh_ids.push(id);
+                    w.prims.push(Prim::Mesh);
+                }
+                ObstacleShape::Points { points, radius } => {
+                    check_len(file, o, "radius", *radius)?;
+                    if points.is_empty() {
+                        return Err(Error::InvalidObstacle {
+                            file: file.into(),
+                            obstacle: o.name.clone(),
+                            message: "point cloud has no points".into(),
+                        });
+                    }
+                    let mut world_pts = Vec::with_capacity(points.len());
+                    for p in points.iter() {
+                        if !p.iter().all(|v| v.is_finite()) {
+                            return Err(Error::InvalidObstacle {
+                                file: file.into(),
+                                obstacle: o.name.clone(),
+                                message: format!("point {p:?} is not finite"),
+                            });
+                        }
+                        let wp = o.pose * Point3::new(p[0] as f64, p[1] as f64, p[2] as f64);
+                        world_pts.push([wp.x as f32, wp.y as f32, wp.z as f32]);
+                    }
+                    w.prims.push(Prim::Cloud(w.clouds.len()));
+                    w.clouds.push((
+                        id,
+                        PointCloud::new(world_pts, *radius as f32, POINT_GRID_PAD),
+                    ));
+                }
+            }
+            let exact = o.parry_kind().map_err(|e| Error::InvalidObstacle {
+                file: file.into(),
+                obstacle: o.name.clone(),
+                message: e.to_string(),
+            })?;
+            w.exact.push(exact.map(|k| {
+                let (s, local) = k.build([0.0; 3], [0.0, 0.0, 0.0, 1.0]);
+                (s, to_parry(&o.pose) * local)
+            }));
+        }
+        w.spheres = SphereSoa::new(&spheres);
+        w.cuboids = CuboidSoa::new(&boxes);
+        w.capsules = CapsuleSoa::new(&caps);
+        w.cylinders = CylinderSoa::new(&cyls);
+        w.obstacles = obstacles;
+        Ok(w)
+    }
+
+    /// The obstacles, in the order given.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// Number of obstacles.
+    pub fn len(&self) -> usize {
+        self.obstacles.len()
+    }
+
+    /// `true` without obstacles.
+    pub fn is_empty(&self) -> bool {
+        self.obstacles.is_empty()
+    }
+
+    /// The exact parry3d shape of obstacle `i` in world coordinates (`None` for point clouds).
+    pub fn exact_shape(&self, i: usize) -> Option<&PlacedShape> {
+        self.exact.get(i).and_then(|s| s.as_ref())
+    }
+
+    /// Point-cloud obstacles: `(obstacle index, cloud in world coordinates)`.
+    pub fn point_clouds(&self) -> &[(usize, PointCloud)] {
+        &self.clouds
+    }
+
+    /// `true` when the sphere `(c, r)` (world frame, m) touches any obstacle.
+    ///
+    /// The hot path of the sphere checker: primitives in 8-lane blocks, then
+    /// point clouds, then meshes (parry3d).
+    #[inline]
+    pub fn any(&self, c: [f32; 3], r: f32) -> bool {
+        self.cuboids.any(c, r)
+            || self.cylinders.any(c, r)
+            || self.spheres.any(c, r)
+            || self.capsules.any(c, r)
+            || self.clouds.iter().any(|(_, pc)| pc.any(c, r))
+            || (!self.mesh_ids.is_empty() && self.mesh_hit(c, r).is_some())
+    }
+
+    fn mesh_hit(&self, c: [f32; 3], r: f32) -> Option<usize> {
+        self.mesh_ids
+            .iter()
+            .copied()
+            .find(|&i| self.mesh_hit_one(i, c, r))
+    }
+
+    /// Every obstacle the sphere `(c, r)` touches (by index, ascending), for reports.
+    pub fn all_hits(&self, c: [f32; 3], r: f32) -> Vec<usize> {
+        use crate::collision::kernels::{
+            sphere_capsule::sphere_capsule_one, sphere_cuboid::sphere_cuboid_one,
+            sphere_cylinder::sphere_cylinder_one, sphere_sphere::sphere_sphere_one,
+        };
+        (0..self.prims.len())
+            .filter(|&i| match &self.prims[i] {
+                Prim::Sphere(pc, pr) => sphere_sphere_one(c, r, *pc, *pr),
+                Prim::Cuboid(b) => sphere_cuboid_one(c, r, b),
+                Prim::Capsule(k) => sphere_capsule_one(c, r, k),
+                Prim::Cylinder(k) => sphere_cylinder_one(c, r, k),
+                Prim::Cloud(k) => self.clouds[*k].1.any(c, r),
+                Prim::Mesh => self.mesh_hit_one(i, c, r),
+            })
+            .collect()
+    }
+
+    fn mesh_hit_one(&self, i: usize, c: [f32; 3], r: f32) -> bool {
+        let ball: PlacedShape = (
+            Arc::new(parry3d::shape::Ball::new(r)),
+            crate::collision::mesh::parry_pose(
+                [c[0] as f64, c[1] as f64, c[2] as f64],
+                [0.0, 0.0, 0.0, 1.0],
+            ),
+        );
+        self.exact[i]
+            .as_ref()
+            .map(|s| crate::collision::mesh::intersects(&ball, s))
+            .unwrap_or(false)
+    }
+}
+
+/// The f32 kernel form of one obstacle, for scalar tests.
+#[derive(Debug, Clone)]
+enum Prim {
+    Sphere([f32; 3], f32),
+    Cuboid(Cuboid),
+    Capsule(Capsule),
+    Cylinder(Cylinder),
+    Cloud(usize),
+    Mesh,
+}
+
+/// A pose from a position and fixed-axis roll-pitch-yaw (URDF convention).
+pub fn pose_rpy(position: [f64; 3], rpy: [f64; 3]) -> Isometry3<f64> {
+    crate::robot::urdf::pose_to_isometry(position, rpy)
+}
+
+/// A pose from a position and a quaternion `[x, y, z, w]` (normalized here).
+pub fn pose_quat(position: [f64; 3], q_xyzw: [f64; 4]) -> Isometry3<f64> {
+    let q = nalgebra::Quaternion::new(q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]);
+    Isometry3::from_parts(
+        nalgebra::Translation3::from(Vector3::from(position)),
+        nalgebra::UnitQuaternion::from_quaternion(q),
+    )
+}
