@@ -20,6 +20,7 @@ pub mod error;
 pub mod math;
 pub mod mesh;
 pub mod robot;
+pub mod scene;
 pub mod space;
 
 pub use error::{Error, Result};

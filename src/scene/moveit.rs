@@ -1,0 +1,459 @@
+//! MoveIt message dumps in YAML: `moveit_msgs/PlanningScene` (collision
+//! objects, allowed-collision matrix) and `moveit_msgs/MotionPlanRequest`
+//! (start joint state, joint-constraint goal), as MotionBenchMaker writes them.
+//!
+//! Collision objects: one obstacle per primitive (named by the object `id`,
+//! or `id/k` when an object has several), world pose = object `pose` ∘
+//! primitive pose; `box` dimensions are full edges, `cylinder` is
+//! `[height, radius]` along local z, `sphere` is `[radius]`. Orientations are
+//! quaternions `[x, y, z, w]` (lists or `{x, y, z, w}` maps). Meshes
+//! (`meshes` + `mesh_poses`) are read too; cones are rejected.
+
+use std::path::Path;
+use std::sync::Arc;
+
+use nalgebra::Isometry3;
+use serde::Deserialize;
+
+use crate::collision::world::{pose_quat, Obstacle, ObstacleShape};
+use crate::error::{Error, Result};
+use crate::mesh::TriangleMesh;
+use crate::robot::Robot;
+use crate::scene::{Query, Scene};
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum V3 {
+    List([f64; 3]),
+    Map { x: f64, y: f64, z: f64 },
+}
+
+impl V3 {
+    fn arr(&self) -> [f64; 3] {
+        match *self {
+            V3::List(a) => a,
+            V3::Map { x, y, z } => [x, y, z],
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum Q4 {
+    List([f64; 4]),
+    Map { x: f64, y: f64, z: f64, w: f64 },
+}
+
+impl Q4 {
+    fn arr(&self) -> [f64; 4] {
+        match *self {
+            Q4::List(a) => a,
+            Q4::Map { x, y, z, w } => [x, y, z, w],
+        }
+    }
+}
+
+#[derive(Deserialize)]
+struct PoseY {
+    position: V3,
+    orientation: Q4,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum PrimType {
+    Name(String),
+    Code(u8),
+}
+
+#[derive(Deserialize)]
+struct PrimitiveY {
+    #[serde(rename = "type")]
+    kind: PrimType,
+    #[serde(default)]
+    dimensions: Vec<f64>,
+}
+
+#[derive(Deserialize)]
+struct TriangleY {
+    vertex_indices: [u32; 3],
+}
+
+#[derive(Deserialize)]
+struct MeshY {
+    #[serde(default)]
+    triangles: Vec<TriangleY>,
+    #[serde(default)]
+    vertices: Vec<V3>,
+}
+
+#[derive(Deserialize)]
+struct ObjectY {
+    id: String,
+    pose: Option<PoseY>,
+    #[serde(default)]
+    primitives: Vec<PrimitiveY>,
+    #[serde(default)]
+    primitive_poses: Vec<PoseY>,
+    #[serde(default)]
+    meshes: Vec<MeshY>,
+    #[serde(default)]
+    mesh_poses: Vec<PoseY>,
+}
+
+#[derive(Deserialize, Default)]
+struct WorldY {
+    #[serde(default)]
+    collision_objects: Vec<ObjectY>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum AcmRow {
+    Plain(Vec<bool>),
+    Msg { enabled: Vec<bool> },
+}
+
+#[derive(Deserialize)]
+struct AcmY {
+    #[serde(default)]
+    entry_names: Vec<String>,
+    #[serde(default)]
+    entry_values: Vec<AcmRow>,
+}
+
+#[derive(Deserialize)]
+struct SceneY {
+    #[serde(default)]
+    world: WorldY,
+    allowed_collision_matrix: Option<AcmY>,
+}
+
+fn fmt_err(file: &str, m: String) -> Error {
+    Error::Format {
+        file: file.into(),
+        message: m,
+    }
+}
+
+fn pose_of(file: &str, id: &str, p: &PoseY) -> Result<Isometry3<f64>> {
+    let t = p.position.arr();
+    let q = p.orientation.arr();
+    let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    if !(t.iter().all(|v| v.is_finite()) && n.is_finite() && n > 1e-9) {
+        return Err(Error::InvalidObstacle {
+            file: file.into(),
+            obstacle: id.into(),
+            message: format!("pose position {t:?} orientation {q:?} is not a valid pose"),
+        });
+    }
+    Ok(pose_quat(t, q))
+}
+
+/// Reads a `moveit_msgs/PlanningScene` YAML dump (no robot, no queries).
+pub fn load_planning_scene(path: &Path) -> Result<Scene> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let s: SceneY = serde_norway::from_str(&text)
+        .map_err(|e| fmt_err(&file, format!("malformed PlanningScene: {e}")))?;
+    let mut obstacles = Vec::new();
+    for o in &s.world.collision_objects {
+        let object_pose = match &o.pose {
+            Some(p) => pose_of(&file, &o.id, p)?,
+            None => Isometry3::identity(),
+        };
+        if o.primitives.len() != o.primitive_poses.len() {
+            return Err(Error::InvalidObstacle {
+                file: file.clone(),
+                obstacle: o.id.clone(),
+                message: format!(
+                    "{} primitives but {} primitive_poses",
+                    o.primitives.len(),
+                    o.primitive_poses.len()
+                ),
+            });
+        }
+        let several = o.primitives.len() + o.meshes.len() > 1;
+        for (k, (prim, pp)) in o.primitives.iter().zip(&o.primitive_poses).enumerate() {
+            let name = if several {
+                format!("{}/{k}", o.id)
+            } else {
+                o.id.clone()
+            };
+            let kind = match &prim.kind {
+                PrimType::Name(n) => n.to_ascii_lowercase(),
+                PrimType::Code(1) => "box".into(),
+                PrimType::Code(2) => "sphere".into(),
+                PrimType::Code(3) => "cylinder".into(),
+                PrimType::Code(4) => "cone".into(),
+                PrimType::Code(c) => format!("type code {c}"),
+            };
+            let d = &prim.dimensions;
+            let dims = |n: usize| -> Result<()> {
+                if d.len() == n {
+                    Ok(())
+                } else {
+                    Err(Error::InvalidObstacle {
+                        file: file.clone(),
+                        obstacle: name.clone(),
+                        message: format!("{kind} needs {n} dimensions, found {d:?}"),
+                    })
+                }
+            };
+            let shape = match kind.as_str() {
+                "box" => {
+                    dims(3)?;
+                    ObstacleShape::Cuboid {
+                        size: [d[0], d[1], d[2]],
+                    }
+                }
+                "sphere" => {
+                    dims(1)?;
+                    ObstacleShape::Sphere { radius: d[0] }
+                }
+                "cylinder" => {
+                    dims(2)?;
+                    ObstacleShape::Cylinder {
+                        radius: d[1],
+                        length: d[0],
+                    }
+                }
+                other => {
+                    return Err(Error::InvalidObstacle {
+                        file: file.clone(),
+                        obstacle: name,
+                        message: format!("unsupported primitive '{other}' (box, sphere, cylinder)"),
+                    })
+                }
+            };
+            obstacles.push(Obstacle::new(
+                name.clone(),
+                object_pose * pose_of(&file, &name, pp)?,
+                shape,
+            ));
+        }
+        if o.meshes.len() != o.mesh_poses.len() {
+            return Err(Error::InvalidObstacle {
+                file: file.clone(),
+                obstacle: o.id.clone(),
+                message: format!(
+                    "{} meshes but {} mesh_poses",
+                    o.meshes.len(),
+                    o.mesh_poses.len()
+                ),
+            });
+        }
+        for (k, (m, mp)) in o.meshes.iter().zip(&o.mesh_poses).enumerate() {
+            let name = if several {
+                format!("{}/mesh{k}", o.id)
+            } else {
+                o.id.clone()
+            };
+            let vertices: Vec<[f32; 3]> = m
+                .vertices
+                .iter()
+                .map(|v| v.arr().map(|x| x as f32))
+                .collect();
+            let triangles: Vec<[u32; 3]> = m.triangles.iter().map(|t| t.vertex_indices).collect();
+            if triangles
+                .iter()
+                .flatten()
+                .any(|&i| i as usize >= vertices.len())
+                || triangles.is_empty()
+            {
+                return Err(Error::InvalidObstacle {
+                    file: file.clone(),
+                    obstacle: name,
+                    message: "mesh without triangles or with an index past its vertices".into(),
+                });
+            }
+            obstacles.push(Obstacle::new(
+                name.clone(),
+                object_pose * pose_of(&file, &name, mp)?,
+                ObstacleShape::Mesh {
+                    mesh: Arc::new(TriangleMesh {
+                        vertices,
+                        triangles,
+                    }),
+                    file: format!("{file} ({})", o.id),
+                },
+            ));
+        }
+    }
+    let mut allowed = Vec::new();
+    if let Some(acm) = &s.allowed_collision_matrix {
+        for (i, row) in acm.entry_values.iter().enumerate() {
+            let row = match row {
+                AcmRow::Plain(v) => v,
+                AcmRow::Msg { enabled } => enabled,
+            };
+            for (j, &on) in row.iter().enumerate() {
+                if on && j > i {
+                    match (acm.entry_names.get(i), acm.entry_names.get(j)) {
+                        (Some(a), Some(b)) => allowed.push((a.clone(), b.clone())),
+                        _ => {
+                            return Err(fmt_err(
+                                &file,
+                                format!("allowed_collision_matrix entry ({i}, {j}) has no name"),
+                            ))
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(Scene {
+        file: path.to_path_buf(),
+        robot: None,
+        obstacles,
+        queries: Vec::new(),
+        allowed,
+    })
+}
+
+#[derive(Deserialize)]
+struct JointStateY {
+    #[serde(default)]
+    name: Vec<String>,
+    #[serde(default)]
+    position: Vec<f64>,
+}
+
+#[derive(Deserialize)]
+struct StartStateY {
+    joint_state: JointStateY,
+}
+
+#[derive(Deserialize)]
+struct JointConstraintY {
+    joint_name: String,
+    position: f64,
+}
+
+#[derive(Deserialize)]
+struct GoalY {
+    #[serde(default)]
+    joint_constraints: Vec<JointConstraintY>,
+}
+
+#[derive(Deserialize)]
+struct RequestY {
+    start_state: StartStateY,
+    #[serde(default)]
+    goal_constraints: Vec<GoalY>,
+    group_name: Option<String>,
+}
+
+/// A `MotionPlanRequest` read for one robot.
+#[derive(Debug, Clone)]
+pub struct MotionPlanRequest {
+    /// Start and goal over the robot's active joints.
+    pub query: Query,
+    /// The planning group named by the request.
+    pub group: Option<String>,
+}
+
+/// Peeks at a request's `group_name` without a robot.
+pub fn request_group(path: &Path) -> Result<Option<String>> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let r: RequestY = serde_norway::from_str(&text)
+        .map_err(|e| fmt_err(&file, format!("malformed MotionPlanRequest: {e}")))?;
+    Ok(r.group_name)
+}
+
+/// Reads a `MotionPlanRequest` YAML dump: the start state by joint name and
+/// the first goal's joint constraints, mapped onto `robot`'s active joints.
+///
+/// Errors: a joint name the robot lacks ([`Error::UnknownJoint`]); an active
+/// joint missing from the start state or the goal, mismatched name/position
+/// lengths, no goal constraints ([`Error::Format`]).
+pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlanRequest> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let r: RequestY = serde_norway::from_str(&text)
+        .map_err(|e| fmt_err(&file, format!("malformed MotionPlanRequest: {e}")))?;
+    let js = &r.start_state.joint_state;
+    if js.name.len() != js.position.len() {
+        return Err(fmt_err(
+            &file,
+            format!(
+                "start_state has {} joint names but {} positions",
+                js.name.len(),
+                js.position.len()
+            ),
+        ));
+    }
+    let unknown = |j: &str| Error::UnknownJoint {
+        file: file.clone(),
+        joint: j.into(),
+        robot: robot.name().into(),
+    };
+    for n in &js.name {
+        if robot.joint_index(n).is_none() {
+            return Err(unknown(n));
+        }
+    }
+    let goal = r
+        .goal_constraints
+        .first()
+        .ok_or_else(|| fmt_err(&file, "no goal_constraints".into()))?;
+    for c in &goal.joint_constraints {
+        if robot.joint_index(&c.joint_name).is_none() {
+            return Err(unknown(&c.joint_name));
+        }
+    }
+    let names = robot.joint_names();
+    let mut start = Vec::with_capacity(names.len());
+    let mut goal_q = Vec::with_capacity(names.len());
+    for n in &names {
+        let s = js
+            .name
+            .iter()
+            .position(|x| x == n)
+            .map(|i| js.position[i])
+            .ok_or_else(|| fmt_err(&file, format!("start_state lacks active joint '{n}'")))?;
+        let g = goal
+            .joint_constraints
+            .iter()
+            .find(|c| &c.joint_name == n)
+            .map(|c| c.position)
+            .ok_or_else(|| {
+                fmt_err(
+                    &file,
+                    format!("goal joint_constraints lack active joint '{n}'"),
+                )
+            })?;
+        start.push(s);
+        goal_q.push(g);
+    }
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("request")
+        .to_string();
+    Ok(MotionPlanRequest {
+        query: Query {
+            name: stem,
+            start,
+            goal: goal_q,
+        },
+        group: r.group_name,
+    })
+}
+
+/// The `(base_link, tip_link)` of an SRDF group defined by a `<chain>`.
+pub fn srdf_group_chain(srdf: &str, group: &str) -> Option<(String, String)> {
+    let start = srdf.find(&format!("<group name=\"{group}\""))?;
+    let body = &srdf[start..];
+    let end = body.find("</group>").unwrap_or(body.len());
+    let body = &body[..end];
+    let c = body.find("<chain")?;
+    let tag = &body[c..body[c..].find('>').map(|e| c + e).unwrap_or(body.len())];
+    let attr = |name: &str| {
+        let i = tag.find(&format!("{name}=\""))? + name.len() + 2;
+        let j = tag[i..].find('"')?;
+        Some(tag[i..i + j].to_string())
+    };
+    Some((attr("base_link")?, attr("tip_link")?))
+}
