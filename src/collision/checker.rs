@@ -299,13 +299,29 @@ impl CollisionChecker {
 
     fn link_pair_hits(&self, s: &CheckScratch, a: usize, b: usize) -> bool {
         let m = &self.spheres;
-        for i in m.ranges[a].clone() {
-            for j in m.ranges[b].clone() {
-                let d = [s.wx[i] - s.wx[j], s.wy[i] - s.wy[j], s.wz[i] - s.wz[j]];
-                let rr = m.r[i] + m.r[j];
-                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= rr * rr {
-                    return true;
-                }
+        let (ra, rb) = (m.ranges[a].clone(), m.ranges[b].clone());
+        let (bx, by, bz, br) = (
+            &s.wx[rb.clone()],
+            &s.wy[rb.clone()],
+            &s.wz[rb.clone()],
+            &m.r[rb],
+        );
+        let (ax, ay, az, ar) = (
+            &s.wx[ra.clone()],
+            &s.wy[ra.clone()],
+            &s.wz[ra.clone()],
+            &m.r[ra],
+        );
+        for i in 0..ax.len() {
+            let (x, y, z, r) = (ax[i], ay[i], az[i], ar[i]);
+            let mut hit = false;
+            for j in 0..bx.len() {
+                let (dx, dy, dz) = (bx[j] - x, by[j] - y, bz[j] - z);
+                let rr = br[j] + r;
+                hit |= dx * dx + dy * dy + dz * dz <= rr * rr;
+            }
+            if hit {
+                return true;
             }
         }
         false

@@ -175,6 +175,20 @@ impl SphereModel {
         Self::from_map(robot, &map, &path.display().to_string())
     }
 
+    /// The model for `robot`: from `file` when given, else from the URDF's own
+    /// sphere collision elements (a spherized URDF), else an error saying what to give.
+    pub fn load_for(robot: &Robot, file: Option<&Path>) -> Result<SphereModel> {
+        match file {
+            Some(p) => Self::from_file(robot, p),
+            None if Self::is_spherized(robot) => Self::from_urdf_spheres(robot),
+            None => Err(Error::InvalidArgument {
+                what: "sphere model".into(),
+                value: robot.source().into(),
+                reason: "the URDF is not spherized and no sphere file was given (`armplan spherize` makes one)".into(),
+            }),
+        }
+    }
+
     /// The model as spheres per link name (links without spheres left out).
     pub fn to_map(&self, robot: &Robot) -> SphereMap {
         let mut map = SphereMap::new();

@@ -78,17 +78,8 @@ impl Setup {
             }
         }
         let robot = Arc::new(Robot::from_urdf_file_with(&urdf, &chain)?);
-        let spheres = match opts.spheres.clone().or(spec.spheres.clone()) {
-            Some(p) => SphereModel::from_file(&robot, p)?,
-            None if SphereModel::is_spherized(&robot) => SphereModel::from_urdf_spheres(&robot)?,
-            None => {
-                return Err(Error::InvalidArgument {
-                    what: "sphere model".into(),
-                    value: urdf.display().to_string(),
-                    reason: "the URDF is not spherized and no sphere file was given (scene robot.spheres or --spheres; `armplan spherize` makes one)".into(),
-                })
-            }
-        };
+        let spheres =
+            SphereModel::load_for(&robot, opts.spheres.as_deref().or(spec.spheres.as_deref()))?;
         let mut acm = AllowedCollisionMatrix::adjacent(&robot, |l| !spheres.ranges[l].is_empty());
         let mut skipped = Vec::new();
         if let (Some(text), Some(p)) = (&srdf_text, &srdf_path) {

@@ -7,6 +7,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod acm;
+mod check;
 mod gen_arm;
 mod inspect;
 
@@ -25,6 +27,10 @@ enum Command {
     Inspect(inspect::Args),
     /// Write a URDF serial arm with any number of joints.
     GenArm(gen_arm::Args),
+    /// Check configurations of a scene for collisions and limits.
+    Check(check::Args),
+    /// Find link pairs that never or always collide; write SRDF disable_collisions.
+    Acm(acm::Args),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +38,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Inspect(a)) => inspect::run(a),
         Some(Command::GenArm(a)) => gen_arm::run(a),
+        Some(Command::Check(a)) => check::run(a),
+        Some(Command::Acm(a)) => acm::run(a),
         None => inspect::run(inspect::Args::bundled_default()),
     };
     match result {

@@ -58,7 +58,15 @@ impl CuboidSoa {
     /// `true` when sphere `(p, r)` overlaps any box.
     #[inline]
     pub fn any(&self, p: [f32; 3], r: f32) -> bool {
-        (0..self.c[0].len()).any(|b| self.block(b, p, r))
+        let n = self.c[0].len();
+        let mut b = 0;
+        while b < n {
+            if self.block(b, p, r) {
+                return true;
+            }
+            b += 1;
+        }
+        false
     }
 
     /// Tests the 8 boxes of block `b`.

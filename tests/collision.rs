@@ -1,0 +1,390 @@
+//! Collision checking: known answers, limits, edges, ACM/SRDF, exact checker,
+//! point clouds, bad scene input.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use armplan::collision::world::{pose_rpy, Obstacle, ObstacleShape};
+use armplan::collision::{
+    AllowedCollisionMatrix, CollisionChecker, Contact, ExactChecker, MotionChecker, StateChecker,
+    World,
+};
+use armplan::robot::generate::{generate_arm, ArmKind, ArmSpec};
+use armplan::robot::{Sphere, SphereModel};
+use armplan::scene::{moveit, Scene, Setup, SetupOptions};
+use armplan::space::{ConfigSpace, JointSpace};
+use armplan::{Error, Robot};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+const MBM: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../shared/benchmarks/mbm/panda"
+);
+
+fn tmp(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("armplan-coll-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// A planar 2-link arm (links along x, 0.5 m each) with one sphere per half link.
+fn planar() -> (Arc<Robot>, SphereModel) {
+    let text = generate_arm(&ArmSpec {
+        dof: 2,
+        kind: ArmKind::Planar,
+        reach: 1.0,
+    })
+    .unwrap();
+    let robot = Arc::new(Robot::from_urdf_str(&text, ".").unwrap());
+    let mut per_link = vec![Vec::new(); robot.links().len()];
+    for l in ["link1", "link2"] {
+        let i = robot.link_index(l).unwrap();
+        per_link[i] = vec![
+            Sphere {
+                center: [0.125, 0.0, 0.0],
+                radius: 0.13,
+            },
+            Sphere {
+                center: [0.375, 0.0, 0.0],
+                radius: 0.13,
+            },
+        ];
+    }
+    (robot, SphereModel::from_link_spheres(&per_link))
+}
+
+fn ball(name: &str, at: [f64; 3], r: f64) -> Obstacle {
+    Obstacle::new(
+        name,
+        pose_rpy(at, [0.0; 3]),
+        ObstacleShape::Sphere { radius: r },
+    )
+}
+
+fn checker(world: Vec<Obstacle>) -> CollisionChecker {
+    let (robot, spheres) = planar();
+    let acm = AllowedCollisionMatrix::adjacent(&robot, |l| !spheres.ranges[l].is_empty());
+    CollisionChecker::new(
+        robot,
+        spheres,
+        Arc::new(World::new(world, "<test>").unwrap()),
+        acm,
+    )
+    .unwrap()
+}
+
+#[test]
+fn known_answers_on_a_planar_arm() {
+    // Arm along +x at height 0.1; a ball at (0.9, 0, 0.1) touches link2 at q = 0.
+    let c = checker(vec![ball("ball", [0.9, 0.0, 0.1], 0.05)]);
+    assert!(!c.is_valid(&[0.0, 0.0]));
+    assert_eq!(
+        c.contacts(&[0.0, 0.0]).unwrap(),
+        [Contact::World {
+            link: "link2".into(),
+            obstacle: "ball".into()
+        }]
+    );
+    // Swing the arm to +y: free.
+    assert!(c.is_valid(&[1.5707963, 0.0]));
+    // Outside limits (planar arms: ±2.6 rad), NaN and the wrong length are invalid.
+    assert!(!c.is_valid(&[2.7, 0.0]));
+    assert!(!c.is_valid(&[f64::NAN, 0.0]));
+    assert!(!c.is_valid(&[0.0]));
+    assert!(matches!(
+        c.check(&[0.0]),
+        Err(Error::WrongJointCount {
+            expected: 2,
+            got: 1
+        })
+    ));
+    assert!(matches!(
+        c.check(&[f64::NAN, 0.0]),
+        Err(Error::NonFiniteJoint { .. })
+    ));
+    assert_eq!(c.limit_violations(&[2.7, 0.0]).unwrap()[0].0, "joint1");
+    assert!(c.validity_checks() >= 5);
+}
+
+#[test]
+fn self_collision_and_acm() {
+    let c = checker(vec![]);
+    // Folding link2 back onto link1 is a self-collision only if they are not adjacent:
+    // they are adjacent (link2's parent is link1), so it is allowed.
+    assert!(c.is_valid(&[0.0, 2.5]));
+    let (robot, spheres) = planar();
+    let none = AllowedCollisionMatrix::none(robot.links().len());
+    let strict =
+        CollisionChecker::new(robot.clone(), spheres, Arc::new(World::empty()), none).unwrap();
+    assert!(!strict.is_valid(&[0.0, 2.5]));
+    assert_eq!(
+        strict.contacts(&[0.0, 2.5]).unwrap(),
+        [Contact::SelfCollision {
+            a: "link1".into(),
+            b: "link2".into()
+        }]
+    );
+}
+
+#[test]
+fn edges_check_far_end_first_then_bisect() {
+    let c = checker(vec![ball("ball", [0.0, 0.9, 0.1], 0.05)]);
+    // 0 -> pi/2 sweeps link2 through the ball at +y: invalid; the end itself is in collision too.
+    let before = c.validity_checks();
+    assert!(!c.is_motion_valid(&[0.0, 0.0], &[1.5707963, 0.0]));
+    assert_eq!(c.validity_checks() - before, 1, "far end first");
+    // 0 -> -pi/2 is free: every interior state at 0.02 rad was tested.
+    let before = c.validity_checks();
+    assert!(c.is_motion_valid(&[0.0, 0.0], &[-1.5707963, 0.0]));
+    let n = (1.5707963f64 / 0.02).ceil() as u64;
+    assert_eq!(c.validity_checks() - before, n);
+    // Ball sitting mid-sweep (at 45 degrees) with free ends: caught by bisection.
+    let c = checker(vec![ball("ball", [0.6364, 0.6364, 0.1], 0.03)]);
+    assert!(c.is_valid(&[0.0, 0.0]) && c.is_valid(&[1.5707963, 0.0]));
+    assert!(!c.is_motion_valid(&[0.0, 0.0], &[1.5707963, 0.0]));
+    assert!(c.motion_checks() >= 1);
+}
+
+#[test]
+fn sampling_is_deterministic_for_a_seed() {
+    use rand::SeedableRng;
+    let (robot, _) = planar();
+    let space = JointSpace::of_robot(&robot);
+    let draw = |seed| {
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut out = vec![0.0; 20];
+        for q in out.chunks_mut(2) {
+            space.sample(&mut rng, q);
+        }
+        out
+    };
+    assert_eq!(draw(3), draw(3));
+    assert_ne!(draw(3), draw(4));
+    assert!(draw(3).chunks(2).all(|q| space.contains(q)));
+    let c = checker(vec![]);
+    assert_eq!(c.sample_acm(500, 9), c.sample_acm(500, 9));
+}
+
+#[test]
+fn srdf_and_scene_acm_are_honoured() {
+    let urdf = PathBuf::from(format!("{MBM}/panda_spherized.urdf"));
+    let scene = Scene::load(format!("{MBM}/problems/box_panda/scene0001.yaml")).unwrap();
+    let bare = Setup::new(
+        Scene {
+            allowed: vec![],
+            ..scene.clone()
+        },
+        &SetupOptions {
+            robot: Some(urdf.clone()),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let with_srdf = Setup::new(
+        Scene {
+            allowed: vec![],
+            ..scene.clone()
+        },
+        &SetupOptions {
+            robot: Some(urdf.clone()),
+            srdf: Some(format!("{MBM}/panda.srdf").into()),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(with_srdf.checker.self_pairs().len() < bare.checker.self_pairs().len());
+    let l = |n: &str| bare.robot.link_index(n).unwrap();
+    assert!(!bare.acm.is_allowed(l("panda_link0"), l("panda_link2")));
+    assert!(with_srdf.acm.is_allowed(l("panda_link0"), l("panda_link2")));
+    // The scene's own allowed_collision_matrix allows hand–link3 (not hand–link5).
+    let scene_acm = Setup::new(
+        scene,
+        &SetupOptions {
+            robot: Some(urdf),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(scene_acm.acm.is_allowed(l("panda_hand"), l("panda_link3")));
+    assert!(!scene_acm.acm.is_allowed(l("panda_hand"), l("panda_link5")));
+    assert!(!bare.acm.is_allowed(l("panda_hand"), l("panda_link3")));
+    // A malformed SRDF is an error.
+    let bad = tmp(
+        "bad.srdf",
+        "<robot><disable_collisions link1=\"a\"/></robot>",
+    );
+    let mut acm = AllowedCollisionMatrix::none(bare.robot.links().len());
+    assert!(matches!(
+        acm.merge_srdf_file(&bare.robot, &bad),
+        Err(Error::Format { .. })
+    ));
+}
+
+#[test]
+fn exact_checker_on_shipped_primitives_and_vendor_meshes() {
+    let robot = Arc::new(Robot::from_urdf_file(format!("{ROOT}/robots/panda/panda.urdf")).unwrap());
+    let table = Obstacle::new(
+        "table",
+        pose_rpy([0.5, 0.0, 0.3], [0.0; 3]),
+        ObstacleShape::Cuboid {
+            size: [0.4, 0.8, 0.04],
+        },
+    );
+    let world = Arc::new(World::new(vec![table], "<test>").unwrap());
+    // The vendor SRDF's pairs (same link names) on top of adjacency.
+    let srdf = PathBuf::from(format!("{ROOT}/../shared/robots/panda/panda.srdf"));
+    let mut acm =
+        AllowedCollisionMatrix::adjacent(&robot, |l| !robot.links()[l].collision.is_empty());
+    acm.merge_srdf_file(&robot, &srdf).unwrap();
+    let exact = ExactChecker::new(robot.clone(), world.clone(), acm.clone()).unwrap();
+    // Ready pose: hand above the table (hand at z ≈ 0.48), no contact.
+    let ready = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    assert!(
+        exact.is_collision_free(&ready).unwrap(),
+        "{:?}",
+        exact.contacts(&ready)
+    );
+    // Reaching down into the table top.
+    let down = [0.0, 0.9, 0.0, -1.2, 0.0, 2.0, 0.785];
+    let contacts = exact.contacts(&down).unwrap();
+    assert!(
+        contacts
+            .iter()
+            .any(|c| matches!(c, Contact::World { obstacle, .. } if obstacle == "table")),
+        "{contacts:?}"
+    );
+    // Vendor meshes load (resolved relative to the URDF) and work the same way.
+    let vendor = Arc::new(
+        Robot::from_urdf_file_with(
+            format!("{ROOT}/../shared/robots/panda/panda.urdf"),
+            &armplan::ChainSpec::to_tip("panda_hand"),
+        )
+        .unwrap(),
+    );
+    let mut vacm =
+        AllowedCollisionMatrix::adjacent(&vendor, |l| !vendor.links()[l].collision.is_empty());
+    vacm.merge_srdf_file(&vendor, &srdf).unwrap();
+    let vexact = ExactChecker::new(vendor, world, vacm).unwrap();
+    assert!(vexact.is_collision_free(&ready).unwrap());
+    assert!(!vexact.is_collision_free(&down).unwrap());
+}
+
+#[test]
+fn point_cloud_obstacles() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(5);
+    let pts: Vec<[f32; 3]> = (0..20_000)
+        .map(|_| {
+            [
+                rng.random_range(0.3f32..0.7),
+                rng.random_range(-0.2f32..0.2),
+                rng.random_range(0.0f32..0.02),
+            ]
+        })
+        .collect();
+    let cloud = Obstacle::new(
+        "cloud",
+        pose_rpy([0.0; 3], [0.0; 3]),
+        ObstacleShape::Points {
+            points: Arc::new(pts.clone()),
+            radius: 0.005,
+        },
+    );
+    let c = checker(vec![cloud]);
+    let spheres = c.spheres().clone();
+    for _ in 0..300 {
+        let q = [rng.random_range(-2.6..2.6), rng.random_range(-2.6..2.6)];
+        let ws = c.world_spheres(&q).unwrap();
+        let brute = ws.iter().any(|(_, p, r)| {
+            pts.iter().any(|x| {
+                let d =
+                    ((x[0] - p[0]).powi(2) + (x[1] - p[1]).powi(2) + (x[2] - p[2]).powi(2)).sqrt();
+                d <= r + 0.005
+            })
+        });
+        let self_ok = c
+            .contacts(&q)
+            .unwrap()
+            .iter()
+            .all(|k| matches!(k, Contact::World { .. }));
+        if self_ok {
+            assert_eq!(!c.is_valid(&q), brute, "q {q:?}");
+        }
+    }
+    assert_eq!(spheres.len(), 4);
+}
+
+fn scene_error(body: &str) -> Error {
+    let p = tmp("s.toml", body);
+    Scene::load(&p)
+        .map(|_| ())
+        .and_then(|_| {
+            let s = Scene::load(&p)?;
+            World::new(s.obstacles, "s.toml").map(|_| ())
+        })
+        .unwrap_err()
+}
+
+#[test]
+fn bad_scene_input() {
+    let e = scene_error("[[obstacles]]\nname = \"x\"\nshape = \"cone\"\nradius = 1.0\n");
+    assert!(
+        matches!(&e, Error::InvalidObstacle { obstacle, message, .. } if obstacle == "x" && message.contains("cone")),
+        "{e}"
+    );
+    let e = scene_error("[[obstacles]]\nname = \"b\"\nshape = \"sphere\"\nradius = -0.1\n");
+    assert!(
+        matches!(&e, Error::InvalidObstacle { message, .. } if message.contains("-0.1")),
+        "{e}"
+    );
+    let e =
+        scene_error("[[obstacles]]\nname = \"c\"\nshape = \"cuboid\"\nsize = [1.0, -2.0, 1.0]\n");
+    assert!(matches!(&e, Error::InvalidObstacle { .. }), "{e}");
+    let e = scene_error("[[obstacles]]\nname = \"m\"\nshape = \"mesh\"\nfile = \"no_such.stl\"\n");
+    assert!(matches!(&e, Error::Io { .. }), "{e}");
+    let malformed = format!("{ROOT}/tests/data/malformed.stl");
+    let e = scene_error(&format!(
+        "[[obstacles]]\nname = \"m\"\nshape = \"mesh\"\nfile = \"{malformed}\"\n"
+    ));
+    assert!(matches!(&e, Error::Format { .. }), "{e}");
+    let e = scene_error("[[obstacles]]\nname = \"c\"\nshape = \"cylinder\"\nradius = 0.1\n");
+    assert!(
+        matches!(&e, Error::InvalidObstacle { message, .. } if message.contains("length")),
+        "{e}"
+    );
+    let e = scene_error("obstacles = 3\n");
+    assert!(matches!(&e, Error::Format { .. }), "{e}");
+    // MoveIt: a request naming a joint the robot lacks.
+    let robot = Robot::from_urdf_file(format!("{MBM}/panda_spherized.urdf")).unwrap();
+    let req = tmp(
+        "req.yaml",
+        "start_state:\n  joint_state:\n    name: [panda_joint1, elbow_of_doom]\n    position: [0, 0]\ngoal_constraints:\n  - joint_constraints:\n      - {joint_name: panda_joint1, position: 0}\n",
+    );
+    match moveit::load_motion_plan_request(&req, &robot) {
+        Err(Error::UnknownJoint { joint, .. }) => assert_eq!(joint, "elbow_of_doom"),
+        other => panic!("{other:?}"),
+    }
+    // A MoveIt scene with a cone.
+    let scene = tmp(
+        "cone.yaml",
+        "world:\n  collision_objects:\n    - id: c\n      primitives:\n        - {type: cone, dimensions: [1, 1]}\n      primitive_poses:\n        - {position: [0, 0, 0], orientation: [0, 0, 0, 1]}\n",
+    );
+    assert!(matches!(
+        Scene::load(&scene),
+        Err(Error::InvalidObstacle { .. })
+    ));
+}
+
+#[test]
+fn moveit_scene_poses_compose() {
+    // Object pose (translate x by 1, yaw 90°) ∘ primitive pose (translate x by 0.5) = (1, 0.5, 0).
+    let scene = tmp(
+        "pose.yaml",
+        "world:\n  collision_objects:\n    - id: o\n      pose: {position: [1, 0, 0], orientation: [0, 0, 0.7071067811865476, 0.7071067811865476]}\n      primitives:\n        - {type: box, dimensions: [0.1, 0.2, 0.3]}\n      primitive_poses:\n        - {position: [0.5, 0, 0], orientation: [0, 0, 0, 1]}\n",
+    );
+    let s = Scene::load(&scene).unwrap();
+    let t = s.obstacles[0].pose.translation.vector;
+    assert!((t - nalgebra::Vector3::new(1.0, 0.5, 0.0)).norm() < 1e-12);
+}
