@@ -66,7 +66,7 @@ fn start_valid_goal_in_collision() {
     assert!(ok);
     assert_eq!(
         out.trim(),
-        "q: outside joint limits (panda_joint4 = 0.5 not in [-3.0718, -0.0698])"
+        "q: outside joint limits (panda_joint4 = 0.5 not in [-3.1416, 0.0873])"
     );
     let (ok, out, _) = armplan(&[
         "check", "--robot", &robot, "--srdf", &srdf, &scene, "--sample", "200",
