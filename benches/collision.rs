@@ -1,0 +1,146 @@
+//! Collision checking: Panda (59-sphere MBM model) against MotionBenchMaker
+//! scenes — `is_valid` per configuration (FK included), a batch, a 1-rad
+//! edge at the default resolution — and a 100k-point cloud.
+
+use std::hint::black_box;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use armplan::collision::world::{pose_rpy, Obstacle, ObstacleShape};
+use armplan::collision::{CollisionChecker, World};
+use armplan::scene::{moveit, Setup, SetupOptions};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use rand::{RngExt, SeedableRng};
+
+const MBM: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../shared/benchmarks/mbm/panda"
+);
+
+fn setup(set: &str, i: usize) -> (Setup, Vec<f64>, Vec<f64>) {
+    let opts = SetupOptions {
+        robot: Some(PathBuf::from(format!("{MBM}/panda_spherized.urdf"))),
+        srdf: Some(PathBuf::from(format!("{MBM}/panda.srdf"))),
+        group: Some("panda_arm".into()),
+        ..Default::default()
+    };
+    let dir = format!("{MBM}/problems/{set}_panda");
+    let s = Setup::load(format!("{dir}/scene{i:04}.yaml"), &opts).unwrap();
+    let r = moveit::load_motion_plan_request(
+        &PathBuf::from(format!("{dir}/request{i:04}.yaml")),
+        &s.robot,
+    )
+    .unwrap();
+    (s, r.query.start, r.query.goal)
+}
+
+/// Uniform samples of the joint box, in f32, flat.
+fn samples(c: &CollisionChecker, n: usize) -> Vec<f32> {
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(1);
+    let lim = c.robot().position_limits();
+    (0..n)
+        .flat_map(|_| {
+            lim.iter()
+                .map(|&(a, b)| rng.random_range(a..b) as f32)
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+fn mbm(c: &mut Criterion) {
+    let mut g = c.benchmark_group("collision/mbm_panda");
+    for set in ["table_pick", "bookshelf_small", "cage"] {
+        let (s, start, goal) = setup(set, 1);
+        let ch = s.checker.clone();
+        let mut scratch = ch.scratch();
+        let dof = s.robot.dof();
+        let qs = samples(&ch, 1024);
+        let mut k = 0;
+        g.throughput(Throughput::Elements(1));
+        g.bench_function(format!("{set}/is_valid_uniform"), |b| {
+            b.iter(|| {
+                k = (k + 1) % 1024;
+                black_box(ch.is_valid32(&qs[k * dof..(k + 1) * dof], &mut scratch))
+            })
+        });
+        let start32: Vec<f32> = start.iter().map(|&v| v as f32).collect();
+        g.bench_function(format!("{set}/is_valid_start"), |b| {
+            b.iter(|| black_box(ch.is_valid32(black_box(&start32), &mut scratch)))
+        });
+        g.throughput(Throughput::Elements(1024));
+        g.bench_function(format!("{set}/batch_1024_uniform"), |b| {
+            b.iter(|| {
+                qs.chunks(dof)
+                    .filter(|q| ch.is_valid32(q, &mut scratch))
+                    .count()
+            })
+        });
+        // A 1-rad edge from the start towards the goal, at the default resolution.
+        let d: f64 = start
+            .iter()
+            .zip(&goal)
+            .map(|(a, b)| (b - a).abs())
+            .fold(0.0, f64::max);
+        let end32: Vec<f32> = start
+            .iter()
+            .zip(&goal)
+            .map(|(a, b)| (a + (b - a) / d) as f32)
+            .collect();
+        let mut q = start32.clone();
+        g.throughput(Throughput::Elements(1));
+        g.bench_function(format!("{set}/edge_1rad"), |b| {
+            b.iter(|| black_box(ch.is_motion_valid32(&start32, &end32, &mut scratch, &mut q)))
+        });
+    }
+    g.finish();
+}
+
+fn points(c: &mut Criterion) {
+    let (s, start, _) = setup("table_pick", 1);
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(2);
+    // 100k points on a 1 m × 1 m tabletop patch in front of the robot, below the arm.
+    let pts: Vec<[f32; 3]> = (0..100_000)
+        .map(|_| {
+            [
+                rng.random_range(0.3f32..1.3),
+                rng.random_range(-0.5f32..0.5),
+                rng.random_range(0.0f32..0.02),
+            ]
+        })
+        .collect();
+    let cloud = Obstacle::new(
+        "cloud",
+        pose_rpy([0.0; 3], [0.0; 3]),
+        ObstacleShape::Points {
+            points: Arc::new(pts),
+            radius: 0.005,
+        },
+    );
+    let world = Arc::new(World::new(vec![cloud], "<bench>").unwrap());
+    let ch = CollisionChecker::new(
+        s.robot.clone(),
+        s.checker.spheres().clone(),
+        world,
+        s.acm.clone(),
+    )
+    .unwrap();
+    let mut scratch = ch.scratch();
+    let dof = s.robot.dof();
+    let qs = samples(&ch, 1024);
+    let mut k = 0;
+    let mut g = c.benchmark_group("collision/points_100k");
+    g.bench_function("is_valid_uniform", |b| {
+        b.iter(|| {
+            k = (k + 1) % 1024;
+            black_box(ch.is_valid32(&qs[k * dof..(k + 1) * dof], &mut scratch))
+        })
+    });
+    let start32: Vec<f32> = start.iter().map(|&v| v as f32).collect();
+    g.bench_function("is_valid_start", |b| {
+        b.iter(|| black_box(ch.is_valid32(&start32, &mut scratch)))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, mbm, points);
+criterion_main!(benches);
