@@ -229,6 +229,30 @@ pub enum Error {
         robot: String,
     },
 
+    // ---------------------------------------------------------------- planning
+    /// The start or goal of a problem is outside the joint limits.
+    #[error("{which}: joint '{joint}' = {value} is outside its limits [{lower}, {upper}]")]
+    OutOfLimits {
+        /// `start` or `goal`.
+        which: &'static str,
+        /// The joint.
+        joint: String,
+        /// Its value.
+        value: f64,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+    /// The start or goal of a problem is in collision.
+    #[error("{which} is in collision ({contacts})")]
+    InCollision {
+        /// `start` or `goal`.
+        which: &'static str,
+        /// The contacts, `a <-> b, …`.
+        contacts: String,
+    },
+
     // ---------------------------------------------------------------- files of our own formats
     /// A TOML / JSON / YAML file of one of our formats is malformed.
     #[error("{file}: {message}")]

@@ -20,21 +20,6 @@ pub struct Args {
     tip_link: Option<String>,
 }
 
-impl Args {
-    /// The bundled Panda at its zero configuration.
-    pub fn bundled_default() -> Args {
-        Args {
-            urdf: PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/robots/panda/panda.urdf"
-            )),
-            q: None,
-            base_link: None,
-            tip_link: None,
-        }
-    }
-}
-
 pub fn run(a: Args) -> armplan::Result<()> {
     let spec = ChainSpec {
         base_link: a.base_link,

@@ -11,6 +11,7 @@ mod acm;
 mod check;
 mod gen_arm;
 mod inspect;
+mod plan;
 
 /// Motion planning for robot arms and mobile bases.
 #[derive(Debug, Parser)]
@@ -23,6 +24,8 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Plan a collision-free motion (default: the bundled Panda table scene).
+    Plan(plan::Args),
     /// Print a robot's joints, limits, links, chain and end-effector pose.
     Inspect(inspect::Args),
     /// Write a URDF serial arm with any number of joints.
@@ -36,11 +39,12 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Some(Command::Plan(a)) => plan::run(a),
         Some(Command::Inspect(a)) => inspect::run(a),
         Some(Command::GenArm(a)) => gen_arm::run(a),
         Some(Command::Check(a)) => check::run(a),
         Some(Command::Acm(a)) => acm::run(a),
-        None => inspect::run(inspect::Args::bundled_default()),
+        None => plan::run(plan::Args::bundled_default()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,236 @@
+//! `armplan plan [SCENE] [--query NAME] [--planner NAME] [--time S] [--seed N]
+//! [--no-simplify] [--out FILE] [--csv FILE] [--robot URDF --srdf FILE --spheres FILE --request REQ.yaml]`.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use armplan::collision::{MotionChecker, StateChecker};
+use armplan::path::output::{TrajectoryFile, TrajectoryStats};
+use armplan::path::{path_length, repair_dense, shortcut, time_parameterize, DENSE_RESOLUTION};
+use armplan::planners::{planner_by_name, Problem, Stop};
+use armplan::scene::{moveit, Setup, SetupOptions};
+
+/// The bundled default scene.
+pub const DEFAULT_SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/panda_table.toml");
+
+/// Arguments of `armplan plan`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Scene file (default: the bundled Panda table scene).
+    scene: Option<PathBuf>,
+    /// Query of the scene (default: the first).
+    #[arg(long)]
+    query: Option<String>,
+    /// Planner.
+    #[arg(long, default_value = "rrt-connect")]
+    planner: String,
+    /// Planning time limit (s).
+    #[arg(long, default_value_t = 5.0)]
+    time: f64,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Keep the planner's raw path.
+    #[arg(long)]
+    no_simplify: bool,
+    /// Shortcut attempts.
+    #[arg(long, default_value_t = 200)]
+    shortcuts: usize,
+    /// Acceleration limit for every joint (rad/s² or m/s²).
+    #[arg(long, default_value_t = 2.0)]
+    max_accel: f64,
+    /// Trajectory JSON output.
+    #[arg(long, default_value = "out/trajectory.json")]
+    out: PathBuf,
+    /// Also write the trajectory as CSV.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Robot URDF (for MoveIt scenes).
+    #[arg(long)]
+    robot: Option<PathBuf>,
+    /// SRDF.
+    #[arg(long)]
+    srdf: Option<PathBuf>,
+    /// Sphere file.
+    #[arg(long)]
+    spheres: Option<PathBuf>,
+    /// MoveIt MotionPlanRequest YAML (start and goal).
+    #[arg(long)]
+    request: Option<PathBuf>,
+}
+
+impl Args {
+    /// `armplan plan` with every default: the bundled scene.
+    pub fn bundled_default() -> Args {
+        Args {
+            scene: None,
+            query: None,
+            planner: "rrt-connect".into(),
+            time: 5.0,
+            seed: 1,
+            no_simplify: false,
+            shortcuts: 200,
+            max_accel: 2.0,
+            out: PathBuf::from("out/trajectory.json"),
+            csv: None,
+            robot: None,
+            srdf: None,
+            spheres: None,
+            request: None,
+        }
+    }
+}
+
+pub fn run(a: Args) -> armplan::Result<()> {
+    if !(a.time.is_finite() && a.time > 0.0) {
+        return Err(armplan::Error::InvalidArgument {
+            what: "--time".into(),
+            value: a.time.to_string(),
+            reason: "must be positive seconds".into(),
+        });
+    }
+    let planner = planner_by_name(&a.planner, a.seed)?;
+    let scene_path = a
+        .scene
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
+    let group = match &a.request {
+        Some(r) => moveit::request_group(r)?,
+        None => None,
+    };
+    let opts = SetupOptions {
+        robot: a.robot.clone(),
+        srdf: a.srdf.clone(),
+        spheres: a.spheres.clone(),
+        group,
+        ..Default::default()
+    };
+    let setup = Setup::load(&scene_path, &opts)?;
+    let query = match &a.request {
+        Some(r) => setup.request(r)?,
+        None => setup.scene.query(a.query.as_deref())?.clone(),
+    };
+    let problem = Problem::new(
+        setup.checker.clone(),
+        query.start.clone(),
+        query.goal.clone(),
+    );
+    let sol = planner.solve(&problem, &Stop::after(Duration::from_secs_f64(a.time)))?;
+    println!("planner: {} (seed {})", planner.name(), a.seed);
+    println!("scene: {}  query: {}", scene_path.display(), query.name);
+    println!(
+        "robot: {} ({} dof, {} spheres, {} obstacles)",
+        setup.robot.name(),
+        setup.robot.dof(),
+        setup.checker.spheres().len(),
+        setup.world.len()
+    );
+    let Some(raw) = sol.path.clone() else {
+        println!(
+            "result: no solution ({}) after {:.4} s, {} iterations, {} nodes",
+            sol.termination.as_str(),
+            sol.stats.time_s,
+            sol.stats.iterations,
+            sol.stats.nodes
+        );
+        return Err(armplan::Error::InvalidArgument {
+            what: "problem".into(),
+            value: query.name,
+            reason: format!("no path found within {} s", a.time),
+        });
+    };
+    println!(
+        "result: {} in {:.6} s, {} iterations, {} nodes, {} validity checks, {} motion checks",
+        sol.termination.as_str(),
+        sol.stats.time_s,
+        sol.stats.iterations,
+        sol.stats.nodes,
+        sol.stats.validity_checks,
+        sol.stats.motion_checks
+    );
+    // Simplify with the dense checker, so every edge it adds passes the dense re-check.
+    let t_simplify = Instant::now();
+    let dense = Arc::new(
+        setup
+            .checker
+            .as_ref()
+            .clone()
+            .with_resolution(DENSE_RESOLUTION)?,
+    );
+    let mut path = if a.no_simplify {
+        raw.clone()
+    } else {
+        shortcut(&dense, &problem.space, &raw, a.shortcuts, a.seed)
+    };
+    path = repair_dense(
+        &dense,
+        &path,
+        a.seed,
+        &Stop::after(Duration::from_secs_f64(a.time)),
+    )
+    .map_err(|seg| armplan::Error::InvalidArgument {
+        what: "path".into(),
+        value: format!("segment {seg}"),
+        reason: format!(
+            "fails the dense re-check at {DENSE_RESOLUTION} rad and could not be repaired"
+        ),
+    })?;
+    let simplify_s = t_simplify.elapsed().as_secs_f64();
+    let (raw_len, len) = (
+        path_length(&problem.space, &raw),
+        path_length(&problem.space, &path),
+    );
+    println!(
+        "path: {} -> {} waypoints, length {:.4} -> {:.4} rad, simplification {:.6} s",
+        raw.len(),
+        path.len(),
+        raw_len,
+        len,
+        simplify_s
+    );
+    println!("dense re-check ({DENSE_RESOLUTION} rad): valid");
+    let vmax = setup.robot.velocity_limits();
+    let amax = vec![a.max_accel; vmax.len()];
+    let traj = time_parameterize(&path, &vmax, &amax);
+    println!(
+        "duration: {:.3} s (trapezoidal; URDF velocity limits, {} rad/s^2)",
+        traj.duration(),
+        a.max_accel
+    );
+    let stats = TrajectoryStats {
+        planning_time_s: sol.stats.time_s,
+        simplify_time_s: simplify_s,
+        iterations: sol.stats.iterations,
+        nodes: sol.stats.nodes,
+        validity_checks: sol.stats.validity_checks + dense.validity_checks(),
+        motion_checks: sol.stats.motion_checks + dense.motion_checks(),
+        path_length_raw: raw_len,
+        path_length: len,
+    };
+    let names = setup.robot.joint_names();
+    let file = TrajectoryFile::new(&names, &traj, planner.name(), a.seed, stats);
+    write_file(&a.out, &file.to_json())?;
+    println!(
+        "trajectory: {} ({} points)",
+        a.out.display(),
+        traj.points.len()
+    );
+    if let Some(c) = &a.csv {
+        write_file(c, &traj.to_csv(&names))?;
+        println!("csv: {}", c.display());
+    }
+    Ok(())
+}
+
+fn write_file(path: &std::path::Path, text: &str) -> armplan::Result<()> {
+    if let Some(dir) = path.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir).map_err(|e| armplan::Error::io(dir, e))?;
+        }
+    }
+    // Write to a temporary file first so a failure leaves nothing half-written.
+    let tmp = path.with_extension("tmp");
+    std::fs::write(&tmp, text).map_err(|e| armplan::Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| armplan::Error::io(path, e))
+}

@@ -1,0 +1,160 @@
+//! Paths: length, simplification (vertex reduction, randomized shortcuts),
+//! dense re-validation, time parameterization and the trajectory file.
+//!
+//! Every edge a simplifier adds is checked by the [`CollisionChecker`] it is
+//! given, at that checker's resolution: pass one with the dense resolution
+//! (0.005 rad) and the result stays valid under the dense check.
+
+pub mod output;
+pub mod trajectory;
+
+use rand::{RngExt, SeedableRng};
+
+use crate::collision::{CollisionChecker, MotionChecker};
+use crate::space::{ConfigSpace, JointSpace};
+
+pub use trajectory::{time_parameterize, Trajectory, TrajectoryPoint};
+
+/// Resolution of the dense re-check of output paths (rad, largest joint step).
+pub const DENSE_RESOLUTION: f64 = 0.005;
+
+/// Sum of segment lengths in the space's metric.
+pub fn path_length(space: &JointSpace, path: &[Vec<f64>]) -> f64 {
+    path.windows(2).map(|w| space.distance(&w[0], &w[1])).sum()
+}
+
+/// Greedy vertex reduction: from each kept waypoint jump to the farthest
+/// later waypoint reachable by a valid straight edge.
+pub fn reduce_vertices(checker: &CollisionChecker, path: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    if path.len() <= 2 {
+        return path.to_vec();
+    }
+    let mut out = vec![path[0].clone()];
+    let mut i = 0;
+    while i < path.len() - 1 {
+        let mut j = path.len() - 1;
+        while j > i + 1 && !checker.is_motion_valid(&path[i], &path[j]) {
+            j -= 1;
+        }
+        out.push(path[j].clone());
+        i = j;
+    }
+    out
+}
+
+/// Randomized shortcutting (Geraerts & Overmars, "Creating high-quality
+/// paths for motion planning", IJRR 2007): `attempts` times, pick two points
+/// at random arc lengths, and splice in the straight edge between them when
+/// it is valid and shorter. Deterministic for a seed.
+pub fn shortcut(
+    checker: &CollisionChecker,
+    space: &JointSpace,
+    path: &[Vec<f64>],
+    attempts: usize,
+    seed: u64,
+) -> Vec<Vec<f64>> {
+    let mut p = path.to_vec();
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+    let dim = space.dim();
+    for _ in 0..attempts {
+        if p.len() < 3 {
+            break;
+        }
+        let cum: Vec<f64> = std::iter::once(0.0)
+            .chain(p.windows(2).scan(0.0, |acc, w| {
+                *acc += space.distance(&w[0], &w[1]);
+                Some(*acc)
+            }))
+            .collect();
+        let total = *cum.last().unwrap_or(&0.0);
+        if total <= 0.0 {
+            break;
+        }
+        let mut s1 = rng.random_range(0.0..total);
+        let mut s2 = rng.random_range(0.0..total);
+        if s1 > s2 {
+            std::mem::swap(&mut s1, &mut s2);
+        }
+        let seg = |s: f64| {
+            cum.windows(2)
+                .position(|w| s >= w[0] && s <= w[1])
+                .unwrap_or(cum.len() - 2)
+        };
+        let (ia, ib) = (seg(s1), seg(s2));
+        if ia == ib {
+            continue;
+        }
+        let at = |i: usize, s: f64| {
+            let len = cum[i + 1] - cum[i];
+            let t = if len > 0.0 { (s - cum[i]) / len } else { 0.0 };
+            let mut q = vec![0.0; dim];
+            space.interpolate(&p[i], &p[i + 1], t, &mut q);
+            q
+        };
+        let a = at(ia, s1);
+        let b = at(ib, s2);
+        if space.distance(&a, &b) + 1e-9 >= s2 - s1 {
+            continue;
+        }
+        if checker.is_motion_valid(&a, &b) {
+            let mut next = p[..=ia].to_vec();
+            next.push(a);
+            next.push(b);
+            next.extend_from_slice(&p[ib + 1..]);
+            next.dedup_by(|x, y| space.distance(x, y) < 1e-12);
+            p = next;
+        }
+    }
+    reduce_vertices(checker, &p)
+}
+
+/// Index of the first segment of `path` that fails `checker`'s edge check
+/// (or whose waypoint is invalid), `None` when the whole path is valid.
+pub fn first_invalid_segment(checker: &CollisionChecker, path: &[Vec<f64>]) -> Option<usize> {
+    use crate::collision::StateChecker;
+    if let Some(q) = path.first() {
+        if !checker.is_valid(q) {
+            return Some(0);
+        }
+    }
+    path.windows(2)
+        .position(|w| !checker.is_motion_valid(&w[0], &w[1]))
+}
+
+/// Makes `path` pass `dense`'s edge checks: each failing segment is replaced
+/// by an RRT-Connect path planned between its ends with `dense` itself, until
+/// every segment passes or `stop` fires (then the failing segment's index is
+/// returned as the error).
+pub fn repair_dense(
+    dense: &std::sync::Arc<CollisionChecker>,
+    path: &[Vec<f64>],
+    seed: u64,
+    stop: &crate::planners::Stop,
+) -> std::result::Result<Vec<Vec<f64>>, usize> {
+    use crate::planners::{Planner, Problem, RrtConnect, RrtConnectSettings};
+    let mut p = path.to_vec();
+    let mut guard = 0;
+    while let Some(i) = first_invalid_segment(dense, &p) {
+        guard += 1;
+        if guard > 64 || i + 1 >= p.len() {
+            return Err(i);
+        }
+        let problem = Problem::new(dense.clone(), p[i].clone(), p[i + 1].clone());
+        let planner = RrtConnect::new(RrtConnectSettings {
+            seed: seed + guard as u64,
+            try_direct: false,
+            ..Default::default()
+        });
+        match planner.solve(&problem, stop) {
+            Ok(sol) if sol.path.is_some() => {
+                let sub = sol.path.unwrap_or_default();
+                let mut next = p[..i].to_vec();
+                next.extend(sub);
+                next.extend_from_slice(&p[i + 2..]);
+                p = next;
+            }
+            _ => return Err(i),
+        }
+    }
+    Ok(p)
+}

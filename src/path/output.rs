@@ -1,0 +1,67 @@
+//! The trajectory file of DESIGN.md: `{ joint_names, points: [{t, q, qd}],
+//! planner, seed, stats: { planning_time_s, simplify_time_s, iterations,
+//! nodes, validity_checks, motion_checks, path_length_raw, path_length } }`.
+
+use serde::Serialize;
+
+use crate::path::{Trajectory, TrajectoryPoint};
+
+/// Statistics block of the trajectory file.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TrajectoryStats {
+    /// Planner wall time (s).
+    pub planning_time_s: f64,
+    /// Simplification (and dense repair) wall time (s).
+    pub simplify_time_s: f64,
+    /// Planner iterations.
+    pub iterations: u64,
+    /// Planner nodes.
+    pub nodes: u64,
+    /// Validity checks (planner + simplification).
+    pub validity_checks: u64,
+    /// Edge checks (planner + simplification).
+    pub motion_checks: u64,
+    /// Length of the planner's path (joint-space metric).
+    pub path_length_raw: f64,
+    /// Length after simplification.
+    pub path_length: f64,
+}
+
+/// The whole file.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrajectoryFile<'a> {
+    /// Active joints, in the order of `q`.
+    pub joint_names: &'a [String],
+    /// Samples.
+    pub points: &'a [TrajectoryPoint],
+    /// Planner name.
+    pub planner: &'a str,
+    /// Seed.
+    pub seed: u64,
+    /// Statistics.
+    pub stats: TrajectoryStats,
+}
+
+impl<'a> TrajectoryFile<'a> {
+    /// Bundles a trajectory with its provenance.
+    pub fn new(
+        joint_names: &'a [String],
+        traj: &'a Trajectory,
+        planner: &'a str,
+        seed: u64,
+        stats: TrajectoryStats,
+    ) -> Self {
+        TrajectoryFile {
+            joint_names,
+            points: &traj.points,
+            planner,
+            seed,
+            stats,
+        }
+    }
+
+    /// Pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
+    }
+}

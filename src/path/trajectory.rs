@@ -1,0 +1,169 @@
+//! Time parameterization and the trajectory file (DESIGN.md's JSON, or CSV).
+//!
+//! [`time_parameterize`] moves rest to rest along each segment with a
+//! trapezoidal speed profile of the path parameter `s ∈ [0, 1]`: peak
+//! `ṡ = minᵢ vᵢ/|Δᵢ|` and `s̈ = minᵢ aᵢ/|Δᵢ|`, so every joint respects its
+//! velocity limit (URDF) and acceleration limit (given). Points are written
+//! at every profile breakpoint; consecutive points lie on the same straight
+//! segment, so linear interpolation between them stays on the path.
+
+use serde::Serialize;
+
+/// One trajectory sample.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrajectoryPoint {
+    /// Time from the start (s).
+    pub t: f64,
+    /// Joint positions.
+    pub q: Vec<f64>,
+    /// Joint velocities.
+    pub qd: Vec<f64>,
+}
+
+/// A timed path.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Trajectory {
+    /// Samples; the first at the start (t = 0), the last at the goal.
+    pub points: Vec<TrajectoryPoint>,
+}
+
+impl Trajectory {
+    /// Total duration (s).
+    pub fn duration(&self) -> f64 {
+        self.points.last().map(|p| p.t).unwrap_or(0.0)
+    }
+
+    /// CSV: `t,q0..,qd0..` with a header naming the joints.
+    pub fn to_csv(&self, joint_names: &[String]) -> String {
+        let mut s = String::from("t");
+        for n in joint_names {
+            s.push_str(&format!(",{n}"));
+        }
+        for n in joint_names {
+            s.push_str(&format!(",{n}_vel"));
+        }
+        s.push('\n');
+        for p in &self.points {
+            s.push_str(&format!("{}", p.t));
+            for v in p.q.iter().chain(&p.qd) {
+                s.push_str(&format!(",{v}"));
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// Times `path` with per-joint velocity limits `vmax` and acceleration limits `amax`.
+///
+/// Infinite or zero limits are treated as 1 rad/s and 1 rad/s² respectively
+/// would be unsafe, so non-positive or non-finite entries fall back to
+/// `1.0` (documented: callers should pass real limits).
+pub fn time_parameterize(path: &[Vec<f64>], vmax: &[f64], amax: &[f64]) -> Trajectory {
+    let fix = |v: f64| if v.is_finite() && v > 0.0 { v } else { 1.0 };
+    let mut points = Vec::new();
+    let mut t0 = 0.0;
+    let n = path.first().map(|q| q.len()).unwrap_or(0);
+    if let Some(q) = path.first() {
+        points.push(TrajectoryPoint {
+            t: 0.0,
+            q: q.clone(),
+            qd: vec![0.0; n],
+        });
+    }
+    for w in path.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let delta: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+        let mut sd_max = f64::INFINITY;
+        let mut sdd_max = f64::INFINITY;
+        for i in 0..n {
+            let d = delta[i].abs();
+            if d > 0.0 {
+                sd_max = sd_max.min(fix(vmax[i]) / d);
+                sdd_max = sdd_max.min(fix(amax[i]) / d);
+            }
+        }
+        if !sd_max.is_finite() {
+            continue; // zero-length segment
+        }
+        // Trapezoid (or triangle) for s from 0 to 1.
+        let (t_acc, t_flat, sd_peak) = if sd_max * sd_max / sdd_max >= 1.0 {
+            let t = (1.0 / sdd_max).sqrt();
+            (t, 0.0, sdd_max * t)
+        } else {
+            let t = sd_max / sdd_max;
+            (t, 1.0 / sd_max - t, sd_max)
+        };
+        let s_acc = 0.5 * sdd_max * t_acc * t_acc;
+        let at = |s: f64| {
+            a.iter()
+                .zip(&delta)
+                .map(|(x, d)| x + s * d)
+                .collect::<Vec<f64>>()
+        };
+        let vel = |sd: f64| delta.iter().map(|d| d * sd).collect::<Vec<f64>>();
+        points.push(TrajectoryPoint {
+            t: t0 + t_acc,
+            q: at(s_acc),
+            qd: vel(sd_peak),
+        });
+        if t_flat > 0.0 {
+            points.push(TrajectoryPoint {
+                t: t0 + t_acc + t_flat,
+                q: at(1.0 - s_acc),
+                qd: vel(sd_peak),
+            });
+        }
+        let t_end = t0 + 2.0 * t_acc + t_flat;
+        points.push(TrajectoryPoint {
+            t: t_end,
+            q: b.clone(),
+            qd: vec![0.0; n],
+        });
+        t0 = t_end;
+    }
+    Trajectory { points }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trapezoid_known_answer() {
+        // 2 rad at v = 1, a = 1: accelerate 1 s (0.5 rad), cruise 1 s, decelerate 1 s: 3 s.
+        let tr = time_parameterize(&[vec![0.0], vec![2.0]], &[1.0], &[1.0]);
+        assert!((tr.duration() - 3.0).abs() < 1e-12);
+        assert_eq!(tr.points.len(), 4);
+        assert!(
+            (tr.points[1].q[0] - 0.5).abs() < 1e-12 && (tr.points[1].qd[0] - 1.0).abs() < 1e-12
+        );
+        // Triangle: 0.5 rad at v = 1, a = 1: 2·sqrt(0.5) s.
+        let tr = time_parameterize(&[vec![0.0], vec![0.5]], &[1.0], &[1.0]);
+        assert!((tr.duration() - 2.0 * 0.5f64.sqrt()).abs() < 1e-12);
+        assert_eq!(tr.points.last().unwrap().q, vec![0.5]);
+    }
+
+    #[test]
+    fn limits_hold_for_every_joint() {
+        let path = vec![
+            vec![0.0, 0.0, 0.0],
+            vec![1.0, -2.0, 0.1],
+            vec![1.0, -2.0, 0.1],
+            vec![0.5, 0.0, 3.0],
+        ];
+        let v = [1.0, 0.5, 2.0];
+        let a = [2.0, 1.0, 4.0];
+        let tr = time_parameterize(&path, &v, &a);
+        assert_eq!(tr.points.first().unwrap().q, path[0]);
+        assert_eq!(tr.points.last().unwrap().q, path[3]);
+        for w in tr.points.windows(2) {
+            let dt = w[1].t - w[0].t;
+            assert!(dt > 0.0);
+            for i in 0..3 {
+                assert!(w[1].qd[i].abs() <= v[i] + 1e-9);
+                assert!(((w[1].qd[i] - w[0].qd[i]) / dt).abs() <= a[i] + 1e-9);
+            }
+        }
+    }
+}

@@ -1,0 +1,258 @@
+//! Sampling-based planners: the contract (`Planner`, `Problem`, `Stop`,
+//! `Solution`) and the RRT and PRM families.
+//!
+//! A planner answers `solve(&problem, &stop)`. Bad problems — wrong
+//! dimension, NaN, start or goal outside the limits or in collision — are
+//! errors, each its own [`Error`] variant; a problem with no solution found
+//! before `stop` fires is an `Ok(Solution)` without a path and with the
+//! reason it stopped.
+
+pub mod rrt;
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use crate::collision::CollisionChecker;
+use crate::error::{Error, Result};
+use crate::space::{ConfigSpace, JointSpace};
+
+pub use rrt::rrt::{Rrt, RrtSettings};
+pub use rrt::rrt_connect::{RrtConnect, RrtConnectSettings};
+
+/// A planning problem: checker (robot + world), space, start and goal.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    /// The collision checker (robot, spheres, world, ACM, edge resolution).
+    pub checker: Arc<CollisionChecker>,
+    /// The configuration space (bounds, metric).
+    pub space: JointSpace,
+    /// Start configuration (active joints).
+    pub start: Vec<f64>,
+    /// Goal configuration.
+    pub goal: Vec<f64>,
+}
+
+impl Problem {
+    /// A problem in the robot's joint space.
+    pub fn new(checker: Arc<CollisionChecker>, start: Vec<f64>, goal: Vec<f64>) -> Problem {
+        let space = JointSpace::of_robot(checker.robot());
+        Problem {
+            checker,
+            space,
+            start,
+            goal,
+        }
+    }
+
+    /// Checks dimension, finiteness, limits and validity of start and goal.
+    pub fn validate(&self) -> Result<()> {
+        let robot = self.checker.robot();
+        for (which, q) in [("start", &self.start), ("goal", &self.goal)] {
+            robot.check_configuration(q)?;
+            if let Some((joint, value, lower, upper)) =
+                self.checker.limit_violations(q)?.into_iter().next()
+            {
+                return Err(Error::OutOfLimits {
+                    which,
+                    joint,
+                    value,
+                    lower,
+                    upper,
+                });
+            }
+            let contacts = self.checker.contacts(q)?;
+            if !contacts.is_empty() {
+                let list: Vec<String> = contacts.iter().map(|c| c.to_string()).collect();
+                return Err(Error::InCollision {
+                    which,
+                    contacts: list.join(", "),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// When to stop: a deadline, an iteration cap and a cancel flag another
+/// thread can set (any of them).
+#[derive(Debug, Clone)]
+pub struct Stop {
+    deadline: Option<Instant>,
+    max_iterations: Option<u64>,
+    cancel: Arc<AtomicBool>,
+}
+
+impl Default for Stop {
+    fn default() -> Self {
+        Stop::after(Duration::from_secs(1))
+    }
+}
+
+impl Stop {
+    /// Stop `limit` from now.
+    pub fn after(limit: Duration) -> Stop {
+        Stop {
+            deadline: Some(Instant::now() + limit),
+            max_iterations: None,
+            cancel: Arc::new(AtomicBool::new(false)),
+        }
+    }
+
+    /// Stop after `n` iterations (no deadline).
+    pub fn iterations(n: u64) -> Stop {
+        Stop {
+            deadline: None,
+            max_iterations: Some(n),
+            cancel: Arc::new(AtomicBool::new(false)),
+        }
+    }
+
+    /// Also stop after `n` iterations.
+    pub fn with_iterations(mut self, n: u64) -> Stop {
+        self.max_iterations = Some(n);
+        self
+    }
+
+    /// Shares `flag`: setting it to `true` stops the planner.
+    pub fn with_cancel(mut self, flag: Arc<AtomicBool>) -> Stop {
+        self.cancel = flag;
+        self
+    }
+
+    /// The cancel flag.
+    pub fn cancel_flag(&self) -> Arc<AtomicBool> {
+        self.cancel.clone()
+    }
+
+    /// Sets the cancel flag.
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    /// Why to stop now after `iterations`, if at all. Reads the clock only
+    /// every 64 iterations.
+    pub fn reason(&self, iterations: u64) -> Option<Termination> {
+        if self.cancel.load(Ordering::Relaxed) {
+            return Some(Termination::Cancelled);
+        }
+        if let Some(m) = self.max_iterations {
+            if iterations >= m {
+                return Some(Termination::IterationLimit);
+            }
+        }
+        if iterations % 64 == 0 {
+            if let Some(d) = self.deadline {
+                if Instant::now() >= d {
+                    return Some(Termination::Timeout);
+                }
+            }
+        }
+        None
+    }
+}
+
+/// Why a planner stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Termination {
+    /// A path reaching the goal exactly was found.
+    Exact,
+    /// Only a path ending near the goal was found.
+    Approximate,
+    /// The deadline passed.
+    Timeout,
+    /// The iteration cap was reached.
+    IterationLimit,
+    /// The cancel flag was set.
+    Cancelled,
+}
+
+impl Termination {
+    /// Lower-case name used in records (`exact`, `timeout`, …).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Termination::Exact => "exact",
+            Termination::Approximate => "approximate",
+            Termination::Timeout => "timeout",
+            Termination::IterationLimit => "iteration_limit",
+            Termination::Cancelled => "cancelled",
+        }
+    }
+}
+
+/// What a planner did.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Stats {
+    /// Wall time of `solve` (s).
+    pub time_s: f64,
+    /// Iterations of the main loop.
+    pub iterations: u64,
+    /// Nodes in the tree(s) or roadmap.
+    pub nodes: u64,
+    /// Single-configuration validity checks.
+    pub validity_checks: u64,
+    /// Edge checks.
+    pub motion_checks: u64,
+}
+
+/// The result of a planner run.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    /// Waypoints from start to goal (None when no path was found).
+    pub path: Option<Vec<Vec<f64>>>,
+    /// Why the planner stopped.
+    pub termination: Termination,
+    /// Counters.
+    pub stats: Stats,
+    /// `(time s, best cost)` samples for anytime planners.
+    pub cost_history: Vec<(f64, f64)>,
+}
+
+impl Solution {
+    /// `true` when a path reaching the goal exactly was found.
+    pub fn is_exact(&self) -> bool {
+        self.path.is_some() && self.termination == Termination::Exact
+    }
+}
+
+/// A motion planner.
+pub trait Planner: Send + Sync {
+    /// Name as used on the command line and in records.
+    fn name(&self) -> &'static str;
+    /// Plans from `problem.start` to `problem.goal` until a path is found or `stop` fires.
+    fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution>;
+}
+
+/// Names of the planners [`planner_by_name`] knows.
+pub const PLANNERS: &[&str] = &["rrt-connect", "rrt"];
+
+/// A planner by its command-line name, with default settings and `seed`.
+pub fn planner_by_name(name: &str, seed: u64) -> Result<Box<dyn Planner>> {
+    match name {
+        "rrt-connect" => Ok(Box::new(RrtConnect::new(RrtConnectSettings {
+            seed,
+            ..Default::default()
+        }))),
+        "rrt" => Ok(Box::new(Rrt::new(RrtSettings {
+            seed,
+            ..Default::default()
+        }))),
+        other => Err(Error::InvalidArgument {
+            what: "planner".into(),
+            value: other.into(),
+            reason: format!("known planners: {}", PLANNERS.join(", ")),
+        }),
+    }
+}
+
+/// Default extension range: 0.2 × the length of the space's bounding box
+/// diagonal (OMPL's choice), in the space's metric units.
+pub fn default_range(space: &JointSpace) -> f64 {
+    let d: f64 = space
+        .bounds()
+        .iter()
+        .map(|&(a, b)| (b - a) * (b - a))
+        .sum::<f64>()
+        .sqrt();
+    0.2 * d
+}

@@ -1,0 +1,107 @@
+//! RRT (LaValle, "Rapidly-exploring random trees: a new tool for path
+//! planning", TR 98-11, 1998) with goal bias: one tree from the start extends
+//! by at most `range` towards a sample (the goal with probability
+//! `goal_bias`); a node within `range` of the goal whose edge to it is free
+//! ends the search.
+
+use std::time::Instant;
+
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use crate::error::Result;
+use crate::planners::rrt::rrt_connect::Ctx;
+use crate::planners::rrt::tree::Tree;
+use crate::planners::{Planner, Problem, Solution, Stop, Termination};
+
+/// Settings of [`Rrt`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RrtSettings {
+    /// Longest extension; `None`: [`crate::planners::default_range`].
+    pub range: Option<f64>,
+    /// Probability of sampling the goal.
+    pub goal_bias: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+impl Default for RrtSettings {
+    fn default() -> Self {
+        RrtSettings {
+            range: None,
+            goal_bias: 0.05,
+            seed: 1,
+        }
+    }
+}
+
+/// The RRT planner.
+#[derive(Debug, Clone, Default)]
+pub struct Rrt {
+    /// Its settings.
+    pub settings: RrtSettings,
+}
+
+impl Rrt {
+    /// A planner with `settings`.
+    pub fn new(settings: RrtSettings) -> Self {
+        Rrt { settings }
+    }
+}
+
+impl Planner for Rrt {
+    fn name(&self) -> &'static str {
+        "rrt"
+    }
+
+    fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
+        let started = Instant::now();
+        problem.validate()?;
+        let mut ctx = Ctx::new(problem, self.settings.range);
+        let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
+        let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.settings.seed);
+        let mut tree = Tree::new(&start);
+        let mut sample = vec![0.0f32; start.len()];
+        let mut iter = 0u64;
+        loop {
+            if let Some(t) = stop.reason(iter) {
+                return Ok(Solution {
+                    path: None,
+                    termination: t,
+                    stats: ctx.stats(started, iter, tree.len()),
+                    cost_history: Vec::new(),
+                });
+            }
+            iter += 1;
+            if rng.random_bool(self.settings.goal_bias.clamp(0.0, 1.0)) {
+                sample.copy_from_slice(&goal);
+            } else {
+                ctx.sample(&mut rng, &mut sample);
+            }
+            let near = tree.nearest(&ctx.weights, &sample);
+            let from = tree.node(near).to_vec();
+            ctx.steer(&from, &sample);
+            let q_new = ctx.q_new.clone();
+            if !ctx.edge(&from, &q_new) {
+                continue;
+            }
+            let i = tree.push(&q_new, near);
+            let d = crate::nn::distance2(&q_new, &goal, &ctx.weights).sqrt();
+            if d <= ctx.range && ctx.edge(&q_new, &goal) {
+                let mut path = tree.path_to(i);
+                if d > 0.0 {
+                    path.push(problem.goal.clone());
+                }
+                *path.first_mut().expect("path has the start") = problem.start.clone();
+                *path.last_mut().expect("path has the goal") = problem.goal.clone();
+                return Ok(Solution {
+                    path: Some(path),
+                    termination: Termination::Exact,
+                    stats: ctx.stats(started, iter, tree.len()),
+                    cost_history: Vec::new(),
+                });
+            }
+        }
+    }
+}

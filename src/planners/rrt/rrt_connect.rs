@@ -1,0 +1,241 @@
+//! RRT-Connect (Kuffner & LaValle, "RRT-Connect: An efficient approach to
+//! single-query path planning", ICRA 2000).
+//!
+//! Two trees, rooted at start and goal, take turns: one EXTENDs by at most
+//! `range` towards a uniform sample, the other CONNECTs greedily towards the
+//! new node, step after step, until it reaches it (a path) or is blocked.
+//! Before the loop the direct edge start → goal is tried. Nodes live in flat
+//! f32 arenas with parent indices; nearest neighbours are a linear scan;
+//! edges are checked far end first, then coarse to fine.
+
+use std::time::Instant;
+
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use crate::collision::{MotionChecker, StateChecker};
+use crate::error::Result;
+use crate::planners::rrt::tree::Tree;
+use crate::planners::{default_range, Planner, Problem, Solution, Stats, Stop, Termination};
+use crate::space::ConfigSpace;
+
+/// Settings of [`RrtConnect`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RrtConnectSettings {
+    /// Longest extension (joint-space metric); `None`: [`default_range`].
+    pub range: Option<f64>,
+    /// Seed of the sampler.
+    pub seed: u64,
+    /// Try the straight edge start → goal first.
+    pub try_direct: bool,
+}
+
+impl Default for RrtConnectSettings {
+    fn default() -> Self {
+        RrtConnectSettings {
+            range: None,
+            seed: 1,
+            try_direct: true,
+        }
+    }
+}
+
+/// The RRT-Connect planner.
+#[derive(Debug, Clone, Default)]
+pub struct RrtConnect {
+    /// Its settings.
+    pub settings: RrtConnectSettings,
+}
+
+impl RrtConnect {
+    /// A planner with `settings`.
+    pub fn new(settings: RrtConnectSettings) -> Self {
+        RrtConnect { settings }
+    }
+}
+
+enum Step {
+    Reached(usize),
+    Advanced(usize),
+    Trapped,
+}
+
+pub(crate) struct Ctx<'a> {
+    pub checker: crate::collision::CollisionChecker,
+    pub scratch: crate::collision::CheckScratch,
+    pub tmp: Vec<f32>,
+    pub q_new: Vec<f32>,
+    pub weights: Vec<f32>,
+    pub range: f32,
+    pub lower: Vec<f32>,
+    pub upper: Vec<f32>,
+    pub _p: std::marker::PhantomData<&'a ()>,
+}
+
+impl Ctx<'_> {
+    pub fn new(problem: &Problem, range: Option<f64>) -> Ctx<'static> {
+        let checker = problem.checker.as_ref().clone();
+        let scratch = checker.scratch();
+        let dof = problem.start.len();
+        let (lower, upper): (Vec<f32>, Vec<f32>) = problem
+            .space
+            .bounds()
+            .iter()
+            .map(|&(a, b)| (a as f32, b as f32))
+            .unzip();
+        Ctx {
+            checker,
+            scratch,
+            tmp: vec![0.0; dof],
+            q_new: vec![0.0; dof],
+            weights: vec![1.0; dof],
+            range: range.unwrap_or_else(|| default_range(&problem.space)) as f32,
+            lower,
+            upper,
+            _p: std::marker::PhantomData,
+        }
+    }
+
+    pub fn sample(&self, rng: &mut Xoshiro256PlusPlus, out: &mut [f32]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = if self.upper[i] > self.lower[i] {
+                rng.random_range(self.lower[i]..self.upper[i])
+            } else {
+                self.lower[i]
+            };
+        }
+    }
+
+    pub fn edge(&mut self, a: &[f32], b: &[f32]) -> bool {
+        self.checker
+            .is_motion_valid32(a, b, &mut self.scratch, &mut self.tmp)
+    }
+
+    /// q_new = from + (to − from)·min(1, range/d); returns whether `to` was reached.
+    pub fn steer(&mut self, from: &[f32], to: &[f32]) -> bool {
+        let d = crate::nn::distance2(from, to, &self.weights).sqrt();
+        if d <= self.range {
+            self.q_new.copy_from_slice(to);
+            true
+        } else {
+            let t = self.range / d;
+            for k in 0..from.len() {
+                self.q_new[k] = from[k] + t * (to[k] - from[k]);
+            }
+            false
+        }
+    }
+
+    pub fn stats(&self, started: Instant, iterations: u64, nodes: usize) -> Stats {
+        Stats {
+            time_s: started.elapsed().as_secs_f64(),
+            iterations,
+            nodes: nodes as u64,
+            validity_checks: self.checker.validity_checks(),
+            motion_checks: self.checker.motion_checks(),
+        }
+    }
+}
+
+fn extend(ctx: &mut Ctx, tree: &mut Tree, target: &[f32]) -> Step {
+    let near = tree.nearest(&ctx.weights, target);
+    let from = tree.node(near).to_vec();
+    let reached = ctx.steer(&from, target);
+    let q_new = ctx.q_new.clone();
+    if !ctx.edge(&from, &q_new) {
+        return Step::Trapped;
+    }
+    let i = tree.push(&q_new, near);
+    if reached {
+        Step::Reached(i)
+    } else {
+        Step::Advanced(i)
+    }
+}
+
+/// Greedy CONNECT: repeated extensions from the last node added.
+fn connect(ctx: &mut Ctx, tree: &mut Tree, target: &[f32]) -> Option<usize> {
+    let mut last = tree.nearest(&ctx.weights, target);
+    loop {
+        let from = tree.node(last).to_vec();
+        let reached = ctx.steer(&from, target);
+        let q_new = ctx.q_new.clone();
+        if !ctx.edge(&from, &q_new) {
+            return None;
+        }
+        last = tree.push(&q_new, last);
+        if reached {
+            return Some(last);
+        }
+    }
+}
+
+impl Planner for RrtConnect {
+    fn name(&self) -> &'static str {
+        "rrt-connect"
+    }
+
+    fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
+        let started = Instant::now();
+        problem.validate()?;
+        let mut ctx = Ctx::new(problem, self.settings.range);
+        let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
+        let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
+        if self.settings.try_direct && ctx.edge(&start, &goal) {
+            return Ok(Solution {
+                path: Some(vec![problem.start.clone(), problem.goal.clone()]),
+                termination: Termination::Exact,
+                stats: ctx.stats(started, 0, 2),
+                cost_history: Vec::new(),
+            });
+        }
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.settings.seed);
+        let mut ta = Tree::new(&start);
+        let mut tb = Tree::new(&goal);
+        let mut a_is_start = true;
+        let mut sample = vec![0.0f32; start.len()];
+        let mut iter = 0u64;
+        loop {
+            if let Some(t) = stop.reason(iter) {
+                let n = ta.len() + tb.len();
+                return Ok(Solution {
+                    path: None,
+                    termination: t,
+                    stats: ctx.stats(started, iter, n),
+                    cost_history: Vec::new(),
+                });
+            }
+            iter += 1;
+            ctx.sample(&mut rng, &mut sample);
+            let new = match extend(&mut ctx, &mut ta, &sample) {
+                Step::Trapped => None,
+                Step::Reached(i) | Step::Advanced(i) => Some(i),
+            };
+            if let Some(i) = new {
+                let target = ta.node(i).to_vec();
+                if let Some(j) = connect(&mut ctx, &mut tb, &target) {
+                    let mut pa = ta.path_to(i);
+                    let mut pb = tb.path_to(j);
+                    pb.pop(); // same configuration as the end of pa
+                    pb.reverse();
+                    pa.extend(pb);
+                    if !a_is_start {
+                        pa.reverse();
+                    }
+                    // Endpoints exactly as given (f64), not their f32 copies.
+                    *pa.first_mut().expect("path has the start") = problem.start.clone();
+                    *pa.last_mut().expect("path has the goal") = problem.goal.clone();
+                    let n = ta.len() + tb.len();
+                    return Ok(Solution {
+                        path: Some(pa),
+                        termination: Termination::Exact,
+                        stats: ctx.stats(started, iter, n),
+                        cost_history: Vec::new(),
+                    });
+                }
+            }
+            std::mem::swap(&mut ta, &mut tb);
+            a_is_start = !a_is_start;
+        }
+    }
+}

@@ -1,0 +1,72 @@
+//! A tree of configurations in one flat `Vec<f32>` (stride = dof) with
+//! parent indices: no allocation per node beyond amortized growth.
+
+use crate::nn::nearest_linear;
+
+/// Flat tree.
+#[derive(Debug, Clone)]
+pub struct Tree {
+    /// Node configurations, flat.
+    pub q: Vec<f32>,
+    /// Parent of each node (`u32::MAX` for the root).
+    pub parent: Vec<u32>,
+    /// Coordinates per node.
+    pub dof: usize,
+}
+
+impl Tree {
+    /// A tree with one root.
+    pub fn new(root: &[f32]) -> Tree {
+        Tree {
+            q: root.to_vec(),
+            parent: vec![u32::MAX],
+            dof: root.len(),
+        }
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.parent.len()
+    }
+
+    /// `true` without nodes (never, after `new`).
+    pub fn is_empty(&self) -> bool {
+        self.parent.is_empty()
+    }
+
+    /// Node `i`.
+    #[inline]
+    pub fn node(&self, i: usize) -> &[f32] {
+        &self.q[i * self.dof..(i + 1) * self.dof]
+    }
+
+    /// Adds a node; returns its index.
+    #[inline]
+    pub fn push(&mut self, q: &[f32], parent: usize) -> usize {
+        self.q.extend_from_slice(q);
+        self.parent.push(parent as u32);
+        self.parent.len() - 1
+    }
+
+    /// Nearest node to `q`.
+    #[inline]
+    pub fn nearest(&self, weights: &[f32], q: &[f32]) -> usize {
+        nearest_linear(&self.q, self.dof, weights, q).unwrap_or(0)
+    }
+
+    /// The configurations from the root to node `i`.
+    pub fn path_to(&self, i: usize) -> Vec<Vec<f64>> {
+        let mut out = Vec::new();
+        let mut k = i;
+        loop {
+            out.push(self.node(k).iter().map(|&v| v as f64).collect());
+            let p = self.parent[k];
+            if p == u32::MAX {
+                break;
+            }
+            k = p as usize;
+        }
+        out.reverse();
+        out
+    }
+}
