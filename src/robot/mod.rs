@@ -5,6 +5,7 @@ pub mod generate;
 pub mod kinematics;
 pub mod model;
 pub mod spheres;
+pub mod spherize;
 pub mod urdf;
 
 pub use kinematics::Pose32;

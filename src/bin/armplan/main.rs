@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 
 mod gen_arm;
 mod inspect;
+mod spherize;
 
 /// Motion planning for robot arms and mobile bases.
 #[derive(Debug, Parser)]
@@ -25,6 +26,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Write a URDF serial arm with any number of joints.
     GenArm(gen_arm::Args),
+    /// Generate a sphere model (TOML) from a robot's collision geometry.
+    Spherize(spherize::Args),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +35,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Inspect(a)) => inspect::run(a),
         Some(Command::GenArm(a)) => gen_arm::run(a),
+        Some(Command::Spherize(a)) => spherize::run(a),
         None => inspect::run(inspect::Args::bundled_default()),
     };
     match result {
