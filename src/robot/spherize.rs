@@ -334,6 +334,8 @@ enum Kind {
         mesh: LinkMesh,
         vertices: Vec<P>,
         interior: Vec<P>,
+        /// Distance (m) from each interior sample to the surface.
+        depth: Vec<f64>,
         /// Edge length of the sub-triangles of the cover step (m).
         cell: f64,
     },
@@ -369,12 +371,14 @@ impl Part {
                 let n = count(mesh.area);
                 let samples = mesh.sample_surface(n, &mut rng);
                 let interior = mesh.sample_interior(n / 2, &mut rng);
+                let depth = interior.iter().map(|p| mesh.surface_distance(p)).collect();
                 let cell = 0.5 / settings.samples_per_m2.sqrt();
                 Ok(Part {
                     kind: Kind::Mesh {
                         mesh,
                         vertices,
                         interior,
+                        depth,
                         cell,
                     },
                     samples,
@@ -468,20 +472,30 @@ impl Part {
                 mesh,
                 vertices,
                 interior,
+                depth,
                 cell,
             } => {
-                let points: Vec<P> = vertices.iter().chain(&self.samples).chain(interior).copied().collect();
-                let mut spheres = cluster(&points, n);
-                cover_triangles(&mut spheres, &mesh.tris, *cell);
-                cover_points(&mut spheres, points.iter());
-                let p = spheres
-                    .iter()
-                    .map(|s| protrusion(s, |q| mesh.distance(q)))
-                    .fold(0.0, f64::max);
-                Some(Fit {
-                    spheres,
-                    protrusion: p,
-                })
+                let surface: Vec<P> = vertices.iter().chain(&self.samples).copied().collect();
+                let all: Vec<P> = surface.iter().chain(interior).copied().collect();
+                let mut best: Option<Fit> = None;
+                for mut spheres in [deep_cluster(&surface, interior, depth, n), cluster(&all, n)] {
+                    if spheres.is_empty() {
+                        continue;
+                    }
+                    cover_triangles(&mut spheres, &mesh.tris, *cell);
+                    cover_points(&mut spheres, all.iter());
+                    let p = spheres
+                        .iter()
+                        .map(|s| protrusion(s, |q| mesh.distance(q)))
+                        .fold(0.0, f64::max);
+                    if best.as_ref().is_none_or(|b| p < b.protrusion) {
+                        best = Some(Fit {
+                            spheres,
+                            protrusion: p,
+                        });
+                    }
+                }
+                best
             }
         }
     }
@@ -968,6 +982,11 @@ impl LinkMesh {
         if self.inside(p) {
             return 0.0;
         }
+        self.surface_distance(p)
+    }
+
+    /// Distance (m) to the nearest triangle, inside or out.
+    fn surface_distance(&self, p: &P) -> f64 {
         self.tris
             .iter()
             .map(|t| point_triangle_distance(p, t))
@@ -1001,6 +1020,95 @@ fn point_segment_distance(p: &P, a: &P, b: &P) -> f64 {
     let l2 = ab.norm_squared();
     let s = if l2 > 0.0 { ((p - a).dot(&ab) / l2).clamp(0.0, 1.0) } else { 0.0 };
     (p - (a + ab * s)).norm()
+}
+
+/// Candidate centres tried per cluster and iteration of [`deep_cluster`].
+const DEEP_CANDIDATES: usize = 96;
+/// Iterations of [`deep_cluster`].
+const DEEP_ITERATIONS: usize = 8;
+
+/// `k` spheres enclosing the surface points, centred at interior samples.
+///
+/// A sphere centred `D` deep inside a convex region with radius `R` reaches
+/// about `R − D` outside it, so a surface point `p` costs `|p − c| − D(c)` for
+/// centre `c`. Seeding: the deepest sample, then, for the costliest point so
+/// far, the sample minimising its cost (a farthest-point rule under this
+/// cost). Iterations: assign every point to its cheapest centre, then move
+/// each centre to the sample (among up to 96 of those nearest the cluster
+/// under the same cost) minimising the cluster's largest cost. Empty when
+/// there are no interior samples (open meshes).
+fn deep_cluster(surface: &[P], interior: &[P], depth: &[f64], k: usize) -> Vec<Sphere> {
+    if interior.is_empty() || surface.is_empty() {
+        return Vec::new();
+    }
+    let cost = |p: &P, c: usize| (p - interior[c]).norm() - depth[c];
+    let deepest = (0..interior.len())
+        .max_by(|&a, &b| depth[a].total_cmp(&depth[b]).then(b.cmp(&a)))
+        .unwrap_or(0);
+    let mut centres = vec![deepest];
+    let mut worst: Vec<f64> = surface.iter().map(|p| cost(p, deepest)).collect();
+    while centres.len() < k.min(interior.len()) {
+        let far = (0..surface.len())
+            .max_by(|&a, &b| worst[a].total_cmp(&worst[b]).then(b.cmp(&a)))
+            .unwrap_or(0);
+        let pick = (0..interior.len())
+            .filter(|c| !centres.contains(c))
+            .min_by(|&a, &b| cost(&surface[far], a).total_cmp(&cost(&surface[far], b)).then(a.cmp(&b)));
+        let Some(pick) = pick else { break };
+        centres.push(pick);
+        for (w, p) in worst.iter_mut().zip(surface) {
+            *w = w.min(cost(p, pick));
+        }
+    }
+    let cheapest = |p: &P, centres: &[usize]| {
+        (0..centres.len())
+            .min_by(|&a, &b| cost(p, centres[a]).total_cmp(&cost(p, centres[b])).then(a.cmp(&b)))
+            .unwrap_or(0)
+    };
+    let mut assign: Vec<usize> = surface.iter().map(|p| cheapest(p, &centres)).collect();
+    for _ in 0..DEEP_ITERATIONS {
+        let mut moved = false;
+        let owner: Vec<usize> = interior.iter().map(|p| cheapest(p, &centres)).collect();
+        for j in 0..centres.len() {
+            let members: Vec<&P> = assign.iter().zip(surface).filter(|(a, _)| **a == j).map(|(_, p)| p).collect();
+            if members.is_empty() {
+                continue;
+            }
+            let own: Vec<usize> = (0..interior.len()).filter(|&c| owner[c] == j).collect();
+            let stride = own.len().div_ceil(DEEP_CANDIDATES).max(1);
+            let score = |c: usize| members.iter().map(|p| cost(p, c)).fold(f64::NEG_INFINITY, f64::max);
+            let mut best = (score(centres[j]), centres[j]);
+            for &c in own.iter().step_by(stride) {
+                let s = score(c);
+                if s < best.0 {
+                    best = (s, c);
+                }
+            }
+            if best.1 != centres[j] {
+                centres[j] = best.1;
+                moved = true;
+            }
+        }
+        let next: Vec<usize> = surface.iter().map(|p| cheapest(p, &centres)).collect();
+        if !moved && next == assign {
+            break;
+        }
+        assign = next;
+    }
+    let mut out = Vec::with_capacity(centres.len());
+    for (j, &c) in centres.iter().enumerate() {
+        let r = assign
+            .iter()
+            .zip(surface)
+            .filter(|(a, _)| **a == j)
+            .map(|(_, p)| (p - interior[c]).norm())
+            .fold(f64::NEG_INFINITY, f64::max);
+        if r.is_finite() {
+            let o = interior[c];
+            out.push(sphere([o.x, o.y, o.z], r));
+        }
+    }
+    out
 }
 
 /// `k` spheres enclosing `points`: farthest-point seeding, Lloyd iterations,
@@ -1083,3 +1191,4 @@ fn cluster(points: &[P], k: usize) -> Vec<Sphere> {
     }
     out
 }
+
