@@ -33,9 +33,9 @@ const SHIPPED: [&str; 8] = [
 const EPS: f64 = 1e-9;
 
 fn covered(spheres: &[Sphere], p: &Point3<f64>, eps: f64) -> bool {
-    spheres.iter().any(|s| {
-        (p - Point3::from(s.center)).norm() <= s.radius + eps
-    })
+    spheres
+        .iter()
+        .any(|s| (p - Point3::from(s.center)).norm() <= s.radius + eps)
 }
 
 /// A uniform random point on a primitive's surface (shape frame), written
@@ -43,15 +43,15 @@ fn covered(spheres: &[Sphere], p: &Point3<f64>, eps: f64) -> bool {
 fn surface_point(shape: &Shape, rng: &mut Xoshiro256PlusPlus) -> Vector3<f64> {
     let dir = |rng: &mut Xoshiro256PlusPlus| -> Vector3<f64> {
         loop {
-        let v = Vector3::new(
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-            rng.random_range(-1.0..1.0),
-        );
-        let n = v.norm();
-        if n > 1e-3 && n <= 1.0 {
-            return v / n;
-        }
+            let v = Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            );
+            let n = v.norm();
+            if n > 1e-3 && n <= 1.0 {
+                return v / n;
+            }
         }
     };
     match *shape {
@@ -71,24 +71,48 @@ fn surface_point(shape: &Shape, rng: &mut Xoshiro256PlusPlus) -> Vector3<f64> {
                 rng.random_range(-h.y..=h.y),
                 rng.random_range(-h.z..=h.z),
             );
-            p[k] = if rng.random_range(0.0..1.0) < 0.5 { -h[k] } else { h[k] };
+            p[k] = if rng.random_range(0.0..1.0) < 0.5 {
+                -h[k]
+            } else {
+                h[k]
+            };
             p
         }
         Shape::Cylinder { radius, length } => {
             let a = rng.random_range(0.0..std::f64::consts::TAU);
             if rng.random_range(0.0..radius + length) < length {
-                Vector3::new(radius * a.cos(), radius * a.sin(), rng.random_range(-length / 2.0..=length / 2.0))
+                Vector3::new(
+                    radius * a.cos(),
+                    radius * a.sin(),
+                    rng.random_range(-length / 2.0..=length / 2.0),
+                )
             } else {
                 // Include the rim: radii up to exactly `radius`.
-                let r = radius * rng.random_range(0.0..=1.0f64).sqrt().max(if rng.random_range(0..8) == 0 { 1.0 } else { 0.0 });
-                let z = if rng.random_range(0..2) == 0 { -length / 2.0 } else { length / 2.0 };
+                let r = radius
+                    * rng
+                        .random_range(0.0..=1.0f64)
+                        .sqrt()
+                        .max(if rng.random_range(0..8) == 0 {
+                            1.0
+                        } else {
+                            0.0
+                        });
+                let z = if rng.random_range(0..2) == 0 {
+                    -length / 2.0
+                } else {
+                    length / 2.0
+                };
                 Vector3::new(r * a.cos(), r * a.sin(), z)
             }
         }
         Shape::Capsule { radius, length } => {
             if rng.random_range(0.0..length + 2.0 * radius) < length {
                 let a = rng.random_range(0.0..std::f64::consts::TAU);
-                Vector3::new(radius * a.cos(), radius * a.sin(), rng.random_range(-length / 2.0..=length / 2.0))
+                Vector3::new(
+                    radius * a.cos(),
+                    radius * a.sin(),
+                    rng.random_range(-length / 2.0..=length / 2.0),
+                )
             } else {
                 let d: Vector3<f64> = dir(rng) * radius;
                 d + Vector3::z() * (length / 2.0).copysign(d.z)
@@ -168,7 +192,12 @@ fn assert_meshes_covered(robot: &Robot, map: &SphereMap, per_triangle: usize, ep
                 .map(|v| g.origin * Point3::new(v[0] as f64, v[1] as f64, v[2] as f64))
                 .collect();
             let mut check = |p: Point3<f64>| {
-                assert!(covered(spheres, &p, eps), "{}: {}: mesh point {p} of {uri} uncovered", robot.name(), link.name);
+                assert!(
+                    covered(spheres, &p, eps),
+                    "{}: {}: mesh point {p} of {uri} uncovered",
+                    robot.name(),
+                    link.name
+                );
                 checked += 1;
             };
             for p in &v {
@@ -178,7 +207,10 @@ fn assert_meshes_covered(robot: &Robot, map: &SphereMap, per_triangle: usize, ep
                 let [a, b, c] = t.map(|i| v[i as usize]);
                 check(Point3::from((a.coords + b.coords + c.coords) / 3.0));
                 for _ in 0..per_triangle {
-                    let (s, w): (f64, f64) = (rng.random_range(0.0..=1.0f64).sqrt(), rng.random_range(0.0..=1.0));
+                    let (s, w): (f64, f64) = (
+                        rng.random_range(0.0..=1.0f64).sqrt(),
+                        rng.random_range(0.0..=1.0),
+                    );
                     check(a + (b - a) * (s * (1.0 - w)) + (c - a) * (s * w));
                 }
             }
@@ -207,9 +239,7 @@ fn settings(max_per_link: usize, tolerance: f64) -> SpherizeSettings {
 fn one_link_urdf(tag: &str, collision: &str) -> (PathBuf, Robot) {
     let dir = std::env::temp_dir().join(format!("armplan-spherize-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let text = format!(
-        r#"<robot name="{tag}"><link name="body">{collision}</link></robot>"#
-    );
+    let text = format!(r#"<robot name="{tag}"><link name="body">{collision}</link></robot>"#);
     let path = dir.join("robot.urdf");
     std::fs::write(&path, &text).unwrap();
     let robot = Robot::from_urdf_file(&path).unwrap();
@@ -256,7 +286,12 @@ fn shipped_robots_primitives_are_covered() {
     for name in SHIPPED {
         let robot = shipped(name);
         let (map, reports) = spherize(&robot, &SpherizeSettings::default()).unwrap();
-        assert!(reports.iter().all(|r| r.covered && r.spheres >= 1 && r.spheres <= 8), "{name}: {reports:?}");
+        assert!(
+            reports
+                .iter()
+                .all(|r| r.covered && r.spheres >= 1 && r.spheres <= 8),
+            "{name}: {reports:?}"
+        );
         checked += assert_primitives_covered(&robot, &map, 800, EPS);
     }
     assert!(checked > 100_000, "{checked}");
@@ -267,7 +302,10 @@ fn vendor_panda_meshes_are_covered() {
     let robot = vendor("panda/panda");
     let (map, reports) = spherize(&robot, &SpherizeSettings::default()).unwrap();
     assert!(reports.len() >= 9, "{reports:?}");
-    assert!(reports.iter().all(|r| r.covered && r.spheres <= 8), "{reports:?}");
+    assert!(
+        reports.iter().all(|r| r.covered && r.spheres <= 8),
+        "{reports:?}"
+    );
     let checked = assert_meshes_covered(&robot, &map, 20, EPS);
     assert!(checked > 20_000, "{checked}");
 }
@@ -277,7 +315,10 @@ fn vendor_ur5_meshes_are_covered() {
     let robot = vendor("ur5/ur5");
     let (map, reports) = spherize(&robot, &SpherizeSettings::default()).unwrap();
     assert!(reports.len() >= 7, "{reports:?}");
-    assert!(reports.iter().all(|r| r.covered && r.spheres <= 8), "{reports:?}");
+    assert!(
+        reports.iter().all(|r| r.covered && r.spheres <= 8),
+        "{reports:?}"
+    );
     let checked = assert_meshes_covered(&robot, &map, 20, EPS);
     assert!(checked > 20_000, "{checked}");
 }
@@ -316,7 +357,10 @@ fn a_box_with_one_sphere_gets_its_circumsphere() {
 
 #[test]
 fn a_long_cylinder_is_covered_within_tolerance() {
-    let shape = Shape::Cylinder { radius: 0.02, length: 0.5 };
+    let shape = Shape::Cylinder {
+        radius: 0.02,
+        length: 0.5,
+    };
     let (_, robot) = one_link_urdf(
         "cylinder",
         r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><cylinder radius="0.02" length="0.5"/></geometry></collision>"#,
@@ -329,7 +373,9 @@ fn a_long_cylinder_is_covered_within_tolerance() {
     let measured = measured_protrusion(&map["body"], &shape);
     assert!(measured <= 0.0105, "measured {measured}");
     // A row along the axis.
-    assert!(map["body"].iter().all(|s| s.center[0].abs() < 1e-6 && s.center[1].abs() < 1e-6));
+    assert!(map["body"]
+        .iter()
+        .all(|s| s.center[0].abs() < 1e-6 && s.center[1].abs() < 1e-6));
     assert_primitives_covered(&robot, &map, 20_000, EPS);
 }
 
@@ -337,7 +383,10 @@ fn a_long_cylinder_is_covered_within_tolerance() {
 fn a_capsule_gets_the_shortest_row_within_tolerance() {
     // Row of n spheres, spacing d = L/(n−1), radius √(r² + d²/4); protrusion R − r ≤ 5 mm
     // needs d ≤ 2√(0.055² − 0.05²) = 45.8 mm, so n − 1 ≥ 0.3/0.0458 = 6.55: n = 8.
-    let shape = Shape::Capsule { radius: 0.05, length: 0.3 };
+    let shape = Shape::Capsule {
+        radius: 0.05,
+        length: 0.3,
+    };
     let (_, robot) = one_link_urdf(
         "capsule",
         r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><capsule radius="0.05" length="0.3"/></geometry></collision>"#,
@@ -362,8 +411,16 @@ fn a_flat_cylinder_uses_sectors_and_beats_one_sphere() {
     // One sphere: R = √(0.1² + 0.01²), reaching R − 0.01 past the faces.
     let expect = (0.1f64.hypot(0.01)) - 0.01;
     assert!((one[0].worst_protrusion - expect).abs() < 1e-3, "{one:?}");
-    assert!(eight[0].worst_protrusion < 0.6 * one[0].worst_protrusion, "{eight:?}");
-    assert!(map["body"].iter().any(|s| s.center[0].hypot(s.center[1]) > 0.01), "{map:?}");
+    assert!(
+        eight[0].worst_protrusion < 0.6 * one[0].worst_protrusion,
+        "{eight:?}"
+    );
+    assert!(
+        map["body"]
+            .iter()
+            .any(|s| s.center[0].hypot(s.center[1]) > 0.01),
+        "{map:?}"
+    );
     assert_primitives_covered(&robot, &map, 20_000, EPS);
 }
 
@@ -377,7 +434,11 @@ fn more_budget_never_increases_protrusion() {
             r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="{SHARED}/robots/panda/meshes/collision/link3.stl"/></geometry></collision>"#
         ),
     );
-    for robot in [shipped("panda/panda"), shipped("gen/planar_3dof"), mesh_robot] {
+    for robot in [
+        shipped("panda/panda"),
+        shipped("gen/planar_3dof"),
+        mesh_robot,
+    ] {
         let mut last: Option<Vec<LinkReport>> = None;
         for k in 1..=10 {
             let (_, reports) = spherize(&robot, &settings(k, 0.0)).unwrap();
@@ -399,9 +460,16 @@ fn more_budget_never_increases_protrusion() {
             }
             last = Some(reports);
         }
-        let (one, ten) = (spherize(&robot, &settings(1, 0.0)).unwrap().1, last.unwrap());
+        let (one, ten) = (
+            spherize(&robot, &settings(1, 0.0)).unwrap().1,
+            last.unwrap(),
+        );
         let worst = |r: &[LinkReport]| r.iter().map(|x| x.worst_protrusion).fold(0.0, f64::max);
-        assert!(worst(&ten) < worst(&one), "{}: more spheres should help somewhere", robot.name());
+        assert!(
+            worst(&ten) < worst(&one),
+            "{}: more spheres should help somewhere",
+            robot.name()
+        );
     }
 }
 
@@ -428,7 +496,8 @@ fn shipped_sphere_files_match_the_generator_and_cover() {
             let disk = &on_disk[link];
             assert_eq!(disk.len(), spheres.len(), "{file}: {link}: regenerate");
             for (a, b) in disk.iter().zip(spheres) {
-                let d = (Vector3::from(a.center) - Vector3::from(b.center)).norm() + (a.radius - b.radius).abs();
+                let d = (Vector3::from(a.center) - Vector3::from(b.center)).norm()
+                    + (a.radius - b.radius).abs();
                 assert!(d < 1e-9, "{file}: {link}: {a:?} != {b:?}; regenerate");
             }
         }
@@ -441,7 +510,10 @@ fn shipped_sphere_files_match_the_generator_and_cover() {
 
 #[test]
 fn shipped_panda_has_a_sensible_count() {
-    let map = read_sphere_file(Path::new(&format!("{ROOT}/robots/panda/panda.spheres.toml"))).unwrap();
+    let map = read_sphere_file(Path::new(&format!(
+        "{ROOT}/robots/panda/panda.spheres.toml"
+    )))
+    .unwrap();
     let total: usize = map.values().map(Vec::len).sum();
     assert!((40..=80).contains(&total), "{total}");
 }
@@ -457,7 +529,10 @@ fn same_seed_same_spheres() {
                <collision><origin xyz="0 0 0.2" rpy="0 0 0"/><geometry><cylinder radius="0.03" length="0.1"/></geometry></collision>"#
         ),
     );
-    let s = SpherizeSettings { seed: 42, ..SpherizeSettings::default() };
+    let s = SpherizeSettings {
+        seed: 42,
+        ..SpherizeSettings::default()
+    };
     let a = spherize(&robot, &s).unwrap();
     let b = spherize(&robot, &s).unwrap();
     assert_eq!(a, b);
@@ -489,7 +564,11 @@ fn malformed_mesh_is_format_error() {
         "malformed",
         r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="bad.stl"/></geometry></collision>"#,
     );
-    std::fs::write(dir.join("bad.stl"), "solid nonsense\n this is not an stl file\n").unwrap();
+    std::fs::write(
+        dir.join("bad.stl"),
+        "solid nonsense\n this is not an stl file\n",
+    )
+    .unwrap();
     match spherize(&robot, &SpherizeSettings::default()) {
         Err(e @ Error::Format { .. }) => assert!(e.to_string().contains("bad.stl"), "{e}"),
         other => panic!("expected Format, got {other:?}"),
@@ -504,8 +583,14 @@ fn bad_settings_are_invalid_arguments() {
         settings(65, 0.01),
         settings(8, -0.001),
         settings(8, f64::NAN),
-        SpherizeSettings { samples_per_m2: 0.0, ..SpherizeSettings::default() },
-        SpherizeSettings { samples_per_m2: f64::INFINITY, ..SpherizeSettings::default() },
+        SpherizeSettings {
+            samples_per_m2: 0.0,
+            ..SpherizeSettings::default()
+        },
+        SpherizeSettings {
+            samples_per_m2: f64::INFINITY,
+            ..SpherizeSettings::default()
+        },
     ] {
         match spherize(&robot, &s) {
             Err(Error::InvalidArgument { .. }) => {}
@@ -531,7 +616,8 @@ fn armplan(args: &[&str]) -> (bool, String, String) {
 
 #[test]
 fn cli_writes_a_loadable_file_and_reports_each_link() {
-    let out = std::env::temp_dir().join(format!("armplan-spherize-cli-{}.toml", std::process::id()));
+    let out =
+        std::env::temp_dir().join(format!("armplan-spherize-cli-{}.toml", std::process::id()));
     let o = out.to_str().unwrap();
     let (ok, stdout, stderr) = armplan(&[
         "spherize",
@@ -556,17 +642,30 @@ fn cli_writes_a_loadable_file_and_reports_each_link() {
     let mut total = 0;
     for (line, link) in lines.iter().zip(&with_geometry) {
         // `link1: 6 spheres, worst protrusion 0.0123 m`
-        let rest = line.strip_prefix(&format!("{link}: ")).unwrap_or_else(|| panic!("{line}"));
-        let (n, rest) = rest.split_once(" spheres, worst protrusion ").unwrap_or_else(|| panic!("{line}"));
+        let rest = line
+            .strip_prefix(&format!("{link}: "))
+            .unwrap_or_else(|| panic!("{line}"));
+        let (n, rest) = rest
+            .split_once(" spheres, worst protrusion ")
+            .unwrap_or_else(|| panic!("{line}"));
         let n: usize = n.parse().unwrap();
         assert!((1..=6).contains(&n), "{line}");
         let m: f64 = rest.strip_suffix(" m").unwrap().parse().unwrap();
         assert!(m >= 0.0, "{line}");
         total += n;
     }
-    assert!(lines.last().unwrap().starts_with(&format!("total: {total} spheres")), "{stdout}");
+    assert!(
+        lines
+            .last()
+            .unwrap()
+            .starts_with(&format!("total: {total} spheres")),
+        "{stdout}"
+    );
     let text = std::fs::read_to_string(&out).unwrap();
-    assert!(text.starts_with("# Generated by: armplan spherize robots/gen/planar_3dof.urdf"), "{text}");
+    assert!(
+        text.starts_with("# Generated by: armplan spherize robots/gen/planar_3dof.urdf"),
+        "{text}"
+    );
     assert!(text.contains("--max-per-link 6 --tolerance 0.02"), "{text}");
     let model = SphereModel::from_file(&robot, &out).unwrap();
     assert_eq!(model.len(), total);
@@ -591,17 +690,43 @@ fn cli_bad_input_fails_and_writes_nothing() {
     let u = urdf.to_str().unwrap();
     let cases: [(&[&str], &str); 5] = [
         (&["spherize", "no/such.urdf", "-o", f], "no/such.urdf"),
-        (&["spherize", "robots/gen/arm_2dof.urdf", "-o", f, "--max-per-link", "0"], "max_per_link"),
-        (&["spherize", "robots/gen/arm_2dof.urdf", "-o", f, "--tolerance", "-0.01"], "tolerance"),
+        (
+            &[
+                "spherize",
+                "robots/gen/arm_2dof.urdf",
+                "-o",
+                f,
+                "--max-per-link",
+                "0",
+            ],
+            "max_per_link",
+        ),
+        (
+            &[
+                "spherize",
+                "robots/gen/arm_2dof.urdf",
+                "-o",
+                f,
+                "--tolerance",
+                "-0.01",
+            ],
+            "tolerance",
+        ),
         (&["spherize", u, "-o", f], "gone.stl"),
         (&["spherize", u, "-o", k], "gone.stl"),
     ];
     for (args, needle) in cases {
         let (ok, stdout, stderr) = armplan(args);
         assert!(!ok, "{args:?} succeeded: {stdout}");
-        assert!(stderr.starts_with("error: ") && stderr.contains(needle), "{args:?}: {stderr}");
+        assert!(
+            stderr.starts_with("error: ") && stderr.contains(needle),
+            "{args:?}: {stderr}"
+        );
         assert!(!fresh.exists(), "{args:?} wrote {f}");
     }
-    assert_eq!(std::fs::read_to_string(&kept).unwrap(), "previous content\n");
+    assert_eq!(
+        std::fs::read_to_string(&kept).unwrap(),
+        "previous content\n"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -59,8 +59,8 @@
 //! the exact distance to the nearest triangle (0 where the winding number
 //! says the point is inside).
 
-use nalgebra::{Isometry3, Point3, Vector3};
-use rand::{RngExt, SeedableRng};
+use nalgebra::{Isometry3, Point3};
+use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use crate::error::{Error, Result};
@@ -68,22 +68,22 @@ use crate::mesh::load_mesh;
 use crate::robot::model::{Geometry, Robot, Shape};
 use crate::robot::spheres::{Sphere, SphereMap};
 
+mod cluster;
+mod geometry;
+mod mesh;
+mod primitive;
+
+use cluster::{cluster, deep_cluster};
+use geometry::{contains, cover_points, cover_triangles, protrusion, pt, quantize};
+use mesh::LinkMesh;
+use primitive::{primitive_area, primitive_distance, primitive_layouts, sample_primitive_surface};
+
 type P = Point3<f64>;
 
 /// The largest [`SpherizeSettings::max_per_link`] accepted.
 pub const MAX_SPHERES_PER_LINK: usize = 64;
 /// Surface samples per element are clamped to this range.
 const SURFACE_SAMPLES: (usize, usize) = (256, 20_000);
-/// Lloyd iterations of the mesh clustering.
-const LLOYD_ITERATIONS: usize = 20;
-/// Bădoiu–Clarkson iterations of the enclosing-ball step.
-const BALL_ITERATIONS: usize = 100;
-/// Fibonacci directions per sphere for the protrusion estimate.
-const PROBE_FIBONACCI: usize = 128;
-/// Largest subdivision of one mesh triangle per edge in the cover step.
-const MAX_SUBDIVISION: usize = 64;
-/// Grid of sphere centres and radii (m): 1 µm, the precision of sphere files.
-const QUANTUM: f64 = 1e-6;
 
 /// Settings of [`spherize`].
 #[derive(Debug, Clone, PartialEq)]
@@ -179,7 +179,10 @@ pub struct LinkReport {
 /// assert!(report.iter().all(|r| r.covered && r.spheres <= 8));
 /// # Ok::<(), armplan::Error>(())
 /// ```
-pub fn spherize(robot: &Robot, settings: &SpherizeSettings) -> Result<(SphereMap, Vec<LinkReport>)> {
+pub fn spherize(
+    robot: &Robot,
+    settings: &SpherizeSettings,
+) -> Result<(SphereMap, Vec<LinkReport>)> {
     settings.validate()?;
     let mut map = SphereMap::new();
     let mut reports = Vec::new();
@@ -201,7 +204,13 @@ pub fn spherize(robot: &Robot, settings: &SpherizeSettings) -> Result<(SphereMap
         let worst_protrusion = owners
             .iter()
             .zip(&spheres)
-            .map(|(own, s)| protrusion(s, |q| own.iter().map(|&i| parts[i].distance(q)).fold(f64::INFINITY, f64::min)))
+            .map(|(own, s)| {
+                protrusion(s, |q| {
+                    own.iter()
+                        .map(|&i| parts[i].distance(q))
+                        .fold(f64::INFINITY, f64::min)
+                })
+            })
             .fold(0.0, f64::max);
         reports.push(LinkReport {
             link: link.name.clone(),
@@ -216,7 +225,8 @@ pub fn spherize(robot: &Robot, settings: &SpherizeSettings) -> Result<(SphereMap
 
 /// A seed per (link, element), independent of the order of work.
 fn mix(seed: u64, a: u64, b: u64) -> u64 {
-    let mut z = seed ^ a.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ b.wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
+    let mut z =
+        seed ^ a.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ b.wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
     // splitmix64 finaliser
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
@@ -328,7 +338,10 @@ struct Fit {
 
 enum Kind {
     /// A primitive and its pose in the link frame.
-    Primitive { shape: Shape, origin: Isometry3<f64> },
+    Primitive {
+        shape: Shape,
+        origin: Isometry3<f64>,
+    },
     /// A mesh in the link frame.
     Mesh {
         mesh: LinkMesh,
@@ -351,21 +364,35 @@ struct Part {
 }
 
 impl Part {
-    fn new(robot: &Robot, link: &str, g: &Geometry, settings: &SpherizeSettings, seed: u64) -> Result<Part> {
+    fn new(
+        robot: &Robot,
+        link: &str,
+        g: &Geometry,
+        settings: &SpherizeSettings,
+        seed: u64,
+    ) -> Result<Part> {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
         let count = |area: f64| {
-            ((area * settings.samples_per_m2).ceil() as usize).clamp(SURFACE_SAMPLES.0, SURFACE_SAMPLES.1)
+            ((area * settings.samples_per_m2).ceil() as usize)
+                .clamp(SURFACE_SAMPLES.0, SURFACE_SAMPLES.1)
         };
         match &g.shape {
             Shape::Mesh { uri, scale } => {
                 let path = robot.resolve_mesh(link, uri)?;
                 let raw = load_mesh(&path, *scale)?;
-                let to_link = |v: &[f32; 3]| g.origin * Point3::new(v[0] as f64, v[1] as f64, v[2] as f64);
+                let to_link =
+                    |v: &[f32; 3]| g.origin * Point3::new(v[0] as f64, v[1] as f64, v[2] as f64);
                 let vertices: Vec<P> = raw.vertices.iter().map(to_link).collect();
                 let tris: Vec<[P; 3]> = raw
                     .triangles
                     .iter()
-                    .map(|t| [vertices[t[0] as usize], vertices[t[1] as usize], vertices[t[2] as usize]])
+                    .map(|t| {
+                        [
+                            vertices[t[0] as usize],
+                            vertices[t[1] as usize],
+                            vertices[t[2] as usize],
+                        ]
+                    })
                     .collect();
                 let mesh = LinkMesh::new(tris);
                 let n = count(mesh.area);
@@ -505,7 +532,9 @@ fn check_primitive(robot: &Robot, link: &str, shape: &Shape) -> Result<()> {
     let dims: Vec<f64> = match *shape {
         Shape::Box { size } => size.to_vec(),
         Shape::Sphere { radius } => vec![radius],
-        Shape::Cylinder { radius, length } | Shape::Capsule { radius, length } => vec![radius, length],
+        Shape::Cylinder { radius, length } | Shape::Capsule { radius, length } => {
+            vec![radius, length]
+        }
         Shape::Mesh { .. } => Vec::new(),
     };
     match dims.iter().find(|d| !(d.is_finite() && **d >= 0.0)) {
@@ -517,678 +546,3 @@ fn check_primitive(robot: &Robot, link: &str, shape: &Shape) -> Result<()> {
         None => Ok(()),
     }
 }
-
-// ------------------------------------------------------------------ geometry helpers
-
-fn pt(c: [f64; 3]) -> P {
-    Point3::new(c[0], c[1], c[2])
-}
-
-fn sphere(c: [f64; 3], radius: f64) -> Sphere {
-    Sphere { center: c, radius }
-}
-
-fn contains(s: &Sphere, p: &P, tol: f64) -> bool {
-    (p - pt(s.center)).norm() <= s.radius + tol
-}
-
-/// Grows spheres so that every point lies in one (the one needing least growth).
-fn cover_points<'a>(spheres: &mut [Sphere], points: impl Iterator<Item = &'a P>) {
-    if spheres.is_empty() {
-        return;
-    }
-    for p in points {
-        let mut best = (f64::INFINITY, 0);
-        for (i, s) in spheres.iter().enumerate() {
-            let need = (p - pt(s.center)).norm() - s.radius;
-            if need <= 0.0 {
-                best = (need, i);
-                break;
-            }
-            if need < best.0 {
-                best = (need, i);
-            }
-        }
-        if best.0 > 0.0 {
-            spheres[best.1].radius += best.0;
-        }
-    }
-}
-
-/// Makes each sub-triangle (edges ≤ `cell`) of every triangle lie inside one
-/// sphere, so the whole surface is covered.
-fn cover_triangles(spheres: &mut [Sphere], tris: &[[P; 3]], cell: f64) {
-    if spheres.is_empty() {
-        return;
-    }
-    for t in tris {
-        let longest = (t[1] - t[0]).norm().max((t[2] - t[1]).norm()).max((t[0] - t[2]).norm());
-        let m = ((longest / cell).ceil() as usize).clamp(1, MAX_SUBDIVISION);
-        let at = |i: usize, j: usize| t[0] + (t[1] - t[0]) * (i as f64 / m as f64) + (t[2] - t[0]) * (j as f64 / m as f64);
-        for i in 0..m {
-            for j in 0..m - i {
-                cover_corners(spheres, [at(i, j), at(i + 1, j), at(i, j + 1)]);
-                if i + j + 1 < m {
-                    cover_corners(spheres, [at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)]);
-                }
-            }
-        }
-    }
-}
-
-fn cover_corners(spheres: &mut [Sphere], c: [P; 3]) {
-    let mut best = (f64::INFINITY, 0);
-    for (i, s) in spheres.iter().enumerate() {
-        let o = pt(s.center);
-        let need = c.iter().map(|p| (p - o).norm()).fold(0.0, f64::max) - s.radius;
-        if need <= 0.0 {
-            return;
-        }
-        if need < best.0 {
-            best = (need, i);
-        }
-    }
-    spheres[best.1].radius += best.0;
-}
-
-/// Rounds centres to [`QUANTUM`] and radii up, keeping every sphere's old ball inside.
-fn quantize(spheres: &mut [Sphere]) {
-    for s in spheres {
-        let old = pt(s.center);
-        for v in &mut s.center {
-            *v = (*v / QUANTUM).round() * QUANTUM;
-        }
-        let grown = s.radius + (pt(s.center) - old).norm();
-        s.radius = ((grown / QUANTUM).ceil() + 1.0) * QUANTUM;
-    }
-}
-
-/// The probe directions of the protrusion estimate.
-fn probe_directions() -> &'static [Vector3<f64>] {
-    static DIRS: std::sync::OnceLock<Vec<Vector3<f64>>> = std::sync::OnceLock::new();
-    DIRS.get_or_init(|| {
-        let mut d = Vec::with_capacity(PROBE_FIBONACCI + 14);
-        let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
-        for i in 0..PROBE_FIBONACCI {
-            let z = 1.0 - (2.0 * i as f64 + 1.0) / PROBE_FIBONACCI as f64;
-            let r = (1.0 - z * z).sqrt();
-            let phi = golden * i as f64;
-            d.push(Vector3::new(r * phi.cos(), r * phi.sin(), z));
-        }
-        for k in 0..3 {
-            for sign in [1.0, -1.0] {
-                let mut v = Vector3::zeros();
-                v[k] = sign;
-                d.push(v);
-            }
-        }
-        for sx in [1.0, -1.0] {
-            for sy in [1.0, -1.0] {
-                for sz in [1.0, -1.0] {
-                    d.push(Vector3::new(sx, sy, sz).normalize());
-                }
-            }
-        }
-        d
-    })
-}
-
-/// Largest `distance` over probe points on the sphere's surface.
-fn protrusion(s: &Sphere, distance: impl Fn(&P) -> f64) -> f64 {
-    let c = pt(s.center);
-    probe_directions()
-        .iter()
-        .map(|d| distance(&(c + d * s.radius)))
-        .fold(0.0, f64::max)
-}
-
-// ------------------------------------------------------------------ primitives
-
-/// Outside distance (m) from `p` (shape frame) to a primitive; 0 inside.
-fn primitive_distance(shape: &Shape, p: [f64; 3]) -> f64 {
-    match *shape {
-        Shape::Box { size } => (0..3)
-            .map(|k| (p[k].abs() - size[k] / 2.0).max(0.0).powi(2))
-            .sum::<f64>()
-            .sqrt(),
-        Shape::Sphere { radius } => (pt(p).coords.norm() - radius).max(0.0),
-        Shape::Cylinder { radius, length } => {
-            let dr = (p[0].hypot(p[1]) - radius).max(0.0);
-            let dz = (p[2].abs() - length / 2.0).max(0.0);
-            dr.hypot(dz)
-        }
-        Shape::Capsule { radius, length } => {
-            let z = p[2].clamp(-length / 2.0, length / 2.0);
-            (Vector3::new(p[0], p[1], p[2] - z).norm() - radius).max(0.0)
-        }
-        Shape::Mesh { .. } => 0.0,
-    }
-}
-
-fn primitive_area(shape: &Shape) -> f64 {
-    use std::f64::consts::PI;
-    match *shape {
-        Shape::Box { size: [a, b, c] } => 2.0 * (a * b + b * c + a * c),
-        Shape::Sphere { radius } => 4.0 * PI * radius * radius,
-        Shape::Cylinder { radius, length } => 2.0 * PI * radius * (radius + length),
-        Shape::Capsule { radius, length } => 2.0 * PI * radius * (2.0 * radius + length),
-        Shape::Mesh { .. } => 0.0,
-    }
-}
-
-/// A uniformly random point on a primitive's surface (shape frame).
-fn sample_primitive_surface(shape: &Shape, rng: &mut Xoshiro256PlusPlus) -> [f64; 3] {
-    use std::f64::consts::PI;
-    let unit = |rng: &mut Xoshiro256PlusPlus| {
-        let z: f64 = rng.random_range(-1.0..=1.0);
-        let phi: f64 = rng.random_range(0.0..2.0 * PI);
-        let r = (1.0 - z * z).sqrt();
-        [r * phi.cos(), r * phi.sin(), z]
-    };
-    let u = |rng: &mut Xoshiro256PlusPlus| rng.random_range(-0.5..=0.5f64);
-    match *shape {
-        Shape::Box { size } => {
-            let areas = [size[1] * size[2], size[0] * size[2], size[0] * size[1]];
-            let total: f64 = areas.iter().sum();
-            let mut pick = rng.random_range(0.0..=total.max(f64::MIN_POSITIVE));
-            let mut axis = 2;
-            for (k, a) in areas.iter().enumerate() {
-                if pick <= *a {
-                    axis = k;
-                    break;
-                }
-                pick -= a;
-            }
-            let mut p = [u(rng) * size[0], u(rng) * size[1], u(rng) * size[2]];
-            p[axis] = if rng.random_range(0..2) == 0 { -0.5 } else { 0.5 } * size[axis];
-            p
-        }
-        Shape::Sphere { radius } => unit(rng).map(|v| v * radius),
-        Shape::Cylinder { radius, length } => {
-            let side = 2.0 * PI * radius * length;
-            let caps = 2.0 * PI * radius * radius;
-            let phi: f64 = rng.random_range(0.0..2.0 * PI);
-            if rng.random_range(0.0..=(side + caps).max(f64::MIN_POSITIVE)) <= side {
-                [radius * phi.cos(), radius * phi.sin(), u(rng) * length]
-            } else {
-                let r = radius * rng.random_range(0.0..=1.0f64).sqrt();
-                let z = if rng.random_range(0..2) == 0 { -0.5 } else { 0.5 } * length;
-                [r * phi.cos(), r * phi.sin(), z]
-            }
-        }
-        Shape::Capsule { radius, length } => {
-            let side = 2.0 * PI * radius * length;
-            let ball = 4.0 * PI * radius * radius;
-            if rng.random_range(0.0..=(side + ball).max(f64::MIN_POSITIVE)) <= side {
-                let phi: f64 = rng.random_range(0.0..2.0 * PI);
-                [radius * phi.cos(), radius * phi.sin(), u(rng) * length]
-            } else {
-                let d = unit(rng);
-                let z = if d[2] >= 0.0 { length / 2.0 } else { -length / 2.0 };
-                [radius * d[0], radius * d[1], radius * d[2] + z]
-            }
-        }
-        Shape::Mesh { .. } => [0.0; 3],
-    }
-}
-
-/// Every covering layout of a primitive with exactly `n` spheres (shape frame).
-fn primitive_layouts(shape: &Shape, n: usize) -> Vec<Vec<Sphere>> {
-    match *shape {
-        Shape::Sphere { radius } if n == 1 => vec![vec![sphere([0.0; 3], radius)]],
-        Shape::Sphere { .. } => Vec::new(),
-        Shape::Capsule { radius, length } => {
-            if n == 1 {
-                return vec![vec![sphere([0.0; 3], radius + length / 2.0)]];
-            }
-            let d = length / (n - 1) as f64;
-            let r = radius.hypot(d / 2.0);
-            vec![(0..n)
-                .map(|i| sphere([0.0, 0.0, -length / 2.0 + d * i as f64], r))
-                .collect()]
-        }
-        Shape::Box { size } => {
-            let mut out = Vec::new();
-            for nx in 1..=n {
-                if n % nx != 0 {
-                    continue;
-                }
-                for ny in 1..=n / nx {
-                    if (n / nx) % ny != 0 {
-                        continue;
-                    }
-                    let nz = n / nx / ny;
-                    out.push(box_grid(size, [nx, ny, nz]));
-                }
-            }
-            out
-        }
-        Shape::Cylinder { radius, length } => {
-            let mut out = Vec::new();
-            for slabs in 1..=n {
-                if n % slabs != 0 {
-                    continue;
-                }
-                let per = n / slabs;
-                let mut discs = vec![DiscLayout::Disc];
-                if per == 1 {
-                    // the row
-                } else {
-                    if per <= 16 {
-                        discs.push(DiscLayout::Pie(per));
-                    }
-                    if (4..=17).contains(&per) {
-                        discs.push(DiscLayout::Ring(per - 1));
-                    }
-                    discs.remove(0);
-                }
-                for layout in discs {
-                    out.push(cylinder_layout(radius, length, slabs, layout));
-                }
-            }
-            out
-        }
-        Shape::Mesh { .. } => Vec::new(),
-    }
-}
-
-/// Circumscribed spheres of an `nx × ny × nz` grid of cells over a box.
-fn box_grid(size: [f64; 3], n: [usize; 3]) -> Vec<Sphere> {
-    let cell = [0, 1, 2].map(|k| size[k] / n[k] as f64);
-    let r = Vector3::from(cell).norm() / 2.0;
-    let mut out = Vec::with_capacity(n[0] * n[1] * n[2]);
-    let at = |k: usize, i: usize| -size[k] / 2.0 + cell[k] * (i as f64 + 0.5);
-    for i in 0..n[0] {
-        for j in 0..n[1] {
-            for l in 0..n[2] {
-                out.push(sphere([at(0, i), at(1, j), at(2, l)], r));
-            }
-        }
-    }
-    out
-}
-
-/// How one slab of a cylinder is split in its cross-section.
-#[derive(Debug, Clone, Copy)]
-enum DiscLayout {
-    /// One sphere on the axis.
-    Disc,
-    /// `m` pie sectors.
-    Pie(usize),
-    /// A central disc and a ring of `m` sectors.
-    Ring(usize),
-}
-
-fn cylinder_layout(radius: f64, length: f64, slabs: usize, layout: DiscLayout) -> Vec<Sphere> {
-    let h = length / slabs as f64;
-    // (radial offset of centre, 2D radius) of the cells of one slab; offset 0 = on the axis.
-    let mut cells: Vec<(f64, f64, f64)> = Vec::new(); // (offset, angle, 2D radius)
-    match layout {
-        DiscLayout::Disc => cells.push((0.0, 0.0, radius)),
-        DiscLayout::Pie(m) => {
-            let (c, r2) = sector_circle(0.0, radius, std::f64::consts::PI / m as f64);
-            for j in 0..m {
-                cells.push((c, 2.0 * std::f64::consts::PI * j as f64 / m as f64, r2));
-            }
-        }
-        DiscLayout::Ring(m) => {
-            let alpha = std::f64::consts::PI / m as f64;
-            // Inner radius where the inner disc and the sectors need the same radius.
-            let (mut lo, mut hi) = (0.0, radius);
-            for _ in 0..60 {
-                let mid = (lo + hi) / 2.0;
-                if mid < sector_circle(mid, radius, alpha).1 {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            let inner = hi;
-            cells.push((0.0, 0.0, inner));
-            let (c, r2) = sector_circle(inner, radius, alpha);
-            for j in 0..m {
-                cells.push((c, 2.0 * std::f64::consts::PI * j as f64 / m as f64, r2));
-            }
-        }
-    }
-    let mut out = Vec::with_capacity(slabs * cells.len());
-    for s in 0..slabs {
-        let z = -length / 2.0 + h * (s as f64 + 0.5);
-        for &(c, a, r2) in &cells {
-            out.push(sphere([c * a.cos(), c * a.sin(), z], r2.hypot(h / 2.0)));
-        }
-    }
-    out
-}
-
-/// Smallest circle enclosing the annular sector `inner ≤ ρ ≤ outer`,
-/// `|θ| ≤ alpha`: its centre's distance from the axis (on the bisector) and
-/// radius. The farthest sector points from a centre `(c, 0)`, `c ≥ 0`, are the
-/// corners, so the radius is `max_s √(s² + c² − 2sc·cos α)`, `s ∈ {inner, outer}`,
-/// a convex function of `c`, minimised by ternary search.
-fn sector_circle(inner: f64, outer: f64, alpha: f64) -> (f64, f64) {
-    let f = |c: f64| {
-        let g = |s: f64| s * s + c * c - 2.0 * s * c * alpha.cos();
-        g(inner).max(g(outer)).max(0.0).sqrt()
-    };
-    let (mut lo, mut hi) = (0.0, outer);
-    for _ in 0..100 {
-        let m1 = lo + (hi - lo) / 3.0;
-        let m2 = hi - (hi - lo) / 3.0;
-        if f(m1) <= f(m2) {
-            hi = m2;
-        } else {
-            lo = m1;
-        }
-    }
-    let c = (lo + hi) / 2.0;
-    // Tiny round-off margin: the cells must be enclosed.
-    (c, f(c) * (1.0 + 1e-12) + 1e-12)
-}
-
-// ------------------------------------------------------------------ meshes
-
-/// A triangle mesh in the link frame with the queries spherizing needs.
-struct LinkMesh {
-    tris: Vec<[P; 3]>,
-    /// Cumulative triangle areas, for area-weighted sampling.
-    cumulative: Vec<f64>,
-    area: f64,
-    lo: P,
-    hi: P,
-}
-
-impl LinkMesh {
-    fn new(tris: Vec<[P; 3]>) -> LinkMesh {
-        let mut cumulative = Vec::with_capacity(tris.len());
-        let mut area = 0.0;
-        let mut lo = P::from([f64::INFINITY; 3]);
-        let mut hi = P::from([f64::NEG_INFINITY; 3]);
-        for t in &tris {
-            area += (t[1] - t[0]).cross(&(t[2] - t[0])).norm() / 2.0;
-            cumulative.push(area);
-            for p in t {
-                lo = lo.inf(p);
-                hi = hi.sup(p);
-            }
-        }
-        LinkMesh {
-            tris,
-            cumulative,
-            area,
-            lo,
-            hi,
-        }
-    }
-
-    fn sample_surface(&self, n: usize, rng: &mut Xoshiro256PlusPlus) -> Vec<P> {
-        if self.area <= 0.0 {
-            return Vec::new();
-        }
-        (0..n)
-            .map(|_| {
-                let a = rng.random_range(0.0..self.area);
-                let i = self.cumulative.partition_point(|&c| c <= a).min(self.tris.len() - 1);
-                let t = &self.tris[i];
-                let (u, v): (f64, f64) = (rng.random_range(0.0..=1.0), rng.random_range(0.0..=1.0));
-                let su = u.sqrt();
-                t[0] + (t[1] - t[0]) * (su * (1.0 - v)) + (t[2] - t[0]) * (su * v)
-            })
-            .collect()
-    }
-
-    /// Up to `n` points inside, by rejection in the bounding box (at most `8n` tries).
-    fn sample_interior(&self, n: usize, rng: &mut Xoshiro256PlusPlus) -> Vec<P> {
-        let mut out = Vec::with_capacity(n);
-        let extent = self.hi - self.lo;
-        if !(extent.iter().all(|e| *e > 0.0)) {
-            return out;
-        }
-        for _ in 0..8 * n {
-            if out.len() == n {
-                break;
-            }
-            let p = P::new(
-                self.lo.x + extent.x * rng.random_range(0.0..1.0),
-                self.lo.y + extent.y * rng.random_range(0.0..1.0),
-                self.lo.z + extent.z * rng.random_range(0.0..1.0),
-            );
-            if self.inside(&p) {
-                out.push(p);
-            }
-        }
-        out
-    }
-
-    /// Generalized winding number test (either orientation): `|w| > 1/2`.
-    fn inside(&self, p: &P) -> bool {
-        if (0..3).any(|k| p[k] < self.lo[k] || p[k] > self.hi[k]) {
-            return false;
-        }
-        let mut omega = 0.0;
-        for t in &self.tris {
-            let (a, b, c) = (t[0] - p, t[1] - p, t[2] - p);
-            let (la, lb, lc) = (a.norm(), b.norm(), c.norm());
-            // Van Oosterom & Strackee (1983): solid angle of a triangle.
-            let num = a.dot(&b.cross(&c));
-            let den = la * lb * lc + a.dot(&b) * lc + a.dot(&c) * lb + b.dot(&c) * la;
-            omega += 2.0 * num.atan2(den);
-        }
-        (omega / (4.0 * std::f64::consts::PI)).abs() > 0.5
-    }
-
-    /// Distance (m) to the nearest triangle; 0 inside.
-    fn distance(&self, p: &P) -> f64 {
-        if self.inside(p) {
-            return 0.0;
-        }
-        self.surface_distance(p)
-    }
-
-    /// Distance (m) to the nearest triangle, inside or out.
-    fn surface_distance(&self, p: &P) -> f64 {
-        self.tris
-            .iter()
-            .map(|t| point_triangle_distance(p, t))
-            .fold(f64::INFINITY, f64::min)
-    }
-}
-
-/// Distance from `p` to a triangle: to its plane when the projection falls
-/// inside, else to the nearest edge.
-fn point_triangle_distance(p: &P, t: &[P; 3]) -> f64 {
-    let n = (t[1] - t[0]).cross(&(t[2] - t[0]));
-    let nn = n.norm_squared();
-    if nn > 0.0 {
-        let d = (p - t[0]).dot(&n) / nn;
-        let q = p - n * d;
-        let inside = (0..3).all(|i| {
-            let (a, b) = (t[i], t[(i + 1) % 3]);
-            (b - a).cross(&(q - a)).dot(&n) >= 0.0
-        });
-        if inside {
-            return (p - q).norm();
-        }
-    }
-    (0..3)
-        .map(|i| point_segment_distance(p, &t[i], &t[(i + 1) % 3]))
-        .fold(f64::INFINITY, f64::min)
-}
-
-fn point_segment_distance(p: &P, a: &P, b: &P) -> f64 {
-    let ab = b - a;
-    let l2 = ab.norm_squared();
-    let s = if l2 > 0.0 { ((p - a).dot(&ab) / l2).clamp(0.0, 1.0) } else { 0.0 };
-    (p - (a + ab * s)).norm()
-}
-
-/// Candidate centres tried per cluster and iteration of [`deep_cluster`].
-const DEEP_CANDIDATES: usize = 96;
-/// Iterations of [`deep_cluster`].
-const DEEP_ITERATIONS: usize = 8;
-
-/// `k` spheres enclosing the surface points, centred at interior samples.
-///
-/// A sphere centred `D` deep inside a convex region with radius `R` reaches
-/// about `R − D` outside it, so a surface point `p` costs `|p − c| − D(c)` for
-/// centre `c`. Seeding: the deepest sample, then, for the costliest point so
-/// far, the sample minimising its cost (a farthest-point rule under this
-/// cost). Iterations: assign every point to its cheapest centre, then move
-/// each centre to the sample (among up to 96 of those nearest the cluster
-/// under the same cost) minimising the cluster's largest cost. Empty when
-/// there are no interior samples (open meshes).
-fn deep_cluster(surface: &[P], interior: &[P], depth: &[f64], k: usize) -> Vec<Sphere> {
-    if interior.is_empty() || surface.is_empty() {
-        return Vec::new();
-    }
-    let cost = |p: &P, c: usize| (p - interior[c]).norm() - depth[c];
-    let deepest = (0..interior.len())
-        .max_by(|&a, &b| depth[a].total_cmp(&depth[b]).then(b.cmp(&a)))
-        .unwrap_or(0);
-    let mut centres = vec![deepest];
-    let mut worst: Vec<f64> = surface.iter().map(|p| cost(p, deepest)).collect();
-    while centres.len() < k.min(interior.len()) {
-        let far = (0..surface.len())
-            .max_by(|&a, &b| worst[a].total_cmp(&worst[b]).then(b.cmp(&a)))
-            .unwrap_or(0);
-        let pick = (0..interior.len())
-            .filter(|c| !centres.contains(c))
-            .min_by(|&a, &b| cost(&surface[far], a).total_cmp(&cost(&surface[far], b)).then(a.cmp(&b)));
-        let Some(pick) = pick else { break };
-        centres.push(pick);
-        for (w, p) in worst.iter_mut().zip(surface) {
-            *w = w.min(cost(p, pick));
-        }
-    }
-    let cheapest = |p: &P, centres: &[usize]| {
-        (0..centres.len())
-            .min_by(|&a, &b| cost(p, centres[a]).total_cmp(&cost(p, centres[b])).then(a.cmp(&b)))
-            .unwrap_or(0)
-    };
-    let mut assign: Vec<usize> = surface.iter().map(|p| cheapest(p, &centres)).collect();
-    for _ in 0..DEEP_ITERATIONS {
-        let mut moved = false;
-        let owner: Vec<usize> = interior.iter().map(|p| cheapest(p, &centres)).collect();
-        for j in 0..centres.len() {
-            let members: Vec<&P> = assign.iter().zip(surface).filter(|(a, _)| **a == j).map(|(_, p)| p).collect();
-            if members.is_empty() {
-                continue;
-            }
-            let own: Vec<usize> = (0..interior.len()).filter(|&c| owner[c] == j).collect();
-            let stride = own.len().div_ceil(DEEP_CANDIDATES).max(1);
-            let score = |c: usize| members.iter().map(|p| cost(p, c)).fold(f64::NEG_INFINITY, f64::max);
-            let mut best = (score(centres[j]), centres[j]);
-            for &c in own.iter().step_by(stride) {
-                let s = score(c);
-                if s < best.0 {
-                    best = (s, c);
-                }
-            }
-            if best.1 != centres[j] {
-                centres[j] = best.1;
-                moved = true;
-            }
-        }
-        let next: Vec<usize> = surface.iter().map(|p| cheapest(p, &centres)).collect();
-        if !moved && next == assign {
-            break;
-        }
-        assign = next;
-    }
-    let mut out = Vec::with_capacity(centres.len());
-    for (j, &c) in centres.iter().enumerate() {
-        let r = assign
-            .iter()
-            .zip(surface)
-            .filter(|(a, _)| **a == j)
-            .map(|(_, p)| (p - interior[c]).norm())
-            .fold(f64::NEG_INFINITY, f64::max);
-        if r.is_finite() {
-            let o = interior[c];
-            out.push(sphere([o.x, o.y, o.z], r));
-        }
-    }
-    out
-}
-
-/// `k` spheres enclosing `points`: farthest-point seeding, Lloyd iterations,
-/// then each cluster's approximate minimum enclosing ball.
-fn cluster(points: &[P], k: usize) -> Vec<Sphere> {
-    if points.is_empty() {
-        return Vec::new();
-    }
-    let k = k.min(points.len());
-    let n = points.len() as f64;
-    let mean = points.iter().fold(Vector3::zeros(), |acc, p| acc + p.coords) / n;
-    let first = (0..points.len())
-        .min_by(|&a, &b| {
-            (points[a].coords - mean)
-                .norm_squared()
-                .total_cmp(&(points[b].coords - mean).norm_squared())
-        })
-        .unwrap_or(0);
-    let mut centers = vec![points[first]];
-    let mut nearest: Vec<f64> = points.iter().map(|p| (p - centers[0]).norm_squared()).collect();
-    while centers.len() < k {
-        let far = (0..points.len())
-            .max_by(|&a, &b| nearest[a].total_cmp(&nearest[b]).then(b.cmp(&a)))
-            .unwrap_or(0);
-        let c = points[far];
-        centers.push(c);
-        for (d, p) in nearest.iter_mut().zip(points) {
-            *d = d.min((p - c).norm_squared());
-        }
-    }
-    let mut assign = vec![0usize; points.len()];
-    for it in 0..=LLOYD_ITERATIONS {
-        let mut changed = false;
-        for (a, p) in assign.iter_mut().zip(points) {
-            let best = (0..centers.len())
-                .min_by(|&x, &y| (p - centers[x]).norm_squared().total_cmp(&(p - centers[y]).norm_squared()))
-                .unwrap_or(0);
-            if *a != best || it == 0 {
-                changed |= *a != best;
-                *a = best;
-            }
-        }
-        if !changed && it > 0 || it == LLOYD_ITERATIONS {
-            break;
-        }
-        let mut sum = vec![Vector3::zeros(); centers.len()];
-        let mut cnt = vec![0usize; centers.len()];
-        for (a, p) in assign.iter().zip(points) {
-            sum[*a] += p.coords;
-            cnt[*a] += 1;
-        }
-        for j in 0..centers.len() {
-            if cnt[j] > 0 {
-                centers[j] = P::from(sum[j] / cnt[j] as f64);
-            }
-        }
-    }
-    let mut out = Vec::with_capacity(centers.len());
-    for j in 0..centers.len() {
-        let members: Vec<&P> = assign.iter().zip(points).filter(|(a, _)| **a == j).map(|(_, p)| p).collect();
-        if members.is_empty() {
-            continue;
-        }
-        let radius_at = |c: &P| members.iter().map(|p| (*p - c).norm()).fold(0.0, f64::max);
-        let mut c = centers[j];
-        let mut best = (radius_at(&c), c);
-        for i in 1..=BALL_ITERATIONS {
-            let far = members
-                .iter()
-                .max_by(|a, b| (**a - c).norm_squared().total_cmp(&(**b - c).norm_squared()))
-                .copied()
-                .unwrap_or(&c);
-            c += (far - c) / (i as f64 + 1.0);
-            let r = radius_at(&c);
-            if r < best.0 {
-                best = (r, c);
-            }
-        }
-        out.push(sphere([best.1.x, best.1.y, best.1.z], best.0));
-    }
-    out
-}
-
