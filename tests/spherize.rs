@@ -7,7 +7,7 @@ use std::process::Command;
 
 use armplan::mesh::load_mesh;
 use armplan::robot::spheres::{read_sphere_file, Sphere, SphereMap, SphereModel};
-use armplan::robot::spherize::{spherize, LinkReport, SpherizeSettings};
+use armplan::robot::spherize::{evaluate, spherize, LinkReport, SpherizeSettings};
 use armplan::robot::Shape;
 use armplan::{Error, Robot};
 use nalgebra::{Point3, Vector3};
@@ -314,6 +314,17 @@ fn vendor_panda_meshes_are_covered() {
 fn vendor_ur5_meshes_are_covered() {
     let robot = vendor("ur5/ur5");
     let (map, reports) = spherize(&robot, &SpherizeSettings::default()).unwrap();
+    // Measuring the result again agrees: covered, and no worse against the
+    // union of each link's geometry than against each sphere's own element.
+    let again = evaluate(&robot, &map, &SpherizeSettings::default()).unwrap();
+    for (a, b) in reports.iter().zip(&again) {
+        assert_eq!((&a.link, a.spheres), (&b.link, b.spheres));
+        assert!(b.covered && b.worst_gap == 0.0, "{b:?}");
+        assert!(
+            b.worst_protrusion <= a.worst_protrusion + 1e-9,
+            "{a:?} {b:?}"
+        );
+    }
     assert!(reports.len() >= 7, "{reports:?}");
     assert!(
         reports.iter().all(|r| r.covered && r.spheres <= 8),
@@ -728,5 +739,45 @@ fn cli_bad_input_fails_and_writes_nothing() {
         std::fs::read_to_string(&kept).unwrap(),
         "previous content\n"
     );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn cli_evaluates_an_existing_sphere_file() {
+    let (ok, stdout, stderr) = armplan(&[
+        "spherize",
+        "robots/panda/panda.urdf",
+        "--evaluate",
+        "robots/panda/panda.spheres.toml",
+    ]);
+    assert!(ok, "{stderr}");
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(lines.len(), 10, "{stdout}");
+    assert!(
+        lines[..9].iter().all(|l| l.ends_with(", covered")),
+        "{stdout}"
+    );
+    assert!(lines[9].ends_with("0 links not covered"), "{stdout}");
+    // A model with a link's spheres shrunk is reported as missing it.
+    let dir = std::env::temp_dir().join(format!("armplan-spherize-eval-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("shrunk.toml");
+    std::fs::write(
+        &file,
+        "[collision_spheres]\npanda_link1 = [ { center = [0.0, 0.0, -0.1], radius = 0.05 } ]\n",
+    )
+    .unwrap();
+    let (ok, stdout, stderr) = armplan(&[
+        "spherize",
+        "robots/panda/panda.urdf",
+        "--evaluate",
+        file.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let l1 = stdout
+        .lines()
+        .find(|l| l.starts_with("panda_link1:"))
+        .unwrap();
+    assert!(l1.contains("NOT covered (misses by up to"), "{l1}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -74,7 +74,7 @@ mod mesh;
 mod primitive;
 
 use cluster::{cluster, deep_cluster};
-use geometry::{contains, cover_points, cover_triangles, protrusion, pt, quantize};
+use geometry::{cover_points, cover_triangles, protrusion, pt, quantize, QUANTUM};
 use mesh::LinkMesh;
 use primitive::{primitive_area, primitive_distance, primitive_layouts, sample_primitive_surface};
 
@@ -159,6 +159,10 @@ pub struct LinkReport {
     /// `true` when the final check found every vertex and surface sample of
     /// the link's geometry inside some sphere (always, unless a bug).
     pub covered: bool,
+    /// Largest distance (m) from a vertex or surface sample to the nearest
+    /// sphere, 0 when covered: how far an existing model misses the geometry
+    /// (see [`evaluate`]).
+    pub worst_gap: f64,
 }
 
 /// Generates spheres for every link with collision geometry.
@@ -184,7 +188,52 @@ pub fn spherize(
     settings: &SpherizeSettings,
 ) -> Result<(SphereMap, Vec<LinkReport>)> {
     settings.validate()?;
+    let links: Vec<usize> = (0..robot.links().len())
+        .filter(|&l| !robot.links()[l].collision.is_empty())
+        .collect();
+    // Links are independent (own seeds), so the result does not depend on
+    // the order of work; errors are reported for the first failing link.
+    #[cfg(feature = "parallel")]
+    let results: Vec<Result<(Vec<Sphere>, LinkReport)>> = {
+        use rayon::prelude::*;
+        links
+            .par_iter()
+            .map(|&l| spherize_link(robot, l, settings))
+            .collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let results: Vec<Result<(Vec<Sphere>, LinkReport)>> = links
+        .iter()
+        .map(|&l| spherize_link(robot, l, settings))
+        .collect();
     let mut map = SphereMap::new();
+    let mut reports = Vec::with_capacity(results.len());
+    for r in results {
+        let (spheres, report) = r?;
+        map.insert(report.link.clone(), spheres);
+        reports.push(report);
+    }
+    Ok((map, reports))
+}
+
+/// Measures an existing sphere model (for instance a hand-made or another
+/// tool's file) against `robot`'s collision geometry, with the samples and
+/// probes [`spherize`] uses.
+///
+/// One report per link with collision geometry, in link order: its sphere
+/// count, the worst protrusion measured against the union of the link's
+/// elements (so it may be below what [`spherize`] reports for its own
+/// spheres, which measures each sphere against its own element), and whether
+/// every mesh vertex and surface sample lies inside some sphere (within
+/// 1 µm). Links of `spheres` that `robot` lacks are ignored.
+///
+/// Errors: as [`spherize`].
+pub fn evaluate(
+    robot: &Robot,
+    spheres: &SphereMap,
+    settings: &SpherizeSettings,
+) -> Result<Vec<LinkReport>> {
+    settings.validate()?;
     let mut reports = Vec::new();
     for (li, link) in robot.links().iter().enumerate() {
         if link.collision.is_empty() {
@@ -195,32 +244,81 @@ pub fn spherize(
             let seed = mix(settings.seed, li as u64, gi as u64);
             parts.push(Part::new(robot, &link.name, g, settings, seed)?);
         }
-        let (mut spheres, owners) = fit_link(&mut parts, settings);
-        quantize(&mut spheres);
-        let covered = parts.iter().all(|p| {
-            p.coverage_points()
-                .all(|q| spheres.iter().any(|s| contains(s, q, 0.0)))
-        });
-        let worst_protrusion = owners
+        let own = spheres.get(&link.name).map(Vec::as_slice).unwrap_or(&[]);
+        let worst_gap = worst_gap(&parts, own);
+        let covered = worst_gap <= QUANTUM;
+        let worst_protrusion = own
             .iter()
-            .zip(&spheres)
-            .map(|(own, s)| {
+            .map(|s| {
                 protrusion(s, |q| {
-                    own.iter()
-                        .map(|&i| parts[i].distance(q))
+                    parts
+                        .iter()
+                        .map(|p| p.distance(q))
                         .fold(f64::INFINITY, f64::min)
                 })
             })
             .fold(0.0, f64::max);
         reports.push(LinkReport {
             link: link.name.clone(),
-            spheres: spheres.len(),
+            spheres: own.len(),
             worst_protrusion,
             covered,
+            worst_gap,
         });
-        map.insert(link.name.clone(), spheres);
     }
-    Ok((map, reports))
+    Ok(reports)
+}
+
+/// Spheres and report of link `li` (which has collision geometry).
+fn spherize_link(
+    robot: &Robot,
+    li: usize,
+    settings: &SpherizeSettings,
+) -> Result<(Vec<Sphere>, LinkReport)> {
+    let link = &robot.links()[li];
+    let mut parts = Vec::with_capacity(link.collision.len());
+    for (gi, g) in link.collision.iter().enumerate() {
+        let seed = mix(settings.seed, li as u64, gi as u64);
+        parts.push(Part::new(robot, &link.name, g, settings, seed)?);
+    }
+    let (mut spheres, owners) = fit_link(&mut parts, settings);
+    quantize(&mut spheres);
+    let worst_gap = worst_gap(&parts, &spheres);
+    let covered = worst_gap == 0.0;
+    let worst_protrusion = owners
+        .iter()
+        .zip(&spheres)
+        .map(|(own, s)| {
+            protrusion(s, |q| {
+                own.iter()
+                    .map(|&i| parts[i].distance(q))
+                    .fold(f64::INFINITY, f64::min)
+            })
+        })
+        .fold(0.0, f64::max);
+    let report = LinkReport {
+        link: link.name.clone(),
+        spheres: spheres.len(),
+        worst_protrusion,
+        covered,
+        worst_gap,
+    };
+    Ok((spheres, report))
+}
+
+/// Largest distance from a coverage point of `parts` to the nearest sphere
+/// (0 when all are inside; infinite without spheres).
+fn worst_gap(parts: &[Part], spheres: &[Sphere]) -> f64 {
+    parts
+        .iter()
+        .flat_map(|p| p.coverage_points())
+        .map(|q| {
+            spheres
+                .iter()
+                .map(|s| ((q - pt(s.center)).norm() - s.radius).max(0.0))
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
 }
 
 /// A seed per (link, element), independent of the order of work.

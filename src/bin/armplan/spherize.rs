@@ -1,9 +1,10 @@
-//! `armplan spherize ROBOT.urdf -o SPHERES.toml [--max-per-link K] [--tolerance METRES]`.
+//! `armplan spherize ROBOT.urdf -o SPHERES.toml [--max-per-link K] [--tolerance METRES]`,
+//! or `armplan spherize ROBOT.urdf --evaluate SPHERES` to measure an existing sphere file.
 
 use std::path::PathBuf;
 
-use armplan::robot::spheres::write_sphere_toml;
-use armplan::robot::spherize::{spherize, SpherizeSettings};
+use armplan::robot::spheres::{read_sphere_file, write_sphere_toml};
+use armplan::robot::spherize::{evaluate, spherize, SpherizeSettings};
 use armplan::Robot;
 
 /// Arguments of `armplan spherize`.
@@ -12,8 +13,12 @@ pub struct Args {
     /// The URDF file whose collision geometry is spherized.
     urdf: PathBuf,
     /// Output sphere file (TOML, `collision_spheres` layout); written only on success.
-    #[arg(short, long)]
-    output: PathBuf,
+    #[arg(short, long, required_unless_present = "evaluate")]
+    output: Option<PathBuf>,
+    /// Instead of generating, measure this sphere file (TOML/JSON/YAML) against the
+    /// URDF's collision geometry: per-link count, protrusion, coverage.
+    #[arg(long, conflicts_with = "output")]
+    evaluate: Option<PathBuf>,
     /// Most spheres per link, shared by its collision elements (1 to 64).
     #[arg(long, default_value_t = SpherizeSettings::default().max_per_link)]
     max_per_link: usize,
@@ -40,6 +45,41 @@ pub fn run(a: Args) -> armplan::Result<()> {
     };
     settings.validate()?;
     let robot = Robot::from_urdf_file(&a.urdf)?.with_mesh_search_path(a.mesh_dir.iter().cloned());
+    if let Some(file) = &a.evaluate {
+        let map = read_sphere_file(file)?;
+        let reports = evaluate(&robot, &map, &settings)?;
+        for r in &reports {
+            println!(
+                "{}: {} spheres, worst protrusion {:.4} m, {}",
+                r.link,
+                r.spheres,
+                r.worst_protrusion,
+                if r.covered {
+                    "covered".to_string()
+                } else if r.spheres == 0 {
+                    "NOT covered (no spheres)".to_string()
+                } else {
+                    format!("NOT covered (misses by up to {:.4} m)", r.worst_gap)
+                }
+            );
+        }
+        let total: usize = reports.iter().map(|r| r.spheres).sum();
+        let uncovered = reports.iter().filter(|r| !r.covered).count();
+        println!(
+            "total: {total} spheres on {} links, worst protrusion {:.4} m, {uncovered} links not covered",
+            reports.len(),
+            reports.iter().map(|r| r.worst_protrusion).fold(0.0, f64::max)
+        );
+        return Ok(());
+    }
+    let output = a
+        .output
+        .clone()
+        .ok_or_else(|| armplan::Error::InvalidArgument {
+            what: "output".into(),
+            value: String::new(),
+            reason: "give -o FILE (or --evaluate FILE)".into(),
+        })?;
     let (map, reports) = spherize(&robot, &settings)?;
     let total: usize = reports.iter().map(|r| r.spheres).sum();
     let worst = reports
@@ -51,7 +91,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
          Robot '{}': {} spheres on {} links; worst protrusion {:.4} m.\n\
          Per link: spheres, worst protrusion beyond the collision geometry (m).",
         a.urdf.display(),
-        a.output.display(),
+        output.display(),
         settings.max_per_link,
         settings.tolerance,
         settings.samples_per_m2,
@@ -75,7 +115,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
         });
     }
     let text = write_sphere_toml(&map, &header);
-    std::fs::write(&a.output, text).map_err(|e| armplan::Error::io(&a.output, e))?;
+    std::fs::write(&output, text).map_err(|e| armplan::Error::io(&output, e))?;
     for r in &reports {
         println!(
             "{}: {} spheres, worst protrusion {:.4} m",
@@ -87,7 +127,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
         total,
         reports.len(),
         worst,
-        a.output.display()
+        output.display()
     );
     Ok(())
 }

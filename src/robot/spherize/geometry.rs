@@ -12,7 +12,7 @@ const PROBE_FIBONACCI: usize = 128;
 /// Largest subdivision of one mesh triangle per edge in the cover step.
 const MAX_SUBDIVISION: usize = 64;
 /// Grid of sphere centres and radii (m): 1 µm, the precision of sphere files.
-const QUANTUM: f64 = 1e-6;
+pub(super) const QUANTUM: f64 = 1e-6;
 
 pub(super) fn pt(c: [f64; 3]) -> P {
     Point3::new(c[0], c[1], c[2])
@@ -20,10 +20,6 @@ pub(super) fn pt(c: [f64; 3]) -> P {
 
 pub(super) fn sphere(c: [f64; 3], radius: f64) -> Sphere {
     Sphere { center: c, radius }
-}
-
-pub(super) fn contains(s: &Sphere, p: &P, tol: f64) -> bool {
-    (p - pt(s.center)).norm() <= s.radius + tol
 }
 
 /// Grows spheres so that every point lies in one (the one needing least growth).
