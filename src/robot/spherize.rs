@@ -68,6 +68,7 @@ use crate::mesh::load_mesh;
 use crate::robot::model::{Geometry, Robot, Shape};
 use crate::robot::spheres::{Sphere, SphereMap};
 
+mod bvh;
 mod cluster;
 mod geometry;
 mod mesh;

@@ -2,6 +2,8 @@
 
 use nalgebra::Point3;
 use rand::RngExt;
+
+use super::bvh::Bvh;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 type P = Point3<f64>;
@@ -14,6 +16,7 @@ pub(super) struct LinkMesh {
     pub(super) area: f64,
     lo: P,
     hi: P,
+    bvh: Bvh,
 }
 
 impl LinkMesh {
@@ -30,7 +33,9 @@ impl LinkMesh {
                 hi = hi.sup(p);
             }
         }
+        let bvh = Bvh::build(&tris);
         LinkMesh {
+            bvh,
             tris,
             cumulative,
             area,
@@ -81,21 +86,13 @@ impl LinkMesh {
         out
     }
 
-    /// Generalized winding number test (either orientation): `|w| > 1/2`.
+    /// Generalized winding number test (either orientation): `|w| > 1/2`
+    /// (fast approximation, see [`Bvh::winding`]).
     pub(super) fn inside(&self, p: &P) -> bool {
         if (0..3).any(|k| p[k] < self.lo[k] || p[k] > self.hi[k]) {
             return false;
         }
-        let mut omega = 0.0;
-        for t in &self.tris {
-            let (a, b, c) = (t[0] - p, t[1] - p, t[2] - p);
-            let (la, lb, lc) = (a.norm(), b.norm(), c.norm());
-            // Van Oosterom & Strackee (1983): solid angle of a triangle.
-            let num = a.dot(&b.cross(&c));
-            let den = la * lb * lc + a.dot(&b) * lc + a.dot(&c) * lb + b.dot(&c) * la;
-            omega += 2.0 * num.atan2(den);
-        }
-        (omega / (4.0 * std::f64::consts::PI)).abs() > 0.5
+        self.bvh.winding(&self.tris, p).abs() > 0.5
     }
 
     /// Distance (m) to the nearest triangle; 0 inside.
@@ -108,10 +105,7 @@ impl LinkMesh {
 
     /// Distance (m) to the nearest triangle, inside or out.
     pub(super) fn surface_distance(&self, p: &P) -> f64 {
-        self.tris
-            .iter()
-            .map(|t| point_triangle_distance(p, t))
-            .fold(f64::INFINITY, f64::min)
+        self.bvh.nearest(&self.tris, p)
     }
 }
 
