@@ -12,6 +12,7 @@ mod check;
 mod gen_arm;
 mod inspect;
 mod plan;
+mod spherize;
 
 /// Motion planning for robot arms and mobile bases.
 #[derive(Debug, Parser)]
@@ -34,6 +35,8 @@ enum Command {
     Check(check::Args),
     /// Find link pairs that never or always collide; write SRDF disable_collisions.
     Acm(acm::Args),
+    /// Generate a sphere model (TOML) from a robot's collision geometry.
+    Spherize(spherize::Args),
 }
 
 fn main() -> ExitCode {
@@ -44,6 +47,7 @@ fn main() -> ExitCode {
         Some(Command::GenArm(a)) => gen_arm::run(a),
         Some(Command::Check(a)) => check::run(a),
         Some(Command::Acm(a)) => acm::run(a),
+        Some(Command::Spherize(a)) => spherize::run(a),
         None => plan::run(plan::Args::bundled_default()),
     };
     match result {

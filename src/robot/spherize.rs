@@ -1,0 +1,647 @@
+//! Sphere models generated from a robot's collision geometry (`armplan spherize`).
+//!
+//! [`spherize`] turns every link's collision elements into spheres in the link
+//! frame, the input of the sphere-based collision checker (see
+//! [`crate::robot::spheres`]).
+//!
+//! # Guarantee
+//! The spheres of a link **cover** its geometry:
+//! - primitives (box, sphere, cylinder, capsule) are covered exactly, as solids:
+//!   every sphere encloses one cell of a decomposition of the primitive;
+//! - a mesh's whole surface is covered: each triangle is cut into sub-triangles
+//!   and each sub-triangle is made to lie inside one sphere, which (a ball
+//!   being convex) covers every point of it, vertices included. The interior is
+//!   covered at the interior samples used for clustering.
+//!
+//! Centres are rounded to 1 µm as written by [`crate::robot::spheres::write_sphere_toml`], and
+//! radii grown (rounded up) so that rounding keeps the guarantee.
+//!
+//! # Method
+//! - **Sphere**: the sphere itself.
+//! - **Capsule**: a row of `n` equal spheres whose centres run from one end of
+//!   the segment to the other (radius `√(r² + (d/2)²)` for spacing `d`).
+//! - **Cylinder**: `n` slabs along the axis; each slab is one disc, `m` pie
+//!   sectors, or a central disc plus a ring of `m` sectors; each cell gets its
+//!   smallest enclosing sphere (computed in closed form up to a 1D convex
+//!   minimisation). Every layout with at most the allowed number of spheres is
+//!   tried; the one with the least protrusion wins. Flat cylinders (bases) use
+//!   the sector layouts, long ones a row.
+//! - **Box**: an `nx × ny × nz` grid of cells, each enclosed by its
+//!   circumscribed sphere; every grid with at most the allowed count is tried.
+//! - **Mesh** (STL/OBJ/DAE through [`crate::mesh::load_mesh`], found with
+//!   [`Robot::resolve_mesh`]): the vertices, an area-weighted random sample of
+//!   the surface (`samples_per_m2`, seeded [`Xoshiro256PlusPlus`]) and interior
+//!   samples (rejection sampling in the bounding box with a generalized
+//!   winding-number inside test, Jacobson et al. 2013) are clustered into `k`
+//!   groups: farthest-point seeding (Gonzalez 1985) and Lloyd iterations
+//!   (k-means), then each group's approximate minimum enclosing ball
+//!   (Bădoiu & Clarkson 2003). The surface cover step above then grows radii
+//!   where needed.
+//!
+//! # Budget
+//! A link's budget, [`SpherizeSettings::max_per_link`], is shared by its
+//! collision elements. Each element starts with one sphere; the element with
+//! the worst protrusion gets more until every element is within
+//! [`SpherizeSettings::tolerance`] or the budget is spent. Each element's fit
+//! for `k` spheres is the best fit with at most `k`, so more budget never
+//! makes a link's protrusion worse. A link with more elements than the
+//! budget starts from one sphere per element and merges the pair whose
+//! enclosing sphere is smallest until the budget is met.
+//!
+//! # Protrusion
+//! How far the spheres reach outside the geometry: the largest distance from a
+//! point on a sphere's surface to the element the sphere was fitted for
+//! (merged spheres: to the union of their elements), 0 inside. It is an upper
+//! bound of the distance to the link's whole geometry, as another element may
+//! fill what one element leaves out. It is estimated at 142 points per sphere
+//! (128 Fibonacci-lattice directions, the 6 axis and 8 diagonal directions):
+//! for primitives with the exact distance to the primitive, for meshes with
+//! the exact distance to the nearest triangle (0 where the winding number
+//! says the point is inside).
+
+use nalgebra::{Isometry3, Point3};
+use rand::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use crate::error::{Error, Result};
+use crate::mesh::load_mesh;
+use crate::robot::model::{Geometry, Robot, Shape};
+use crate::robot::spheres::{Sphere, SphereMap};
+
+mod bvh;
+mod cluster;
+mod geometry;
+mod mesh;
+mod primitive;
+
+use cluster::{cluster, deep_cluster};
+use geometry::{cover_points, cover_triangles, protrusion, pt, quantize, QUANTUM};
+use mesh::LinkMesh;
+use primitive::{primitive_area, primitive_distance, primitive_layouts, sample_primitive_surface};
+
+type P = Point3<f64>;
+
+/// The largest [`SpherizeSettings::max_per_link`] accepted.
+pub const MAX_SPHERES_PER_LINK: usize = 64;
+/// Surface samples per element are clamped to this range.
+const SURFACE_SAMPLES: (usize, usize) = (256, 20_000);
+
+/// Settings of [`spherize`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpherizeSettings {
+    /// Most spheres per link, shared by its collision elements (1 to
+    /// [`MAX_SPHERES_PER_LINK`]). Default 8.
+    pub max_per_link: usize,
+    /// Protrusion (m) at which a link stops getting more spheres. Default 0.01.
+    pub tolerance: f64,
+    /// Density of random surface samples (per m²) for meshes and for the
+    /// coverage check of primitives. Default 20 000 (about 7 mm apart). Each
+    /// element gets between 256 and 20 000 samples.
+    pub samples_per_m2: f64,
+    /// Seed of the sampling RNG; the same seed gives the same spheres. Default 1.
+    pub seed: u64,
+}
+
+impl Default for SpherizeSettings {
+    fn default() -> Self {
+        SpherizeSettings {
+            max_per_link: 8,
+            tolerance: 0.01,
+            samples_per_m2: 20_000.0,
+            seed: 1,
+        }
+    }
+}
+
+impl SpherizeSettings {
+    /// Checks every setting's domain ([`Error::InvalidArgument`] otherwise).
+    pub fn validate(&self) -> Result<()> {
+        let bad = |what: &str, value: String, reason: &str| {
+            Err(Error::InvalidArgument {
+                what: what.into(),
+                value,
+                reason: reason.into(),
+            })
+        };
+        if self.max_per_link == 0 || self.max_per_link > MAX_SPHERES_PER_LINK {
+            return bad(
+                "max_per_link",
+                self.max_per_link.to_string(),
+                "need 1 to 64 spheres per link",
+            );
+        }
+        if !(self.tolerance.is_finite() && self.tolerance >= 0.0) {
+            return bad(
+                "tolerance",
+                self.tolerance.to_string(),
+                "need a finite number of metres ≥ 0",
+            );
+        }
+        if !(self.samples_per_m2.is_finite() && self.samples_per_m2 > 0.0) {
+            return bad(
+                "samples_per_m2",
+                self.samples_per_m2.to_string(),
+                "need a finite density > 0",
+            );
+        }
+        Ok(())
+    }
+}
+
+/// What [`spherize`] made of one link.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkReport {
+    /// The link name.
+    pub link: String,
+    /// Number of spheres generated.
+    pub spheres: usize,
+    /// Worst protrusion (m), see the module docs.
+    pub worst_protrusion: f64,
+    /// `true` when the final check found every vertex and surface sample of
+    /// the link's geometry inside some sphere (always, unless a bug).
+    pub covered: bool,
+    /// Largest distance (m) from a vertex or surface sample to the nearest
+    /// sphere, 0 when covered: how far an existing model misses the geometry
+    /// (see [`evaluate`]).
+    pub worst_gap: f64,
+}
+
+/// Generates spheres for every link with collision geometry.
+///
+/// Returns the spheres per link name (links without collision geometry are
+/// left out) and one [`LinkReport`] per link with spheres, in link order.
+///
+/// Errors: [`Error::InvalidArgument`] for settings out of their domain or a
+/// primitive with a negative or non-finite size; [`Error::MeshNotFound`],
+/// [`Error::Io`] and [`Error::Format`] from locating and loading meshes.
+///
+/// ```
+/// use armplan::robot::spherize::{spherize, SpherizeSettings};
+///
+/// let robot = armplan::Robot::from_urdf_file("robots/gen/arm_2dof.urdf")?;
+/// let (spheres, report) = spherize(&robot, &SpherizeSettings::default())?;
+/// assert_eq!(spheres.len(), report.len());
+/// assert!(report.iter().all(|r| r.covered && r.spheres <= 8));
+/// # Ok::<(), armplan::Error>(())
+/// ```
+pub fn spherize(
+    robot: &Robot,
+    settings: &SpherizeSettings,
+) -> Result<(SphereMap, Vec<LinkReport>)> {
+    settings.validate()?;
+    let links: Vec<usize> = (0..robot.links().len())
+        .filter(|&l| !robot.links()[l].collision.is_empty())
+        .collect();
+    // Links are independent (own seeds), so the result does not depend on
+    // the order of work; errors are reported for the first failing link.
+    #[cfg(feature = "parallel")]
+    let results: Vec<Result<(Vec<Sphere>, LinkReport)>> = {
+        use rayon::prelude::*;
+        links
+            .par_iter()
+            .map(|&l| spherize_link(robot, l, settings))
+            .collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let results: Vec<Result<(Vec<Sphere>, LinkReport)>> = links
+        .iter()
+        .map(|&l| spherize_link(robot, l, settings))
+        .collect();
+    let mut map = SphereMap::new();
+    let mut reports = Vec::with_capacity(results.len());
+    for r in results {
+        let (spheres, report) = r?;
+        map.insert(report.link.clone(), spheres);
+        reports.push(report);
+    }
+    Ok((map, reports))
+}
+
+/// Measures an existing sphere model (for instance a hand-made or another
+/// tool's file) against `robot`'s collision geometry, with the samples and
+/// probes [`spherize`] uses.
+///
+/// One report per link with collision geometry, in link order: its sphere
+/// count, the worst protrusion measured against the union of the link's
+/// elements (so it may be below what [`spherize`] reports for its own
+/// spheres, which measures each sphere against its own element), and whether
+/// every mesh vertex and surface sample lies inside some sphere (within
+/// 1 µm). Links of `spheres` that `robot` lacks are ignored.
+///
+/// Errors: as [`spherize`].
+pub fn evaluate(
+    robot: &Robot,
+    spheres: &SphereMap,
+    settings: &SpherizeSettings,
+) -> Result<Vec<LinkReport>> {
+    settings.validate()?;
+    let mut reports = Vec::new();
+    for (li, link) in robot.links().iter().enumerate() {
+        if link.collision.is_empty() {
+            continue;
+        }
+        let mut parts = Vec::with_capacity(link.collision.len());
+        for (gi, g) in link.collision.iter().enumerate() {
+            let seed = mix(settings.seed, li as u64, gi as u64);
+            parts.push(Part::new(robot, &link.name, g, settings, seed)?);
+        }
+        let own = spheres.get(&link.name).map(Vec::as_slice).unwrap_or(&[]);
+        let worst_gap = worst_gap(&parts, own);
+        let covered = worst_gap <= QUANTUM;
+        let worst_protrusion = own
+            .iter()
+            .map(|s| {
+                protrusion(s, |q| {
+                    parts
+                        .iter()
+                        .map(|p| p.distance(q))
+                        .fold(f64::INFINITY, f64::min)
+                })
+            })
+            .fold(0.0, f64::max);
+        reports.push(LinkReport {
+            link: link.name.clone(),
+            spheres: own.len(),
+            worst_protrusion,
+            covered,
+            worst_gap,
+        });
+    }
+    Ok(reports)
+}
+
+/// Spheres and report of link `li` (which has collision geometry).
+fn spherize_link(
+    robot: &Robot,
+    li: usize,
+    settings: &SpherizeSettings,
+) -> Result<(Vec<Sphere>, LinkReport)> {
+    let link = &robot.links()[li];
+    let mut parts = Vec::with_capacity(link.collision.len());
+    for (gi, g) in link.collision.iter().enumerate() {
+        let seed = mix(settings.seed, li as u64, gi as u64);
+        parts.push(Part::new(robot, &link.name, g, settings, seed)?);
+    }
+    let (mut spheres, owners) = fit_link(&mut parts, settings);
+    quantize(&mut spheres);
+    let worst_gap = worst_gap(&parts, &spheres);
+    let covered = worst_gap == 0.0;
+    let worst_protrusion = owners
+        .iter()
+        .zip(&spheres)
+        .map(|(own, s)| {
+            protrusion(s, |q| {
+                own.iter()
+                    .map(|&i| parts[i].distance(q))
+                    .fold(f64::INFINITY, f64::min)
+            })
+        })
+        .fold(0.0, f64::max);
+    let report = LinkReport {
+        link: link.name.clone(),
+        spheres: spheres.len(),
+        worst_protrusion,
+        covered,
+        worst_gap,
+    };
+    Ok((spheres, report))
+}
+
+/// Largest distance from a coverage point of `parts` to the nearest sphere
+/// (0 when all are inside; infinite without spheres).
+fn worst_gap(parts: &[Part], spheres: &[Sphere]) -> f64 {
+    parts
+        .iter()
+        .flat_map(|p| p.coverage_points())
+        .map(|q| {
+            spheres
+                .iter()
+                .map(|s| ((q - pt(s.center)).norm() - s.radius).max(0.0))
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A seed per (link, element), independent of the order of work.
+fn mix(seed: u64, a: u64, b: u64) -> u64 {
+    let mut z =
+        seed ^ a.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ b.wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
+    // splitmix64 finaliser
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+// ------------------------------------------------------------------ budget
+
+/// Spheres of one link and, per sphere, the elements it was fitted for.
+fn fit_link(parts: &mut [Part], settings: &SpherizeSettings) -> (Vec<Sphere>, Vec<Vec<usize>>) {
+    let budget = settings.max_per_link;
+    if parts.len() > budget {
+        return merge_to_budget(parts, budget);
+    }
+    let mut counts = vec![1usize; parts.len()];
+    let mut saturated = vec![false; parts.len()];
+    loop {
+        let used: usize = counts.iter().sum();
+        let worst = (0..parts.len())
+            .filter(|&i| !saturated[i])
+            .map(|i| (i, parts[i].best(counts[i]).protrusion))
+            .filter(|&(_, p)| p > settings.tolerance)
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)));
+        let Some((i, current)) = worst else { break };
+        if used >= budget {
+            break;
+        }
+        // The fewest extra spheres that improve this element, if any.
+        let mut improved = false;
+        for extra in 1..=budget - used {
+            if parts[i].best(counts[i] + extra).protrusion < current - 1e-12 {
+                counts[i] += extra;
+                improved = true;
+                break;
+            }
+        }
+        if !improved {
+            saturated[i] = true;
+        }
+    }
+    let mut spheres = Vec::new();
+    let mut owners = Vec::new();
+    for (i, part) in parts.iter_mut().enumerate() {
+        let fit = part.best(counts[i]);
+        owners.extend(std::iter::repeat_n(vec![i], fit.spheres.len()));
+        spheres.extend_from_slice(&fit.spheres);
+    }
+    (spheres, owners)
+}
+
+/// More elements than budget: one sphere each, then merge the pair with the
+/// smallest enclosing sphere until `budget` remain.
+fn merge_to_budget(parts: &mut [Part], budget: usize) -> (Vec<Sphere>, Vec<Vec<usize>>) {
+    let mut spheres: Vec<Sphere> = Vec::new();
+    let mut owners: Vec<Vec<usize>> = Vec::new();
+    for (i, part) in parts.iter_mut().enumerate() {
+        for s in &part.best(1).spheres {
+            spheres.push(*s);
+            owners.push(vec![i]);
+        }
+    }
+    while spheres.len() > budget {
+        let mut best = (f64::INFINITY, 0, 0);
+        for a in 0..spheres.len() {
+            for b in a + 1..spheres.len() {
+                let r = enclose_two(&spheres[a], &spheres[b]).radius;
+                if r < best.0 {
+                    best = (r, a, b);
+                }
+            }
+        }
+        let (_, a, b) = best;
+        spheres[a] = enclose_two(&spheres[a], &spheres[b]);
+        let ob = owners.remove(b);
+        spheres.remove(b);
+        owners[a].extend(ob);
+        owners[a].sort_unstable();
+        owners[a].dedup();
+    }
+    (spheres, owners)
+}
+
+/// The smallest sphere enclosing two spheres.
+fn enclose_two(a: &Sphere, b: &Sphere) -> Sphere {
+    let (ca, cb) = (pt(a.center), pt(b.center));
+    let d = (cb - ca).norm();
+    if d + b.radius <= a.radius {
+        return *a;
+    }
+    if d + a.radius <= b.radius {
+        return *b;
+    }
+    let radius = (d + a.radius + b.radius) / 2.0;
+    let c = ca + (cb - ca) * ((radius - a.radius) / d);
+    Sphere {
+        center: [c.x, c.y, c.z],
+        radius,
+    }
+}
+
+// ------------------------------------------------------------------ elements
+
+/// A fit of one element: its spheres (link frame) and their protrusion.
+#[derive(Debug, Clone)]
+struct Fit {
+    spheres: Vec<Sphere>,
+    protrusion: f64,
+}
+
+enum Kind {
+    /// A primitive and its pose in the link frame.
+    Primitive {
+        shape: Shape,
+        origin: Isometry3<f64>,
+    },
+    /// A mesh in the link frame.
+    Mesh {
+        mesh: LinkMesh,
+        vertices: Vec<P>,
+        interior: Vec<P>,
+        /// Distance (m) from each interior sample to the surface.
+        depth: Vec<f64>,
+        /// Edge length of the sub-triangles of the cover step (m).
+        cell: f64,
+    },
+}
+
+/// One collision element prepared for fitting.
+struct Part {
+    kind: Kind,
+    /// Random surface samples (link frame).
+    samples: Vec<P>,
+    /// `memo[k - 1]`: the best fit with at most `k` spheres.
+    memo: Vec<Fit>,
+}
+
+impl Part {
+    fn new(
+        robot: &Robot,
+        link: &str,
+        g: &Geometry,
+        settings: &SpherizeSettings,
+        seed: u64,
+    ) -> Result<Part> {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let count = |area: f64| {
+            ((area * settings.samples_per_m2).ceil() as usize)
+                .clamp(SURFACE_SAMPLES.0, SURFACE_SAMPLES.1)
+        };
+        match &g.shape {
+            Shape::Mesh { uri, scale } => {
+                let path = robot.resolve_mesh(link, uri)?;
+                let raw = load_mesh(&path, *scale)?;
+                let to_link =
+                    |v: &[f32; 3]| g.origin * Point3::new(v[0] as f64, v[1] as f64, v[2] as f64);
+                let vertices: Vec<P> = raw.vertices.iter().map(to_link).collect();
+                let tris: Vec<[P; 3]> = raw
+                    .triangles
+                    .iter()
+                    .map(|t| {
+                        [
+                            vertices[t[0] as usize],
+                            vertices[t[1] as usize],
+                            vertices[t[2] as usize],
+                        ]
+                    })
+                    .collect();
+                let mesh = LinkMesh::new(tris);
+                let n = count(mesh.area);
+                let samples = mesh.sample_surface(n, &mut rng);
+                let interior = mesh.sample_interior(n / 2, &mut rng);
+                let depth = interior.iter().map(|p| mesh.surface_distance(p)).collect();
+                let cell = 0.5 / settings.samples_per_m2.sqrt();
+                Ok(Part {
+                    kind: Kind::Mesh {
+                        mesh,
+                        vertices,
+                        interior,
+                        depth,
+                        cell,
+                    },
+                    samples,
+                    memo: Vec::new(),
+                })
+            }
+            shape => {
+                check_primitive(robot, link, shape)?;
+                let n = count(primitive_area(shape));
+                let samples = (0..n)
+                    .map(|_| g.origin * pt(sample_primitive_surface(shape, &mut rng)))
+                    .collect();
+                Ok(Part {
+                    kind: Kind::Primitive {
+                        shape: shape.clone(),
+                        origin: g.origin,
+                    },
+                    samples,
+                    memo: Vec::new(),
+                })
+            }
+        }
+    }
+
+    /// Outside distance (m) from `p` (link frame) to the element; 0 inside.
+    fn distance(&self, p: &P) -> f64 {
+        match &self.kind {
+            Kind::Primitive { shape, origin } => {
+                let l = origin.inverse_transform_point(p);
+                primitive_distance(shape, [l.x, l.y, l.z])
+            }
+            Kind::Mesh { mesh, .. } => mesh.distance(p),
+        }
+    }
+
+    /// Points that must lie inside the spheres (vertices and surface samples).
+    fn coverage_points(&self) -> impl Iterator<Item = &P> + '_ {
+        let vertices: &[P] = match &self.kind {
+            Kind::Mesh { vertices, .. } => vertices,
+            Kind::Primitive { .. } => &[],
+        };
+        vertices.iter().chain(&self.samples)
+    }
+
+    /// The best fit with at most `k` spheres (memoised, so monotone in `k`).
+    fn best(&mut self, k: usize) -> &Fit {
+        while self.memo.len() < k {
+            let n = self.memo.len() + 1;
+            let mut fit = self.fit_exactly(n);
+            if let Some(prev) = self.memo.last() {
+                if fit.as_ref().is_none_or(|f| f.protrusion >= prev.protrusion) {
+                    fit = Some(prev.clone());
+                }
+            }
+            // n = 1 always yields a fit.
+            self.memo.push(fit.unwrap_or(Fit {
+                spheres: Vec::new(),
+                protrusion: 0.0,
+            }));
+        }
+        &self.memo[k - 1]
+    }
+
+    /// The best fit with exactly `n` spheres, if this element has one.
+    fn fit_exactly(&self, n: usize) -> Option<Fit> {
+        match &self.kind {
+            Kind::Primitive { shape, origin } => {
+                let mut best: Option<Fit> = None;
+                for local in primitive_layouts(shape, n) {
+                    let p = local
+                        .iter()
+                        .map(|s| protrusion(s, |q| primitive_distance(shape, [q.x, q.y, q.z])))
+                        .fold(0.0, f64::max);
+                    if best.as_ref().is_none_or(|b| p < b.protrusion) {
+                        best = Some(Fit {
+                            spheres: local,
+                            protrusion: p,
+                        });
+                    }
+                }
+                let mut fit = best?;
+                for s in &mut fit.spheres {
+                    let c = origin * pt(s.center);
+                    s.center = [c.x, c.y, c.z];
+                }
+                // Floating-point noise only: the layouts cover exactly.
+                cover_points(&mut fit.spheres, self.samples.iter());
+                Some(fit)
+            }
+            Kind::Mesh {
+                mesh,
+                vertices,
+                interior,
+                depth,
+                cell,
+            } => {
+                let surface: Vec<P> = vertices.iter().chain(&self.samples).copied().collect();
+                let all: Vec<P> = surface.iter().chain(interior).copied().collect();
+                let mut best: Option<Fit> = None;
+                for mut spheres in [deep_cluster(&surface, interior, depth, n), cluster(&all, n)] {
+                    if spheres.is_empty() {
+                        continue;
+                    }
+                    cover_triangles(&mut spheres, &mesh.tris, *cell);
+                    cover_points(&mut spheres, all.iter());
+                    let p = spheres
+                        .iter()
+                        .map(|s| protrusion(s, |q| mesh.distance(q)))
+                        .fold(0.0, f64::max);
+                    if best.as_ref().is_none_or(|b| p < b.protrusion) {
+                        best = Some(Fit {
+                            spheres,
+                            protrusion: p,
+                        });
+                    }
+                }
+                best
+            }
+        }
+    }
+}
+
+fn check_primitive(robot: &Robot, link: &str, shape: &Shape) -> Result<()> {
+    let dims: Vec<f64> = match *shape {
+        Shape::Box { size } => size.to_vec(),
+        Shape::Sphere { radius } => vec![radius],
+        Shape::Cylinder { radius, length } | Shape::Capsule { radius, length } => {
+            vec![radius, length]
+        }
+        Shape::Mesh { .. } => Vec::new(),
+    };
+    match dims.iter().find(|d| !(d.is_finite() && **d >= 0.0)) {
+        Some(d) => Err(Error::InvalidArgument {
+            what: format!("collision geometry of link '{link}' in {}", robot.source()),
+            value: d.to_string(),
+            reason: "primitive sizes must be finite and ≥ 0".into(),
+        }),
+        None => Ok(()),
+    }
+}
