@@ -483,6 +483,22 @@ impl CollisionChecker {
         })
     }
 
+    /// Link pairs in collision at configuration `q` (MoveIt's "Default"
+    /// reason when `q` is the robot's default pose).
+    pub fn colliding_pairs(&self, q: &[f64]) -> Result<Vec<(usize, usize)>> {
+        self.robot.check_configuration(q)?;
+        let mut s = self.scratch();
+        let q32: Vec<f32> = q.iter().map(|&v| v as f32).collect();
+        self.robot.fk32(&q32, &mut s.frames);
+        self.collision_free_all(&mut s);
+        Ok(self
+            .self_pairs
+            .iter()
+            .copied()
+            .filter(|&(a, b)| self.link_pair_hits(&s, a, b))
+            .collect())
+    }
+
     /// Finds never- and always-colliding link pairs by sampling `samples`
     /// uniform configurations (the method of MoveIt's setup assistant):
     /// returns `(a, b, colliding samples)` for pairs colliding in none or all.

@@ -23,6 +23,10 @@ pub struct Args {
     /// Seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Default configuration: pairs colliding there are disabled ("Default");
+    /// comma-separated (default: every joint at 0 clamped into its limits).
+    #[arg(long, allow_hyphen_values = true)]
+    default_q: Option<String>,
     /// Output SRDF file (default: standard output).
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -38,6 +42,15 @@ pub fn run(a: Args) -> armplan::Result<()> {
         Arc::new(World::empty()),
         adjacent.clone(),
     )?;
+    let default_q = match &a.default_q {
+        Some(s) => crate::parse_list(s, "--default-q")?,
+        None => robot
+            .position_limits()
+            .iter()
+            .map(|&(lo, hi)| 0.0f64.clamp(lo, hi))
+            .collect(),
+    };
+    let defaults = checker.colliding_pairs(&default_q)?;
     let found = checker.sample_acm(a.samples, a.seed);
     let links = robot.links();
     let mut out = String::new();
@@ -49,7 +62,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
         a.seed,
         robot.name()
     );
-    let (mut n_adj, mut n_never, mut n_always) = (0, 0, 0);
+    let (mut n_adj, mut n_never, mut n_always, mut n_default) = (0, 0, 0, 0);
     for (x, y) in adjacent.pairs() {
         n_adj += 1;
         let _ = writeln!(
@@ -58,7 +71,18 @@ pub fn run(a: Args) -> armplan::Result<()> {
             links[x].name, links[y].name
         );
     }
-    for (x, y, c) in found {
+    for &(x, y) in &defaults {
+        n_default += 1;
+        let _ = writeln!(
+            out,
+            "  <disable_collisions link1=\"{}\" link2=\"{}\" reason=\"Default\"/>",
+            links[x].name, links[y].name
+        );
+    }
+    for (x, y, c) in found
+        .into_iter()
+        .filter(|(x, y, _)| !defaults.contains(&(*x, *y)))
+    {
         let reason = if c == 0 {
             n_never += 1;
             "Never"
@@ -77,6 +101,8 @@ pub fn run(a: Args) -> armplan::Result<()> {
         Some(p) => std::fs::write(p, &out).map_err(|e| armplan::Error::io(p, e))?,
         None => print!("{out}"),
     }
-    eprintln!("pairs disabled: {n_adj} adjacent, {n_never} never, {n_always} always");
+    eprintln!(
+        "pairs disabled: {n_adj} adjacent, {n_default} default, {n_never} never, {n_always} always"
+    );
     Ok(())
 }
