@@ -158,3 +158,21 @@ pub fn repair_dense(
     }
     Ok(p)
 }
+
+/// The output pipeline: shortcut (`attempts`, unless 0) then [`repair_dense`],
+/// all with the `dense` checker, so the result passes `dense` edge by edge.
+pub fn postprocess(
+    dense: &std::sync::Arc<CollisionChecker>,
+    space: &JointSpace,
+    raw: &[Vec<f64>],
+    attempts: usize,
+    seed: u64,
+    stop: &crate::planners::Stop,
+) -> std::result::Result<Vec<Vec<f64>>, usize> {
+    let p = if attempts > 0 {
+        shortcut(dense, space, raw, attempts, seed)
+    } else {
+        raw.to_vec()
+    };
+    repair_dense(dense, &p, seed, stop)
+}

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use armplan::collision::{MotionChecker, StateChecker};
 use armplan::path::output::{TrajectoryFile, TrajectoryStats};
-use armplan::path::{path_length, repair_dense, shortcut, time_parameterize, DENSE_RESOLUTION};
+use armplan::path::{path_length, postprocess, time_parameterize, DENSE_RESOLUTION};
 use armplan::planners::{planner_by_name, Problem, Stop};
 use armplan::scene::{moveit, Setup, SetupOptions};
 
@@ -158,24 +158,18 @@ pub fn run(a: Args) -> armplan::Result<()> {
             .clone()
             .with_resolution(DENSE_RESOLUTION)?,
     );
-    let mut path = if a.no_simplify {
-        raw.clone()
-    } else {
-        shortcut(&dense, &problem.space, &raw, a.shortcuts, a.seed)
-    };
-    path = repair_dense(
-        &dense,
-        &path,
-        a.seed,
-        &Stop::after(Duration::from_secs_f64(a.time)),
-    )
-    .map_err(|seg| armplan::Error::InvalidArgument {
-        what: "path".into(),
-        value: format!("segment {seg}"),
-        reason: format!(
-            "fails the dense re-check at {DENSE_RESOLUTION} rad and could not be repaired"
-        ),
-    })?;
+    let attempts = if a.no_simplify { 0 } else { a.shortcuts };
+    let stop = Stop::after(Duration::from_secs_f64(a.time));
+    let path =
+        postprocess(&dense, &problem.space, &raw, attempts, a.seed, &stop).map_err(|seg| {
+            armplan::Error::InvalidArgument {
+                what: "path".into(),
+                value: format!("segment {seg}"),
+                reason: format!(
+                    "fails the dense re-check at {DENSE_RESOLUTION} rad and could not be repaired"
+                ),
+            }
+        })?;
     let simplify_s = t_simplify.elapsed().as_secs_f64();
     let (raw_len, len) = (
         path_length(&problem.space, &raw),

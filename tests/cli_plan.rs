@@ -1,0 +1,108 @@
+//! CLI contract of `armplan plan`: the default job, the summary, the trajectory JSON keys.
+
+use std::process::Command;
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn armplan(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_armplan"))
+        .args(args)
+        .current_dir(ROOT)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn default_job_plans_the_bundled_panda_and_writes_the_trajectory() {
+    let out_file = std::env::temp_dir().join(format!("armplan-plan-{}.json", std::process::id()));
+    let csv = out_file.with_extension("csv");
+    let o = out_file.to_str().unwrap();
+    let (ok, out, err) = armplan(&[
+        "plan",
+        "--out",
+        o,
+        "--csv",
+        csv.to_str().unwrap(),
+        "--seed",
+        "3",
+    ]);
+    assert!(ok, "{err}");
+    for prefix in [
+        "planner: rrt-connect (seed 3)",
+        "result: exact",
+        "path: ",
+        "dense re-check (0.005 rad): valid",
+        "duration: ",
+        "trajectory: ",
+    ] {
+        assert!(
+            out.lines().any(|l| l.starts_with(prefix)),
+            "missing '{prefix}' in\n{out}"
+        );
+    }
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
+    let names = v["joint_names"].as_array().unwrap();
+    assert_eq!(names.len(), 7);
+    assert_eq!(v["planner"], "rrt-connect");
+    assert_eq!(v["seed"], 3);
+    for key in [
+        "planning_time_s",
+        "simplify_time_s",
+        "iterations",
+        "nodes",
+        "validity_checks",
+        "motion_checks",
+        "path_length_raw",
+        "path_length",
+    ] {
+        assert!(v["stats"][key].is_number(), "stats.{key}");
+    }
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points[0]["t"], 0.0);
+    let start = [-0.7, 0.6, 0.0, -1.6, 0.0, 2.2, 0.785];
+    let goal = [0.7, 0.6, 0.0, -1.6, 0.0, 2.2, 0.785];
+    let q = |p: &serde_json::Value| {
+        p["q"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(q(&points[0]), start);
+    assert_eq!(q(points.last().unwrap()), goal);
+    assert!(points
+        .iter()
+        .all(|p| p["qd"].as_array().unwrap().len() == 7));
+    let t: Vec<f64> = points.iter().map(|p| p["t"].as_f64().unwrap()).collect();
+    assert!(t.windows(2).all(|w| w[1] > w[0]));
+    assert!(std::fs::read_to_string(&csv)
+        .unwrap()
+        .starts_with("t,panda_joint1"));
+    // The same seed gives the same trajectory.
+    let (ok2, _, _) = armplan(&["plan", "--out", o, "--seed", "3"]);
+    let v2: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
+    assert!(ok2);
+    assert_eq!(v["points"], v2["points"]);
+}
+
+#[test]
+fn plan_bad_input() {
+    for args in [
+        vec!["plan", "--planner", "nope"],
+        vec!["plan", "--time", "-1"],
+        vec!["plan", "scenes/panda_table.toml", "--query", "missing"],
+        vec!["plan", "no_such.toml"],
+    ] {
+        let (ok, _, err) = armplan(&args);
+        assert!(!ok, "{args:?}");
+        assert!(err.starts_with("error: "), "{err}");
+    }
+}

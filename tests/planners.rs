@@ -1,0 +1,276 @@
+//! Planners: every bundled query over many seeds, dense and exact
+//! re-validation, determinism, unsolvable problems, bad input, cancellation.
+
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use armplan::collision::world::{pose_rpy, Obstacle, ObstacleShape};
+use armplan::collision::{CollisionChecker, World};
+use armplan::path::{first_invalid_segment, postprocess, DENSE_RESOLUTION};
+use armplan::planners::{planner_by_name, Problem, Stop, Termination, PLANNERS};
+use armplan::scene::{Setup, SetupOptions};
+use armplan::space::ConfigSpace;
+use armplan::Error;
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+const SCENES: [&str; 6] = [
+    "panda_table",
+    "panda_shelf",
+    "panda_narrow",
+    "ur5_table",
+    "ur5_shelf",
+    "ur5_narrow",
+];
+
+fn setup(name: &str) -> Setup {
+    Setup::load(
+        format!("{ROOT}/scenes/{name}.toml"),
+        &SetupOptions::default(),
+    )
+    .unwrap()
+}
+
+/// Every state at DENSE_RESOLUTION along the path passes the exact checker.
+fn exact_dense_ok(s: &Setup, path: &[Vec<f64>]) -> bool {
+    let exact = s.exact().unwrap();
+    let space = armplan::space::JointSpace::of_robot(&s.robot);
+    let mut q = vec![0.0; s.robot.dof()];
+    for w in path.windows(2) {
+        let m = w[0]
+            .iter()
+            .zip(&w[1])
+            .map(|(a, b)| (b - a).abs())
+            .fold(0.0, f64::max);
+        let n = ((m / DENSE_RESOLUTION).ceil() as usize).max(1);
+        for k in 0..=n {
+            space.interpolate(&w[0], &w[1], k as f64 / n as f64, &mut q);
+            if !exact.is_collision_free(&q).unwrap() {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+#[test]
+fn every_planner_solves_every_bundled_query() {
+    for name in SCENES {
+        let s = setup(name);
+        let dense = Arc::new(
+            s.checker
+                .as_ref()
+                .clone()
+                .with_resolution(DENSE_RESOLUTION)
+                .unwrap(),
+        );
+        for query in &s.scene.queries {
+            for planner in PLANNERS {
+                let mut solved = 0;
+                let seeds = 50;
+                for seed in 0..seeds {
+                    let p = planner_by_name(planner, seed).unwrap();
+                    let problem =
+                        Problem::new(s.checker.clone(), query.start.clone(), query.goal.clone());
+                    let sol = p
+                        .solve(&problem, &Stop::after(Duration::from_secs(2)))
+                        .unwrap();
+                    let Some(raw) = sol.path else { continue };
+                    solved += 1;
+                    assert_eq!(raw.first(), Some(&query.start));
+                    assert_eq!(raw.last(), Some(&query.goal));
+                    assert!(raw.iter().all(|q| problem.space.contains(q)), "limits");
+                    assert!(
+                        raw.iter().all(|q| s.checker.is_valid_f64(q)),
+                        "waypoints valid"
+                    );
+                    // The output pipeline makes it pass the dense check…
+                    let path = postprocess(
+                        &dense,
+                        &problem.space,
+                        &raw,
+                        50,
+                        seed,
+                        &Stop::after(Duration::from_secs(2)),
+                    )
+                    .unwrap();
+                    assert_eq!(first_invalid_segment(&dense, &path), None);
+                    assert_eq!(
+                        (path.first(), path.last()),
+                        (Some(&query.start), Some(&query.goal))
+                    );
+                    // …and, for a few seeds, the exact checker on the link geometry.
+                    if seed < 3 {
+                        assert!(
+                            exact_dense_ok(&s, &path),
+                            "{name} {planner} seed {seed}: exact re-check"
+                        );
+                    }
+                }
+                assert!(
+                    solved * 100 >= seeds * 98,
+                    "{name}/{} {planner}: {solved}/{seeds}",
+                    query.name
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn same_seed_same_path() {
+    let s = setup("panda_narrow");
+    let q = &s.scene.queries[0];
+    for planner in PLANNERS {
+        let run = |seed| {
+            let problem = Problem::new(s.checker.clone(), q.start.clone(), q.goal.clone());
+            planner_by_name(planner, seed)
+                .unwrap()
+                .solve(&problem, &Stop::after(Duration::from_secs(2)))
+                .unwrap()
+                .path
+        };
+        assert_eq!(run(7), run(7), "{planner}");
+    }
+}
+
+/// A planar 2-link arm whose first link is walled in: balls at angle 0 and
+/// beyond the joint limits' reach on the far side leave start (+1 rad) and
+/// goal (−1 rad) in two separate components of the free space.
+fn walled_planar() -> (Arc<CollisionChecker>, Vec<f64>, Vec<f64>) {
+    use armplan::collision::AllowedCollisionMatrix;
+    use armplan::robot::generate::{generate_arm, ArmKind, ArmSpec};
+    use armplan::robot::{Sphere, SphereModel};
+    let text = generate_arm(&ArmSpec {
+        dof: 2,
+        kind: ArmKind::Planar,
+        reach: 1.0,
+    })
+    .unwrap();
+    let robot = Arc::new(armplan::Robot::from_urdf_str(&text, ".").unwrap());
+    let mut per_link = vec![Vec::new(); robot.links().len()];
+    for l in ["link1", "link2"] {
+        per_link[robot.link_index(l).unwrap()] = vec![
+            Sphere {
+                center: [0.125, 0.0, 0.0],
+                radius: 0.13,
+            },
+            Sphere {
+                center: [0.375, 0.0, 0.0],
+                radius: 0.13,
+            },
+        ];
+    }
+    let spheres = SphereModel::from_link_spheres(&per_link);
+    let acm = AllowedCollisionMatrix::adjacent(&robot, |l| !spheres.ranges[l].is_empty());
+    let wall = Obstacle::new(
+        "wall",
+        pose_rpy([0.35, 0.0, 0.1], [0.0; 3]),
+        ObstacleShape::Sphere { radius: 0.05 },
+    );
+    let world = Arc::new(World::new(vec![wall], "<test>").unwrap());
+    (
+        Arc::new(CollisionChecker::new(robot, spheres, world, acm).unwrap()),
+        vec![1.0, 0.0],
+        vec![-1.0, 0.0],
+    )
+}
+
+#[test]
+fn unsolvable_problem_stops_at_the_deadline() {
+    let (checker, start, goal) = walled_planar();
+    let problem = Problem::new(checker, start, goal);
+    for planner in PLANNERS {
+        let limit = Duration::from_millis(300);
+        let t = Instant::now();
+        let sol = planner_by_name(planner, 1)
+            .unwrap()
+            .solve(&problem, &Stop::after(limit))
+            .unwrap();
+        let took = t.elapsed();
+        assert!(sol.path.is_none());
+        assert_eq!(sol.termination, Termination::Timeout);
+        assert!(sol.stats.iterations > 100);
+        let late = took.as_secs_f64() - limit.as_secs_f64();
+        assert!(
+            (-0.005..=0.005).contains(&late),
+            "{planner}: stopped {late} s off the deadline"
+        );
+    }
+}
+
+#[test]
+fn bad_problems_are_typed_errors() {
+    let s = setup("panda_table");
+    let q = &s.scene.queries[0];
+    let p = planner_by_name("rrt-connect", 1).unwrap();
+    let stop = Stop::after(Duration::from_secs(1));
+    let solve = |start: Vec<f64>, goal: Vec<f64>| {
+        p.solve(&Problem::new(s.checker.clone(), start, goal), &stop)
+    };
+    assert!(matches!(
+        solve(vec![0.0; 6], q.goal.clone()),
+        Err(Error::WrongJointCount {
+            expected: 7,
+            got: 6
+        })
+    ));
+    let mut nan = q.start.clone();
+    nan[1] = f64::NAN;
+    assert!(matches!(
+        solve(nan, q.goal.clone()),
+        Err(Error::NonFiniteJoint { .. })
+    ));
+    let mut out = q.goal.clone();
+    out[3] = 0.5; // joint 4 upper limit is -0.0698
+    match solve(q.start.clone(), out) {
+        Err(Error::OutOfLimits { which, joint, .. }) => {
+            assert_eq!((which, joint.as_str()), ("goal", "panda_joint4"))
+        }
+        other => panic!("{other:?}"),
+    }
+    // Start reaching into the table.
+    let into_table = vec![0.0, 1.2, 0.0, -0.5, 0.0, 1.8, 0.785];
+    match solve(into_table, q.goal.clone()) {
+        Err(Error::InCollision { which, contacts }) => {
+            assert_eq!(which, "start");
+            assert!(contacts.contains(" <-> "), "{contacts}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        planner_by_name("rrt-sharp", 1),
+        Err(Error::InvalidArgument { .. })
+    ));
+}
+
+#[test]
+fn another_thread_can_cancel() {
+    let (checker, start, goal) = walled_planar();
+    let problem = Problem::new(checker, start, goal);
+    for planner in PLANNERS {
+        let flag = Arc::new(AtomicBool::new(false));
+        let stop = Stop::after(Duration::from_secs(30)).with_cancel(flag.clone());
+        let setter = std::thread::spawn(move || {
+            std::thread::sleep(Duration::from_millis(50));
+            flag.store(true, std::sync::atomic::Ordering::Relaxed);
+        });
+        let t = Instant::now();
+        let sol = planner_by_name(planner, 1)
+            .unwrap()
+            .solve(&problem, &stop)
+            .unwrap();
+        setter.join().unwrap();
+        assert_eq!(sol.termination, Termination::Cancelled);
+        assert!(t.elapsed() < Duration::from_secs(2));
+    }
+    // An iteration cap stops too.
+    let sol = planner_by_name("rrt", 1)
+        .unwrap()
+        .solve(&problem, &Stop::iterations(500))
+        .unwrap();
+    assert_eq!(
+        (sol.termination, sol.stats.iterations),
+        (Termination::IterationLimit, 500)
+    );
+}
