@@ -86,6 +86,7 @@ fn every_planner_solves_every_bundled_query() {
                     );
                     // The output pipeline makes it pass the dense check…
                     let path = postprocess(
+                        &s.checker,
                         &dense,
                         &problem.space,
                         &raw,

@@ -96,7 +96,7 @@ pub fn shortcut(
         if space.distance(&a, &b) + 1e-9 >= s2 - s1 {
             continue;
         }
-        if checker.is_motion_valid(&a, &b) {
+        if checker.is_valid_f64(&a) && checker.is_motion_valid(&a, &b) {
             let mut next = p[..=ia].to_vec();
             next.push(a);
             next.push(b);
@@ -159,9 +159,11 @@ pub fn repair_dense(
     Ok(p)
 }
 
-/// The output pipeline: shortcut (`attempts`, unless 0) then [`repair_dense`],
-/// all with the `dense` checker, so the result passes `dense` edge by edge.
+/// The output pipeline: shortcut (`attempts`, unless 0) with the planning
+/// checker `coarse`, then [`repair_dense`] with `dense`, so the result passes
+/// `dense` edge by edge (segments that fail it are re-planned with it).
 pub fn postprocess(
+    coarse: &CollisionChecker,
     dense: &std::sync::Arc<CollisionChecker>,
     space: &JointSpace,
     raw: &[Vec<f64>],
@@ -170,7 +172,7 @@ pub fn postprocess(
     stop: &crate::planners::Stop,
 ) -> std::result::Result<Vec<Vec<f64>>, usize> {
     let p = if attempts > 0 {
-        shortcut(dense, space, raw, attempts, seed)
+        shortcut(coarse, space, raw, attempts, seed)
     } else {
         raw.to_vec()
     };

@@ -245,8 +245,10 @@ pub fn planner_by_name(name: &str, seed: u64) -> Result<Box<dyn Planner>> {
     }
 }
 
-/// Default extension range: 0.2 × the length of the space's bounding box
-/// diagonal (OMPL's choice), in the space's metric units.
+/// Default extension range: 0.2 × the length of the space's bounding-box
+/// diagonal (OMPL's choice), capped at 1.0 (rad for arms): on the 700 MBM
+/// Panda problems the cap cut RRT-Connect's mean planning time about 4× and
+/// its median 1.4× against the uncapped 2.6 rad (`examples/mbm.rs`).
 pub fn default_range(space: &JointSpace) -> f64 {
     let d: f64 = space
         .bounds()
@@ -254,5 +256,5 @@ pub fn default_range(space: &JointSpace) -> f64 {
         .map(|&(a, b)| (b - a) * (b - a))
         .sum::<f64>()
         .sqrt();
-    0.2 * d
+    (0.2 * d).min(1.0)
 }

@@ -160,16 +160,22 @@ pub fn run(a: Args) -> armplan::Result<()> {
     );
     let attempts = if a.no_simplify { 0 } else { a.shortcuts };
     let stop = Stop::after(Duration::from_secs_f64(a.time));
-    let path =
-        postprocess(&dense, &problem.space, &raw, attempts, a.seed, &stop).map_err(|seg| {
-            armplan::Error::InvalidArgument {
-                what: "path".into(),
-                value: format!("segment {seg}"),
-                reason: format!(
-                    "fails the dense re-check at {DENSE_RESOLUTION} rad and could not be repaired"
-                ),
-            }
-        })?;
+    let path = postprocess(
+        &setup.checker,
+        &dense,
+        &problem.space,
+        &raw,
+        attempts,
+        a.seed,
+        &stop,
+    )
+    .map_err(|seg| armplan::Error::InvalidArgument {
+        what: "path".into(),
+        value: format!("segment {seg}"),
+        reason: format!(
+            "fails the dense re-check at {DENSE_RESOLUTION} rad and could not be repaired"
+        ),
+    })?;
     let simplify_s = t_simplify.elapsed().as_secs_f64();
     let (raw_len, len) = (
         path_length(&problem.space, &raw),
