@@ -245,16 +245,22 @@ pub fn planner_by_name(name: &str, seed: u64) -> Result<Box<dyn Planner>> {
     }
 }
 
-/// Default extension range: 0.2 × the length of the space's bounding-box
-/// diagonal (OMPL's choice), capped at 1.0 (rad for arms): on the 700 MBM
-/// Panda problems the cap cut RRT-Connect's mean planning time about 4× and
-/// its median 1.4× against the uncapped 2.6 rad (`examples/mbm.rs`).
-pub fn default_range(space: &JointSpace) -> f64 {
+/// OMPL's default extension range: 0.2 × the length of the space's
+/// bounding-box diagonal (RRT's default here).
+pub fn ompl_range(space: &JointSpace) -> f64 {
     let d: f64 = space
         .bounds()
         .iter()
         .map(|&(a, b)| (b - a) * (b - a))
         .sum::<f64>()
         .sqrt();
-    (0.2 * d).min(1.0)
+    0.2 * d
+}
+
+/// RRT-Connect's default extension range: [`ompl_range`] capped at 1.0 (rad
+/// for arms). On the 700 MBM Panda problems the cap cut RRT-Connect's mean
+/// planning time about 4× and its median 1.4× against the uncapped 2.6 rad
+/// (`examples/mbm.rs`); single-tree RRT does better without it.
+pub fn default_range(space: &JointSpace) -> f64 {
+    ompl_range(space).min(1.0)
 }

@@ -17,7 +17,7 @@ use crate::planners::{Planner, Problem, Solution, Stop, Termination};
 /// Settings of [`Rrt`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RrtSettings {
-    /// Longest extension; `None`: [`crate::planners::default_range`].
+    /// Longest extension; `None`: [`crate::planners::ompl_range`].
     pub range: Option<f64>,
     /// Probability of sampling the goal.
     pub goal_bias: f64,
@@ -57,7 +57,11 @@ impl Planner for Rrt {
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
         let started = Instant::now();
         problem.validate()?;
-        let mut ctx = Ctx::new(problem, self.settings.range);
+        let range = self
+            .settings
+            .range
+            .unwrap_or_else(|| crate::planners::ompl_range(&problem.space));
+        let mut ctx = Ctx::new(problem, Some(range));
         let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
         let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.settings.seed);
