@@ -1,12 +1,25 @@
 //! Sampling-based planners: the contract (`Planner`, `Problem`, `Stop`,
 //! `Solution`) and the RRT and PRM families.
 //!
+//! | name | planner | kind |
+//! |---|---|---|
+//! | `rrt-connect` | [`RrtConnect`] | bidirectional, single query |
+//! | `rrt` | [`Rrt`] | one tree, goal bias |
+//! | `rrt-star` | [`RrtStar`] | asymptotically optimal, anytime (runs until `Stop`) |
+//! | `prm` | [`Prm`] | roadmap, k nearest |
+//! | `prm-star` | [`PrmStar`] | roadmap, k = e(1 + 1/d) ln n |
+//! | `lazy-prm` | [`LazyPrm`] | roadmap, edges checked on use |
+//! | `parallel-rrt-connect` | [`ParallelRrtConnect`] | K RRT-Connects on the rayon pool |
+//!
+//! For many queries in one scene, build a [`prm::Roadmap`] once and query it.
+//!
 //! A planner answers `solve(&problem, &stop)`. Bad problems — wrong
 //! dimension, NaN, start or goal outside the limits or in collision — are
 //! errors, each its own [`Error`] variant; a problem with no solution found
 //! before `stop` fires is an `Ok(Solution)` without a path and with the
 //! reason it stopped.
 
+pub mod prm;
 pub mod rrt;
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -17,8 +30,14 @@ use crate::collision::CollisionChecker;
 use crate::error::{Error, Result};
 use crate::space::{ConfigSpace, JointSpace};
 
+pub use prm::lazy_prm::LazyPrm;
+pub use prm::prm::Prm;
+pub use prm::prm_star::PrmStar;
+pub use prm::{PrmSettings, Roadmap};
+pub use rrt::parallel_rrt_connect::{ParallelRrtConnect, ParallelRrtConnectSettings};
 pub use rrt::rrt::{Rrt, RrtSettings};
 pub use rrt::rrt_connect::{RrtConnect, RrtConnectSettings};
+pub use rrt::rrt_star::{NearSet, RrtStar, RrtStarSettings};
 
 /// A planning problem: checker (robot + world), space, start and goal.
 #[derive(Debug, Clone)]
@@ -81,6 +100,8 @@ pub struct Stop {
     deadline: Option<Instant>,
     max_iterations: Option<u64>,
     cancel: Arc<AtomicBool>,
+    /// The cancel flags of the stops this one was derived from ([`Stop::child`]).
+    parent_cancel: Vec<Arc<AtomicBool>>,
 }
 
 impl Default for Stop {
@@ -96,6 +117,7 @@ impl Stop {
             deadline: Some(Instant::now() + limit),
             max_iterations: None,
             cancel: Arc::new(AtomicBool::new(false)),
+            parent_cancel: Vec::new(),
         }
     }
 
@@ -105,7 +127,43 @@ impl Stop {
             deadline: None,
             max_iterations: Some(n),
             cancel: Arc::new(AtomicBool::new(false)),
+            parent_cancel: Vec::new(),
         }
+    }
+
+    /// Never stops by itself (only its cancel flag stops it): for offline
+    /// work such as building a roadmap.
+    pub fn never() -> Stop {
+        Stop {
+            deadline: None,
+            max_iterations: None,
+            cancel: Arc::new(AtomicBool::new(false)),
+            parent_cancel: Vec::new(),
+        }
+    }
+
+    /// A stop with the same deadline and iteration cap that also fires when
+    /// `self`'s cancel flag is set, plus its own flag (returned) that stops
+    /// only the child: how a parallel planner cancels its workers without
+    /// touching the caller's flag.
+    pub fn child(&self) -> (Stop, Arc<AtomicBool>) {
+        let flag = Arc::new(AtomicBool::new(false));
+        let mut parent = self.parent_cancel.clone();
+        parent.push(self.cancel.clone());
+        (
+            Stop {
+                deadline: self.deadline,
+                max_iterations: self.max_iterations,
+                cancel: flag.clone(),
+                parent_cancel: parent,
+            },
+            flag,
+        )
+    }
+
+    /// The deadline, if any.
+    pub fn deadline(&self) -> Option<Instant> {
+        self.deadline
     }
 
     /// Also stop after `n` iterations.
@@ -133,7 +191,7 @@ impl Stop {
     /// Why to stop now after `iterations`, if at all. Reads the clock only
     /// every 64 iterations.
     pub fn reason(&self, iterations: u64) -> Option<Termination> {
-        if self.cancel.load(Ordering::Relaxed) {
+        if self.is_cancelled() {
             return Some(Termination::Cancelled);
         }
         if let Some(m) = self.max_iterations {
@@ -149,6 +207,26 @@ impl Stop {
             }
         }
         None
+    }
+
+    /// Like [`Stop::reason`] but reads the clock every call: for loops whose
+    /// iterations are long (an RRT* rewire, a batch of roadmap edges).
+    pub fn reason_now(&self, iterations: u64) -> Option<Termination> {
+        if let Some(t) = self.reason(iterations) {
+            return Some(t);
+        }
+        match self.deadline {
+            Some(d) if Instant::now() >= d => Some(Termination::Timeout),
+            _ => None,
+        }
+    }
+
+    fn is_cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+            || self
+                .parent_cancel
+                .iter()
+                .any(|p| p.load(Ordering::Relaxed))
     }
 }
 
@@ -224,7 +302,15 @@ pub trait Planner: Send + Sync {
 }
 
 /// Names of the planners [`planner_by_name`] knows.
-pub const PLANNERS: &[&str] = &["rrt-connect", "rrt"];
+pub const PLANNERS: &[&str] = &[
+    "rrt-connect",
+    "rrt",
+    "rrt-star",
+    "prm",
+    "prm-star",
+    "lazy-prm",
+    "parallel-rrt-connect",
+];
 
 /// A planner by its command-line name, with default settings and `seed`.
 pub fn planner_by_name(name: &str, seed: u64) -> Result<Box<dyn Planner>> {
@@ -237,6 +323,28 @@ pub fn planner_by_name(name: &str, seed: u64) -> Result<Box<dyn Planner>> {
             seed,
             ..Default::default()
         }))),
+        "rrt-star" => Ok(Box::new(RrtStar::new(RrtStarSettings {
+            seed,
+            ..Default::default()
+        }))),
+        "prm" => Ok(Box::new(Prm::new(PrmSettings {
+            seed,
+            ..Default::default()
+        }))),
+        "prm-star" => Ok(Box::new(PrmStar::new(PrmSettings {
+            seed,
+            ..Default::default()
+        }))),
+        "lazy-prm" => Ok(Box::new(LazyPrm::new(PrmSettings {
+            seed,
+            ..Default::default()
+        }))),
+        "parallel-rrt-connect" => Ok(Box::new(ParallelRrtConnect::new(
+            ParallelRrtConnectSettings {
+                seed,
+                ..Default::default()
+            },
+        ))),
         other => Err(Error::InvalidArgument {
             what: "planner".into(),
             value: other.into(),

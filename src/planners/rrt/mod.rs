@@ -1,5 +1,8 @@
-//! The RRT family: RRT and RRT-Connect over a flat node arena.
+//! The RRT family: RRT, RRT-Connect, RRT* and parallel RRT-Connect over
+//! flat node arenas.
 
+pub mod parallel_rrt_connect;
 pub mod rrt;
 pub mod rrt_connect;
+pub mod rrt_star;
 pub mod tree;

@@ -170,6 +170,89 @@ fn connect(ctx: &mut Ctx, tree: &mut Tree, target: &[f32]) -> Option<usize> {
     }
 }
 
+/// What one slice of an RRT-Connect run ended with.
+pub(crate) enum RunState {
+    /// Start and goal trees met: the path (f64, endpoints exact).
+    Solved(Vec<Vec<f64>>),
+    /// `stop` fired.
+    Stopped(Termination),
+    /// The slice's iterations are used up; call again.
+    Running,
+}
+
+/// An RRT-Connect search that can be advanced a few iterations at a time
+/// (the parallel planner runs several in lock-step rounds).
+pub(crate) struct ConnectRun {
+    pub ctx: Ctx<'static>,
+    rng: Xoshiro256PlusPlus,
+    ta: Tree,
+    tb: Tree,
+    a_is_start: bool,
+    sample: Vec<f32>,
+    /// Iterations done so far.
+    pub iter: u64,
+}
+
+impl ConnectRun {
+    /// A run with its own checker copy (fresh counters), trees at start and goal.
+    pub fn new(problem: &Problem, range: Option<f64>, seed: u64) -> ConnectRun {
+        let ctx = Ctx::new(problem, range);
+        let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
+        let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
+        ConnectRun {
+            ctx,
+            rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+            ta: Tree::new(&start),
+            tb: Tree::new(&goal),
+            a_is_start: true,
+            sample: vec![0.0; start.len()],
+            iter: 0,
+        }
+    }
+
+    /// Nodes in both trees.
+    pub fn nodes(&self) -> usize {
+        self.ta.len() + self.tb.len()
+    }
+
+    /// Runs until solved, stopped, or `slice` more iterations are done.
+    pub fn advance(&mut self, problem: &Problem, stop: &Stop, slice: u64) -> RunState {
+        let end = self.iter.saturating_add(slice);
+        while self.iter < end {
+            if let Some(t) = stop.reason(self.iter) {
+                return RunState::Stopped(t);
+            }
+            self.iter += 1;
+            self.ctx.sample(&mut self.rng, &mut self.sample);
+            let sample = self.sample.clone();
+            let new = match extend(&mut self.ctx, &mut self.ta, &sample) {
+                Step::Trapped => None,
+                Step::Reached(i) | Step::Advanced(i) => Some(i),
+            };
+            if let Some(i) = new {
+                let target = self.ta.node(i).to_vec();
+                if let Some(j) = connect(&mut self.ctx, &mut self.tb, &target) {
+                    let mut pa = self.ta.path_to(i);
+                    let mut pb = self.tb.path_to(j);
+                    pb.pop(); // same configuration as the end of pa
+                    pb.reverse();
+                    pa.extend(pb);
+                    if !self.a_is_start {
+                        pa.reverse();
+                    }
+                    // Endpoints exactly as given (f64), not their f32 copies.
+                    *pa.first_mut().expect("path has the start") = problem.start.clone();
+                    *pa.last_mut().expect("path has the goal") = problem.goal.clone();
+                    return RunState::Solved(pa);
+                }
+            }
+            std::mem::swap(&mut self.ta, &mut self.tb);
+            self.a_is_start = !self.a_is_start;
+        }
+        RunState::Running
+    }
+}
+
 impl Planner for RrtConnect {
     fn name(&self) -> &'static str {
         "rrt-connect"
@@ -178,64 +261,31 @@ impl Planner for RrtConnect {
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
         let started = Instant::now();
         problem.validate()?;
-        let mut ctx = Ctx::new(problem, self.settings.range);
-        let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
-        let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
-        if self.settings.try_direct && ctx.edge(&start, &goal) {
-            return Ok(Solution {
-                path: Some(vec![problem.start.clone(), problem.goal.clone()]),
-                termination: Termination::Exact,
-                stats: ctx.stats(started, 0, 2),
-                cost_history: Vec::new(),
-            });
-        }
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.settings.seed);
-        let mut ta = Tree::new(&start);
-        let mut tb = Tree::new(&goal);
-        let mut a_is_start = true;
-        let mut sample = vec![0.0f32; start.len()];
-        let mut iter = 0u64;
-        loop {
-            if let Some(t) = stop.reason(iter) {
-                let n = ta.len() + tb.len();
+        let mut run = ConnectRun::new(problem, self.settings.range, self.settings.seed);
+        if self.settings.try_direct {
+            let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
+            let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
+            if run.ctx.edge(&start, &goal) {
                 return Ok(Solution {
-                    path: None,
-                    termination: t,
-                    stats: ctx.stats(started, iter, n),
+                    path: Some(vec![problem.start.clone(), problem.goal.clone()]),
+                    termination: Termination::Exact,
+                    stats: run.ctx.stats(started, 0, 2),
                     cost_history: Vec::new(),
                 });
             }
-            iter += 1;
-            ctx.sample(&mut rng, &mut sample);
-            let new = match extend(&mut ctx, &mut ta, &sample) {
-                Step::Trapped => None,
-                Step::Reached(i) | Step::Advanced(i) => Some(i),
+        }
+        loop {
+            let (path, termination) = match run.advance(problem, stop, u64::MAX) {
+                RunState::Running => continue,
+                RunState::Solved(p) => (Some(p), Termination::Exact),
+                RunState::Stopped(t) => (None, t),
             };
-            if let Some(i) = new {
-                let target = ta.node(i).to_vec();
-                if let Some(j) = connect(&mut ctx, &mut tb, &target) {
-                    let mut pa = ta.path_to(i);
-                    let mut pb = tb.path_to(j);
-                    pb.pop(); // same configuration as the end of pa
-                    pb.reverse();
-                    pa.extend(pb);
-                    if !a_is_start {
-                        pa.reverse();
-                    }
-                    // Endpoints exactly as given (f64), not their f32 copies.
-                    *pa.first_mut().expect("path has the start") = problem.start.clone();
-                    *pa.last_mut().expect("path has the goal") = problem.goal.clone();
-                    let n = ta.len() + tb.len();
-                    return Ok(Solution {
-                        path: Some(pa),
-                        termination: Termination::Exact,
-                        stats: ctx.stats(started, iter, n),
-                        cost_history: Vec::new(),
-                    });
-                }
-            }
-            std::mem::swap(&mut ta, &mut tb);
-            a_is_start = !a_is_start;
+            return Ok(Solution {
+                path,
+                termination,
+                stats: run.ctx.stats(started, run.iter, run.nodes()),
+                cost_history: Vec::new(),
+            });
         }
     }
 }

@@ -1,0 +1,104 @@
+//! The PRM family: PRM, PRM* and lazy PRM over one [`Roadmap`] type.
+//!
+//! As single-query planners (`solve`) they grow a roadmap in batches —
+//! [`PrmSettings::initial_batch`] valid nodes, doubling each round — and
+//! query it after every batch, until start and goal connect or the
+//! [`Stop`](crate::planners::Stop) fires. For many queries in one scene,
+//! build a [`Roadmap`] once and call [`Roadmap::query`] on it.
+
+mod astar;
+pub mod lazy_prm;
+pub mod prm;
+pub mod prm_star;
+pub mod roadmap;
+
+use std::time::Instant;
+
+pub use roadmap::{star_k, Connection, EdgeState, Roadmap, RoadmapSettings};
+
+use crate::collision::{MotionChecker, StateChecker};
+use crate::error::Result;
+use crate::planners::{Problem, Solution, Stats, Stop, Termination};
+use roadmap::{QueryCache, QueryOutcome};
+
+/// Settings shared by [`prm::Prm`], [`prm_star::PrmStar`] and [`lazy_prm::LazyPrm`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrmSettings {
+    /// Neighbours per node for PRM and lazy PRM; `None`:
+    /// [`Connection::default_k`] of the space (PRM* ignores it).
+    pub k: Option<usize>,
+    /// Sampler seed.
+    pub seed: u64,
+    /// Valid nodes in the first batch; each later batch doubles.
+    pub initial_batch: usize,
+    /// Try the straight edge start → goal first.
+    pub try_direct: bool,
+}
+
+impl Default for PrmSettings {
+    fn default() -> Self {
+        PrmSettings {
+            k: None,
+            seed: 1,
+            initial_batch: 32,
+            try_direct: true,
+        }
+    }
+}
+
+/// The single-query loop of the family.
+pub(crate) fn solve_growing(
+    problem: &Problem,
+    stop: &Stop,
+    settings: &PrmSettings,
+    connection: Connection,
+    lazy: bool,
+) -> Result<Solution> {
+    let started = Instant::now();
+    problem.validate()?;
+    let checker = problem.checker.as_ref().clone();
+    let stats = |iterations: u64, nodes: usize| Stats {
+        time_s: started.elapsed().as_secs_f64(),
+        iterations,
+        nodes: nodes as u64,
+        validity_checks: checker.validity_checks(),
+        motion_checks: checker.motion_checks(),
+    };
+    let done = |path, termination, stats| {
+        Ok(Solution {
+            path,
+            termination,
+            stats,
+            cost_history: Vec::new(),
+        })
+    };
+    if settings.try_direct && checker.is_motion_valid(&problem.start, &problem.goal) {
+        let path = vec![problem.start.clone(), problem.goal.clone()];
+        return done(Some(path), Termination::Exact, stats(0, 2));
+    }
+    let mut roadmap = Roadmap::empty(&problem.space, connection, lazy, settings.seed);
+    let mut cache = QueryCache::default();
+    let mut batch = settings.initial_batch.max(1);
+    loop {
+        if let Some(t) = stop.reason_now(roadmap.attempts()) {
+            return done(None, t, stats(roadmap.attempts(), roadmap.len()));
+        }
+        if let Some(t) = roadmap.grow(&checker, batch, stop) {
+            return done(None, t, stats(roadmap.attempts(), roadmap.len()));
+        }
+        match roadmap.query_cached(&checker, &problem.start, &problem.goal, &mut cache, stop) {
+            QueryOutcome::Found(path) => {
+                return done(
+                    Some(path),
+                    Termination::Exact,
+                    stats(roadmap.attempts(), roadmap.len()),
+                )
+            }
+            QueryOutcome::Stopped(t) => {
+                return done(None, t, stats(roadmap.attempts(), roadmap.len()))
+            }
+            QueryOutcome::NotConnected => {}
+        }
+        batch = batch.saturating_mul(2);
+    }
+}

@@ -1,0 +1,181 @@
+//! Parallel RRT-Connect: an OR-parallel portfolio of K independent
+//! RRT-Connect searches (Kuffner & LaValle, ICRA 2000) with different seeds,
+//! the first to connect wins — the scheme of "OR parallelism" in Carpin &
+//! Pagello, "On parallel RRTs for multi-robot systems", 2002. The running time
+//! of the portfolio is the minimum of K draws of RRT-Connect's, so its gain
+//! is largest where that time varies most (narrow passages).
+//!
+//! The searches advance in rounds of [`ParallelRrtConnectSettings::round`]
+//! iterations on the rayon pool. When search `i` connects, the searches with
+//! a higher index are cancelled at once (each has its own
+//! [`Stop::child`] flag); those with a lower index finish the round, and the
+//! lowest-indexed success of the round wins. The answer is therefore the
+//! same for a seed whatever the number of threads, and search 0 uses the
+//! seed itself, so with `instances = 1` this is RRT-Connect.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use crate::collision::{MotionChecker, StateChecker};
+use crate::error::Result;
+use crate::planners::prm::roadmap::splitmix64;
+use crate::planners::rrt::rrt_connect::{ConnectRun, RunState};
+use crate::planners::{Planner, Problem, Solution, Stats, Stop, Termination};
+
+/// Settings of [`ParallelRrtConnect`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParallelRrtConnectSettings {
+    /// Number of searches; `None`: the rayon pool's thread count (at least 2).
+    pub instances: Option<usize>,
+    /// Longest extension; `None`: [`crate::planners::default_range`].
+    pub range: Option<f64>,
+    /// Seed of search 0; search `i > 0` uses `splitmix64(seed ⊕ splitmix64(i))`.
+    pub seed: u64,
+    /// Iterations per search per round.
+    pub round: u64,
+    /// Try the straight edge start → goal first.
+    pub try_direct: bool,
+}
+
+impl Default for ParallelRrtConnectSettings {
+    fn default() -> Self {
+        ParallelRrtConnectSettings {
+            instances: None,
+            range: None,
+            seed: 1,
+            round: 16,
+            try_direct: true,
+        }
+    }
+}
+
+/// The parallel RRT-Connect planner.
+#[derive(Debug, Clone, Default)]
+pub struct ParallelRrtConnect {
+    /// Its settings.
+    pub settings: ParallelRrtConnectSettings,
+}
+
+impl ParallelRrtConnect {
+    /// A planner with `settings`.
+    pub fn new(settings: ParallelRrtConnectSettings) -> Self {
+        ParallelRrtConnect { settings }
+    }
+
+    fn instances(&self) -> usize {
+        #[cfg(feature = "parallel")]
+        let threads = rayon::current_num_threads();
+        #[cfg(not(feature = "parallel"))]
+        let threads = 1;
+        self.settings.instances.unwrap_or(threads.max(2)).max(1)
+    }
+}
+
+struct Slot {
+    run: ConnectRun,
+    stop: Stop,
+    state: RunState,
+}
+
+impl Planner for ParallelRrtConnect {
+    fn name(&self) -> &'static str {
+        "parallel-rrt-connect"
+    }
+
+    fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
+        let started = Instant::now();
+        problem.validate()?;
+        let checker = problem.checker.as_ref().clone();
+        if self.settings.try_direct && checker.is_motion_valid(&problem.start, &problem.goal) {
+            return Ok(Solution {
+                path: Some(vec![problem.start.clone(), problem.goal.clone()]),
+                termination: Termination::Exact,
+                stats: Stats {
+                    time_s: started.elapsed().as_secs_f64(),
+                    iterations: 0,
+                    nodes: 2,
+                    validity_checks: checker.validity_checks(),
+                    motion_checks: checker.motion_checks(),
+                },
+                cost_history: Vec::new(),
+            });
+        }
+        let k = self.instances();
+        let mut slots: Vec<Slot> = (0..k)
+            .map(|i| {
+                let seed = if i == 0 {
+                    self.settings.seed
+                } else {
+                    splitmix64(self.settings.seed ^ splitmix64(i as u64))
+                };
+                Slot {
+                    run: ConnectRun::new(problem, self.settings.range, seed),
+                    stop: stop.child().0,
+                    state: RunState::Running,
+                }
+            })
+            .collect();
+        let flags: Vec<_> = slots.iter().map(|s| s.stop.cancel_flag()).collect();
+        let round = self.settings.round.max(1);
+        let outcome = loop {
+            let winner = AtomicUsize::new(usize::MAX);
+            let step = |i: usize, slot: &mut Slot| {
+                slot.state = slot.run.advance(problem, &slot.stop, round);
+                if matches!(slot.state, RunState::Solved(_)) {
+                    winner.fetch_min(i, Ordering::Relaxed);
+                    for f in &flags[i + 1..] {
+                        f.store(true, Ordering::Relaxed);
+                    }
+                }
+            };
+            #[cfg(feature = "parallel")]
+            {
+                use rayon::prelude::*;
+                slots
+                    .par_iter_mut()
+                    .enumerate()
+                    .for_each(|(i, s)| step(i, s));
+            }
+            #[cfg(not(feature = "parallel"))]
+            for (i, s) in slots.iter_mut().enumerate() {
+                step(i, s);
+            }
+            let w = winner.load(Ordering::Relaxed);
+            if w != usize::MAX {
+                let state = std::mem::replace(&mut slots[w].state, RunState::Running);
+                if let RunState::Solved(path) = state {
+                    break (Some(path), Termination::Exact);
+                }
+            }
+            // No success this round: every search stopped for the caller's
+            // reason, or all keep going.
+            if let Some(t) = slots.iter().find_map(|s| match s.state {
+                RunState::Stopped(t) => Some(t),
+                _ => None,
+            }) {
+                break (None, t);
+            }
+        };
+        let stats = Stats {
+            time_s: started.elapsed().as_secs_f64(),
+            iterations: slots.iter().map(|s| s.run.iter).sum(),
+            nodes: slots.iter().map(|s| s.run.nodes() as u64).sum(),
+            validity_checks: checker.validity_checks()
+                + slots
+                    .iter()
+                    .map(|s| s.run.ctx.checker.validity_checks())
+                    .sum::<u64>(),
+            motion_checks: checker.motion_checks()
+                + slots
+                    .iter()
+                    .map(|s| s.run.ctx.checker.motion_checks())
+                    .sum::<u64>(),
+        };
+        Ok(Solution {
+            path: outcome.0,
+            termination: outcome.1,
+            stats,
+            cost_history: Vec::new(),
+        })
+    }
+}

@@ -1,0 +1,331 @@
+//! RRT* (Karaman & Frazzoli, "Sampling-based algorithms for optimal motion
+//! planning", IJRR 2011, algorithm 6): RRT whose new node picks, among its
+//! near neighbours, the parent giving the lowest cost-to-come (choose-parent),
+//! then offers itself as a cheaper parent to those neighbours (rewire).
+//! Near neighbours are the `k = ⌈e (1 + 1/d) ln n⌉` nearest (default) or the
+//! nodes within the shrinking radius
+//! `r = min(range, γ (ln n / n)^(1/d))`, `γ = 2 (1 + 1/d)^(1/d) (μ(X)/ζ_d)^(1/d)`
+//! (μ(X) the volume of the joint-limit box, ζ_d the unit ball's).
+//!
+//! Anytime: after the first solution it keeps sampling and rewiring until
+//! the [`Stop`] fires, records `(time s, best cost)` in
+//! [`Solution::cost_history`] at every improvement, and returns the best
+//! path (termination [`Termination::Exact`] when one was found). Cost is
+//! path length in the joint-space metric (rad). Choose-parent checks
+//! candidates cheapest first and stops at the first free edge (the lazy
+//! order of Perez et al., "LQR-RRT*", and OMPL's `delayCC`). When the
+//! straight edge start → goal is free it is optimal and is returned at once.
+//!
+//! Nodes are stored flat (f32) with parent, cost and child lists; near
+//! neighbours come from a [`DynamicKdTree`].
+
+use std::time::Instant;
+
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+use crate::error::Result;
+use crate::nn::{distance2, DynamicKdTree};
+use crate::planners::prm::star_k;
+use crate::planners::rrt::rrt_connect::Ctx;
+use crate::planners::{Planner, Problem, Solution, Stop, Termination};
+use crate::space::ConfigSpace;
+
+/// How RRT* picks the near neighbours of a new node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NearSet {
+    /// The `⌈e (1 + 1/d) ln n⌉` nearest.
+    KNearest,
+    /// Those within the shrinking radius (capped at the range).
+    Radius,
+}
+
+/// Settings of [`RrtStar`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RrtStarSettings {
+    /// Longest extension; `None`: [`crate::planners::default_range`].
+    pub range: Option<f64>,
+    /// Probability of sampling the goal.
+    pub goal_bias: f64,
+    /// Near-neighbour rule.
+    pub near: NearSet,
+    /// Seed.
+    pub seed: u64,
+    /// Return the straight edge start → goal when it is free.
+    pub try_direct: bool,
+}
+
+impl Default for RrtStarSettings {
+    fn default() -> Self {
+        RrtStarSettings {
+            range: None,
+            goal_bias: 0.05,
+            near: NearSet::KNearest,
+            seed: 1,
+            try_direct: true,
+        }
+    }
+}
+
+/// The RRT* planner.
+#[derive(Debug, Clone, Default)]
+pub struct RrtStar {
+    /// Its settings.
+    pub settings: RrtStarSettings,
+}
+
+impl RrtStar {
+    /// A planner with `settings`.
+    pub fn new(settings: RrtStarSettings) -> Self {
+        RrtStar { settings }
+    }
+}
+
+/// Volume of the unit ball in `d` dimensions.
+fn unit_ball_volume(d: usize) -> f64 {
+    // V_0 = 1, V_1 = 2, V_k = V_{k-2} · 2π / k; v[k % 2] holds V_{k-2}.
+    let mut v = [1.0f64, 2.0];
+    for k in 2..=d {
+        v[k % 2] *= std::f64::consts::TAU / k as f64;
+    }
+    v[d % 2]
+}
+
+struct StarTree {
+    dof: usize,
+    q: Vec<f32>,
+    parent: Vec<u32>,
+    cost: Vec<f64>,
+    children: Vec<Vec<u32>>,
+}
+
+impl StarTree {
+    fn node(&self, i: usize) -> &[f32] {
+        &self.q[i * self.dof..(i + 1) * self.dof]
+    }
+
+    fn push(&mut self, q: &[f32], parent: u32, cost: f64) -> usize {
+        self.q.extend_from_slice(q);
+        self.parent.push(parent);
+        self.cost.push(cost);
+        self.children.push(Vec::new());
+        if parent != u32::MAX {
+            self.children[parent as usize].push((self.parent.len() - 1) as u32);
+        }
+        self.parent.len() - 1
+    }
+
+    fn len(&self) -> usize {
+        self.parent.len()
+    }
+
+    /// Makes `new_parent` the parent of `j` at cost `c`, updating the subtree.
+    fn reparent(&mut self, j: usize, new_parent: usize, c: f64) {
+        let old = self.parent[j] as usize;
+        self.children[old].retain(|&x| x as usize != j);
+        self.children[new_parent].push(j as u32);
+        self.parent[j] = new_parent as u32;
+        let delta = c - self.cost[j];
+        let mut stack = vec![j as u32];
+        while let Some(u) = stack.pop() {
+            self.cost[u as usize] += delta;
+            stack.extend_from_slice(&self.children[u as usize]);
+        }
+    }
+
+    fn path_to(&self, i: usize) -> Vec<Vec<f64>> {
+        let mut out = Vec::new();
+        let mut k = i;
+        loop {
+            out.push(self.node(k).iter().map(|&v| v as f64).collect());
+            let p = self.parent[k];
+            if p == u32::MAX {
+                break;
+            }
+            k = p as usize;
+        }
+        out.reverse();
+        out
+    }
+}
+
+impl Planner for RrtStar {
+    fn name(&self) -> &'static str {
+        "rrt-star"
+    }
+
+    fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
+        let started = Instant::now();
+        problem.validate()?;
+        let mut ctx = Ctx::new(problem, self.settings.range);
+        let dof = problem.start.len();
+        let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
+        let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
+        let dist = |a: &[f32], b: &[f32], w: &[f32]| distance2(a, b, w).sqrt() as f64;
+        if self.settings.try_direct && ctx.edge(&start, &goal) {
+            let c = dist(&start, &goal, &ctx.weights);
+            return Ok(Solution {
+                path: Some(vec![problem.start.clone(), problem.goal.clone()]),
+                termination: Termination::Exact,
+                stats: ctx.stats(started, 0, 2),
+                cost_history: vec![(started.elapsed().as_secs_f64(), c)],
+            });
+        }
+        let d = dof.max(1) as f64;
+        let volume: f64 = problem
+            .space
+            .bounds()
+            .iter()
+            .map(|&(a, b)| (b - a).max(1e-9))
+            .product();
+        let gamma =
+            2.0 * (1.0 + 1.0 / d).powf(1.0 / d) * (volume / unit_ball_volume(dof)).powf(1.0 / d);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.settings.seed);
+        let mut tree = StarTree {
+            dof,
+            q: Vec::new(),
+            parent: Vec::new(),
+            cost: Vec::new(),
+            children: Vec::new(),
+        };
+        tree.push(&start, u32::MAX, 0.0);
+        let mut nn = DynamicKdTree::new(dof, &ctx.weights);
+        nn.push(&start);
+        // Nodes with a free edge to the goal: (node, edge length).
+        let mut goal_links: Vec<(usize, f64)> = Vec::new();
+        let mut best: Option<(usize, f64)> = None;
+        let mut history = Vec::new();
+        let mut sample = vec![0.0f32; dof];
+        let mut iter = 0u64;
+        let termination = 'main: loop {
+            if let Some(t) = stop.reason_now(iter) {
+                break t;
+            }
+            iter += 1;
+            if rng.random_bool(self.settings.goal_bias.clamp(0.0, 1.0)) {
+                sample.copy_from_slice(&goal);
+            } else {
+                ctx.sample(&mut rng, &mut sample);
+            }
+            let Some(nearest) = nn.nearest(&sample) else {
+                continue;
+            };
+            let from = tree.node(nearest).to_vec();
+            ctx.steer(&from, &sample);
+            let q_new = ctx.q_new.clone();
+            let d_near = dist(&from, &q_new, &ctx.weights);
+            if d_near <= 0.0 || !ctx.edge(&from, &q_new) {
+                continue;
+            }
+            // Near set.
+            let n = tree.len() + 1;
+            let near: Vec<(f32, u32)> = match self.settings.near {
+                NearSet::KNearest => nn.knn(&q_new, star_k(n, dof)),
+                NearSet::Radius => {
+                    let r = (gamma * ((n as f64).ln() / n as f64).powf(1.0 / d))
+                        .min(ctx.range as f64);
+                    nn.within(&q_new, (r * r) as f32)
+                }
+            };
+            // Choose parent: cheapest first, first free edge wins.
+            let mut cands: Vec<(f64, usize, f64)> = near
+                .iter()
+                .map(|&(d2, j)| {
+                    let dj = (d2 as f64).sqrt();
+                    (tree.cost[j as usize] + dj, j as usize, dj)
+                })
+                .collect();
+            cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let mut parent = (nearest, tree.cost[nearest] + d_near);
+            for &(c, j, _) in &cands {
+                if c >= parent.1 {
+                    break;
+                }
+                if let Some(t) = stop.reason_now(iter) {
+                    break 'main t;
+                }
+                let qj = tree.node(j).to_vec();
+                if ctx.edge(&qj, &q_new) {
+                    parent = (j, c);
+                    break;
+                }
+            }
+            let new = tree.push(&q_new, parent.0 as u32, parent.1);
+            nn.push(&q_new);
+            // Rewire.
+            for &(_, j, dj) in &cands {
+                if j == parent.0 {
+                    continue;
+                }
+                let c = tree.cost[new] + dj;
+                if c + 1e-9 >= tree.cost[j] {
+                    continue;
+                }
+                if stop.reason_now(iter).is_some() {
+                    break;
+                }
+                let qj = tree.node(j).to_vec();
+                if ctx.edge(&q_new, &qj) {
+                    tree.reparent(j, new, c);
+                }
+            }
+            // Goal connection.
+            let d_goal = dist(&q_new, &goal, &ctx.weights);
+            if d_goal <= ctx.range as f64 && (d_goal == 0.0 || ctx.edge(&q_new, &goal)) {
+                goal_links.push((new, d_goal));
+            }
+            let now_best = goal_links
+                .iter()
+                .map(|&(i, dg)| (i, tree.cost[i] + dg))
+                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+            if let Some((i, c)) = now_best {
+                if best.is_none_or(|(_, b)| c < b) {
+                    best = Some((i, c));
+                    history.push((started.elapsed().as_secs_f64(), c));
+                }
+            }
+        };
+        // Costs may have dropped by rewires after the last record.
+        let best = goal_links
+            .iter()
+            .map(|&(i, dg)| (i, tree.cost[i] + dg, dg))
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        let stats = ctx.stats(started, iter, tree.len());
+        let Some((i, c, dg)) = best else {
+            return Ok(Solution {
+                path: None,
+                termination,
+                stats,
+                cost_history: history,
+            });
+        };
+        if history.last().is_some_and(|&(_, h)| c < h) {
+            history.push((started.elapsed().as_secs_f64(), c));
+        }
+        let mut path = tree.path_to(i);
+        if dg > 0.0 {
+            path.push(problem.goal.clone());
+        }
+        *path.first_mut().expect("path has the start") = problem.start.clone();
+        *path.last_mut().expect("path has the goal") = problem.goal.clone();
+        Ok(Solution {
+            path: Some(path),
+            termination: Termination::Exact,
+            stats,
+            cost_history: history,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::unit_ball_volume;
+
+    #[test]
+    fn unit_ball_volumes() {
+        let pi = std::f64::consts::PI;
+        for (d, v) in [(1, 2.0), (2, pi), (3, 4.0 / 3.0 * pi), (4, pi * pi / 2.0)] {
+            assert!((unit_ball_volume(d) - v).abs() < 1e-12, "{d}");
+        }
+    }
+}
