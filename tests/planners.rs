@@ -67,7 +67,11 @@ fn every_planner_solves_every_bundled_query() {
         for query in &s.scene.queries {
             for planner in PLANNERS {
                 let mut solved = 0;
-                let seeds = 50;
+                // rrt-star is anytime: it refines until the 2 s limit on every
+                // query without a straight-line solution, so 50 seeds would
+                // take ~10 min alone; 3 seeds (all of which must solve, as
+                // 98 % of 3 rounds up to 3) keep it to ~30 s.
+                let seeds = if *planner == "rrt-star" { 3 } else { 50 };
                 for seed in 0..seeds {
                     let p = planner_by_name(planner, seed).unwrap();
                     let problem =
@@ -123,11 +127,20 @@ fn same_seed_same_path() {
     let s = setup("panda_narrow");
     let q = &s.scene.queries[0];
     for planner in PLANNERS {
+        // An anytime planner (rrt-star) runs until the deadline, so how far
+        // it got depends on the clock: it is compared under an iteration cap.
+        let stop = || {
+            if *planner == "rrt-star" {
+                Stop::iterations(3000)
+            } else {
+                Stop::after(Duration::from_secs(2))
+            }
+        };
         let run = |seed| {
             let problem = Problem::new(s.checker.clone(), q.start.clone(), q.goal.clone());
             planner_by_name(planner, seed)
                 .unwrap()
-                .solve(&problem, &Stop::after(Duration::from_secs(2)))
+                .solve(&problem, &stop())
                 .unwrap()
                 .path
         };

@@ -37,6 +37,22 @@ impl KdTree {
     /// weights `weights` (one per coordinate). Points beyond the last whole
     /// stride are ignored; `dof == 0` gives an empty tree.
     pub fn build(points: &[f32], dof: usize, weights: &[f32]) -> KdTree {
+        let never = || false;
+        match KdTree::build_until(points, dof, weights, &never) {
+            Some(t) => t,
+            None => KdTree::default(),
+        }
+    }
+
+    /// [`KdTree::build`] that polls `abort` at every node over more than 2048
+    /// points and gives up (`None`) when it returns `true`: a planner
+    /// rebuilding a large tree can still meet its deadline.
+    pub fn build_until(
+        points: &[f32],
+        dof: usize,
+        weights: &[f32],
+        abort: &dyn Fn() -> bool,
+    ) -> Option<KdTree> {
         let n = points.len().checked_div(dof).unwrap_or(0);
         let mut t = KdTree {
             dof,
@@ -48,20 +64,25 @@ impl KdTree {
         if t.weights.len() < dof {
             t.weights.resize(dof, 1.0);
         }
-        t.build_range(0, n);
-        t
+        t.build_range(0, n, abort).then_some(t)
     }
 
-    fn build_range(&mut self, lo: usize, hi: usize) {
+    /// Builds `order[lo..hi]`; `false` when aborted.
+    fn build_range(&mut self, lo: usize, hi: usize, abort: &dyn Fn() -> bool) -> bool {
         if hi - lo <= LEAF {
-            return;
+            return true;
+        }
+        if hi - lo > 2048 && abort() {
+            return false;
         }
         let dof = self.dof;
         // Coordinate of largest weighted spread.
         let mut best = (0usize, -1.0f32);
+        // Large ranges estimate the spread from about 256 of their points.
+        let stride = ((hi - lo) / 256).max(1);
         for k in 0..dof {
             let (mut mn, mut mx) = (f32::INFINITY, f32::NEG_INFINITY);
-            for &i in &self.order[lo..hi] {
+            for &i in self.order[lo..hi].iter().step_by(stride) {
                 let v = self.points[i as usize * dof + k];
                 mn = mn.min(v);
                 mx = mx.max(v);
@@ -79,8 +100,7 @@ impl KdTree {
             va.total_cmp(&vb).then(a.cmp(&b))
         });
         self.split[mid] = k as u16;
-        self.build_range(lo, mid);
-        self.build_range(mid + 1, hi);
+        self.build_range(lo, mid, abort) && self.build_range(mid + 1, hi, abort)
     }
 
     /// Number of points.

@@ -46,6 +46,12 @@ impl Default for PrmSettings {
     }
 }
 
+/// Time before the deadline from which batches run on the calling thread.
+const SERIAL_TAIL: std::time::Duration = std::time::Duration::from_millis(30);
+
+/// Largest batch of the single-query loop (valid nodes).
+pub const MAX_BATCH: usize = 2048;
+
 /// The single-query loop of the family.
 pub(crate) fn solve_growing(
     problem: &Problem,
@@ -83,7 +89,13 @@ pub(crate) fn solve_growing(
         if let Some(t) = stop.reason_now(roadmap.attempts()) {
             return done(None, t, stats(roadmap.attempts(), roadmap.len()));
         }
-        if let Some(t) = roadmap.grow(&checker, batch, stop) {
+        // Within the last few milliseconds before the deadline work stays on
+        // this thread: on a loaded machine waking pool workers can cost a
+        // scheduler slice (~4 ms), more than the stop's tolerance.
+        let parallel = stop
+            .deadline()
+            .is_none_or(|d| d.saturating_duration_since(Instant::now()) > SERIAL_TAIL);
+        if let Some(t) = roadmap.grow_on(&checker, batch, stop, parallel) {
             return done(None, t, stats(roadmap.attempts(), roadmap.len()));
         }
         match roadmap.query_cached(&checker, &problem.start, &problem.goal, &mut cache, stop) {
@@ -99,6 +111,9 @@ pub(crate) fn solve_growing(
             }
             QueryOutcome::NotConnected => {}
         }
-        batch = batch.saturating_mul(2);
+        // Doubling keeps the kd-tree rebuilds O(n log n) in all; the cap
+        // bounds the serial tail of a batch (edge insertion), so a stop is
+        // met within a few milliseconds.
+        batch = batch.saturating_mul(2).min(MAX_BATCH);
     }
 }

@@ -5,7 +5,9 @@
 //!
 //! Nodes are stored flat (`Vec<f32>`, stride = dof), edges as index pairs
 //! with their length and whether they were checked, plus per-node adjacency
-//! (edge ids) and a union-find of the components.
+//! (intrusive lists of half-edges in two flat arrays, so a large roadmap is
+//! a handful of allocations, quick to build and to drop) and a union-find of
+//! the components.
 //!
 //! # Construction, and why it does not depend on the thread count
 //!
@@ -14,8 +16,8 @@
 //!    from its own RNG seeded with `splitmix64(seed ⊕ splitmix64(i))`, keeps
 //!    the valid ones in attempt order until the batch is full;
 //! 2. rebuilds the [`KdTree`] over all nodes and connects every new node to
-//!    its `k` nearest (ties by index), the candidate pairs sorted and
-//!    deduplicated;
+//!    its `k` nearest (ties by index; a pair of new nodes that chose each
+//!    other once);
 //! 3. checks the candidate edges (not for lazy roadmaps: they are checked
 //!    when a query's shortest path uses them, Bohlin & Kavraki 2000).
 //!
@@ -142,7 +144,11 @@ pub struct Roadmap {
     attempts: u64,
     nodes: Vec<f32>,
     edges: Vec<Edge>,
-    adj: Vec<Vec<u32>>,
+    /// First half-edge of each node's list (`NONE` when empty); half-edge
+    /// `2e` belongs to edge `e`'s end `a`, `2e + 1` to its end `b`.
+    head: Vec<u32>,
+    /// Next half-edge in the same node's list.
+    next: Vec<u32>,
     uf: Vec<u32>,
     tree: KdTree,
 }
@@ -174,29 +180,31 @@ pub fn splitmix64(x: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// `f(state, i)` for `i in 0..n`, results in index order; `init` makes one
-/// state (scratch buffers) per worker. Parallel with the `parallel` feature.
-#[cfg(feature = "parallel")]
-fn map_indexed<T, S, I, F>(n: usize, init: I, f: F) -> Vec<T>
+/// `f(state, i)` for `i in 0..n`, results in index order, or the first
+/// error (the remaining items are skipped); `init` makes one state (scratch
+/// buffers) per worker. On the rayon pool with the `parallel` feature and
+/// `parallel`; on the calling thread otherwise (same results).
+fn map_indexed<T, S, I, F>(
+    parallel: bool,
+    n: usize,
+    init: I,
+    f: F,
+) -> std::result::Result<Vec<T>, Termination>
 where
     T: Send,
     I: Fn() -> S + Sync + Send,
-    F: Fn(&mut S, usize) -> T + Sync + Send,
+    F: Fn(&mut S, usize) -> std::result::Result<T, Termination> + Sync + Send,
 {
-    use rayon::prelude::*;
-    (0..n)
-        .into_par_iter()
-        .with_min_len(4)
-        .map_init(init, f)
-        .collect()
-}
-
-#[cfg(not(feature = "parallel"))]
-fn map_indexed<T, S, I, F>(n: usize, init: I, f: F) -> Vec<T>
-where
-    I: Fn() -> S,
-    F: Fn(&mut S, usize) -> T,
-{
+    #[cfg(feature = "parallel")]
+    if parallel {
+        use rayon::prelude::*;
+        return (0..n)
+            .into_par_iter()
+            .with_min_len(4)
+            .map_init(init, f)
+            .collect();
+    }
+    let _ = parallel;
     let mut s = init();
     (0..n).map(|i| f(&mut s, i)).collect()
 }
@@ -230,7 +238,8 @@ impl Roadmap {
             attempts: 0,
             nodes: Vec::new(),
             edges: Vec::new(),
-            adj: Vec::new(),
+            head: Vec::new(),
+            next: Vec::new(),
             uf: Vec::new(),
             tree: KdTree::build(&[], dof, &vec![1.0; dof]),
         }
@@ -315,17 +324,24 @@ impl Roadmap {
 
     /// Neighbours of node `i` over live edges.
     pub fn neighbours(&self, i: usize) -> Vec<u32> {
-        self.adj.get(i).map_or(Vec::new(), |l| {
-            l.iter()
-                .map(|&e| {
-                    let e = &self.edges[e as usize];
-                    if e.a as usize == i {
-                        e.b
-                    } else {
-                        e.a
-                    }
-                })
-                .collect()
+        if i >= self.len() {
+            return Vec::new();
+        }
+        self.incident(i).map(|(_, o)| o).collect()
+    }
+
+    /// `(edge id, other end)` of the live edges at node `u`.
+    fn incident(&self, u: usize) -> impl Iterator<Item = (u32, u32)> + '_ {
+        let mut h = self.head[u];
+        std::iter::from_fn(move || {
+            if h == NONE {
+                return None;
+            }
+            let e = h / 2;
+            let edge = &self.edges[e as usize];
+            let other = if h % 2 == 0 { edge.b } else { edge.a };
+            h = self.next[h as usize];
+            Some((e, other))
         })
     }
 
@@ -351,13 +367,26 @@ impl Roadmap {
     }
 
     /// Adds `count` valid nodes and their edges (one batch). Returns why it
-    /// stopped early, if it did; the roadmap then keeps only whole steps
-    /// (nodes sampled before the stop are dropped).
+    /// stopped early, if it did; the roadmap is then unchanged, or, when the
+    /// stop came while edges were being inserted, holds the batch's nodes
+    /// with part of their edges (still a valid roadmap).
     pub fn grow(
         &mut self,
         checker: &CollisionChecker,
         count: usize,
         stop: &Stop,
+    ) -> Option<Termination> {
+        self.grow_on(checker, count, stop, true)
+    }
+
+    /// [`Roadmap::grow`] on the rayon pool (`parallel`) or on the calling
+    /// thread; the roadmap is the same.
+    pub(crate) fn grow_on(
+        &mut self,
+        checker: &CollisionChecker,
+        count: usize,
+        stop: &Stop,
+        parallel: bool,
     ) -> Option<Termination> {
         let dof = self.dof;
         if dof == 0 || count == 0 {
@@ -370,7 +399,8 @@ impl Roadmap {
             let chunk = ((count - got) * 2).max(64);
             let base = self.attempts;
             let this = &*self;
-            let res: Vec<std::result::Result<Option<Vec<f32>>, Termination>> = map_indexed(
+            let res = map_indexed(
+                parallel,
                 chunk,
                 || (checker.scratch(), vec![0.0f32; dof]),
                 |(s, q): &mut (CheckScratch, Vec<f32>), i| {
@@ -381,24 +411,24 @@ impl Roadmap {
                     Ok(checker.is_valid32(q, s).then(|| q.clone()))
                 },
             );
+            let res = match res {
+                Ok(r) => r,
+                Err(t) => return Some(t),
+            };
             let mut used = chunk;
-            for (i, r) in res.into_iter().enumerate() {
-                match r {
-                    Err(t) => return Some(t),
-                    Ok(Some(q)) => {
-                        fresh.extend_from_slice(&q);
-                        got += 1;
-                        if got == count {
-                            used = i + 1;
-                            break;
-                        }
+            for (i, q) in res.into_iter().enumerate() {
+                if let Some(q) = q {
+                    fresh.extend_from_slice(&q);
+                    got += 1;
+                    if got == count {
+                        used = i + 1;
+                        break;
                     }
-                    Ok(None) => {}
                 }
             }
             self.attempts = base + used as u64;
         }
-        self.add_nodes(checker, &fresh, stop)
+        self.add_nodes(checker, &fresh, stop, parallel)
     }
 
     /// Appends `fresh` (flat, valid) and connects them (steps 2 and 3).
@@ -407,41 +437,77 @@ impl Roadmap {
         checker: &CollisionChecker,
         fresh: &[f32],
         stop: &Stop,
+        parallel: bool,
     ) -> Option<Termination> {
         let dof = self.dof;
         let n_old = self.len();
         let mut nodes = self.nodes.clone();
         nodes.extend_from_slice(fresh);
-        let tree = KdTree::build(&nodes, dof, &self.weights);
+        let attempts = self.attempts;
+        let fired = || stop.reason_now(attempts);
+        let Some(tree) = KdTree::build_until(&nodes, dof, &self.weights, &|| fired().is_some())
+        else {
+            return Some(fired().unwrap_or(Termination::Timeout));
+        };
         let n = nodes.len() / dof;
         let k = self.connection.k(n, dof).min(n.saturating_sub(1));
-        // 2. Candidate edges: each new node to its k nearest.
-        let lists: Vec<Vec<(u32, u32, f32)>> = map_indexed(
+        // 2. Candidate edges: each new node to its k nearest. A pair of two
+        // new nodes that chose each other is kept once, by the smaller.
+        let knn = map_indexed(
+                parallel,
+            n - n_old,
+            || (),
+            |_, j| {
+                if j % 16 == 0 {
+                    if let Some(t) = fired() {
+                        return Err(t);
+                    }
+                }
+                let i = (n_old + j) as u32;
+                let mut nb = Neighbours::new(k + 1);
+                tree.knn_into(tree.point(i as usize), &mut nb);
+                Ok(nb
+                    .items()
+                    .iter()
+                    .filter(|x| x.1 != i)
+                    .take(k)
+                    .map(|&(d2, o)| (o, d2.sqrt()))
+                    .collect::<Vec<_>>())
+            },
+        );
+        let knn = match knn {
+            Ok(l) => l,
+            Err(t) => return Some(t),
+        };
+        let lists = map_indexed(
+                parallel,
             n - n_old,
             || (),
             |_, j| {
                 let i = (n_old + j) as u32;
-                let mut nb = Neighbours::new(k + 1);
-                tree.knn_into(tree.point(i as usize), &mut nb);
-                nb.items()
+                Ok(knn[j]
                     .iter()
-                    .filter(|x| x.1 != i)
-                    .take(k)
-                    .map(|&(d2, o)| (i.min(o), i.max(o), d2.sqrt()))
-                    .collect()
+                    .filter(|&&(o, _)| {
+                        (o as usize) < n_old
+                            || o > i
+                            || !knn[o as usize - n_old].iter().any(|x| x.0 == i)
+                    })
+                    .map(|&(o, len)| (i.min(o), i.max(o), len))
+                    .collect::<Vec<_>>())
             },
         );
-        let mut cands: Vec<(u32, u32, f32)> = lists.into_iter().flatten().collect();
-        cands.sort_unstable_by(|x, y| (x.0, x.1).cmp(&(y.0, y.1)));
-        cands.dedup_by(|x, y| (x.0, x.1) == (y.0, y.1));
+        let cands: Vec<(u32, u32, f32)> = match lists {
+            Ok(l) => l.into_iter().flatten().collect(),
+            Err(t) => return Some(t),
+        };
         // 3. Edge checks (eager roadmaps).
         let keep: Vec<Option<EdgeState>> = if self.lazy {
             vec![Some(EdgeState::Unchecked); cands.len()]
         } else {
-            let attempts = self.attempts;
             let nodes = &nodes;
             let cands = &cands;
-            let res: Vec<std::result::Result<bool, Termination>> = map_indexed(
+            let res = map_indexed(
+                parallel,
                 cands.len(),
                 || (checker.scratch(), vec![0.0f32; dof]),
                 |(s, tmp): &mut (CheckScratch, Vec<f32>), e| {
@@ -454,20 +520,26 @@ impl Roadmap {
                     Ok(checker.is_motion_valid32(qa, qb, s, tmp))
                 },
             );
-            let mut keep = Vec::with_capacity(res.len());
-            for r in res {
-                match r {
-                    Err(t) => return Some(t),
-                    Ok(ok) => keep.push(ok.then_some(EdgeState::Valid)),
-                }
+            match res {
+                Ok(r) => r
+                    .into_iter()
+                    .map(|ok| ok.then_some(EdgeState::Valid))
+                    .collect(),
+                Err(t) => return Some(t),
             }
-            keep
         };
         self.nodes = nodes;
         self.tree = tree;
-        self.adj.resize(n, Vec::new());
+        self.head.resize(n, NONE);
         self.uf.extend(n_old as u32..n as u32);
-        for (&(a, b, len), st) in cands.iter().zip(keep) {
+        for (e, (&(a, b, len), st)) in cands.iter().zip(keep).enumerate() {
+            if e % 1024 == 1023 {
+                // A stop here leaves the batch's nodes with part of their
+                // edges: still a valid roadmap.
+                if let Some(t) = fired() {
+                    return Some(t);
+                }
+            }
             if let Some(state) = st {
                 self.push_edge(a, b, len, state);
             }
@@ -484,8 +556,10 @@ impl Roadmap {
             state,
             removed: false,
         });
-        self.adj[a as usize].push(id);
-        self.adj[b as usize].push(id);
+        self.next.push(self.head[a as usize]);
+        self.head[a as usize] = 2 * id;
+        self.next.push(self.head[b as usize]);
+        self.head[b as usize] = 2 * id + 1;
         let (ra, rb) = (uf_find(&mut self.uf, a), uf_find(&mut self.uf, b));
         if ra != rb {
             self.uf[ra.max(rb) as usize] = ra.min(rb);
@@ -495,8 +569,21 @@ impl Roadmap {
     fn remove_edge(&mut self, id: u32) {
         let e = self.edges[id as usize];
         self.edges[id as usize].removed = true;
-        self.adj[e.a as usize].retain(|&x| x != id);
-        self.adj[e.b as usize].retain(|&x| x != id);
+        for (node, h) in [(e.a, 2 * id), (e.b, 2 * id + 1)] {
+            let after = self.next[h as usize];
+            if self.head[node as usize] == h {
+                self.head[node as usize] = after;
+                continue;
+            }
+            let mut p = self.head[node as usize];
+            while p != NONE {
+                if self.next[p as usize] == h {
+                    self.next[p as usize] = after;
+                    break;
+                }
+                p = self.next[p as usize];
+            }
+        }
     }
 
     fn check_config(&self, which: &'static str, q: &[f64]) -> Result<Vec<f32>> {
@@ -617,10 +704,8 @@ impl Roadmap {
                     if u == sv {
                         out.extend(links[0].iter().map(|&(o, l)| (o as usize, l as f64)));
                     } else if u < n {
-                        for &e in &this.adj[u] {
-                            let e = &this.edges[e as usize];
-                            let o = if e.a as usize == u { e.b } else { e.a };
-                            out.push((o as usize, e.len as f64));
+                        for (e, o) in this.incident(u) {
+                            out.push((o as usize, this.edges[e as usize].len as f64));
                         }
                         if let Some(&l) = goal_links.get(&(u as u32)) {
                             out.push((gv, l as f64));
@@ -670,13 +755,10 @@ impl Roadmap {
                         }
                         continue;
                     }
-                    let id = self.adj[u]
-                        .iter()
-                        .copied()
-                        .find(|&e| {
-                            let e = &self.edges[e as usize];
-                            (e.a as usize, e.b as usize) == (u.min(v), u.max(v))
-                        });
+                    let id = self
+                        .incident(u)
+                        .find(|&(_, o)| o as usize == v)
+                        .map(|(e, _)| e);
                     let Some(id) = id else { continue };
                     if self.edges[id as usize].state == EdgeState::Unchecked {
                         let (a, b) = (u.min(v), u.max(v));
@@ -794,7 +876,8 @@ impl Roadmap {
             tree: KdTree::build(&nodes, dof, &vec![1.0; dof]),
             nodes,
             edges: Vec::new(),
-            adj: vec![Vec::new(); n],
+            head: vec![NONE; n],
+            next: Vec::new(),
             uf: (0..n as u32).collect(),
         };
         for (i, &(a, b, checked)) in f.edges.iter().enumerate() {
@@ -816,6 +899,7 @@ impl Roadmap {
 }
 
 const FORMAT: &str = "armplan-roadmap";
+const NONE: u32 = u32::MAX;
 
 #[derive(Serialize, Deserialize)]
 struct RoadmapFile {

@@ -43,7 +43,9 @@ pub enum NearSet {
 /// Settings of [`RrtStar`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RrtStarSettings {
-    /// Longest extension; `None`: [`crate::planners::default_range`].
+    /// Longest extension, also the largest goal-connection distance; `None`:
+    /// [`crate::planners::ompl_range`] (as RRT: with one tree and a goal
+    /// bias, the uncapped range reaches the goal sooner).
     pub range: Option<f64>,
     /// Probability of sampling the goal.
     pub goal_bias: f64,
@@ -157,7 +159,11 @@ impl Planner for RrtStar {
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
         let started = Instant::now();
         problem.validate()?;
-        let mut ctx = Ctx::new(problem, self.settings.range);
+        let range = self
+            .settings
+            .range
+            .unwrap_or_else(|| crate::planners::ompl_range(&problem.space));
+        let mut ctx = Ctx::new(problem, Some(range));
         let dof = problem.start.len();
         let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
         let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
