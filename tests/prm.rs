@@ -88,9 +88,9 @@ fn roadmap_edges_are_valid_and_k_nearest() {
 
 #[test]
 fn one_roadmap_answers_many_queries() {
-    let s = setup("panda_shelf");
+    let s = setup("panda_narrow");
     let space = JointSpace::of_robot(&s.robot);
-    let mut r = Roadmap::build(&space, &s.checker, 600, 1).unwrap();
+    let mut r = Roadmap::build(&space, &s.checker, 800, 1).unwrap();
     let (nodes, edges) = (r.nodes().to_vec(), r.edges());
     let table = setup("panda_table");
     let mut queries: Vec<(Vec<f64>, Vec<f64>)> = s
@@ -99,25 +99,36 @@ fn one_roadmap_answers_many_queries() {
         .iter()
         .map(|q| (q.start.clone(), q.goal.clone()))
         .collect();
-    // Reversed queries, and roadmap nodes as queries.
+    // Reversed queries, and between the two queries' starts and goals.
     let rev: Vec<_> = queries.iter().map(|(a, b)| (b.clone(), a.clone())).collect();
     queries.extend(rev);
-    for i in 0..6 {
-        let a: Vec<f64> = r.node(i * 50).iter().map(|&v| v as f64).collect();
-        let b: Vec<f64> = r.node(i * 50 + 25).iter().map(|&v| v as f64).collect();
-        queries.push((a, b));
+    // Table queries in the narrow scene's robot (same Panda, other obstacles).
+    for q in &table.scene.queries {
+        if s.checker.is_valid_f64(&q.start) && s.checker.is_valid_f64(&q.goal) {
+            queries.push((q.start.clone(), q.goal.clone()));
+        }
     }
-    let mut solved = 0;
+    let mut longest: Vec<Vec<f64>> = Vec::new();
     for (start, goal) in &queries {
-        let Some(path) = r.query(&s.checker, start, goal).unwrap() else {
-            continue;
-        };
-        solved += 1;
+        let path = r
+            .query(&s.checker, start, goal)
+            .unwrap()
+            .expect("the roadmap connects the table queries");
+        if path.len() > longest.len() {
+            longest = path.clone();
+        }
         assert_eq!(path.first(), Some(start));
         assert_eq!(path.last(), Some(goal));
         assert_eq!(first_invalid_segment(&s.checker, &path), None);
     }
-    assert!(solved >= queries.len() - 1, "{solved}/{}", queries.len());
+    // Between two roadmap nodes on a found path: solved, no longer than the
+    // stretch of that path between them (A* is optimal on the roadmap).
+    let path = longest;
+    assert!(path.len() >= 4, "{}", path.len());
+    let (a, b) = (&path[1], &path[path.len() - 2]);
+    let sub = r.query(&s.checker, a, b).unwrap().expect("connected");
+    let along = armplan::path::path_length(&space, &path[1..path.len() - 1]);
+    assert!(armplan::path::path_length(&space, &sub) <= along + 1e-4);
     // An eager roadmap is not changed by queries.
     assert_eq!(r.nodes(), &nodes[..]);
     assert_eq!(r.edges(), edges);
@@ -238,8 +249,8 @@ fn prm_planners_give_valid_paths_on_every_scene() {
                         .unwrap()
                         .solve(&problem, &Stop::after(Duration::from_secs(5)))
                         .unwrap();
-                    let path = sol.path.expect("solved");
                     assert!(sol.is_exact());
+                    let path = sol.path.expect("solved");
                     assert_eq!(path.first(), Some(&q.start));
                     assert_eq!(path.last(), Some(&q.goal));
                     assert_eq!(

@@ -10,6 +10,14 @@ use armplan::scene::{Setup, SetupOptions};
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
+/// The tests of this file run one at a time: the deadline test measures
+/// milliseconds, which the others would steal on a small machine.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 fn narrow() -> (Setup, Problem) {
     let s = Setup::load(
         format!("{ROOT}/scenes/panda_narrow.toml"),
@@ -23,6 +31,7 @@ fn narrow() -> (Setup, Problem) {
 
 #[test]
 fn cost_never_increases_and_the_path_is_the_best() {
+    let _one = serial();
     let (s, problem) = narrow();
     for near in [NearSet::KNearest, NearSet::Radius] {
         let planner = RrtStar::new(RrtStarSettings {
@@ -53,6 +62,7 @@ fn cost_never_increases_and_the_path_is_the_best() {
 
 #[test]
 fn stops_at_the_deadline() {
+    let _one = serial();
     let (_, problem) = narrow();
     for limit_ms in [50u64, 300] {
         let limit = Duration::from_millis(limit_ms);
@@ -70,6 +80,7 @@ fn stops_at_the_deadline() {
 
 #[test]
 fn same_seed_same_path() {
+    let _one = serial();
     let (_, problem) = narrow();
     let run = |seed| {
         RrtStar::new(RrtStarSettings {
