@@ -86,7 +86,11 @@ fn roadmap(c: &mut Criterion) {
         let s = setup(scene);
         let space = JointSpace::of_robot(&s.robot);
         g.bench_function(BenchmarkId::new("serial", scene), |b| {
-            b.iter(|| Roadmap::build(&space, &s.checker, 1000, 1).unwrap().edge_count())
+            b.iter(|| {
+                Roadmap::build(&space, &s.checker, 1000, 1)
+                    .unwrap()
+                    .edge_count()
+            })
         });
     }
     g.finish();

@@ -35,10 +35,37 @@ fn main() -> armplan::Result<()> {
     let root = env!("CARGO_MANIFEST_DIR");
     let threads = rayon::current_num_threads();
     println!("rayon threads: {threads}");
+    // The machine's own ceiling: the same pure-compute job, once per thread,
+    // on 1 thread then on all (a throughput of N means N real cores).
+    let spin = || {
+        let mut x = 1.0f64;
+        for i in 0..std::hint::black_box(200_000_000u64) {
+            x = std::hint::black_box(x * 1.000_000_1 + i as f64 * 1e-12);
+        }
+        x
+    };
+    let t = Instant::now();
+    for _ in 0..threads {
+        std::hint::black_box(spin());
+    }
+    let serial = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    rayon::broadcast(|_| std::hint::black_box(spin()));
+    let parallel = t.elapsed().as_secs_f64();
+    println!(
+        "ceiling: {threads} compute jobs take {serial:.2} s on 1 thread, {parallel:.2} s on {threads}: {:.2}x",
+        serial / parallel
+    );
     println!("\nRoadmap::build({nodes} nodes), median of 5 runs");
-    println!("{:<14} {:>8} {:>10} {:>10} {:>8}", "scene", "edges", "1 thr s", "N thr s", "speedup");
+    println!(
+        "{:<14} {:>8} {:>10} {:>10} {:>8}",
+        "scene", "edges", "1 thr s", "N thr s", "speedup"
+    );
     for scene in ["panda_shelf", "panda_narrow", "gen_arm_7", "gen_arm_14"] {
-        let s = Setup::load(format!("{root}/scenes/{scene}.toml"), &SetupOptions::default())?;
+        let s = Setup::load(
+            format!("{root}/scenes/{scene}.toml"),
+            &SetupOptions::default(),
+        )?;
         let space = JointSpace::of_robot(&s.robot);
         let mut times = [Vec::new(), Vec::new()];
         let mut built = Vec::new();
@@ -76,12 +103,18 @@ fn main() -> armplan::Result<()> {
     );
     let (mut all_rc, mut all_prc) = (0.0, 0.0);
     for scene in SCENES {
-        let s = Setup::load(format!("{root}/scenes/{scene}.toml"), &SetupOptions::default())?;
+        let s = Setup::load(
+            format!("{root}/scenes/{scene}.toml"),
+            &SetupOptions::default(),
+        )?;
         for q in &s.scene.queries {
             let problem = Problem::new(s.checker.clone(), q.start.clone(), q.goal.clone());
             let mut t = [Vec::new(), Vec::new()];
             for seed in 0..seeds {
-                for (k, name) in ["rrt-connect", "parallel-rrt-connect"].into_iter().enumerate() {
+                for (k, name) in ["rrt-connect", "parallel-rrt-connect"]
+                    .into_iter()
+                    .enumerate()
+                {
                     let sol = planner_by_name(name, seed)?
                         .solve(&problem, &Stop::after(Duration::from_secs(10)))?;
                     assert!(sol.path.is_some(), "{scene} {name} {seed}");

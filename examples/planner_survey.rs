@@ -26,10 +26,16 @@ fn main() -> armplan::Result<()> {
         PLANNERS.iter().map(|s| s.to_string()).collect()
     };
     let root = env!("CARGO_MANIFEST_DIR");
-    println!("{:<22} {:<28} {:>7} {:>10} {:>10}", "planner", "query", "solved", "mean_s", "max_s");
+    println!(
+        "{:<22} {:<28} {:>7} {:>10} {:>10}",
+        "planner", "query", "solved", "mean_s", "max_s"
+    );
     for planner in &planners {
         for scene in SCENES {
-            let s = Setup::load(format!("{root}/scenes/{scene}.toml"), &SetupOptions::default())?;
+            let s = Setup::load(
+                format!("{root}/scenes/{scene}.toml"),
+                &SetupOptions::default(),
+            )?;
             for q in &s.scene.queries {
                 let (mut ok, mut sum, mut max) = (0, 0.0f64, 0.0f64);
                 for seed in 0..seeds {

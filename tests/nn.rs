@@ -5,7 +5,9 @@ use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 fn points(rng: &mut Xoshiro256PlusPlus, n: usize, dof: usize) -> Vec<f32> {
-    (0..n * dof).map(|_| rng.random_range(-3.0f32..3.0)).collect()
+    (0..n * dof)
+        .map(|_| rng.random_range(-3.0f32..3.0))
+        .collect()
 }
 
 #[test]
@@ -47,7 +49,10 @@ fn duplicates_and_ties_are_broken_by_index() {
     let tree = KdTree::build(&pts, 2, &w);
     let got: Vec<u32> = tree.knn(&[0.1, 0.1], 5).iter().map(|x| x.1).collect();
     assert_eq!(got, vec![0, 2, 4, 6, 8]);
-    assert_eq!(tree.knn(&[0.1, 0.1], 5), knn_linear(&pts, 2, &w, &[0.1, 0.1], 5));
+    assert_eq!(
+        tree.knn(&[0.1, 0.1], 5),
+        knn_linear(&pts, 2, &w, &[0.1, 0.1], 5)
+    );
 }
 
 #[test]

@@ -61,8 +61,8 @@ fn roadmap_is_identical_whatever_the_thread_count() {
         assert_eq!(one.edges(), two.edges(), "{connection:?} lazy {lazy}");
         assert_eq!(one.attempts(), two.attempts());
         // A different seed gives a different roadmap.
-        let other = Roadmap::build_with(&space, &s.checker, &RoadmapSettings { seed: 43, ..st })
-            .unwrap();
+        let other =
+            Roadmap::build_with(&space, &s.checker, &RoadmapSettings { seed: 43, ..st }).unwrap();
         assert_ne!(one.nodes(), other.nodes());
     }
 }
@@ -100,7 +100,10 @@ fn one_roadmap_answers_many_queries() {
         .map(|q| (q.start.clone(), q.goal.clone()))
         .collect();
     // Reversed queries, and between the two queries' starts and goals.
-    let rev: Vec<_> = queries.iter().map(|(a, b)| (b.clone(), a.clone())).collect();
+    let rev: Vec<_> = queries
+        .iter()
+        .map(|(a, b)| (b.clone(), a.clone()))
+        .collect();
     queries.extend(rev);
     // Table queries in the narrow scene's robot (same Panda, other obstacles).
     for q in &table.scene.queries {
@@ -243,8 +246,7 @@ fn prm_planners_give_valid_paths_on_every_scene() {
         for q in &s.scene.queries {
             for planner in ["prm", "prm-star", "lazy-prm"] {
                 for seed in 0..3 {
-                    let problem =
-                        Problem::new(s.checker.clone(), q.start.clone(), q.goal.clone());
+                    let problem = Problem::new(s.checker.clone(), q.start.clone(), q.goal.clone());
                     let sol = planner_by_name(planner, seed)
                         .unwrap()
                         .solve(&problem, &Stop::after(Duration::from_secs(5)))

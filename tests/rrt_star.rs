@@ -3,9 +3,7 @@
 use std::time::{Duration, Instant};
 
 use armplan::path::{first_invalid_segment, path_length};
-use armplan::planners::{
-    NearSet, Planner, Problem, RrtStar, RrtStarSettings, Stop, Termination,
-};
+use armplan::planners::{NearSet, Planner, Problem, RrtStar, RrtStarSettings, Stop, Termination};
 use armplan::scene::{Setup, SetupOptions};
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
@@ -71,7 +69,10 @@ fn stops_at_the_deadline() {
             .solve(&problem, &Stop::after(limit))
             .unwrap();
         let late = t.elapsed().as_secs_f64() - limit.as_secs_f64();
-        assert!((-0.005..=0.005).contains(&late), "{limit_ms} ms: {late} s off");
+        assert!(
+            (-0.005..=0.005).contains(&late),
+            "{limit_ms} ms: {late} s off"
+        );
         if sol.path.is_some() {
             assert_eq!(sol.termination, Termination::Exact);
         }

@@ -138,7 +138,13 @@ impl Neighbours {
 /// The `k` nodes of `nodes` (flat, stride `dof`) nearest to `q`, nearest
 /// first, as `(d², index)`; ties by smaller index. The reference the tree
 /// structures are tested against.
-pub fn knn_linear(nodes: &[f32], dof: usize, weights: &[f32], q: &[f32], k: usize) -> Vec<(f32, u32)> {
+pub fn knn_linear(
+    nodes: &[f32],
+    dof: usize,
+    weights: &[f32],
+    q: &[f32],
+    k: usize,
+) -> Vec<(f32, u32)> {
     let mut nb = Neighbours::new(k);
     if dof > 0 {
         for (i, node) in nodes.chunks_exact(dof).enumerate() {

@@ -223,10 +223,7 @@ impl Stop {
 
     fn is_cancelled(&self) -> bool {
         self.cancel.load(Ordering::Relaxed)
-            || self
-                .parent_cancel
-                .iter()
-                .any(|p| p.load(Ordering::Relaxed))
+            || self.parent_cancel.iter().any(|p| p.load(Ordering::Relaxed))
     }
 }
 

@@ -109,7 +109,13 @@ mod tests {
     #[test]
     fn finds_the_shortest_path() {
         // 0 -1- 1 -1- 3, 0 -5- 3, 0 -1- 2 -1- 3 (tie broken by the smaller node).
-        let edges = [(0, 1, 1.0), (1, 3, 1.0), (0, 3, 5.0), (0, 2, 1.0), (2, 3, 1.0)];
+        let edges = [
+            (0, 1, 1.0),
+            (1, 3, 1.0),
+            (0, 3, 5.0),
+            (0, 2, 1.0),
+            (2, 3, 1.0),
+        ];
         let succ = |u: usize, out: &mut Vec<(usize, f64)>| {
             for &(a, b, c) in &edges {
                 if a == u {

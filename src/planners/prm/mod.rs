@@ -63,12 +63,17 @@ pub(crate) fn solve_growing(
     let started = Instant::now();
     problem.validate()?;
     let checker = problem.checker.as_ref().clone();
-    let stats = |iterations: u64, nodes: usize| Stats {
-        time_s: started.elapsed().as_secs_f64(),
-        iterations,
-        nodes: nodes as u64,
-        validity_checks: checker.validity_checks(),
-        motion_checks: checker.motion_checks(),
+    // Construction counts on the workers' checker copies (roadmap.work()),
+    // queries on `checker`.
+    let stats = |roadmap: Option<&Roadmap>| {
+        let w = roadmap.map(|r| r.work()).unwrap_or_default();
+        Stats {
+            time_s: started.elapsed().as_secs_f64(),
+            iterations: w.attempts,
+            nodes: roadmap.map_or(2, |r| r.len() as u64),
+            validity_checks: checker.validity_checks() + w.validity_checks,
+            motion_checks: checker.motion_checks() + w.motion_checks,
+        }
     };
     let done = |path, termination, stats| {
         Ok(Solution {
@@ -80,14 +85,14 @@ pub(crate) fn solve_growing(
     };
     if settings.try_direct && checker.is_motion_valid(&problem.start, &problem.goal) {
         let path = vec![problem.start.clone(), problem.goal.clone()];
-        return done(Some(path), Termination::Exact, stats(0, 2));
+        return done(Some(path), Termination::Exact, stats(None));
     }
     let mut roadmap = Roadmap::empty(&problem.space, connection, lazy, settings.seed);
     let mut cache = QueryCache::default();
     let mut batch = settings.initial_batch.max(1);
     loop {
         if let Some(t) = stop.reason_now(roadmap.attempts()) {
-            return done(None, t, stats(roadmap.attempts(), roadmap.len()));
+            return done(None, t, stats(Some(&roadmap)));
         }
         // Within the last few milliseconds before the deadline work stays on
         // this thread: on a loaded machine waking pool workers can cost a
@@ -96,19 +101,13 @@ pub(crate) fn solve_growing(
             .deadline()
             .is_none_or(|d| d.saturating_duration_since(Instant::now()) > SERIAL_TAIL);
         if let Some(t) = roadmap.grow_on(&checker, batch, stop, parallel) {
-            return done(None, t, stats(roadmap.attempts(), roadmap.len()));
+            return done(None, t, stats(Some(&roadmap)));
         }
         match roadmap.query_cached(&checker, &problem.start, &problem.goal, &mut cache, stop) {
             QueryOutcome::Found(path) => {
-                return done(
-                    Some(path),
-                    Termination::Exact,
-                    stats(roadmap.attempts(), roadmap.len()),
-                )
+                return done(Some(path), Termination::Exact, stats(Some(&roadmap)))
             }
-            QueryOutcome::Stopped(t) => {
-                return done(None, t, stats(roadmap.attempts(), roadmap.len()))
-            }
+            QueryOutcome::Stopped(t) => return done(None, t, stats(Some(&roadmap))),
             QueryOutcome::NotConnected => {}
         }
         // Doubling keeps the kd-tree rebuilds O(n log n) in all; the cap

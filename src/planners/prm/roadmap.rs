@@ -43,12 +43,13 @@
 
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
-use crate::collision::{CheckScratch, CollisionChecker};
+use crate::collision::{CheckScratch, CollisionChecker, MotionChecker, StateChecker};
 use crate::error::{Error, Result};
 use crate::nn::{distance2, KdTree, Neighbours};
 use crate::planners::prm::astar::astar;
@@ -120,15 +121,56 @@ struct Edge {
     removed: bool,
 }
 
-/// Counters of the work one roadmap operation did.
+/// Counters of the work construction did (queries count on the caller's
+/// checker).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct RoadmapWork {
     /// Sample attempts.
     pub attempts: u64,
-    /// State validity checks (samples).
+    /// State validity checks (samples and edge states).
     pub validity_checks: u64,
     /// Edge checks.
     pub motion_checks: u64,
+}
+
+/// Where workers add their checkers' counters when they finish.
+#[derive(Debug, Default)]
+struct WorkSink {
+    validity: AtomicU64,
+    motions: AtomicU64,
+}
+
+/// One worker's state: its own checker copy (so that the counters each
+/// check increments are not a cache line both cores write), scratch, buffer.
+struct Worker<'a> {
+    checker: CollisionChecker,
+    scratch: CheckScratch,
+    q: Vec<f32>,
+    sink: &'a WorkSink,
+}
+
+impl<'a> Worker<'a> {
+    fn new(checker: &CollisionChecker, sink: &'a WorkSink) -> Worker<'a> {
+        let checker = checker.clone();
+        let scratch = checker.scratch();
+        Worker {
+            q: vec![0.0; checker.robot().dof()],
+            checker,
+            scratch,
+            sink,
+        }
+    }
+}
+
+impl Drop for Worker<'_> {
+    fn drop(&mut self) {
+        self.sink
+            .validity
+            .fetch_add(self.checker.validity_checks(), Ordering::Relaxed);
+        self.sink
+            .motions
+            .fetch_add(self.checker.motion_checks(), Ordering::Relaxed);
+    }
 }
 
 /// A roadmap: nodes, edges, adjacency. See the module docs.
@@ -142,6 +184,7 @@ pub struct Roadmap {
     upper: Vec<f32>,
     weights: Vec<f32>,
     attempts: u64,
+    work: RoadmapWork,
     nodes: Vec<f32>,
     edges: Vec<Edge>,
     /// First half-edge of each node's list (`NONE` when empty); half-edge
@@ -236,6 +279,7 @@ impl Roadmap {
             upper,
             weights: vec![1.0; dof],
             attempts: 0,
+            work: RoadmapWork::default(),
             nodes: Vec::new(),
             edges: Vec::new(),
             head: Vec::new(),
@@ -350,6 +394,11 @@ impl Roadmap {
         self.lazy
     }
 
+    /// The checks construction did since this roadmap was made or loaded.
+    pub fn work(&self) -> RoadmapWork {
+        self.work
+    }
+
     /// Sample attempts drawn so far (the next attempt's index).
     pub fn attempts(&self) -> u64 {
         self.attempts
@@ -392,6 +441,23 @@ impl Roadmap {
         if dof == 0 || count == 0 {
             return None;
         }
+        let sink = WorkSink::default();
+        let out = self.sample_and_add(checker, count, stop, parallel, &sink);
+        self.work.attempts = self.attempts;
+        self.work.validity_checks += sink.validity.load(Ordering::Relaxed);
+        self.work.motion_checks += sink.motions.load(Ordering::Relaxed);
+        out
+    }
+
+    fn sample_and_add(
+        &mut self,
+        checker: &CollisionChecker,
+        count: usize,
+        stop: &Stop,
+        parallel: bool,
+        sink: &WorkSink,
+    ) -> Option<Termination> {
+        let dof = self.dof;
         // 1. Samples.
         let mut fresh: Vec<f32> = Vec::with_capacity(count * dof);
         let mut got = 0usize;
@@ -402,13 +468,15 @@ impl Roadmap {
             let res = map_indexed(
                 parallel,
                 chunk,
-                || (checker.scratch(), vec![0.0f32; dof]),
-                |(s, q): &mut (CheckScratch, Vec<f32>), i| {
+                || Worker::new(checker, &sink),
+                |w: &mut Worker, i| {
                     if let Some(t) = stop.reason_now(base + i as u64) {
                         return Err(t);
                     }
-                    this.sample_at(base + i as u64, q);
-                    Ok(checker.is_valid32(q, s).then(|| q.clone()))
+                    this.sample_at(base + i as u64, &mut w.q);
+                    Ok(w.checker
+                        .is_valid32(&w.q, &mut w.scratch)
+                        .then(|| w.q.clone()))
                 },
             );
             let res = match res {
@@ -428,7 +496,7 @@ impl Roadmap {
             }
             self.attempts = base + used as u64;
         }
-        self.add_nodes(checker, &fresh, stop, parallel)
+        self.add_nodes(checker, &fresh, stop, parallel, sink)
     }
 
     /// Appends `fresh` (flat, valid) and connects them (steps 2 and 3).
@@ -438,6 +506,7 @@ impl Roadmap {
         fresh: &[f32],
         stop: &Stop,
         parallel: bool,
+        sink: &WorkSink,
     ) -> Option<Termination> {
         let dof = self.dof;
         let n_old = self.len();
@@ -454,7 +523,7 @@ impl Roadmap {
         // 2. Candidate edges: each new node to its k nearest. A pair of two
         // new nodes that chose each other is kept once, by the smaller.
         let knn = map_indexed(
-                parallel,
+            parallel,
             n - n_old,
             || (),
             |_, j| {
@@ -480,7 +549,7 @@ impl Roadmap {
             Err(t) => return Some(t),
         };
         let lists = map_indexed(
-                parallel,
+            parallel,
             n - n_old,
             || (),
             |_, j| {
@@ -509,15 +578,16 @@ impl Roadmap {
             let res = map_indexed(
                 parallel,
                 cands.len(),
-                || (checker.scratch(), vec![0.0f32; dof]),
-                |(s, tmp): &mut (CheckScratch, Vec<f32>), e| {
+                || Worker::new(checker, sink),
+                |w: &mut Worker, e| {
                     if let Some(t) = stop.reason_now(attempts) {
                         return Err(t);
                     }
                     let (a, b, _) = cands[e];
                     let qa = &nodes[a as usize * dof..(a as usize + 1) * dof];
                     let qb = &nodes[b as usize * dof..(b as usize + 1) * dof];
-                    Ok(checker.is_motion_valid32(qa, qb, s, tmp))
+                    Ok(w.checker
+                        .is_motion_valid32(qa, qb, &mut w.scratch, &mut w.q))
                 },
             );
             match res {
@@ -665,10 +735,16 @@ impl Roadmap {
                     None => {
                         if stop.reason_now(self.attempts).is_some() {
                             return QueryOutcome::Stopped(
-                                stop.reason_now(self.attempts).unwrap_or(Termination::Timeout),
+                                stop.reason_now(self.attempts)
+                                    .unwrap_or(Termination::Timeout),
                             );
                         }
-                        let ok = checker.is_motion_valid32(q, self.node(o as usize), &mut scratch, &mut tmp);
+                        let ok = checker.is_motion_valid32(
+                            q,
+                            self.node(o as usize),
+                            &mut scratch,
+                            &mut tmp,
+                        );
                         cache.checked[w].insert(o, ok);
                         ok
                     }
@@ -814,7 +890,11 @@ impl Roadmap {
             connection: self.connection,
             lower: self.lower.clone(),
             upper: self.upper.clone(),
-            nodes: self.nodes.chunks_exact(self.dof.max(1)).map(|c| c.to_vec()).collect(),
+            nodes: self
+                .nodes
+                .chunks_exact(self.dof.max(1))
+                .map(|c| c.to_vec())
+                .collect(),
             edges: self
                 .edges
                 .iter()
@@ -873,6 +953,7 @@ impl Roadmap {
             upper: f.upper,
             weights: vec![1.0; dof],
             attempts: f.attempts,
+            work: RoadmapWork::default(),
             tree: KdTree::build(&nodes, dof, &vec![1.0; dof]),
             nodes,
             edges: Vec::new(),

@@ -228,8 +228,8 @@ impl Planner for RrtStar {
             let near: Vec<(f32, u32)> = match self.settings.near {
                 NearSet::KNearest => nn.knn(&q_new, star_k(n, dof)),
                 NearSet::Radius => {
-                    let r = (gamma * ((n as f64).ln() / n as f64).powf(1.0 / d))
-                        .min(ctx.range as f64);
+                    let r =
+                        (gamma * ((n as f64).ln() / n as f64).powf(1.0 / d)).min(ctx.range as f64);
                     nn.within(&q_new, (r * r) as f32)
                 }
             };
