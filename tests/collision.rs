@@ -1,6 +1,7 @@
 //! Collision checking: known answers, limits, edges, ACM/SRDF, exact checker,
 //! point clouds, bad scene input.
 
+use std::f64::consts::FRAC_PI_2;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -88,7 +89,7 @@ fn known_answers_on_a_planar_arm() {
         }]
     );
     // Swing the arm to +y: free.
-    assert!(c.is_valid(&[1.5707963, 0.0]));
+    assert!(c.is_valid(&[FRAC_PI_2, 0.0]));
     // Outside limits (planar arms: ±2.6 rad), NaN and the wrong length are invalid.
     assert!(!c.is_valid(&[2.7, 0.0]));
     assert!(!c.is_valid(&[f64::NAN, 0.0]));
@@ -133,17 +134,17 @@ fn edges_check_far_end_first_then_bisect() {
     let c = checker(vec![ball("ball", [0.0, 0.9, 0.1], 0.05)]);
     // 0 -> pi/2 sweeps link2 through the ball at +y: invalid; the end itself is in collision too.
     let before = c.validity_checks();
-    assert!(!c.is_motion_valid(&[0.0, 0.0], &[1.5707963, 0.0]));
+    assert!(!c.is_motion_valid(&[0.0, 0.0], &[FRAC_PI_2, 0.0]));
     assert_eq!(c.validity_checks() - before, 1, "far end first");
     // 0 -> -pi/2 is free: every interior state at 0.02 rad was tested.
     let before = c.validity_checks();
-    assert!(c.is_motion_valid(&[0.0, 0.0], &[-1.5707963, 0.0]));
-    let n = (1.5707963f64 / 0.02).ceil() as u64;
+    assert!(c.is_motion_valid(&[0.0, 0.0], &[-FRAC_PI_2, 0.0]));
+    let n = (FRAC_PI_2 / 0.02).ceil() as u64;
     assert_eq!(c.validity_checks() - before, n);
     // Ball sitting mid-sweep (at 45 degrees) with free ends: caught by bisection.
     let c = checker(vec![ball("ball", [0.6364, 0.6364, 0.1], 0.03)]);
-    assert!(c.is_valid(&[0.0, 0.0]) && c.is_valid(&[1.5707963, 0.0]));
-    assert!(!c.is_motion_valid(&[0.0, 0.0], &[1.5707963, 0.0]));
+    assert!(c.is_valid(&[0.0, 0.0]) && c.is_valid(&[FRAC_PI_2, 0.0]));
+    assert!(!c.is_motion_valid(&[0.0, 0.0], &[FRAC_PI_2, 0.0]));
     assert!(c.motion_checks() >= 1);
 }
 

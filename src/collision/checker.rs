@@ -13,6 +13,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use crate::collision::acm::AllowedCollisionMatrix;
+use crate::collision::kernels::sphere_sphere::sphere_vs_batch;
+use crate::collision::kernels::SphereBatch;
 use crate::collision::world::World;
 use crate::collision::{MotionChecker, StateChecker};
 use crate::error::{Error, Result};
@@ -56,6 +58,8 @@ pub struct CheckScratch {
     wy: Vec<f32>,
     wz: Vec<f32>,
     bounds: Vec<[f32; 4]>,
+    /// World-frame sphere batches, one per chunk of ≤ 8 spheres of a link.
+    batches: Vec<SphereBatch>,
     q32: Vec<f32>,
     q64: Vec<f64>,
 }
@@ -73,6 +77,10 @@ pub struct CollisionChecker {
     acm: AllowedCollisionMatrix,
     env_links: Vec<usize>,
     self_pairs: Vec<(usize, usize)>,
+    /// Link-frame sphere batches (chunks of ≤ 8 spheres per link).
+    local_batches: Vec<SphereBatch>,
+    /// Per link, its range of chunks in `local_batches`.
+    chunk_ranges: Vec<std::ops::Range<usize>>,
     lower: Vec<f64>,
     upper: Vec<f64>,
     lower32: Vec<f32>,
@@ -92,6 +100,8 @@ impl Clone for CollisionChecker {
             acm: self.acm.clone(),
             env_links: self.env_links.clone(),
             self_pairs: self.self_pairs.clone(),
+            local_batches: self.local_batches.clone(),
+            chunk_ranges: self.chunk_ranges.clone(),
             lower: self.lower.clone(),
             upper: self.upper.clone(),
             lower32: self.lower32.clone(),
@@ -133,6 +143,24 @@ impl CollisionChecker {
                 }
             }
         }
+        let mut local_batches = Vec::new();
+        let mut chunk_ranges = Vec::with_capacity(n);
+        for l in 0..n {
+            let r = spheres.ranges[l].clone();
+            let first = local_batches.len();
+            let (x, y, z, rr) = (
+                &spheres.x[r.clone()],
+                &spheres.y[r.clone()],
+                &spheres.z[r.clone()],
+                &spheres.r[r],
+            );
+            let mut start = 0;
+            while start < x.len() {
+                local_batches.push(SphereBatch::load(x, y, z, rr, start));
+                start += 8;
+            }
+            chunk_ranges.push(first..local_batches.len());
+        }
         let limits = robot.position_limits();
         let bounded: Vec<bool> = robot
             .active_joints()
@@ -150,6 +178,8 @@ impl CollisionChecker {
             acm,
             env_links,
             self_pairs,
+            local_batches,
+            chunk_ranges,
             resolution: DEFAULT_RESOLUTION,
             validity: AtomicU64::new(0),
             motions: AtomicU64::new(0),
@@ -213,6 +243,9 @@ impl CollisionChecker {
             s.frames = vec![Pose32::IDENTITY; nl];
             s.bounds = vec![[0.0; 4]; nl];
         }
+        if s.batches.len() != self.local_batches.len() {
+            s.batches = self.local_batches.clone();
+        }
         if s.wx.len() != ns {
             s.wx = vec![0.0; ns];
             s.wy = vec![0.0; ns];
@@ -233,12 +266,11 @@ impl CollisionChecker {
         if q.len() != self.lower32.len() {
             return false;
         }
-        for i in 0..q.len() {
-            // NaN fails both comparisons' negation, so it is invalid too.
-            if self.bounded[i] && !(q[i] >= self.lower32[i] && q[i] <= self.upper32[i]) {
-                return false;
-            }
-            if !q[i].is_finite() {
+        for (i, &v) in q.iter().enumerate() {
+            // NaN fails both comparisons, so it is invalid too.
+            if !v.is_finite()
+                || (self.bounded[i] && !(v >= self.lower32[i] && v <= self.upper32[i]))
+            {
                 return false;
             }
         }
@@ -249,38 +281,29 @@ impl CollisionChecker {
 
     /// Sphere positions and bounds from `s.frames`, then world and self tests.
     fn collision_free(&self, s: &mut CheckScratch) -> bool {
+        use wide::f32x8;
         let m = &self.spheres;
         for &l in &self.env_links {
             let t = &s.frames[l];
             let b = &m.bounds[l];
             let bc =
                 t.transform_point([b.center[0] as f32, b.center[1] as f32, b.center[2] as f32]);
-            let br = b.radius as f32;
-            s.bounds[l] = [bc[0], bc[1], bc[2], br];
-            let range = m.ranges[l].clone();
-            let (x, y, z) = (
-                &m.x[range.clone()],
-                &m.y[range.clone()],
-                &m.z[range.clone()],
-            );
-            let (wx, wy, wz) = (
-                &mut s.wx[range.clone()],
-                &mut s.wy[range.clone()],
-                &mut s.wz[range.clone()],
-            );
+            let bound = [bc[0], bc[1], bc[2], b.radius as f32];
+            s.bounds[l] = bound;
             let c = &t.m;
-            for i in 0..x.len() {
-                wx[i] = c[0][0] * x[i] + c[1][0] * y[i] + c[2][0] * z[i] + c[3][0];
-                wy[i] = c[0][1] * x[i] + c[1][1] * y[i] + c[2][1] * z[i] + c[3][1];
-                wz[i] = c[0][2] * x[i] + c[1][2] * y[i] + c[2][2] * z[i] + c[3][2];
+            let col = |j: usize, k: usize| f32x8::splat(c[j][k]);
+            let range = self.chunk_ranges[l].clone();
+            for k in range.clone() {
+                let lb = &self.local_batches[k];
+                s.batches[k] = SphereBatch {
+                    x: col(0, 0) * lb.x + col(1, 0) * lb.y + col(2, 0) * lb.z + col(3, 0),
+                    y: col(0, 1) * lb.x + col(1, 1) * lb.y + col(2, 1) * lb.z + col(3, 1),
+                    z: col(0, 2) * lb.x + col(1, 2) * lb.y + col(2, 2) * lb.z + col(3, 2),
+                    r: lb.r,
+                };
             }
-            if self.world.any(bc, br) {
-                let r = &m.r[range];
-                for i in 0..x.len() {
-                    if self.world.any([wx[i], wy[i], wz[i]], r[i]) {
-                        return false;
-                    }
-                }
+            if self.world.link_hits_batches(bound, &s.batches[range]) {
+                return false;
             }
         }
         for &(a, b) in &self.self_pairs {
@@ -290,11 +313,35 @@ impl CollisionChecker {
             if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > rr * rr {
                 continue;
             }
-            if self.link_pair_hits(s, a, b) {
+            if self.batch_pair_hits(s, a, b) {
                 return false;
             }
         }
         true
+    }
+
+    /// Self-collision of links `a` and `b` from the world batches: each real
+    /// sphere of `a` against `b`'s batches, 8 lanes at a time.
+    fn batch_pair_hits(&self, s: &CheckScratch, a: usize, b: usize) -> bool {
+        let n_a = self.spheres.ranges[a].len();
+        for (ci, ka) in self.chunk_ranges[a].clone().enumerate() {
+            let ba = &s.batches[ka];
+            let (x, y, z, r) = (
+                ba.x.to_array(),
+                ba.y.to_array(),
+                ba.z.to_array(),
+                ba.r.to_array(),
+            );
+            let real = (n_a - ci * 8).min(8);
+            for i in 0..real {
+                for kb in self.chunk_ranges[b].clone() {
+                    if sphere_vs_batch([x[i], y[i], z[i]], r[i], &s.batches[kb]) {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
     }
 
     fn link_pair_hits(&self, s: &CheckScratch, a: usize, b: usize) -> bool {
@@ -329,21 +376,22 @@ impl CollisionChecker {
 
     /// [`Self::is_valid32`] from an f64 configuration, with a per-thread scratch.
     pub fn is_valid_f64(&self, q: &[f64]) -> bool {
-        SCRATCH.with(|cell| {
-            let mut s = cell.borrow_mut();
-            self.fit(&mut s);
-            if q.len() != s.q32.len() {
-                self.validity.fetch_add(1, Ordering::Relaxed);
-                return false;
-            }
-            let mut q32 = std::mem::take(&mut s.q32);
-            for (d, v) in q32.iter_mut().zip(q) {
-                *d = *v as f32;
-            }
-            let ok = self.is_valid32(&q32, &mut s);
-            s.q32 = q32;
-            ok
-        })
+        if q.len() != self.lower.len() {
+            self.validity.fetch_add(1, Ordering::Relaxed);
+            return false;
+        }
+        let mut stack = [0f32; 64];
+        let mut heap = Vec::new();
+        let q32: &mut [f32] = if q.len() <= stack.len() {
+            &mut stack[..q.len()]
+        } else {
+            heap.resize(q.len(), 0.0);
+            &mut heap
+        };
+        for (d, v) in q32.iter_mut().zip(q) {
+            *d = *v as f32;
+        }
+        SCRATCH.with(|cell| self.is_valid32(q32, &mut cell.borrow_mut()))
     }
 
     /// Checked validity: wrong length or NaN is an error, not `false`.

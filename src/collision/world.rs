@@ -117,6 +117,11 @@ pub struct World {
     exact: Vec<Option<PlacedShape>>,
     mesh_ids: Vec<usize>,
     prims: Vec<Prim>,
+    /// Bounding spheres of the primitive obstacles (same order as `prim_ids`),
+    /// for the coarse pass of [`World::link_hits`].
+    prim_bounds: SphereSoa,
+    /// Obstacle index (into `prims`) of each bounding sphere.
+    prim_ids: Vec<usize>,
 }
 
 impl std::fmt::Debug for World {
@@ -268,6 +273,33 @@ impl World {
                 (s, to_parry(&o.pose) * local)
             }));
         }
+        let mut bounds = Vec::new();
+        for (id, p) in w.prims.iter().enumerate() {
+            let b = match p {
+                Prim::Sphere(c, r) => Some((*c, *r)),
+                Prim::Cuboid(b) => Some((
+                    b.center,
+                    (b.half[0] * b.half[0] + b.half[1] * b.half[1] + b.half[2] * b.half[2]).sqrt(),
+                )),
+                Prim::Capsule(k) => {
+                    let hl = 0.5 * (k.d[0] * k.d[0] + k.d[1] * k.d[1] + k.d[2] * k.d[2]).sqrt();
+                    Some((
+                        std::array::from_fn(|m| k.p0[m] + 0.5 * k.d[m]),
+                        hl + k.radius,
+                    ))
+                }
+                Prim::Cylinder(k) => Some((
+                    k.center,
+                    (k.half_length * k.half_length + k.radius * k.radius).sqrt(),
+                )),
+                Prim::Cloud(_) | Prim::Mesh => None,
+            };
+            if let Some(b) = b {
+                bounds.push(b);
+                w.prim_ids.push(id);
+            }
+        }
+        w.prim_bounds = SphereSoa::new(&bounds);
         w.spheres = SphereSoa::new(&spheres);
         w.cuboids = CuboidSoa::new(&boxes);
         w.capsules = CapsuleSoa::new(&caps);
@@ -320,6 +352,89 @@ impl World {
             .iter()
             .copied()
             .find(|&i| self.mesh_hit_one(i, c, r))
+    }
+
+    /// `true` when any of a link's spheres (world frame, SoA slices) touches
+    /// an obstacle. Coarse to fine: the link's bounding sphere `bound`
+    /// (`[x, y, z, r]`) against every primitive's bounding sphere, 8 lanes at
+    /// a time; then only the obstacles it overlaps against the link's spheres.
+    /// Point clouds and meshes: the bound first, then each sphere.
+    #[inline]
+    pub fn link_hits(
+        &self,
+        bound: [f32; 4],
+        xs: &[f32],
+        ys: &[f32],
+        zs: &[f32],
+        rs: &[f32],
+    ) -> bool {
+        use crate::collision::kernels::SphereBatch;
+        let batches: Vec<SphereBatch> = (0..xs.len())
+            .step_by(8)
+            .map(|i| SphereBatch::load(xs, ys, zs, rs, i))
+            .collect();
+        self.link_hits_batches(bound, &batches)
+    }
+
+    /// [`World::link_hits`] on a link's spheres already in 8-lane batches
+    /// (padding lanes have radius −1). No allocation.
+    #[inline]
+    pub fn link_hits_batches(
+        &self,
+        bound: [f32; 4],
+        batches: &[crate::collision::kernels::SphereBatch],
+    ) -> bool {
+        use crate::collision::kernels::{
+            sphere_capsule::capsule_vs_batch, sphere_cuboid::cuboid_vs_batch,
+            sphere_cylinder::cylinder_vs_batch, sphere_sphere::sphere_vs_batch,
+        };
+        let c = [bound[0], bound[1], bound[2]];
+        let pb = &self.prim_bounds;
+        for blk in 0..pb.x.len() {
+            let mask = pb.block_mask(blk, c, bound[3]);
+            if mask == 0 {
+                continue;
+            }
+            let mut m = mask;
+            while m != 0 {
+                let lane = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let id = self.prim_ids[blk * 8 + lane];
+                let prim = &self.prims[id];
+                for b in batches {
+                    let hit = match prim {
+                        Prim::Cuboid(k) => cuboid_vs_batch(k, b),
+                        Prim::Cylinder(k) => cylinder_vs_batch(k, b),
+                        Prim::Sphere(pc, pr) => sphere_vs_batch(*pc, *pr, b),
+                        Prim::Capsule(k) => capsule_vs_batch(k, b),
+                        Prim::Cloud(_) | Prim::Mesh => false,
+                    };
+                    if hit {
+                        return true;
+                    }
+                }
+            }
+        }
+        let lanes = |f: &dyn Fn([f32; 3], f32) -> bool| {
+            batches.iter().any(|b| {
+                let (x, y, z, r) = (
+                    b.x.to_array(),
+                    b.y.to_array(),
+                    b.z.to_array(),
+                    b.r.to_array(),
+                );
+                (0..8).any(|i| r[i] >= 0.0 && f([x[i], y[i], z[i]], r[i]))
+            })
+        };
+        for (_, pc) in &self.clouds {
+            if pc.any(c, bound[3]) && lanes(&|p, r| pc.any(p, r)) {
+                return true;
+            }
+        }
+        if !self.mesh_ids.is_empty() && self.mesh_hit(c, bound[3]).is_some() {
+            return lanes(&|p, r| self.mesh_hit(p, r).is_some());
+        }
+        false
     }
 
     /// Every obstacle the sphere `(c, r)` touches (by index, ascending), for reports.

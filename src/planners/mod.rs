@@ -141,7 +141,7 @@ impl Stop {
                 return Some(Termination::IterationLimit);
             }
         }
-        if iterations % 64 == 0 {
+        if iterations.is_multiple_of(64) {
             if let Some(d) = self.deadline {
                 if Instant::now() >= d {
                     return Some(Termination::Timeout);

@@ -264,8 +264,8 @@ pub fn bounding_sphere(spheres: &[Sphere]) -> Sphere {
     let n = spheres.len() as f64;
     let mut c = [0.0; 3];
     for s in spheres {
-        for k in 0..3 {
-            c[k] += s.center[k] / n;
+        for (ck, sk) in c.iter_mut().zip(s.center) {
+            *ck += sk / n;
         }
     }
     let radius = spheres

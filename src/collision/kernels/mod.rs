@@ -21,6 +21,39 @@ pub(crate) const FAR: f32 = 1.0e6;
 /// One block of 8 lanes.
 pub type Lane = [f32; LANES];
 
+/// Up to 8 robot spheres (world frame) in 8-lane registers, padded with
+/// spheres that can never touch anything.
+#[derive(Debug, Clone, Copy)]
+pub struct SphereBatch {
+    /// Centres x.
+    pub x: wide::f32x8,
+    /// Centres y.
+    pub y: wide::f32x8,
+    /// Centres z.
+    pub z: wide::f32x8,
+    /// Radii.
+    pub r: wide::f32x8,
+}
+
+impl SphereBatch {
+    /// Loads spheres `start..start + 8` (or fewer) of the slices.
+    #[inline(always)]
+    pub fn load(xs: &[f32], ys: &[f32], zs: &[f32], rs: &[f32], start: usize) -> SphereBatch {
+        let n = (xs.len() - start).min(LANES);
+        let mut b = ([FAR; LANES], [FAR; LANES], [FAR; LANES], [-1.0f32; LANES]);
+        b.0[..n].copy_from_slice(&xs[start..start + n]);
+        b.1[..n].copy_from_slice(&ys[start..start + n]);
+        b.2[..n].copy_from_slice(&zs[start..start + n]);
+        b.3[..n].copy_from_slice(&rs[start..start + n]);
+        SphereBatch {
+            x: b.0.into(),
+            y: b.1.into(),
+            z: b.2.into(),
+            r: b.3.into(),
+        }
+    }
+}
+
 /// Rounds `n` up to a multiple of [`LANES`].
 pub(crate) fn padded_len(n: usize) -> usize {
     n.div_ceil(LANES) * LANES

@@ -99,6 +99,30 @@ impl CapsuleSoa {
     }
 }
 
+/// Any robot sphere of `batch` overlapping capsule `c`.
+#[inline(always)]
+pub fn capsule_vs_batch(c: &Capsule, batch: &super::SphereBatch) -> bool {
+    use wide::f32x8;
+    let l2 = c.d[0] * c.d[0] + c.d[1] * c.d[1] + c.d[2] * c.d[2];
+    let inv = if l2 > 0.0 { 1.0 / l2 } else { 0.0 };
+    let w = [
+        batch.x - f32x8::splat(c.p0[0]),
+        batch.y - f32x8::splat(c.p0[1]),
+        batch.z - f32x8::splat(c.p0[2]),
+    ];
+    let dv = c.d.map(f32x8::splat);
+    let t = ((w[0] * dv[0] + w[1] * dv[1] + w[2] * dv[2]) * f32x8::splat(inv))
+        .max(f32x8::ZERO)
+        .min(f32x8::ONE);
+    let e = [w[0] - t * dv[0], w[1] - t * dv[1], w[2] - t * dv[2]];
+    let s = batch.r + f32x8::splat(c.radius);
+    (e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+        .simd_le(s * s)
+        .to_bitmask()
+        & batch.r.simd_ge(f32x8::ZERO).to_bitmask()
+        != 0
+}
+
 /// Scalar sphere–capsule test (touching counts as overlap).
 pub fn sphere_capsule_one(p: [f32; 3], r: f32, c: &Capsule) -> bool {
     let w = [p[0] - c.p0[0], p[1] - c.p0[1], p[2] - c.p0[2]];

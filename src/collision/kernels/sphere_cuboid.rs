@@ -106,6 +106,26 @@ impl CuboidSoa {
     }
 }
 
+/// Any robot sphere of `batch` overlapping box `b`.
+#[inline(always)]
+pub fn cuboid_vs_batch(b: &Cuboid, batch: &super::SphereBatch) -> bool {
+    use wide::f32x8;
+    let d = [
+        batch.x - f32x8::splat(b.center[0]),
+        batch.y - f32x8::splat(b.center[1]),
+        batch.z - f32x8::splat(b.center[2]),
+    ];
+    let mut dist2 = f32x8::ZERO;
+    for j in 0..3 {
+        let a = b.axes[j];
+        let l = d[0] * f32x8::splat(a[0]) + d[1] * f32x8::splat(a[1]) + d[2] * f32x8::splat(a[2]);
+        let q = (l.abs() - f32x8::splat(b.half[j])).max(f32x8::ZERO);
+        dist2 += q * q;
+    }
+    // Padding lanes have r = -1: r² = 1 would be wrong, so mask them by r ≥ 0.
+    dist2.simd_le(batch.r * batch.r).to_bitmask() & batch.r.simd_ge(f32x8::ZERO).to_bitmask() != 0
+}
+
 /// Scalar sphere–box test (touching counts as overlap).
 pub fn sphere_cuboid_one(p: [f32; 3], r: f32, b: &Cuboid) -> bool {
     let d = [p[0] - b.center[0], p[1] - b.center[1], p[2] - b.center[2]];

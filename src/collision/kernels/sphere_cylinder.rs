@@ -94,6 +94,28 @@ impl CylinderSoa {
     }
 }
 
+/// Any robot sphere of `batch` overlapping cylinder `c`.
+#[inline(always)]
+pub fn cylinder_vs_batch(c: &Cylinder, batch: &super::SphereBatch) -> bool {
+    use wide::f32x8;
+    let d = [
+        batch.x - f32x8::splat(c.center[0]),
+        batch.y - f32x8::splat(c.center[1]),
+        batch.z - f32x8::splat(c.center[2]),
+    ];
+    let a = d[0] * f32x8::splat(c.axis[0])
+        + d[1] * f32x8::splat(c.axis[1])
+        + d[2] * f32x8::splat(c.axis[2]);
+    let rho = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - a * a)
+        .max(f32x8::ZERO)
+        .sqrt();
+    let qa = (a.abs() - f32x8::splat(c.half_length)).max(f32x8::ZERO);
+    let qr = (rho - f32x8::splat(c.radius)).max(f32x8::ZERO);
+    (qa * qa + qr * qr).simd_le(batch.r * batch.r).to_bitmask()
+        & batch.r.simd_ge(f32x8::ZERO).to_bitmask()
+        != 0
+}
+
 /// Scalar sphere–cylinder test (touching counts as overlap).
 pub fn sphere_cylinder_one(p: [f32; 3], r: f32, c: &Cylinder) -> bool {
     let d = [p[0] - c.center[0], p[1] - c.center[1], p[2] - c.center[2]];

@@ -51,6 +51,17 @@ impl SphereSoa {
         hit
     }
 
+    /// Bit `k` set when lane `k` of block `b` overlaps `(c, r)`.
+    #[inline(always)]
+    pub fn block_mask(&self, b: usize, c: [f32; 3], r: f32) -> u32 {
+        use wide::f32x8;
+        let dx = f32x8::from(self.x[b]) - f32x8::splat(c[0]);
+        let dy = f32x8::from(self.y[b]) - f32x8::splat(c[1]);
+        let dz = f32x8::from(self.z[b]) - f32x8::splat(c[2]);
+        let s = f32x8::from(self.r[b]) + f32x8::splat(r);
+        (dx * dx + dy * dy + dz * dz).simd_le(s * s).to_bitmask()
+    }
+
     /// Index of the first obstacle sphere that overlaps `(c, r)`.
     pub fn first(&self, c: [f32; 3], r: f32) -> Option<usize> {
         (0..self.len).find(|&i| {
@@ -63,6 +74,17 @@ impl SphereSoa {
             )
         })
     }
+}
+
+/// Any robot sphere of `batch` overlapping the sphere `(c, r)`.
+#[inline(always)]
+pub fn sphere_vs_batch(c: [f32; 3], r: f32, batch: &super::SphereBatch) -> bool {
+    use wide::f32x8;
+    let dx = batch.x - f32x8::splat(c[0]);
+    let dy = batch.y - f32x8::splat(c[1]);
+    let dz = batch.z - f32x8::splat(c[2]);
+    let s = batch.r + f32x8::splat(r);
+    (dx * dx + dy * dy + dz * dz).simd_le(s * s).any()
 }
 
 /// Scalar sphere–sphere overlap test (touching counts as overlap).
