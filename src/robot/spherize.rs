@@ -42,9 +42,13 @@
 //! A link's budget, [`SpherizeSettings::max_per_link`], is shared by its
 //! collision elements. Each element starts with one sphere; the element with
 //! the worst protrusion gets more until every element is within
-//! [`SpherizeSettings::tolerance`] or the budget is spent. Each element's fit
+//! [`SpherizeSettings::tolerance`] or the budget is spent; extra spheres must
+//! lower that element's protrusion by [`MIN_GAIN`] each, else the element is
+//! left as it is. Each element's fit
 //! for `k` spheres is the best fit with at most `k`, so more budget never
-//! makes a link's protrusion worse. A link with more elements than the
+//! makes a link's protrusion worse. Afterwards each element is trimmed to the
+//! fewest spheres that keep it within the link's worst protrusion (spheres
+//! that lower no maximum are given back). A link with more elements than the
 //! budget starts from one sphere per element and merges the pair whose
 //! enclosing sphere is smallest until the budget is met.
 //!
@@ -83,6 +87,8 @@ type P = Point3<f64>;
 
 /// The largest [`SpherizeSettings::max_per_link`] accepted.
 pub const MAX_SPHERES_PER_LINK: usize = 64;
+/// Least protrusion gain (m) per extra sphere worth spending budget on.
+pub const MIN_GAIN: f64 = 2.5e-4;
 /// Surface samples per element are clamped to this range.
 const SURFACE_SAMPLES: (usize, usize) = (256, 20_000);
 
@@ -353,10 +359,11 @@ fn fit_link(parts: &mut [Part], settings: &SpherizeSettings) -> (Vec<Sphere>, Ve
         if used >= budget {
             break;
         }
-        // The fewest extra spheres that improve this element, if any.
+        // The fewest extra spheres that improve this element by at least
+        // MIN_GAIN each, if any.
         let mut improved = false;
         for extra in 1..=budget - used {
-            if parts[i].best(counts[i] + extra).protrusion < current - 1e-12 {
+            if parts[i].best(counts[i] + extra).protrusion <= current - MIN_GAIN * extra as f64 {
                 counts[i] += extra;
                 improved = true;
                 break;
@@ -364,6 +371,17 @@ fn fit_link(parts: &mut [Part], settings: &SpherizeSettings) -> (Vec<Sphere>, Ve
         }
         if !improved {
             saturated[i] = true;
+        }
+    }
+    // Give back what does not lower the link's worst protrusion (spheres an
+    // element got while another element, which could not improve, kept the
+    // worst): each element keeps the fewest spheres within that worst.
+    let worst = (0..parts.len())
+        .map(|i| parts[i].best(counts[i]).protrusion)
+        .fold(settings.tolerance, f64::max);
+    for (i, part) in parts.iter_mut().enumerate() {
+        while counts[i] > 1 && part.best(counts[i] - 1).protrusion <= worst {
+            counts[i] -= 1;
         }
     }
     let mut spheres = Vec::new();

@@ -162,11 +162,36 @@ pub(super) fn primitive_layouts(shape: &Shape, n: usize) -> Vec<Vec<Sphere>> {
                     out.push(cylinder_layout(radius, length, slabs, layout));
                 }
             }
+            // Capped layouts: 2 end slabs of `per` cells, the rest a row.
+            for per in 2..=17usize {
+                if 2 * per >= n {
+                    break;
+                }
+                let middle = n - 2 * per;
+                let mut ends = Vec::new();
+                if per <= 16 {
+                    ends.push(DiscLayout::Pie(per));
+                }
+                if per >= 4 {
+                    ends.push(DiscLayout::Ring(per - 1));
+                }
+                for layout in ends {
+                    for f in END_SLABS {
+                        let t = f * radius;
+                        if 2.0 * t < length {
+                            out.push(capped_cylinder_layout(radius, length, layout, t, middle));
+                        }
+                    }
+                }
+            }
             out
         }
         Shape::Mesh { .. } => Vec::new(),
     }
 }
+
+/// End-slab thicknesses of capped cylinder layouts, in radii.
+const END_SLABS: [f64; 4] = [0.5, 0.75, 1.0, 1.25];
 
 /// Circumscribed spheres of an `nx × ny × nz` grid of cells over a box.
 pub(super) fn box_grid(size: [f64; 3], n: [usize; 3]) -> Vec<Sphere> {
@@ -195,25 +220,21 @@ pub(super) enum DiscLayout {
     Ring(usize),
 }
 
-pub(super) fn cylinder_layout(
-    radius: f64,
-    length: f64,
-    slabs: usize,
-    layout: DiscLayout,
-) -> Vec<Sphere> {
-    let h = length / slabs as f64;
-    // (radial offset of centre, 2D radius) of the cells of one slab; offset 0 = on the axis.
-    let mut cells: Vec<(f64, f64, f64)> = Vec::new(); // (offset, angle, 2D radius)
+/// Cells of one slab's cross-section: (distance of the centre from the axis,
+/// its angle, 2D enclosing radius).
+fn disc_cells(radius: f64, layout: DiscLayout) -> Vec<(f64, f64, f64)> {
+    use std::f64::consts::PI;
+    let mut cells = Vec::new();
     match layout {
         DiscLayout::Disc => cells.push((0.0, 0.0, radius)),
         DiscLayout::Pie(m) => {
-            let (c, r2) = sector_circle(0.0, radius, std::f64::consts::PI / m as f64);
+            let (c, r2) = sector_circle(0.0, radius, PI / m as f64);
             for j in 0..m {
-                cells.push((c, 2.0 * std::f64::consts::PI * j as f64 / m as f64, r2));
+                cells.push((c, 2.0 * PI * j as f64 / m as f64, r2));
             }
         }
         DiscLayout::Ring(m) => {
-            let alpha = std::f64::consts::PI / m as f64;
+            let alpha = PI / m as f64;
             // Inner radius where the inner disc and the sectors need the same radius.
             let (mut lo, mut hi) = (0.0, radius);
             for _ in 0..60 {
@@ -228,16 +249,57 @@ pub(super) fn cylinder_layout(
             cells.push((0.0, 0.0, inner));
             let (c, r2) = sector_circle(inner, radius, alpha);
             for j in 0..m {
-                cells.push((c, 2.0 * std::f64::consts::PI * j as f64 / m as f64, r2));
+                cells.push((c, 2.0 * PI * j as f64 / m as f64, r2));
             }
         }
     }
+    cells
+}
+
+/// Spheres enclosing the cells of a slab `z0 ≤ z ≤ z1`.
+fn slab(cells: &[(f64, f64, f64)], z0: f64, z1: f64, out: &mut Vec<Sphere>) {
+    let (z, h) = ((z0 + z1) / 2.0, z1 - z0);
+    for &(c, a, r2) in cells {
+        out.push(sphere([c * a.cos(), c * a.sin(), z], r2.hypot(h / 2.0)));
+    }
+}
+
+/// `slabs` equal slabs, each split by `layout`.
+pub(super) fn cylinder_layout(
+    radius: f64,
+    length: f64,
+    slabs: usize,
+    layout: DiscLayout,
+) -> Vec<Sphere> {
+    let h = length / slabs as f64;
+    let cells = disc_cells(radius, layout);
     let mut out = Vec::with_capacity(slabs * cells.len());
     for s in 0..slabs {
-        let z = -length / 2.0 + h * (s as f64 + 0.5);
-        for &(c, a, r2) in &cells {
-            out.push(sphere([c * a.cos(), c * a.sin(), z], r2.hypot(h / 2.0)));
-        }
+        let z0 = -length / 2.0 + h * s as f64;
+        slab(&cells, z0, z0 + h, &mut out);
+    }
+    out
+}
+
+/// Two end slabs of thickness `t` split by `ends`, and `middle` equal slabs
+/// of one sphere each between them: small spheres along the rims of the flat
+/// caps, where a row of spheres on the axis must bulge out.
+pub(super) fn capped_cylinder_layout(
+    radius: f64,
+    length: f64,
+    ends: DiscLayout,
+    t: f64,
+    middle: usize,
+) -> Vec<Sphere> {
+    let cells = disc_cells(radius, ends);
+    let mut out = Vec::with_capacity(2 * cells.len() + middle);
+    slab(&cells, -length / 2.0, -length / 2.0 + t, &mut out);
+    slab(&cells, length / 2.0 - t, length / 2.0, &mut out);
+    let disc = disc_cells(radius, DiscLayout::Disc);
+    let h = (length - 2.0 * t) / middle as f64;
+    for s in 0..middle {
+        let z0 = -length / 2.0 + t + h * s as f64;
+        slab(&disc, z0, z0 + h, &mut out);
     }
     out
 }
