@@ -781,3 +781,53 @@ fn cli_evaluates_an_existing_sphere_file() {
     assert!(l1.contains("NOT covered (misses by up to"), "{l1}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn more_elements_than_budget_are_merged_and_still_covered() {
+    // Panda link5 has three elements; with one or two spheres they are merged.
+    let robot = shipped("panda/panda");
+    for k in [1, 2] {
+        let (map, reports) = spherize(&robot, &settings(k, 0.0)).unwrap();
+        assert_eq!(report(&reports, "panda_link5").spheres, k);
+        assert!(reports.iter().all(|r| r.covered && r.spheres <= k));
+        assert_primitives_covered(&robot, &map, 2_000, EPS);
+    }
+}
+
+#[test]
+fn an_obj_cube_with_big_triangles_is_covered() {
+    // 12 triangles, 0.2 m edges: the cover step must cut them up.
+    let (dir, robot) = one_link_urdf(
+        "obj",
+        r#"<collision><origin xyz="0.1 0 0" rpy="0 0 0.3"/><geometry><mesh filename="cube.obj" scale="1 2 1"/></geometry></collision>"#,
+    );
+    let mut obj = String::new();
+    for x in [-0.1, 0.1] {
+        for y in [-0.1, 0.1] {
+            for z in [-0.1, 0.1] {
+                obj.push_str(&format!("v {x} {y} {z}\n"));
+            }
+        }
+    }
+    // Vertex i = 4·[x>0] + 2·[y>0] + [z>0] + 1 (OBJ counts from 1).
+    for f in [
+        [1, 3, 4, 2],
+        [5, 6, 8, 7],
+        [1, 2, 6, 5],
+        [3, 7, 8, 4],
+        [1, 5, 7, 3],
+        [2, 4, 8, 6],
+    ] {
+        obj.push_str(&format!(
+            "f {} {} {}\nf {} {} {}\n",
+            f[0], f[1], f[2], f[0], f[2], f[3]
+        ));
+    }
+    std::fs::write(dir.join("cube.obj"), obj).unwrap();
+    let (map, reports) = spherize(&robot, &settings(8, 0.0)).unwrap();
+    let r = report(&reports, "body");
+    assert!(r.covered && r.spheres <= 8, "{r:?}");
+    // A 0.2 × 0.4 × 0.2 box: one sphere would reach √(0.1² + 0.2² + 0.1²) − 0.1 = 0.145 m out.
+    assert!(r.worst_protrusion < 0.1, "{r:?}");
+    assert_meshes_covered(&robot, &map, 400, EPS);
+}
