@@ -1,67 +1,98 @@
 //! Sphere models generated from a robot's collision geometry (`armplan spherize`).
 //!
 //! [`spherize`] turns every link's collision elements into spheres in the link
-//! frame, the input of the sphere-based collision checker (see
-//! [`crate::robot::spheres`]).
+//! frame (metres), the input of the sphere-based collision checker (see
+//! [`crate::robot::spheres`]); [`evaluate`] measures any sphere model (ours,
+//! hand-made, another tool's) against the same geometry.
 //!
-//! # Guarantee
-//! The spheres of a link **cover** its geometry:
-//! - primitives (box, sphere, cylinder, capsule) are covered exactly, as solids:
-//!   every sphere encloses one cell of a decomposition of the primitive;
-//! - a mesh's whole surface is covered: each triangle is cut into sub-triangles
-//!   and each sub-triangle is made to lie inside one sphere, which (a ball
-//!   being convex) covers every point of it, vertices included. The interior is
-//!   covered at the interior samples used for clustering.
+//! ```
+//! use armplan::robot::spherize::{spherize, SpherizeSettings};
+//! use armplan::robot::spheres::{write_sphere_toml, SphereModel};
 //!
-//! Centres are rounded to 1 µm as written by [`crate::robot::spheres::write_sphere_toml`], and
-//! radii grown (rounded up) so that rounding keeps the guarantee.
+//! let robot = armplan::Robot::from_urdf_file("robots/gen/planar_3dof.urdf")?;
+//! let settings = SpherizeSettings { max_per_link: 6, ..SpherizeSettings::default() };
+//! let (map, reports) = spherize(&robot, &settings)?;
+//! for r in &reports {
+//!     assert!(r.covered && r.spheres <= 6);
+//! }
+//! let toml = write_sphere_toml(&map, "generated for the docs");
+//! assert!(toml.contains("[collision_spheres]"));
+//! let model = SphereModel::from_map(&robot, &map, "<docs>")?;
+//! assert_eq!(model.len(), reports.iter().map(|r| r.spheres).sum::<usize>());
+//! # Ok::<(), armplan::Error>(())
+//! ```
 //!
-//! # Method
+//! # Guarantee: coverage
+//! The spheres of a link **cover** its geometry; the generator grows radii
+//! rather than give this up, whatever the budget:
+//! - primitives (box, sphere, cylinder, capsule) are covered exactly, as
+//!   solids: each sphere encloses one cell of a decomposition of the primitive;
+//! - a mesh's whole surface is covered: each triangle is cut into
+//!   sub-triangles (edges ≤ half the sample spacing) and each sub-triangle is
+//!   made to lie inside one sphere, which, a ball being convex, covers every
+//!   point of it, vertices included. The interior is covered at the interior
+//!   samples used for clustering (and so wherever it is near the surface).
+//!
+//! Centres are rounded to 1 µm, the precision
+//! [`crate::robot::spheres::write_sphere_toml`] writes, and radii are grown by
+//! the rounding and rounded up, so the written file keeps the guarantee.
+//!
+//! # Method per element
 //! - **Sphere**: the sphere itself.
 //! - **Capsule**: a row of `n` equal spheres whose centres run from one end of
 //!   the segment to the other (radius `√(r² + (d/2)²)` for spacing `d`).
-//! - **Cylinder**: `n` slabs along the axis; each slab is one disc, `m` pie
-//!   sectors, or a central disc plus a ring of `m` sectors; each cell gets its
-//!   smallest enclosing sphere (computed in closed form up to a 1D convex
-//!   minimisation). Every layout with at most the allowed number of spheres is
-//!   tried; the one with the least protrusion wins. Flat cylinders (bases) use
-//!   the sector layouts, long ones a row.
+//! - **Cylinder**: `n` equal slabs along the axis, each one disc, `m` pie
+//!   sectors, or a central disc plus a ring of `m` sectors; or two thin end
+//!   slabs split into sectors with a row between them (a flat cap's rim is
+//!   where a sphere on the axis must bulge out most: at least `(√2 − 1)·r`).
+//!   Each cell gets its smallest enclosing sphere (closed form up to a 1D convex
+//!   minimisation). Every layout with the allowed count is tried.
 //! - **Box**: an `nx × ny × nz` grid of cells, each enclosed by its
-//!   circumscribed sphere; every grid with at most the allowed count is tried.
+//!   circumscribed sphere; every grid with the allowed count is tried.
 //! - **Mesh** (STL/OBJ/DAE through [`crate::mesh::load_mesh`], found with
 //!   [`Robot::resolve_mesh`]): the vertices, an area-weighted random sample of
 //!   the surface (`samples_per_m2`, seeded [`Xoshiro256PlusPlus`]) and interior
-//!   samples (rejection sampling in the bounding box with a generalized
-//!   winding-number inside test, Jacobson et al. 2013) are clustered into `k`
-//!   groups: farthest-point seeding (Gonzalez 1985) and Lloyd iterations
-//!   (k-means), then each group's approximate minimum enclosing ball
-//!   (Bădoiu & Clarkson 2003). The surface cover step above then grows radii
-//!   where needed.
+//!   samples (rejection in the bounding box with a generalized winding-number
+//!   test, Jacobson et al. 2013, evaluated fast after Barill et al. 2018) are
+//!   clustered into `k` spheres two ways, and the one with less protrusion is
+//!   kept: (1) centres at interior samples, costing a surface point
+//!   `|p − c| − depth(c)`, farthest-point seeding (Gonzalez 1985) and
+//!   Lloyd-style iterations under that cost; (2) plain k-means on all points
+//!   with each cluster's approximate minimum enclosing ball (Bădoiu & Clarkson
+//!   2003). The surface cover step then grows radii where needed.
 //!
-//! # Budget
-//! A link's budget, [`SpherizeSettings::max_per_link`], is shared by its
-//! collision elements. Each element starts with one sphere; the element with
-//! the worst protrusion gets more until every element is within
-//! [`SpherizeSettings::tolerance`] or the budget is spent; extra spheres must
-//! lower that element's protrusion by [`MIN_GAIN`] each, else the element is
-//! left as it is. Each element's fit
-//! for `k` spheres is the best fit with at most `k`, so more budget never
-//! makes a link's protrusion worse. Afterwards each element is trimmed to the
-//! fewest spheres that keep it within the link's worst protrusion (spheres
-//! that lower no maximum are given back). A link with more elements than the
-//! budget starts from one sphere per element and merges the pair whose
-//! enclosing sphere is smallest until the budget is met.
+//! For each `k` the best fit with *at most* `k` spheres is kept, so an
+//! element's protrusion never grows with `k`.
 //!
-//! # Protrusion
-//! How far the spheres reach outside the geometry: the largest distance from a
-//! point on a sphere's surface to the element the sphere was fitted for
-//! (merged spheres: to the union of their elements), 0 inside. It is an upper
-//! bound of the distance to the link's whole geometry, as another element may
-//! fill what one element leaves out. It is estimated at 142 points per sphere
-//! (128 Fibonacci-lattice directions, the 6 axis and 8 diagonal directions):
-//! for primitives with the exact distance to the primitive, for meshes with
-//! the exact distance to the nearest triangle (0 where the winding number
-//! says the point is inside).
+//! # Budget per link
+//! [`SpherizeSettings::max_per_link`] is shared by a link's elements. Each
+//! starts with one sphere; the element with the worst protrusion gets the
+//! fewest extra spheres that lower it by at least [`MIN_GAIN`] each (else it
+//! is left as it is), until every element is within
+//! [`SpherizeSettings::tolerance`] or the budget is spent. Then each element
+//! gives back spheres that lower no maximum: it keeps the fewest whose
+//! protrusion stays within the link's worst. More budget therefore never makes
+//! a link's reported protrusion worse. A link with more elements than budget
+//! gets one sphere per element, then the pair whose enclosing sphere is
+//! smallest is merged until the budget is met.
+//!
+//! # Protrusion (how far the spheres reach outside the geometry)
+//! The largest distance from a point on a sphere's surface to the element the
+//! sphere was fitted for (merged spheres: to the union of their elements); 0
+//! inside. It is an upper bound of the distance to the link's whole geometry,
+//! since another element may fill what one leaves out ([`evaluate`] measures
+//! against the union). It is estimated at 142 points per sphere (128
+//! Fibonacci-lattice directions, the 6 axis and 8 diagonal directions):
+//! for primitives with their exact distance function, for meshes with the
+//! exact distance to the nearest triangle (0 where the winding number says
+//! inside). A sampled maximum: the true worst may be slightly larger.
+//!
+//! # Cost
+//! Links are independent and run in parallel with the `parallel` feature; the
+//! result does not depend on it. Mesh queries go through a bounding-volume
+//! hierarchy. Vendor collision meshes of the Panda, UR5 and iiwa (a few
+//! thousand triangles per link) take 1–3 s in release on two cores with the
+//! default settings.
 
 use nalgebra::{Isometry3, Point3};
 use rand::SeedableRng;
