@@ -507,9 +507,12 @@ fn shipped_sphere_files_match_the_generator_and_cover() {
             let disk = &on_disk[link];
             assert_eq!(disk.len(), spheres.len(), "{file}: {link}: regenerate");
             for (a, b) in disk.iter().zip(spheres) {
-                let d = (Vector3::from(a.center) - Vector3::from(b.center)).norm()
-                    + (a.radius - b.radius).abs();
-                assert!(d < 1e-9, "{file}: {link}: {a:?} != {b:?}; regenerate");
+                // Equal up to the file's last digit (another libm may round
+                // a trigonometric result differently).
+                let d = (Vector3::from(a.center) - Vector3::from(b.center))
+                    .amax()
+                    .max((a.radius - b.radius).abs());
+                assert!(d <= 2.5e-6, "{file}: {link}: {a:?} != {b:?}; regenerate");
             }
         }
         let model = SphereModel::from_file(&robot, &file).unwrap();
@@ -583,6 +586,18 @@ fn malformed_mesh_is_format_error() {
     match spherize(&robot, &SpherizeSettings::default()) {
         Err(e @ Error::Format { .. }) => assert!(e.to_string().contains("bad.stl"), "{e}"),
         other => panic!("expected Format, got {other:?}"),
+    }
+}
+
+#[test]
+fn absurd_primitive_sizes_are_invalid_arguments() {
+    let (_, robot) = one_link_urdf(
+        "huge",
+        r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="1e7 1 1"/></geometry></collision>"#,
+    );
+    match spherize(&robot, &SpherizeSettings::default()) {
+        Err(e @ Error::InvalidArgument { .. }) => assert!(e.to_string().contains("body"), "{e}"),
+        other => panic!("expected InvalidArgument, got {other:?}"),
     }
 }
 

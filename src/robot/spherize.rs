@@ -120,6 +120,9 @@ type P = Point3<f64>;
 pub const MAX_SPHERES_PER_LINK: usize = 64;
 /// Least protrusion gain (m) per extra sphere worth spending budget on.
 pub const MIN_GAIN: f64 = 2.5e-4;
+/// Largest primitive size or mesh extent (m) accepted: beyond it sampling
+/// densities and floating-point sums stop making sense.
+const MAX_SIZE: f64 = 1e4;
 /// Surface samples per element are clamped to this range.
 const SURFACE_SAMPLES: (usize, usize) = (256, 20_000);
 
@@ -543,6 +546,15 @@ impl Part {
                     })
                     .collect();
                 let mesh = LinkMesh::new(tris);
+                if !(mesh.area.is_finite() && mesh.extent() <= MAX_SIZE) {
+                    return Err(Error::Format {
+                        file: path.display().to_string(),
+                        message: format!(
+                            "mesh of link '{link}' spans {} m (scaled), more than the {MAX_SIZE} m spherize accepts",
+                            mesh.extent()
+                        ),
+                    });
+                }
                 let n = count(mesh.area);
                 let samples = mesh.sample_surface(n, &mut rng);
                 let interior = mesh.sample_interior(n / 2, &mut rng);
@@ -685,11 +697,14 @@ fn check_primitive(robot: &Robot, link: &str, shape: &Shape) -> Result<()> {
         }
         Shape::Mesh { .. } => Vec::new(),
     };
-    match dims.iter().find(|d| !(d.is_finite() && **d >= 0.0)) {
+    match dims
+        .iter()
+        .find(|d| !(d.is_finite() && **d >= 0.0 && **d <= MAX_SIZE))
+    {
         Some(d) => Err(Error::InvalidArgument {
             what: format!("collision geometry of link '{link}' in {}", robot.source()),
             value: d.to_string(),
-            reason: "primitive sizes must be finite and ≥ 0".into(),
+            reason: format!("primitive sizes must be finite, ≥ 0 and ≤ {MAX_SIZE} m"),
         }),
         None => Ok(()),
     }

@@ -44,6 +44,14 @@ impl LinkMesh {
         }
     }
 
+    /// Largest edge of the bounding box (m); 0 for an empty mesh.
+    pub(super) fn extent(&self) -> f64 {
+        if self.tris.is_empty() {
+            return 0.0;
+        }
+        (self.hi - self.lo).max()
+    }
+
     pub(super) fn sample_surface(&self, n: usize, rng: &mut Xoshiro256PlusPlus) -> Vec<P> {
         if self.area <= 0.0 {
             return Vec::new();
