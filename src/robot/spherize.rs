@@ -59,7 +59,10 @@
 //!   `|p − c| − depth(c)`, farthest-point seeding (Gonzalez 1985) and
 //!   Lloyd-style iterations under that cost; (2) plain k-means on all points
 //!   with each cluster's approximate minimum enclosing ball (Bădoiu & Clarkson
-//!   2003). The surface cover step then grows radii where needed.
+//!   2003). One refinement pass then moves each sphere, worst first, to the
+//!   nearby interior sample that protrudes least (measured, not estimated)
+//!   while keeping the points it holds, and the surface cover step grows radii
+//!   where needed.
 //!
 //! For each `k` the best fit with *at most* `k` spheres is kept, so an
 //! element's protrusion never grows with `k`.
@@ -682,9 +685,87 @@ impl Part {
                         });
                     }
                 }
+                if let Some(b) = &best {
+                    let r = refine(&b.spheres, &surface, &all, interior, mesh, *cell);
+                    if r.protrusion < b.protrusion {
+                        best = Some(r);
+                    }
+                }
                 best
             }
         }
+    }
+}
+
+/// One refinement pass over a mesh fit, with the real protrusion as the
+/// objective: each sphere, worst first, moves to the interior sample (of the
+/// 16 nearest its centre) that protrudes least while still enclosing the
+/// surface points it holds most deeply (those it contains with the largest
+/// margin, so no other sphere's points are lost); then the cover step runs
+/// again. The caller keeps the result only if it protrudes less.
+fn refine(
+    spheres: &[Sphere],
+    surface: &[P],
+    all: &[P],
+    interior: &[P],
+    mesh: &LinkMesh,
+    cell: f64,
+) -> Fit {
+    const ROUNDS: usize = 1;
+    const CANDIDATES: usize = 16;
+    let prot = |s: &Sphere| protrusion(s, |q| mesh.distance(q));
+    let mut cur: Vec<Sphere> = spheres.to_vec();
+    for _ in 0..ROUNDS {
+        let mut order: Vec<(f64, usize)> =
+            cur.iter().enumerate().map(|(i, s)| (prot(s), i)).collect();
+        order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        for &(pj, j) in &order {
+            let holder = |p: &P, cur: &[Sphere]| {
+                (0..cur.len())
+                    .min_by(|&a, &b| {
+                        ((p - pt(cur[a].center)).norm() - cur[a].radius)
+                            .total_cmp(&((p - pt(cur[b].center)).norm() - cur[b].radius))
+                            .then(a.cmp(&b))
+                    })
+                    .unwrap_or(0)
+            };
+            let held: Vec<&P> = surface.iter().filter(|p| holder(p, &cur) == j).collect();
+            if held.is_empty() {
+                continue;
+            }
+            let c0 = pt(cur[j].center);
+            let mut near: Vec<(f64, usize)> = interior
+                .iter()
+                .enumerate()
+                .map(|(i, c)| ((c - c0).norm_squared(), i))
+                .collect();
+            let k = CANDIDATES.min(near.len());
+            if k == 0 {
+                continue;
+            }
+            near.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let mut best = (pj, cur[j]);
+            for &(_, i) in &near[..k] {
+                let c = interior[i];
+                let r = held.iter().map(|p| (*p - c).norm()).fold(0.0, f64::max);
+                let cand = Sphere {
+                    center: [c.x, c.y, c.z],
+                    radius: r,
+                };
+                let pc = prot(&cand);
+                if pc < best.0 - 1e-9 {
+                    best = (pc, cand);
+                }
+            }
+            cur[j] = best.1;
+        }
+    }
+    cover_triangles(&mut cur, &mesh.tris, cell);
+    cover_points(&mut cur, all.iter());
+    let protrusion = cur.iter().map(prot).fold(0.0, f64::max);
+    Fit {
+        spheres: cur,
+        protrusion,
     }
 }
 
