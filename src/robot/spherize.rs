@@ -94,8 +94,8 @@
 //! Links are independent and run in parallel with the `parallel` feature; the
 //! result does not depend on it. Mesh queries go through a bounding-volume
 //! hierarchy. Vendor collision meshes of the Panda, UR5 and iiwa (a few
-//! thousand triangles per link) take 1–3 s in release on two cores with the
-//! default settings.
+//! thousand triangles per link) take about 3–7 s of CPU in release with the
+//! default settings; primitives take milliseconds.
 
 use nalgebra::{Isometry3, Point3};
 use rand::SeedableRng;
