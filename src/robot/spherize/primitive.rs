@@ -328,3 +328,105 @@ pub(super) fn sector_circle(inner: f64, outer: f64, alpha: f64) -> (f64, f64) {
     // Tiny round-off margin: the cells must be enclosed.
     (c, f(c) * (1.0 + 1e-12) + 1e-12)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// Every layout of every count covers its primitive as a solid: surface
+    /// points (rims and corners included) and interior points.
+    #[test]
+    fn every_layout_covers_its_primitive() {
+        let shapes = [
+            Shape::Cylinder {
+                radius: 0.1,
+                length: 0.02,
+            },
+            Shape::Cylinder {
+                radius: 0.05,
+                length: 0.4,
+            },
+            Shape::Cylinder {
+                radius: 0.06,
+                length: 0.12,
+            },
+            Shape::Capsule {
+                radius: 0.04,
+                length: 0.3,
+            },
+            Shape::Box {
+                size: [0.3, 0.1, 0.05],
+            },
+            Shape::Sphere { radius: 0.07 },
+        ];
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+        let mut layouts = 0;
+        for shape in &shapes {
+            let mut points: Vec<[f64; 3]> = (0..3000)
+                .map(|_| sample_primitive_surface(shape, &mut rng))
+                .collect();
+            // Rims and corners exactly.
+            match *shape {
+                Shape::Cylinder { radius, length } => {
+                    for i in 0..360 {
+                        let a = (i as f64).to_radians();
+                        for z in [-length / 2.0, length / 2.0] {
+                            points.push([radius * a.cos(), radius * a.sin(), z]);
+                        }
+                    }
+                }
+                Shape::Box { size } => {
+                    for i in 0..8 {
+                        points.push([0, 1, 2].map(|k| {
+                            if i >> k & 1 == 1 {
+                                size[k] / 2.0
+                            } else {
+                                -size[k] / 2.0
+                            }
+                        }));
+                    }
+                }
+                _ => {}
+            }
+            // Interior: shrink surface points towards the centre.
+            let inner: Vec<[f64; 3]> = points
+                .iter()
+                .take(2000)
+                .map(|p| {
+                    let f = rng.random_range(0.0..1.0);
+                    p.map(|v| v * f)
+                })
+                .collect();
+            points.extend(inner);
+            for n in 1..=24 {
+                for layout in primitive_layouts(shape, n) {
+                    assert_eq!(layout.len(), n, "{shape:?}");
+                    layouts += 1;
+                    for p in &points {
+                        let inside = layout
+                            .iter()
+                            .any(|s| (pt(*p) - pt(s.center)).norm() <= s.radius + 1e-12);
+                        assert!(inside, "{shape:?} n={n}: {p:?} outside {layout:?}");
+                    }
+                }
+            }
+        }
+        assert!(layouts > 200, "{layouts}");
+    }
+
+    #[test]
+    fn sector_circle_known_answers() {
+        use std::f64::consts::PI;
+        // Half disc (α = 90°): its diameter is the longest chord, so the
+        // circle is centred on the axis with radius 1.
+        let (c, r) = sector_circle(0.0, 1.0, PI / 2.0);
+        assert!(c.abs() < 1e-6 && (r - 1.0).abs() < 1e-6, "{c} {r}");
+        // 120° pie: chord √3, centre at 1/2, radius √3/2.
+        let (c, r) = sector_circle(0.0, 1.0, PI / 3.0);
+        assert!(
+            (c - 0.5).abs() < 1e-6 && (r - 3f64.sqrt() / 2.0).abs() < 1e-6,
+            "{c} {r}"
+        );
+    }
+}
