@@ -80,15 +80,18 @@
 //! smallest is merged until the budget is met.
 //!
 //! # Protrusion (how far the spheres reach outside the geometry)
-//! The largest distance from a point on a sphere's surface to the element the
-//! sphere was fitted for (merged spheres: to the union of their elements); 0
-//! inside. It is an upper bound of the distance to the link's whole geometry,
-//! since another element may fill what one leaves out ([`evaluate`] measures
-//! against the union). It is estimated at 142 points per sphere (128
-//! Fibonacci-lattice directions, the 6 axis and 8 diagonal directions):
-//! for primitives with their exact distance function, for meshes with the
-//! exact distance to the nearest triangle (0 where the winding number says
-//! inside). A sampled maximum: the true worst may be slightly larger.
+//! For each sphere, the largest distance from a point of the ball to the
+//! element the sphere was fitted for (merged spheres: the largest over their
+//! elements); 0 inside. It is an upper bound of the reach beyond the link's
+//! whole geometry, since another element may fill what one leaves out
+//! ([`evaluate`] measures against the union instead).
+//! - Primitives: exact, in closed form. For a convex set and a ball of radius
+//!   `r` whose centre lies at depth `d` inside, it is `r − d` (see
+//!   `primitive_protrusion`); the layouts are compared with it too.
+//! - Meshes: estimated at 142 points per sphere (128 Fibonacci-lattice
+//!   directions, the 6 axis and 8 diagonal directions) as the exact distance
+//!   to the nearest triangle (0 where the winding number says inside); a
+//!   sampled maximum, so the true worst may be slightly larger.
 //!
 //! # Cost
 //! Links are independent and run in parallel with the `parallel` feature; the
@@ -115,7 +118,10 @@ mod primitive;
 use cluster::{cluster, deep_cluster};
 use geometry::{cover_points, cover_triangles, protrusion, pt, quantize, QUANTUM};
 use mesh::LinkMesh;
-use primitive::{primitive_area, primitive_distance, primitive_layouts, sample_primitive_surface};
+use primitive::{
+    primitive_area, primitive_distance, primitive_layouts, primitive_protrusion,
+    sample_primitive_surface,
+};
 
 type P = Point3<f64>;
 
@@ -333,11 +339,9 @@ fn spherize_link(
         .iter()
         .zip(&spheres)
         .map(|(own, s)| {
-            protrusion(s, |q| {
-                own.iter()
-                    .map(|&i| parts[i].distance(q))
-                    .fold(f64::INFINITY, f64::min)
-            })
+            own.iter()
+                .map(|&i| parts[i].sphere_protrusion(s))
+                .fold(0.0, f64::max)
         })
         .fold(0.0, f64::max);
     let report = LinkReport {
@@ -613,13 +617,29 @@ impl Part {
         vertices.iter().chain(&self.samples)
     }
 
+    /// How far sphere `s` (link frame) reaches outside this element (m):
+    /// exact for primitives, estimated at probe points for meshes.
+    fn sphere_protrusion(&self, s: &Sphere) -> f64 {
+        match &self.kind {
+            Kind::Primitive { shape, origin } => {
+                let c = origin.inverse_transform_point(&pt(s.center));
+                primitive_protrusion(shape, [c.x, c.y, c.z], s.radius)
+            }
+            Kind::Mesh { mesh, .. } => protrusion(s, |q| mesh.distance(q)),
+        }
+    }
+
     /// The best fit with at most `k` spheres (memoised, so monotone in `k`).
     fn best(&mut self, k: usize) -> &Fit {
         while self.memo.len() < k {
             let n = self.memo.len() + 1;
             let mut fit = self.fit_exactly(n);
             if let Some(prev) = self.memo.last() {
-                if fit.as_ref().is_none_or(|f| f.protrusion >= prev.protrusion) {
+                // A new fit must win by more than the 1 µm rounding can undo.
+                if fit
+                    .as_ref()
+                    .is_none_or(|f| f.protrusion >= prev.protrusion - 1e-5)
+                {
                     fit = Some(prev.clone());
                 }
             }
@@ -640,7 +660,7 @@ impl Part {
                 for local in primitive_layouts(shape, n) {
                     let p = local
                         .iter()
-                        .map(|s| protrusion(s, |q| primitive_distance(shape, [q.x, q.y, q.z])))
+                        .map(|s| primitive_protrusion(shape, s.center, s.radius))
                         .fold(0.0, f64::max);
                     if best.as_ref().is_none_or(|b| p < b.protrusion) {
                         best = Some(Fit {

@@ -29,6 +29,37 @@ pub(super) fn primitive_distance(shape: &Shape, p: [f64; 3]) -> f64 {
     }
 }
 
+/// Exactly how far a ball (centre `c` in the shape frame, radius `r`) reaches
+/// outside a primitive (m).
+///
+/// For a convex set `G` and a centre inside it at depth `d` (distance to the
+/// boundary), the worst point is `r − d` out, straight through the nearest
+/// boundary point: the ball of radius `d` around `c` lies in `G`, so no point
+/// of the ball is farther than `r − d` from `G`, and the supporting plane at
+/// the nearest boundary point shows `r − d` is reached. For a centre outside
+/// at distance `e`, the same argument gives `e + r`.
+pub(super) fn primitive_protrusion(shape: &Shape, c: [f64; 3], r: f64) -> f64 {
+    let outside = primitive_distance(shape, c);
+    if outside > 0.0 {
+        return outside + r;
+    }
+    let depth = match *shape {
+        Shape::Box { size } => (0..3)
+            .map(|k| size[k] / 2.0 - c[k].abs())
+            .fold(f64::INFINITY, f64::min),
+        Shape::Sphere { radius } => radius - pt(c).coords.norm(),
+        Shape::Cylinder { radius, length } => {
+            (radius - c[0].hypot(c[1])).min(length / 2.0 - c[2].abs())
+        }
+        Shape::Capsule { radius, length } => {
+            let z = c[2].clamp(-length / 2.0, length / 2.0);
+            radius - Vector3::new(c[0], c[1], c[2] - z).norm()
+        }
+        Shape::Mesh { .. } => 0.0,
+    };
+    (r - depth.max(0.0)).max(0.0)
+}
+
 pub(super) fn primitive_area(shape: &Shape) -> f64 {
     use std::f64::consts::PI;
     match *shape {
@@ -413,6 +444,52 @@ mod tests {
             }
         }
         assert!(layouts > 200, "{layouts}");
+    }
+
+    /// The closed form is never below a dense probe of the ball's surface,
+    /// and equals it up to the probe resolution.
+    #[test]
+    fn exact_protrusion_matches_probing() {
+        let shapes = [
+            Shape::Cylinder {
+                radius: 0.1,
+                length: 0.02,
+            },
+            Shape::Capsule {
+                radius: 0.04,
+                length: 0.3,
+            },
+            Shape::Box {
+                size: [0.3, 0.1, 0.05],
+            },
+            Shape::Sphere { radius: 0.07 },
+        ];
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(8);
+        let unit = Shape::Sphere { radius: 1.0 };
+        for shape in &shapes {
+            for _ in 0..200 {
+                let c = sample_primitive_surface(shape, &mut rng)
+                    .map(|v| v * rng.random_range(0.0..1.2));
+                let r = rng.random_range(0.0..0.2);
+                let exact = primitive_protrusion(shape, c, r);
+                let mut probed: f64 = 0.0;
+                for _ in 0..20_000 {
+                    let u = sample_primitive_surface(&unit, &mut rng);
+                    probed = probed.max(primitive_distance(
+                        shape,
+                        [0, 1, 2].map(|k| c[k] + r * u[k]),
+                    ));
+                }
+                assert!(
+                    probed <= exact + 1e-12,
+                    "{shape:?} {c:?} {r}: {probed} > {exact}"
+                );
+                assert!(
+                    exact - probed < 0.02 * r + 1e-9,
+                    "{shape:?} {c:?} {r}: {probed} ≪ {exact}"
+                );
+            }
+        }
     }
 
     #[test]
