@@ -71,7 +71,10 @@ pub(super) fn cover_triangles(spheres: &mut [Sphere], tris: &[[P; 3]], cell: f64
     }
 }
 
-pub(super) fn cover_corners(spheres: &mut [Sphere], c: [P; 3]) {
+fn cover_corners(spheres: &mut [Sphere], c: [P; 3]) {
+    if spheres.is_empty() {
+        return;
+    }
     let mut best = (f64::INFINITY, 0);
     for (i, s) in spheres.iter().enumerate() {
         let o = pt(s.center);
