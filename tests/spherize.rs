@@ -714,7 +714,11 @@ fn cli_bad_input_fails_and_writes_nothing() {
     )
     .unwrap();
     let u = urdf.to_str().unwrap();
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["spherize", "robots/gen/arm_2dof.urdf", "-o", "spheres.txt"],
+            ".toml or .json",
+        ),
         (&["spherize", "no/such.urdf", "-o", f], "no/such.urdf"),
         (
             &[
@@ -845,4 +849,21 @@ fn an_obj_cube_with_big_triangles_is_covered() {
     // A 0.2 × 0.4 × 0.2 box: one sphere would reach √(0.1² + 0.2² + 0.1²) − 0.1 = 0.145 m out.
     assert!(r.worst_protrusion < 0.1, "{r:?}");
     assert_meshes_covered(&robot, &map, 400, EPS);
+}
+
+#[test]
+fn cli_writes_json_by_extension() {
+    let out = std::env::temp_dir().join(format!("armplan-spherize-{}.json", std::process::id()));
+    let (ok, _, stderr) = armplan(&[
+        "spherize",
+        "robots/gen/arm_2dof.urdf",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let robot = shipped("gen/arm_2dof");
+    let from_json = read_sphere_file(&out).unwrap();
+    let (now, _) = spherize(&robot, &SpherizeSettings::default()).unwrap();
+    assert_eq!(from_json, now);
+    std::fs::remove_file(&out).ok();
 }

@@ -12,7 +12,8 @@ use armplan::Robot;
 pub struct Args {
     /// The URDF file whose collision geometry is spherized.
     urdf: PathBuf,
-    /// Output sphere file (TOML, `collision_spheres` layout); written only on success.
+    /// Output sphere file, `collision_spheres` layout, TOML or JSON by extension;
+    /// written only on success.
     #[arg(short, long, required_unless_present = "evaluate")]
     output: Option<PathBuf>,
     /// Instead of generating, measure this sphere file (TOML/JSON/YAML) against the
@@ -80,6 +81,22 @@ pub fn run(a: Args) -> armplan::Result<()> {
             value: String::new(),
             reason: "give -o FILE (or --evaluate FILE)".into(),
         })?;
+    let json = match output
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("toml") => false,
+        Some("json") => true,
+        _ => {
+            return Err(armplan::Error::InvalidArgument {
+                what: "output file".into(),
+                value: output.display().to_string(),
+                reason: "sphere files are written as .toml or .json".into(),
+            })
+        }
+    };
     let (map, reports) = spherize(&robot, &settings)?;
     let total: usize = reports.iter().map(|r| r.spheres).sum();
     let worst = reports
@@ -118,7 +135,20 @@ pub fn run(a: Args) -> armplan::Result<()> {
             reason: "the generated spheres do not cover the link (a bug; please report it)".into(),
         });
     }
-    let text = write_sphere_toml(&map, &header);
+    let text = if json {
+        let doc = serde_json::json!({
+            "meta": { "generated_by": header.lines().collect::<Vec<_>>() },
+            "collision_spheres": map,
+        });
+        let mut t = serde_json::to_string_pretty(&doc).map_err(|e| armplan::Error::Format {
+            file: output.display().to_string(),
+            message: format!("cannot encode the spheres as JSON: {e}"),
+        })?;
+        t.push('\n');
+        t
+    } else {
+        write_sphere_toml(&map, &header)
+    };
     write_atomically(&output, &text)?;
     for r in &reports {
         println!(

@@ -89,15 +89,19 @@ fn cover_corners(spheres: &mut [Sphere], c: [P; 3]) {
     spheres[best.1].radius += best.0;
 }
 
-/// Rounds centres to [`QUANTUM`] and radii up, keeping every sphere's old ball inside.
+/// Rounds centres to [`QUANTUM`] and radii up (plus one quantum), keeping
+/// every sphere's old ball inside. Values are `n / 10⁶` computed by one
+/// correctly rounded division, so they equal what parsing their 6-decimal
+/// text gives back: a written file reads back exactly.
 pub(super) fn quantize(spheres: &mut [Sphere]) {
+    let per_metre = 1e6; // 1 / QUANTUM, exactly
     for s in spheres {
         let old = pt(s.center);
         for v in &mut s.center {
-            *v = (*v / QUANTUM).round() * QUANTUM;
+            *v = (*v * per_metre).round() / per_metre;
         }
         let grown = s.radius + (pt(s.center) - old).norm();
-        s.radius = ((grown / QUANTUM).ceil() + 1.0) * QUANTUM;
+        s.radius = ((grown * per_metre).ceil() + 1.0) / per_metre;
     }
 }
 
