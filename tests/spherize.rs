@@ -29,7 +29,8 @@ const SHIPPED: [&str; 8] = [
     "gen/planar_3dof",
 ];
 
-/// Slack for the 1 µm rounding of sphere files and `f32` storage.
+/// Floating-point slack of the coverage checks (the generator's 1 µm
+/// rounding only ever grows spheres).
 const EPS: f64 = 1e-9;
 
 fn covered(spheres: &[Sphere], p: &Point3<f64>, eps: f64) -> bool {
@@ -87,16 +88,13 @@ fn surface_point(shape: &Shape, rng: &mut Xoshiro256PlusPlus) -> Vector3<f64> {
                     rng.random_range(-length / 2.0..=length / 2.0),
                 )
             } else {
-                // Include the rim: radii up to exactly `radius`.
-                let r = radius
-                    * rng
-                        .random_range(0.0..=1.0f64)
-                        .sqrt()
-                        .max(if rng.random_range(0..8) == 0 {
-                            1.0
-                        } else {
-                            0.0
-                        });
+                // A cap, uniformly; one point in eight exactly on the rim,
+                // where spheres fit worst.
+                let r = if rng.random_range(0..8) == 0 {
+                    radius
+                } else {
+                    radius * rng.random_range(0.0..=1.0f64).sqrt()
+                };
                 let z = if rng.random_range(0..2) == 0 {
                     -length / 2.0
                 } else {
