@@ -130,8 +130,8 @@ impl Stop {
         self.cancel.store(true, Ordering::Relaxed);
     }
 
-    /// Why to stop now after `iterations`, if at all. Reads the clock only
-    /// every 64 iterations.
+    /// Why to stop now after `iterations`, if at all. Reads the clock every
+    /// call (about 25 ns; a planner iteration costs microseconds).
     pub fn reason(&self, iterations: u64) -> Option<Termination> {
         if self.cancel.load(Ordering::Relaxed) {
             return Some(Termination::Cancelled);
@@ -141,11 +141,9 @@ impl Stop {
                 return Some(Termination::IterationLimit);
             }
         }
-        if iterations.is_multiple_of(64) {
-            if let Some(d) = self.deadline {
-                if Instant::now() >= d {
-                    return Some(Termination::Timeout);
-                }
+        if let Some(d) = self.deadline {
+            if Instant::now() >= d {
+                return Some(Termination::Timeout);
             }
         }
         None
