@@ -70,8 +70,9 @@
 //! # Budget per link
 //! [`SpherizeSettings::max_per_link`] is shared by a link's elements. Each
 //! starts with one sphere; the element with the worst protrusion gets the
-//! fewest extra spheres that lower it by at least [`MIN_GAIN`] each (else it
-//! is left as it is), until every element is within
+//! fewest extra spheres (a mesh: up to 16 at a time, or as many as it has)
+//! that lower it by at least
+//! [`MIN_GAIN`] each (else it is left as it is), until every element is within
 //! [`SpherizeSettings::tolerance`] or the budget is spent. Then each element
 //! gives back spheres that lower no maximum: it keeps the fewest whose
 //! protrusion stays within the link's worst. More budget therefore never makes
@@ -127,6 +128,9 @@ type P = Point3<f64>;
 
 /// The largest [`SpherizeSettings::max_per_link`] accepted.
 pub const MAX_SPHERES_PER_LINK: usize = 64;
+/// Extra spheres tried at once for a mesh before it is left as it is (or as
+/// many as it has, if more).
+const MESH_LOOKAHEAD: usize = 16;
 /// Least protrusion gain (m) per extra sphere worth spending budget on.
 pub const MIN_GAIN: f64 = 2.5e-4;
 /// Largest primitive size or mesh extent (m) accepted: beyond it sampling
@@ -401,9 +405,15 @@ fn fit_link(parts: &mut [Part], settings: &SpherizeSettings) -> (Vec<Sphere>, Ve
             break;
         }
         // The fewest extra spheres that improve this element by at least
-        // MIN_GAIN each, if any.
+        // MIN_GAIN each, if any (meshes, whose fits are costly: up to
+        // MESH_LOOKAHEAD at a time, or doubling the count).
         let mut improved = false;
-        for extra in 1..=budget - used {
+        let lookahead = if parts[i].is_mesh() {
+            MESH_LOOKAHEAD.max(counts[i])
+        } else {
+            budget
+        };
+        for extra in 1..=(budget - used).min(lookahead) {
             if parts[i].best(counts[i] + extra).protrusion <= current - MIN_GAIN * extra as f64 {
                 counts[i] += extra;
                 improved = true;
@@ -617,6 +627,11 @@ impl Part {
         vertices.iter().chain(&self.samples)
     }
 
+    /// `true` for a mesh element.
+    fn is_mesh(&self) -> bool {
+        matches!(self.kind, Kind::Mesh { .. })
+    }
+
     /// How far sphere `s` (link frame) reaches outside this element (m):
     /// exact for primitives, estimated at probe points for meshes.
     fn sphere_protrusion(&self, s: &Sphere) -> f64 {
@@ -718,11 +733,12 @@ impl Part {
 }
 
 /// One refinement pass over a mesh fit, with the real protrusion as the
-/// objective: each sphere, worst first, moves to the interior sample (of the
-/// 16 nearest its centre) that protrudes least while still enclosing the
-/// surface points it holds most deeply (those it contains with the largest
-/// margin, so no other sphere's points are lost); then the cover step runs
-/// again. The caller keeps the result only if it protrudes less.
+/// objective: each of the (at most 4) spheres protruding at least 3/4 of the
+/// worst, worst first,
+/// moves to the interior sample (of the 16 nearest its centre) that protrudes
+/// least while still enclosing the surface points it holds (those it contains
+/// with the largest margin); then the cover step runs again. The caller keeps
+/// the result only if it protrudes less.
 fn refine(
     spheres: &[Sphere],
     surface: &[P],
@@ -731,54 +747,70 @@ fn refine(
     mesh: &LinkMesh,
     cell: f64,
 ) -> Fit {
-    const ROUNDS: usize = 1;
     const CANDIDATES: usize = 16;
+    /// Only spheres protruding at least this share of the worst are moved,
+    /// at most `MOVED` of them.
+    const WORST_SHARE: f64 = 0.75;
+    const MOVED: usize = 4;
     let prot = |s: &Sphere| protrusion(s, |q| mesh.distance(q));
     let mut cur: Vec<Sphere> = spheres.to_vec();
-    for _ in 0..ROUNDS {
-        let mut order: Vec<(f64, usize)> =
-            cur.iter().enumerate().map(|(i, s)| (prot(s), i)).collect();
-        order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-        for &(pj, j) in &order {
-            let holder = |p: &P, cur: &[Sphere]| {
-                (0..cur.len())
-                    .min_by(|&a, &b| {
-                        ((p - pt(cur[a].center)).norm() - cur[a].radius)
-                            .total_cmp(&((p - pt(cur[b].center)).norm() - cur[b].radius))
-                            .then(a.cmp(&b))
-                    })
-                    .unwrap_or(0)
-            };
-            let held: Vec<&P> = surface.iter().filter(|p| holder(p, &cur) == j).collect();
-            if held.is_empty() {
-                continue;
-            }
-            let c0 = pt(cur[j].center);
-            let mut near: Vec<(f64, usize)> = interior
-                .iter()
-                .enumerate()
-                .map(|(i, c)| ((c - c0).norm_squared(), i))
-                .collect();
-            let k = CANDIDATES.min(near.len());
-            if k == 0 {
-                continue;
-            }
-            near.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            let mut best = (pj, cur[j]);
-            for &(_, i) in &near[..k] {
-                let c = interior[i];
-                let r = held.iter().map(|p| (*p - c).norm()).fold(0.0, f64::max);
-                let cand = Sphere {
-                    center: [c.x, c.y, c.z],
-                    radius: r,
-                };
-                let pc = prot(&cand);
-                if pc < best.0 - 1e-9 {
-                    best = (pc, cand);
-                }
-            }
-            cur[j] = best.1;
+    // Each surface point's holder: the sphere containing it with the largest
+    // margin. A sphere that moves keeps enclosing what it holds, and every
+    // other sphere keeps its own points, so nothing is uncovered on the way.
+    let holder: Vec<usize> = surface
+        .iter()
+        .map(|p| {
+            (0..cur.len())
+                .min_by(|&a, &b| {
+                    ((p - pt(cur[a].center)).norm() - cur[a].radius)
+                        .total_cmp(&((p - pt(cur[b].center)).norm() - cur[b].radius))
+                        .then(a.cmp(&b))
+                })
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut order: Vec<(f64, usize)> = cur.iter().enumerate().map(|(i, s)| (prot(s), i)).collect();
+    order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    let worst = order.first().map(|o| o.0).unwrap_or(0.0);
+    for &(pj, j) in order
+        .iter()
+        .take(MOVED)
+        .take_while(|o| o.0 >= WORST_SHARE * worst)
+    {
+        let held: Vec<&P> = holder
+            .iter()
+            .zip(surface)
+            .filter(|(h, _)| **h == j)
+            .map(|(_, p)| p)
+            .collect();
+        if held.is_empty() {
+            continue;
         }
+        let c0 = pt(cur[j].center);
+        let mut near: Vec<(f64, usize)> = interior
+            .iter()
+            .enumerate()
+            .map(|(i, c)| ((c - c0).norm_squared(), i))
+            .collect();
+        let k = CANDIDATES.min(near.len());
+        if k == 0 {
+            continue;
+        }
+        near.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut best = (pj, cur[j]);
+        for &(_, i) in &near[..k] {
+            let c = interior[i];
+            let r = held.iter().map(|p| (*p - c).norm()).fold(0.0, f64::max);
+            let cand = Sphere {
+                center: [c.x, c.y, c.z],
+                radius: r,
+            };
+            let pc = prot(&cand);
+            if pc < best.0 - 1e-9 {
+                best = (pc, cand);
+            }
+        }
+        cur[j] = best.1;
     }
     cover_triangles(&mut cur, &mesh.tris, cell);
     cover_points(&mut cur, all.iter());

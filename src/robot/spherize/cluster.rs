@@ -35,20 +35,21 @@ pub(super) fn deep_cluster(surface: &[P], interior: &[P], depth: &[f64], k: usiz
         .max_by(|&a, &b| depth[a].total_cmp(&depth[b]).then(b.cmp(&a)))
         .unwrap_or(0);
     let mut centres = vec![deepest];
+    let mut used = vec![false; interior.len()];
+    used[deepest] = true;
     let mut worst: Vec<f64> = surface.iter().map(|p| cost(p, deepest)).collect();
     while centres.len() < k.min(interior.len()) {
         let far = (0..surface.len())
             .max_by(|&a, &b| worst[a].total_cmp(&worst[b]).then(b.cmp(&a)))
             .unwrap_or(0);
-        let pick = (0..interior.len())
-            .filter(|c| !centres.contains(c))
-            .min_by(|&a, &b| {
-                cost(&surface[far], a)
-                    .total_cmp(&cost(&surface[far], b))
-                    .then(a.cmp(&b))
-            });
+        let pick = (0..interior.len()).filter(|&c| !used[c]).min_by(|&a, &b| {
+            cost(&surface[far], a)
+                .total_cmp(&cost(&surface[far], b))
+                .then(a.cmp(&b))
+        });
         let Some(pick) = pick else { break };
         centres.push(pick);
+        used[pick] = true;
         for (w, p) in worst.iter_mut().zip(surface) {
             *w = w.min(cost(p, pick));
         }

@@ -24,33 +24,16 @@ pub(super) fn sphere(c: [f64; 3], radius: f64) -> Sphere {
 
 /// Grows spheres so that every point lies in one (the one needing least growth).
 pub(super) fn cover_points<'a>(spheres: &mut [Sphere], points: impl Iterator<Item = &'a P>) {
-    if spheres.is_empty() {
-        return;
-    }
+    let mut last = 0;
     for p in points {
-        let mut best = (f64::INFINITY, 0);
-        for (i, s) in spheres.iter().enumerate() {
-            let need = (p - pt(s.center)).norm() - s.radius;
-            if need <= 0.0 {
-                best = (need, i);
-                break;
-            }
-            if need < best.0 {
-                best = (need, i);
-            }
-        }
-        if best.0 > 0.0 {
-            spheres[best.1].radius += best.0;
-        }
+        last = cover(spheres, std::slice::from_ref(p), last);
     }
 }
 
 /// Makes each sub-triangle (edges ≤ `cell`) of every triangle lie inside one
 /// sphere, so the whole surface is covered.
 pub(super) fn cover_triangles(spheres: &mut [Sphere], tris: &[[P; 3]], cell: f64) {
-    if spheres.is_empty() {
-        return;
-    }
+    let mut last = 0;
     for t in tris {
         let longest = (t[1] - t[0])
             .norm()
@@ -62,31 +45,41 @@ pub(super) fn cover_triangles(spheres: &mut [Sphere], tris: &[[P; 3]], cell: f64
         };
         for i in 0..m {
             for j in 0..m - i {
-                cover_corners(spheres, [at(i, j), at(i + 1, j), at(i, j + 1)]);
+                last = cover(spheres, &[at(i, j), at(i + 1, j), at(i, j + 1)], last);
                 if i + j + 1 < m {
-                    cover_corners(spheres, [at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)]);
+                    let c = [at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)];
+                    last = cover(spheres, &c, last);
                 }
             }
         }
     }
 }
 
-fn cover_corners(spheres: &mut [Sphere], c: [P; 3]) {
-    if spheres.is_empty() {
-        return;
+/// Makes one sphere contain all of `points`: nothing when one does already
+/// (the sphere `hint` is tried first, as neighbours share spheres), else the
+/// one needing the least growth grows. Returns the sphere that contains them.
+fn cover(spheres: &mut [Sphere], points: &[P], hint: usize) -> usize {
+    let need = |s: &Sphere| {
+        let o = pt(s.center);
+        points.iter().map(|p| (p - o).norm()).fold(0.0, f64::max) - s.radius
+    };
+    match spheres.get(hint) {
+        Some(s) if need(s) <= 0.0 => return hint,
+        None if spheres.is_empty() => return 0,
+        _ => {}
     }
     let mut best = (f64::INFINITY, 0);
     for (i, s) in spheres.iter().enumerate() {
-        let o = pt(s.center);
-        let need = c.iter().map(|p| (p - o).norm()).fold(0.0, f64::max) - s.radius;
-        if need <= 0.0 {
-            return;
+        let n = need(s);
+        if n <= 0.0 {
+            return i;
         }
-        if need < best.0 {
-            best = (need, i);
+        if n < best.0 {
+            best = (n, i);
         }
     }
     spheres[best.1].radius += best.0;
+    best.1
 }
 
 /// Rounds centres to [`QUANTUM`] and radii up (plus one quantum), keeping
