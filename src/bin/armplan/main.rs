@@ -26,7 +26,7 @@ enum Command {
     Inspect(inspect::Args),
     /// Write a URDF serial arm with any number of joints.
     GenArm(gen_arm::Args),
-    /// Generate a sphere model (TOML) from a robot's collision geometry.
+    /// Generate a sphere model from a robot's collision geometry, or measure one.
     Spherize(spherize::Args),
 }
 
