@@ -133,7 +133,7 @@ impl std::fmt::Debug for World {
 }
 
 /// Largest robot sphere radius a point-cloud distance grid is built for (m).
-pub const POINT_GRID_PAD: f32 = 0.2;
+pub const POINT_GRID_PAD: f32 = 0.3;
 
 fn check_len(file: &str, o: &Obstacle, what: &str, v: f64) -> Result<()> {
     if v.is_finite() && v >= 0.0 {
@@ -427,7 +427,7 @@ impl World {
             })
         };
         for (_, pc) in &self.clouds {
-            if pc.any(c, bound[3]) && lanes(&|p, r| pc.any(p, r)) {
+            if pc.may_touch(c, bound[3]) && lanes(&|p, r| pc.any(p, r)) {
                 return true;
             }
         }

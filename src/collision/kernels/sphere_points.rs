@@ -232,6 +232,28 @@ impl PointCloud {
         }
     }
 
+    /// A conservative quick test from the distance grid alone: `false` only
+    /// when the sphere `(c, r)` surely touches no point. Used as the coarse
+    /// pass for a link's bounding sphere.
+    #[inline]
+    pub fn may_touch(&self, c: [f32; 3], r: f32) -> bool {
+        if self.points.is_empty() {
+            return false;
+        }
+        let range = r + self.radius;
+        let g = &self.grid;
+        let mut idx = [0usize; 3];
+        for k in 0..3 {
+            let f = (c[k] - g.origin[k]) / g.h;
+            if !(f >= 0.0 && (f as usize) < g.dims[k]) {
+                return g.pad < range;
+            }
+            idx[k] = f as usize;
+        }
+        let d = g.dist[idx[0] + g.dims[0] * (idx[1] + g.dims[1] * idx[2])];
+        d - g.h * 0.866_025_4 <= range
+    }
+
     /// `true` when a sphere `(c, r)` touches any point (with the cloud's point radius).
     #[inline]
     pub fn any(&self, c: [f32; 3], r: f32) -> bool {
