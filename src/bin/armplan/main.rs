@@ -31,15 +31,11 @@ enum Command {
     Inspect(inspect::Args),
     /// Write a URDF serial arm with any number of joints.
     GenArm(gen_arm::Args),
-<<<<<<< HEAD
     /// Check configurations of a scene for collisions and limits.
     Check(check::Args),
     /// Find link pairs that never or always collide; write SRDF disable_collisions.
     Acm(acm::Args),
-    /// Generate a sphere model (TOML) from a robot's collision geometry.
-=======
     /// Generate a sphere model from a robot's collision geometry, or measure one.
->>>>>>> spherize
     Spherize(spherize::Args),
 }
 
