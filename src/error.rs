@@ -216,6 +216,46 @@ pub enum Error {
         /// What is wrong, naming the element.
         message: String,
     },
+
+    // ---- grid and graph
+    /// A grid cell given as start, goal or update lies outside the grid.
+    #[error("{what} cell ({x}, {y}) is outside the {width}x{height} grid")]
+    OutOfGrid {
+        /// `start`, `goal`, or what the cell was given for.
+        what: &'static str,
+        /// Column asked for.
+        x: i64,
+        /// Row asked for.
+        y: i64,
+        /// Grid width in cells.
+        width: usize,
+        /// Grid height in cells.
+        height: usize,
+    },
+    /// A start or goal cell is an obstacle (or unknown, or inside the inflation).
+    #[error("{what} cell ({x}, {y}) is not free")]
+    BlockedCell {
+        /// `start` or `goal`.
+        what: &'static str,
+        /// Column.
+        x: usize,
+        /// Row.
+        y: usize,
+    },
+    /// A graph query names a node the graph does not have.
+    #[error("unknown graph node '{node}'")]
+    UnknownNode {
+        /// The node as given.
+        node: String,
+    },
+    /// Start and goal are valid but no path connects them.
+    #[error("no path from {from} to {to}")]
+    NoPath {
+        /// The start, as text (a cell `(x, y)` or a node name).
+        from: String,
+        /// The goal, as text.
+        to: String,
+    },
 }
 
 impl Error {

@@ -16,6 +16,8 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod graph;
+pub mod grid;
 pub mod robot;
 
 pub use error::{Error, Result};
