@@ -1,1 +1,435 @@
-//! 2D grids.
+//! 2D occupancy grids and the grid planners a mobile base needs.
+//!
+//! # Conventions
+//!
+//! * A cell is `(x, y)` = (column, row); row 0 is the **top** row of the
+//!   file (the first line after `map` in a Moving AI file, the first image
+//!   row of a PGM/PNG).
+//! * World coordinates follow ROS `map_server`: `origin = [x, y, yaw]` is
+//!   the world pose (metres, radians) of the lower-left corner of the image,
+//!   `resolution` is metres per cell, world y points *up* the image. Maps
+//!   without a YAML file have resolution 1 and origin `[0, 0, 0]`.
+//! * Moves: 4-connected (cost 1) or 8-connected (diagonal cost √2). By
+//!   default a diagonal step needs **both** orthogonal neighbours free (no
+//!   corner cutting), the Moving AI benchmark rule; with
+//!   [`GridSettings::corner_cutting`] one free side is enough.
+//! * Only [`CellState::Free`] cells are traversable: occupied and unknown
+//!   cells block.
+//! * Path lengths are in cells; multiply by the resolution for metres.
+//!
+//! # Planners (one file each)
+//!
+//! | method | algorithm |
+//! |---|---|
+//! | [`GridSearch::bfs`] | breadth-first (fewest steps) |
+//! | [`GridSearch::dijkstra`] | Dijkstra |
+//! | [`GridSearch::astar`] | A* (Manhattan / octile / Euclidean), weighted A* |
+//! | [`GridSearch::jps`] | Jump Point Search |
+//! | [`GridSearch::theta_star`] | Theta* (any-angle) |
+//! | [`GridSearch::lazy_theta_star`] | Lazy Theta* (any-angle) |
+//! | [`NavigationFunction`] | wavefront / distance-transform planning |
+//! | [`DStarLite`] | D* Lite incremental replanning |
+//! | [`simplify_path`] | ray-shooting simplification into straight segments |
+//!
+//! ```
+//! use armplan::grid::{GridSearch, GridSettings, OccupancyGrid};
+//!
+//! let grid = OccupancyGrid::from_ascii_str(
+//!     "......\n\
+//!      .####.\n\
+//!      ......\n",
+//!     "<string>",
+//! )?;
+//! let mut search = GridSearch::new();
+//! let path = search.astar(&grid, (0, 1), (5, 1), &GridSettings::default())?;
+//! assert_eq!(path.cells.first(), Some(&(0, 1)));
+//! assert_eq!(path.cells.last(), Some(&(5, 1)));
+//! assert!((path.length - (4.0 + 2.0 * 2f64.sqrt())).abs() < 1e-9);
+//! # Ok::<(), armplan::Error>(())
+//! ```
+
+mod astar;
+mod bfs;
+mod dijkstra;
+mod dstar_lite;
+mod edt;
+mod io;
+mod jps;
+mod lazy_theta;
+mod los;
+pub mod movingai;
+mod search;
+mod simplify;
+mod theta;
+mod wavefront;
+
+pub use dijkstra::dijkstra_distances;
+pub use dstar_lite::DStarLite;
+pub use edt::{squared_distance_transform_1d, DistanceMap};
+pub use los::line_of_sight;
+pub use search::GridSearch;
+pub use simplify::simplify_path;
+pub use wavefront::NavigationFunction;
+
+use crate::{Error, Result};
+
+/// A grid cell `(x, y)` = (column, row), row 0 at the top.
+pub type Cell = (usize, usize);
+
+/// What a cell holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CellState {
+    /// Traversable.
+    Free,
+    /// An obstacle.
+    Occupied,
+    /// Not observed (blocks planning).
+    Unknown,
+}
+
+/// Which neighbours a move may reach.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Connectivity {
+    /// Up, down, left, right; each step costs 1.
+    Four,
+    /// Also the four diagonals, at cost √2.
+    #[default]
+    Eight,
+}
+
+/// The heuristic of [`GridSearch::astar`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Heuristic {
+    /// Manhattan for 4-connected grids, octile for 8-connected ones.
+    #[default]
+    Auto,
+    /// `|dx| + |dy|` (admissible on 4-connected grids only).
+    Manhattan,
+    /// `max + (√2 − 1)·min` of `|dx|, |dy|`: exact on an empty 8-connected grid.
+    Octile,
+    /// Straight-line distance (admissible for every move set here).
+    Euclidean,
+    /// No heuristic (Dijkstra).
+    Zero,
+}
+
+/// Settings shared by the grid planners.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GridSettings {
+    /// 4- or 8-connected moves (default 8).
+    pub connectivity: Connectivity,
+    /// Allow a diagonal step past one blocked orthogonal neighbour (default
+    /// `false`: both must be free, the Moving AI rule).
+    pub corner_cutting: bool,
+    /// Heuristic of A* (default [`Heuristic::Auto`]).
+    pub heuristic: Heuristic,
+    /// Heuristic weight of A* (`f = g + weight·h`, default 1; must be ≥ 1).
+    pub weight: f64,
+}
+
+impl Default for GridSettings {
+    fn default() -> Self {
+        GridSettings {
+            connectivity: Connectivity::Eight,
+            corner_cutting: false,
+            heuristic: Heuristic::Auto,
+            weight: 1.0,
+        }
+    }
+}
+
+impl GridSettings {
+    /// Default settings with the given connectivity.
+    pub fn with_connectivity(connectivity: Connectivity) -> Self {
+        GridSettings {
+            connectivity,
+            ..Self::default()
+        }
+    }
+}
+
+/// A path on a grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridPath {
+    /// Cells from start to goal, both included. Grid planners give every
+    /// cell of the path; any-angle planners and [`simplify_path`] give only
+    /// the turning points, joined by line-of-sight segments.
+    pub cells: Vec<Cell>,
+    /// Length in cells (sum of the Euclidean lengths of the segments).
+    pub length: f64,
+    /// Nodes expanded by the search that produced it.
+    pub expansions: usize,
+}
+
+impl GridPath {
+    /// Cell centres in world coordinates (metres).
+    pub fn world_points(&self, grid: &OccupancyGrid) -> Vec<(f64, f64)> {
+        self.cells.iter().map(|&(x, y)| grid.cell_to_world(x, y)).collect()
+    }
+}
+
+/// Euclidean length of a polyline through cell centres, in cells.
+pub fn polyline_length(cells: &[Cell]) -> f64 {
+    cells
+        .windows(2)
+        .map(|w| {
+            let dx = w[0].0 as f64 - w[1].0 as f64;
+            let dy = w[0].1 as f64 - w[1].1 as f64;
+            (dx * dx + dy * dy).sqrt()
+        })
+        .sum()
+}
+
+/// A 2D occupancy grid with its placement in the world.
+///
+/// Alongside the cell states it keeps a padded passability array (one
+/// blocked cell of border all round) that the planners read without bounds
+/// checks; [`OccupancyGrid::set`] keeps the two in step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OccupancyGrid {
+    width: usize,
+    height: usize,
+    cells: Vec<CellState>,
+    resolution: f64,
+    origin: [f64; 3],
+    pub(crate) pass: Vec<u8>,
+}
+
+impl OccupancyGrid {
+    /// An all-free grid. Fails when a side is zero or the grid is too large
+    /// for 32-bit cell indices.
+    pub fn new(width: usize, height: usize) -> Result<Self> {
+        Self::from_cells(width, height, vec![CellState::Free; width * height])
+    }
+
+    /// A grid from row-major cell states (row 0 first).
+    pub fn from_cells(width: usize, height: usize, cells: Vec<CellState>) -> Result<Self> {
+        if width == 0 || height == 0 || (width + 2).saturating_mul(height + 2) >= u32::MAX as usize
+        {
+            return Err(Error::InvalidArgument {
+                what: "grid size".into(),
+                value: format!("{width}x{height}"),
+                reason: "both sides must be at least 1 and the grid below 2^32 cells".into(),
+            });
+        }
+        if cells.len() != width * height {
+            return Err(Error::InvalidArgument {
+                what: "grid cells".into(),
+                value: cells.len().to_string(),
+                reason: format!("a {width}x{height} grid needs {} cells", width * height),
+            });
+        }
+        let pw = width + 2;
+        let mut pass = vec![0u8; pw * (height + 2)];
+        for y in 0..height {
+            for x in 0..width {
+                pass[(y + 1) * pw + x + 1] = u8::from(cells[y * width + x] == CellState::Free);
+            }
+        }
+        Ok(OccupancyGrid {
+            width,
+            height,
+            cells,
+            resolution: 1.0,
+            origin: [0.0; 3],
+            pass,
+        })
+    }
+
+    /// Sets the world placement: metres per cell and the pose `[x, y, yaw]`
+    /// of the lower-left corner.
+    pub fn with_geometry(mut self, resolution: f64, origin: [f64; 3]) -> Result<Self> {
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(Error::InvalidArgument {
+                what: "resolution".into(),
+                value: resolution.to_string(),
+                reason: "must be a positive number of metres per cell".into(),
+            });
+        }
+        if origin.iter().any(|v| !v.is_finite()) {
+            return Err(Error::InvalidArgument {
+                what: "origin".into(),
+                value: format!("{origin:?}"),
+                reason: "must be finite".into(),
+            });
+        }
+        self.resolution = resolution;
+        self.origin = origin;
+        Ok(self)
+    }
+
+    /// Width in cells (number of columns).
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height in cells (number of rows).
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Metres per cell.
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+
+    /// World pose `[x, y, yaw]` of the lower-left corner of the grid.
+    pub fn origin(&self) -> [f64; 3] {
+        self.origin
+    }
+
+    /// Row-major cell states.
+    pub fn cells(&self) -> &[CellState] {
+        &self.cells
+    }
+
+    /// The state of a cell, `None` outside the grid.
+    pub fn state(&self, x: usize, y: usize) -> Option<CellState> {
+        (x < self.width && y < self.height).then(|| self.cells[y * self.width + x])
+    }
+
+    /// Whether a cell is inside the grid and free.
+    pub fn is_free(&self, x: usize, y: usize) -> bool {
+        self.state(x, y) == Some(CellState::Free)
+    }
+
+    /// Whether a cell (given as signed coordinates) lies inside the grid.
+    pub fn contains(&self, x: i64, y: i64) -> bool {
+        x >= 0 && y >= 0 && (x as u64) < self.width as u64 && (y as u64) < self.height as u64
+    }
+
+    /// Number of free cells.
+    pub fn free_count(&self) -> usize {
+        self.cells.iter().filter(|&&c| c == CellState::Free).count()
+    }
+
+    /// Changes one cell.
+    pub fn set(&mut self, x: usize, y: usize, state: CellState) -> Result<()> {
+        self.check_inside("updated", x as i64, y as i64)?;
+        self.cells[y * self.width + x] = state;
+        let i = self.pidx(x, y);
+        self.pass[i] = u8::from(state == CellState::Free);
+        Ok(())
+    }
+
+    /// The cell containing a world point (metres), `None` outside the grid.
+    pub fn world_to_cell(&self, wx: f64, wy: f64) -> Option<Cell> {
+        let [ox, oy, yaw] = self.origin;
+        let (s, c) = yaw.sin_cos();
+        let (dx, dy) = (wx - ox, wy - oy);
+        let lx = (c * dx + s * dy) / self.resolution;
+        let ly = (-s * dx + c * dy) / self.resolution;
+        if !(lx.is_finite() && ly.is_finite()) || lx < 0.0 || ly < 0.0 {
+            return None;
+        }
+        let (col, up) = (lx.floor() as usize, ly.floor() as usize);
+        (col < self.width && up < self.height).then(|| (col, self.height - 1 - up))
+    }
+
+    /// The world position (metres) of a cell's centre.
+    pub fn cell_to_world(&self, x: usize, y: usize) -> (f64, f64) {
+        let [ox, oy, yaw] = self.origin;
+        let lx = (x as f64 + 0.5) * self.resolution;
+        let ly = (self.height as f64 - y as f64 - 0.5) * self.resolution;
+        let (s, c) = yaw.sin_cos();
+        (ox + c * lx - s * ly, oy + s * lx + c * ly)
+    }
+
+    /// Checks that a cell is inside the grid ([`Error::OutOfGrid`]).
+    pub fn check_inside(&self, what: &'static str, x: i64, y: i64) -> Result<()> {
+        if self.contains(x, y) {
+            Ok(())
+        } else {
+            Err(Error::OutOfGrid {
+                what,
+                x,
+                y,
+                width: self.width,
+                height: self.height,
+            })
+        }
+    }
+
+    /// Checks that a cell is inside the grid and free ([`Error::OutOfGrid`],
+    /// [`Error::BlockedCell`]).
+    pub fn check_free(&self, what: &'static str, cell: Cell) -> Result<()> {
+        let (x, y) = cell;
+        self.check_inside(what, x as i64, y as i64)?;
+        if self.is_free(x, y) {
+            Ok(())
+        } else {
+            Err(Error::BlockedCell { what, x, y })
+        }
+    }
+
+    /// Padded width (width + 2).
+    #[inline]
+    pub(crate) fn pw(&self) -> usize {
+        self.width + 2
+    }
+
+    /// Index of a cell in the padded arrays.
+    #[inline]
+    pub(crate) fn pidx(&self, x: usize, y: usize) -> usize {
+        (y + 1) * (self.width + 2) + x + 1
+    }
+
+    /// The cell of a padded index (inside cells only).
+    #[inline]
+    pub(crate) fn pcell(&self, i: usize) -> Cell {
+        let pw = self.width + 2;
+        (i % pw - 1, i / pw - 1)
+    }
+}
+
+pub(crate) const SQRT2: f64 = std::f64::consts::SQRT_2;
+
+/// Neighbour offsets of a padded grid: `(dx, dy, cost)`, orthogonal first.
+pub(crate) const DIRS: [(i32, i32, f64); 8] = [
+    (1, 0, 1.0),
+    (-1, 0, 1.0),
+    (0, 1, 1.0),
+    (0, -1, 1.0),
+    (1, 1, SQRT2),
+    (-1, 1, SQRT2),
+    (1, -1, SQRT2),
+    (-1, -1, SQRT2),
+];
+
+/// Number of entries of [`DIRS`] a connectivity uses.
+#[inline]
+pub(crate) fn dir_count(c: Connectivity) -> usize {
+    match c {
+        Connectivity::Four => 4,
+        Connectivity::Eight => 8,
+    }
+}
+
+/// Whether the move from padded index `u` in direction `(dx, dy)` is allowed
+/// (target free; for a diagonal, the side cells per the corner rule).
+#[inline]
+pub(crate) fn move_ok(pass: &[u8], pw: usize, u: usize, dx: i32, dy: i32, corner_cutting: bool) -> bool {
+    let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
+    if pass[v] == 0 {
+        return false;
+    }
+    if dx != 0 && dy != 0 {
+        let a = pass[(u as isize + dx as isize) as usize] != 0;
+        let b = pass[(u as isize + dy as isize * pw as isize) as usize] != 0;
+        if corner_cutting {
+            a || b
+        } else {
+            a && b
+        }
+    } else {
+        true
+    }
+}
+
+/// The octile distance between two cells (8-connected, no obstacles).
+#[inline]
+pub fn octile(dx: f64, dy: f64) -> f64 {
+    let (a, b) = (dx.abs(), dy.abs());
+    let (hi, lo) = if a > b { (a, b) } else { (b, a) };
+    hi + (SQRT2 - 1.0) * lo
+}

@@ -1,0 +1,68 @@
+//! Breadth-first search on an occupancy grid (E. F. Moore, "The shortest
+//! path through a maze", 1959): the path with the fewest moves. On an
+//! 8-connected grid a diagonal counts as one move, so the path is not the
+//! shortest in length; its `length` is still its true Euclidean length.
+
+use std::collections::VecDeque;
+
+use super::search::{no_path, GridSearch};
+use super::{dir_count, move_ok, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
+use crate::Result;
+
+impl GridSearch {
+    /// Fewest-moves path from `start` to `goal`.
+    ///
+    /// ```
+    /// use armplan::grid::{Connectivity, GridSearch, GridSettings, OccupancyGrid};
+    ///
+    /// let grid = OccupancyGrid::new(5, 5)?;
+    /// let s = GridSettings::with_connectivity(Connectivity::Four);
+    /// let p = GridSearch::new().bfs(&grid, (0, 0), (4, 4), &s)?;
+    /// assert_eq!(p.cells.len(), 9);
+    /// assert_eq!(p.length, 8.0);
+    /// # Ok::<(), armplan::Error>(())
+    /// ```
+    pub fn bfs(
+        &mut self,
+        grid: &OccupancyGrid,
+        start: Cell,
+        goal: Cell,
+        settings: &GridSettings,
+    ) -> Result<GridPath> {
+        grid.check_free("start", start)?;
+        grid.check_free("goal", goal)?;
+        self.begin(grid);
+        let gen = self.gen;
+        let pw = grid.pw();
+        let pass = &grid.pass[..];
+        let s = grid.pidx(start.0, start.1);
+        let t = grid.pidx(goal.0, goal.1);
+        self.seen[s] = gen;
+        self.parent[s] = u32::MAX;
+        let mut queue = VecDeque::from([s]);
+        let mut expansions = 0;
+        while let Some(u) = queue.pop_front() {
+            self.closed[u] = gen;
+            if u == t {
+                let cells = self.trace(grid, t);
+                let length = polyline_length(&cells);
+                return Ok(GridPath {
+                    cells,
+                    length,
+                    expansions,
+                });
+            }
+            expansions += 1;
+            for &(dx, dy, _) in DIRS.iter().take(dir_count(settings.connectivity)) {
+                let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
+                if self.seen[v] == gen || !move_ok(pass, pw, u, dx, dy, settings.corner_cutting) {
+                    continue;
+                }
+                self.seen[v] = gen;
+                self.parent[v] = u as u32;
+                queue.push_back(v);
+            }
+        }
+        Err(no_path(start, goal))
+    }
+}

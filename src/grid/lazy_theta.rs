@@ -1,0 +1,110 @@
+//! Lazy Theta* (A. Nash, S. Koenig & C. Tovey, "Lazy Theta*: Any-Angle Path
+//! Planning and Path Length Analysis in 3D", AAAI 2010), on cell centres.
+//!
+//! Like Theta*, but a generated cell optimistically takes its expanding
+//! cell's parent as parent *without* a line-of-sight check; the check is
+//! made once, when the cell is expanded, and if it fails the cell falls back
+//! to the best already-expanded neighbour. One line-of-sight check per
+//! expansion instead of one per generated neighbour.
+
+use super::los::los_padded;
+use super::search::{key, key_node, no_path, GridSearch};
+use super::theta::euclid;
+use super::{dir_count, move_ok, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
+use crate::Result;
+
+impl GridSearch {
+    /// Lazy Theta* from `start` to `goal`; `cells` holds the turning points.
+    ///
+    /// ```
+    /// use armplan::grid::{line_of_sight, GridSearch, GridSettings, OccupancyGrid};
+    ///
+    /// let grid = OccupancyGrid::from_ascii_str(
+    ///     "..........\n\
+    ///      .....#....\n\
+    ///      .....#....\n\
+    ///      ..........\n",
+    ///     "<string>",
+    /// )?;
+    /// let p = GridSearch::new().lazy_theta_star(&grid, (0, 1), (9, 2), &GridSettings::default())?;
+    /// assert!(p.cells.windows(2).all(|w| line_of_sight(&grid, w[0], w[1])));
+    /// # Ok::<(), armplan::Error>(())
+    /// ```
+    pub fn lazy_theta_star(
+        &mut self,
+        grid: &OccupancyGrid,
+        start: Cell,
+        goal: Cell,
+        settings: &GridSettings,
+    ) -> Result<GridPath> {
+        grid.check_free("start", start)?;
+        grid.check_free("goal", goal)?;
+        self.begin(grid);
+        let gen = self.gen;
+        let pw = grid.pw();
+        let pass = &grid.pass[..];
+        let ndir = dir_count(settings.connectivity);
+        let cc = settings.corner_cutting;
+        let s = grid.pidx(start.0, start.1);
+        let t = grid.pidx(goal.0, goal.1);
+        self.g[s] = 0.0;
+        self.parent[s] = u32::MAX;
+        self.seen[s] = gen;
+        self.open.push(key(euclid(pw, s, t), 0.0, s));
+        let mut expansions = 0;
+        while let Some(k) = self.open.pop() {
+            let u = key_node(k);
+            if self.closed[u] == gen {
+                continue;
+            }
+            self.closed[u] = gen;
+            // SetVertex: verify the optimistic parent.
+            let pu = self.parent[u];
+            if pu != u32::MAX && !los_padded(pass, pw, pu as usize, u) {
+                let mut best = (f64::INFINITY, u32::MAX);
+                for &(dx, dy, c) in DIRS.iter().take(ndir) {
+                    // The reverse move v → u is legal iff u → v is.
+                    let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
+                    if self.closed[v] == gen && move_ok(pass, pw, u, dx, dy, cc) {
+                        let cand = self.g[v] + c;
+                        if cand < best.0 {
+                            best = (cand, v as u32);
+                        }
+                    }
+                }
+                self.g[u] = best.0;
+                self.parent[u] = best.1;
+            }
+            if u == t {
+                let cells = self.trace(grid, t);
+                let length = polyline_length(&cells);
+                return Ok(GridPath {
+                    cells,
+                    length,
+                    expansions,
+                });
+            }
+            expansions += 1;
+            let pu = self.parent[u];
+            let (p, gp) = if pu == u32::MAX {
+                (u, self.g[u])
+            } else {
+                (pu as usize, self.g[pu as usize])
+            };
+            for &(dx, dy, _) in DIRS.iter().take(ndir) {
+                let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
+                if self.closed[v] == gen || !move_ok(pass, pw, u, dx, dy, cc) {
+                    continue;
+                }
+                let ng = gp + euclid(pw, p, v);
+                if self.seen[v] != gen || ng < self.g[v] {
+                    self.seen[v] = gen;
+                    self.g[v] = ng;
+                    self.parent[v] = p as u32;
+                    self.open.push(key(ng + euclid(pw, v, t), ng, v));
+                }
+            }
+        }
+        Err(no_path(start, goal))
+    }
+}

@@ -1,0 +1,176 @@
+//! The reusable workspace of the grid searches and their shared best-first
+//! core.
+//!
+//! A [`GridSearch`] owns the per-cell arrays (g, parent, "seen" and "closed"
+//! stamps) and the open list. The arrays are stamped with a generation
+//! number, so starting a new query costs O(1) instead of clearing them; one
+//! workspace answers any number of queries on grids of any size.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::{dir_count, move_ok, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
+use crate::Result;
+
+/// Reusable state for [`GridSearch::astar`], [`GridSearch::dijkstra`],
+/// [`GridSearch::bfs`], [`GridSearch::jps`], [`GridSearch::theta_star`] and
+/// [`GridSearch::lazy_theta_star`].
+#[derive(Debug, Clone, Default)]
+pub struct GridSearch {
+    pub(crate) g: Vec<f64>,
+    pub(crate) parent: Vec<u32>,
+    pub(crate) seen: Vec<u32>,
+    pub(crate) closed: Vec<u32>,
+    pub(crate) gen: u32,
+    pub(crate) open: BinaryHeap<Reverse<u128>>,
+}
+
+/// Packs `(f, g, node)` into one heap key: smallest `f` first, then largest
+/// `g` (the deeper node), then the node index. `f` keeps its full f64 order;
+/// `g` is rounded to f32 for the tie-break only.
+#[inline]
+pub(crate) fn key(f: f64, g: f64, node: usize) -> Reverse<u128> {
+    let fk = (f.max(0.0).to_bits() as u128) << 64;
+    let gk = ((!(g as f32).to_bits()) as u128) << 32;
+    Reverse(fk | gk | node as u128)
+}
+
+/// The node of a heap key.
+#[inline]
+pub(crate) fn key_node(k: Reverse<u128>) -> usize {
+    (k.0 & 0xffff_ffff) as usize
+}
+
+impl GridSearch {
+    /// An empty workspace (arrays grow on first use).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Starts a query on `grid`: sizes the arrays and bumps the generation.
+    pub(crate) fn begin(&mut self, grid: &OccupancyGrid) {
+        let n = grid.pass.len();
+        if self.g.len() < n {
+            self.g.resize(n, 0.0);
+            self.parent.resize(n, u32::MAX);
+            self.seen.resize(n, 0);
+            self.closed.resize(n, 0);
+        }
+        self.gen = self.gen.wrapping_add(1);
+        if self.gen == 0 {
+            self.seen.iter_mut().for_each(|s| *s = 0);
+            self.closed.iter_mut().for_each(|s| *s = 0);
+            self.gen = 1;
+        }
+        self.open.clear();
+    }
+
+    /// Whether the last query expanded (closed) this cell — for drawing the
+    /// explored region. For JPS only jump points count.
+    pub fn was_expanded(&self, grid: &OccupancyGrid, x: usize, y: usize) -> bool {
+        if x >= grid.width() || y >= grid.height() {
+            return false;
+        }
+        let i = grid.pidx(x, y);
+        self.closed.get(i) == Some(&self.gen) && self.gen != 0
+    }
+
+    /// Whether the last query reached (generated) this cell.
+    pub fn was_generated(&self, grid: &OccupancyGrid, x: usize, y: usize) -> bool {
+        if x >= grid.width() || y >= grid.height() {
+            return false;
+        }
+        let i = grid.pidx(x, y);
+        self.seen.get(i) == Some(&self.gen) && self.gen != 0
+    }
+
+    /// Follows parents from padded index `t` back to the start.
+    pub(crate) fn trace(&self, grid: &OccupancyGrid, t: usize) -> Vec<Cell> {
+        let mut out = vec![grid.pcell(t)];
+        let mut k = t;
+        while self.parent[k] != u32::MAX {
+            k = self.parent[k] as usize;
+            out.push(grid.pcell(k));
+        }
+        out.reverse();
+        out
+    }
+
+    /// Best-first search with heuristic `h(|dx|, |dy|)` already weighted.
+    /// Closed cells are never reopened.
+    pub(crate) fn best_first<H: Fn(f64, f64) -> f64>(
+        &mut self,
+        grid: &OccupancyGrid,
+        start: Cell,
+        goal: Cell,
+        settings: &GridSettings,
+        h: H,
+    ) -> Result<GridPath> {
+        grid.check_free("start", start)?;
+        grid.check_free("goal", goal)?;
+        self.begin(grid);
+        let pw = grid.pw();
+        let pass = &grid.pass[..];
+        let s = grid.pidx(start.0, start.1);
+        let t = grid.pidx(goal.0, goal.1);
+        let (tx, ty) = ((t % pw) as f64, (t / pw) as f64);
+        let gen = self.gen;
+        let ndir = dir_count(settings.connectivity);
+        let cc = settings.corner_cutting;
+        // Neighbour offsets in the padded array.
+        let mut off = [0isize; 8];
+        for (k, o) in off.iter_mut().enumerate() {
+            *o = DIRS[k].0 as isize + DIRS[k].1 as isize * pw as isize;
+        }
+        self.g[s] = 0.0;
+        self.parent[s] = u32::MAX;
+        self.seen[s] = gen;
+        let (sx, sy) = ((s % pw) as f64, (s / pw) as f64);
+        self.open.push(key(h((sx - tx).abs(), (sy - ty).abs()), 0.0, s));
+        let mut expansions = 0usize;
+        while let Some(k) = self.open.pop() {
+            let u = key_node(k);
+            if self.closed[u] == gen {
+                continue;
+            }
+            self.closed[u] = gen;
+            if u == t {
+                let cells = self.trace(grid, t);
+                return Ok(GridPath {
+                    cells,
+                    length: self.g[t],
+                    expansions,
+                });
+            }
+            expansions += 1;
+            let gu = self.g[u];
+            let (ux, uy) = ((u % pw) as f64, (u / pw) as f64);
+            for (d, &o) in off.iter().enumerate().take(ndir) {
+                let v = (u as isize + o) as usize;
+                if pass[v] == 0 || self.closed[v] == gen {
+                    continue;
+                }
+                let (dx, dy, c) = DIRS[d];
+                if d >= 4 && !move_ok(pass, pw, u, dx, dy, cc) {
+                    continue;
+                }
+                let ng = gu + c;
+                if self.seen[v] != gen || ng < self.g[v] {
+                    self.seen[v] = gen;
+                    self.g[v] = ng;
+                    self.parent[v] = u as u32;
+                    let hv = h((ux + dx as f64 - tx).abs(), (uy + dy as f64 - ty).abs());
+                    self.open.push(key(ng + hv, ng, v));
+                }
+            }
+        }
+        Err(no_path(start, goal))
+    }
+}
+
+pub(crate) fn no_path(start: Cell, goal: Cell) -> crate::Error {
+    crate::Error::NoPath {
+        from: format!("cell ({}, {})", start.0, start.1),
+        to: format!("cell ({}, {})", goal.0, goal.1),
+    }
+}
