@@ -8,6 +8,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod gen_arm;
+mod graph;
+mod grid;
 mod inspect;
 
 /// Motion planning for robot arms and mobile bases.
@@ -24,6 +26,10 @@ enum Command {
     Inspect(inspect::Args),
     /// Write a URDF serial arm with any number of joints.
     GenArm(gen_arm::Args),
+    /// Plan on a 2D occupancy grid, or run a Moving AI scenario file.
+    Grid(grid::Args),
+    /// Cheapest path between two nodes of a graph file.
+    Graph(graph::Args),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +37,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Inspect(a) => inspect::run(a),
         Command::GenArm(a) => gen_arm::run(a),
+        Command::Grid(a) => grid::run(a),
+        Command::Graph(a) => graph::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,370 @@
+//! `armplan grid` — plan on a 2D occupancy grid, or run a Moving AI
+//! scenario file.
+//!
+//! * `armplan grid MAP --start X,Y --goal X,Y [--algo …] [--connectivity 4|8]
+//!   [--inflate METRES] [--world] [--out path.json] [--png path.png]`
+//! * `armplan grid --scen FILE.scen [--map FILE.map] [--algo …]`
+//!
+//! Start and goal are cells `x,y` (column, row from the top) unless `--world`
+//! is given, in which case they are world metres using the map's resolution
+//! and origin (ROS convention).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use armplan::grid::movingai::load_scenarios;
+use armplan::grid::{
+    Cell, CellState, Connectivity, DStarLite, GridPath, GridSearch, GridSettings, NavigationFunction,
+    OccupancyGrid,
+};
+use armplan::{Error, Result};
+
+/// The planners `--algo` selects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Algo {
+    /// A* (octile heuristic on 8-connected grids, Manhattan on 4-connected).
+    Astar,
+    /// Dijkstra.
+    Dijkstra,
+    /// Breadth-first search (fewest moves).
+    Bfs,
+    /// Jump Point Search (8-connected only).
+    Jps,
+    /// Theta* (any-angle).
+    Theta,
+    /// Lazy Theta* (any-angle).
+    LazyTheta,
+    /// Distance-transform (wavefront) navigation function + steepest descent.
+    Dt,
+    /// D* Lite (first plan of the incremental planner).
+    DstarLite,
+}
+
+/// Arguments of `armplan grid`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The map: `.yaml` (ROS map_server), `.map` (Moving AI), `.pgm`/`.png`, or ASCII.
+    map_file: Option<PathBuf>,
+    /// Start `X,Y`: a cell (column,row), or metres with --world.
+    #[arg(long, allow_hyphen_values = true)]
+    start: Option<String>,
+    /// Goal `X,Y`: a cell (column,row), or metres with --world.
+    #[arg(long, allow_hyphen_values = true)]
+    goal: Option<String>,
+    /// Planner.
+    #[arg(long, value_enum, default_value = "astar")]
+    algo: Algo,
+    /// 4 or 8.
+    #[arg(long, default_value_t = 8)]
+    connectivity: u8,
+    /// Let diagonal moves pass one blocked orthogonal neighbour.
+    #[arg(long)]
+    corner_cutting: bool,
+    /// Heuristic weight of A* (weighted A* when > 1).
+    #[arg(long, default_value_t = 1.0)]
+    weight: f64,
+    /// Inflate obstacles by this robot radius, in metres.
+    #[arg(long)]
+    inflate: Option<f64>,
+    /// Read --start/--goal as world metres instead of cells.
+    #[arg(long)]
+    world: bool,
+    /// Write the path (cells and world points) as JSON.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Draw the map, the explored cells and the path into a PNG.
+    #[arg(long)]
+    png: Option<PathBuf>,
+    /// Run every row of a Moving AI `.scen` file instead.
+    #[arg(long, conflicts_with_all = ["start", "goal"])]
+    scen: Option<PathBuf>,
+    /// The `.map` of --scen (default: the scen's map name, looked up next to the scen).
+    #[arg(long)]
+    map: Option<PathBuf>,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    let settings = settings(&a)?;
+    if let Some(scen) = &a.scen {
+        return run_scen(scen, a.map.as_deref().or(a.map_file.as_deref()), a.algo, &settings);
+    }
+    let map_file = a.map_file.as_ref().ok_or_else(|| missing("MAP"))?;
+    let mut grid = OccupancyGrid::from_file(map_file)?;
+    if let Some(r) = a.inflate {
+        grid = grid.inflate(r)?;
+    }
+    let start = parse_point(a.start.as_deref().ok_or_else(|| missing("--start"))?, "--start", &grid, a.world)?;
+    let goal = parse_point(a.goal.as_deref().ok_or_else(|| missing("--goal"))?, "--goal", &grid, a.world)?;
+    let t0 = Instant::now();
+    let mut explored = vec![false; grid.width() * grid.height()];
+    let path = plan(&grid, start, goal, a.algo, &settings, &mut explored)?;
+    let dt = t0.elapsed().as_secs_f64();
+    println!("length: {}", fmt_len(path.length));
+    println!("expansions: {}", path.expansions);
+    println!("time: {:.3} ms", dt * 1e3);
+    if let Some(out) = &a.out {
+        write_json(out, &grid, &path, a.algo, dt)?;
+    }
+    if let Some(png) = &a.png {
+        write_png(png, &grid, &path, &explored)?;
+    }
+    Ok(())
+}
+
+fn missing(what: &str) -> Error {
+    Error::InvalidArgument {
+        what: what.into(),
+        value: String::new(),
+        reason: "required (or use --scen)".into(),
+    }
+}
+
+fn settings(a: &Args) -> Result<GridSettings> {
+    let connectivity = match a.connectivity {
+        4 => Connectivity::Four,
+        8 => Connectivity::Eight,
+        c => {
+            return Err(Error::InvalidArgument {
+                what: "--connectivity".into(),
+                value: c.to_string(),
+                reason: "must be 4 or 8".into(),
+            })
+        }
+    };
+    Ok(GridSettings {
+        connectivity,
+        corner_cutting: a.corner_cutting,
+        weight: a.weight,
+        ..GridSettings::default()
+    })
+}
+
+fn parse_point(s: &str, what: &'static str, grid: &OccupancyGrid, world: bool) -> Result<Cell> {
+    let v = crate::parse_list(s, what)?;
+    if v.len() != 2 {
+        return Err(Error::InvalidArgument {
+            what: what.into(),
+            value: s.into(),
+            reason: "expected X,Y".into(),
+        });
+    }
+    if world {
+        return grid.world_to_cell(v[0], v[1]).ok_or_else(|| Error::InvalidArgument {
+            what: what.into(),
+            value: s.into(),
+            reason: format!(
+                "world point outside the map (resolution {} m, origin {:?})",
+                grid.resolution(),
+                grid.origin()
+            ),
+        });
+    }
+    if v.iter().any(|c| c.fract() != 0.0 || !c.is_finite()) {
+        return Err(Error::InvalidArgument {
+            what: what.into(),
+            value: s.into(),
+            reason: "cells are whole numbers (use --world for metres)".into(),
+        });
+    }
+    let (x, y) = (v[0] as i64, v[1] as i64);
+    grid.check_inside(what.trim_start_matches('-'), x, y).map_err(|e| match e {
+        Error::OutOfGrid { x, y, width, height, .. } => Error::OutOfGrid {
+            what: if what == "--start" { "start" } else { "goal" },
+            x,
+            y,
+            width,
+            height,
+        },
+        e => e,
+    })?;
+    Ok((x as usize, y as usize))
+}
+
+/// Runs one planner and marks the cells it expanded.
+fn plan(
+    grid: &OccupancyGrid,
+    start: Cell,
+    goal: Cell,
+    algo: Algo,
+    s: &GridSettings,
+    explored: &mut [bool],
+) -> Result<GridPath> {
+    let mut ws = GridSearch::new();
+    let path = match algo {
+        Algo::Astar => ws.astar(grid, start, goal, s),
+        Algo::Dijkstra => ws.dijkstra(grid, start, goal, s),
+        Algo::Bfs => ws.bfs(grid, start, goal, s),
+        Algo::Jps => ws.jps(grid, start, goal, s),
+        Algo::Theta => ws.theta_star(grid, start, goal, s),
+        Algo::LazyTheta => ws.lazy_theta_star(grid, start, goal, s),
+        Algo::Dt => {
+            grid.check_free("start", start)?;
+            let nav = NavigationFunction::compute(grid, goal, s)?;
+            for (e, c) in explored.iter_mut().zip(nav.costs()) {
+                *e = c.is_finite();
+            }
+            return nav.descend(grid, start);
+        }
+        Algo::DstarLite => return DStarLite::new(grid, start, goal, s)?.plan(),
+    };
+    for y in 0..grid.height() {
+        for x in 0..grid.width() {
+            explored[y * grid.width() + x] = ws.was_expanded(grid, x, y);
+        }
+    }
+    path
+}
+
+/// Lengths: integral values without `.0`, else shortest round-trip.
+fn fmt_len(v: f64) -> String {
+    format!("{v}")
+}
+
+fn write_json(out: &Path, grid: &OccupancyGrid, p: &GridPath, algo: Algo, dt: f64) -> Result<()> {
+    let cells: Vec<[usize; 2]> = p.cells.iter().map(|&(x, y)| [x, y]).collect();
+    let world: Vec<[f64; 2]> = p.world_points(grid).iter().map(|&(x, y)| [x, y]).collect();
+    let v = serde_json::json!({
+        "algo": format!("{algo:?}"),
+        "length_cells": p.length,
+        "length_m": p.length * grid.resolution(),
+        "expansions": p.expansions,
+        "time_s": dt,
+        "resolution": grid.resolution(),
+        "origin": grid.origin(),
+        "cells": cells,
+        "world": world,
+    });
+    let text = serde_json::to_string_pretty(&v).map_err(|e| Error::Format {
+        file: out.display().to_string(),
+        message: e.to_string(),
+    })?;
+    std::fs::write(out, text).map_err(|e| Error::io(out, e))
+}
+
+fn write_png(out: &Path, grid: &OccupancyGrid, p: &GridPath, explored: &[bool]) -> Result<()> {
+    let (w, h) = (grid.width(), grid.height());
+    let scale = (800 / w.max(h)).clamp(1, 16) as u32;
+    let mut img = image::RgbImage::new(w as u32 * scale, h as u32 * scale);
+    let fill = |x: usize, y: usize, c: [u8; 3], img: &mut image::RgbImage| {
+        for dy in 0..scale {
+            for dx in 0..scale {
+                img.put_pixel(x as u32 * scale + dx, y as u32 * scale + dy, image::Rgb(c));
+            }
+        }
+    };
+    for y in 0..h {
+        for x in 0..w {
+            let c = match grid.state(x, y) {
+                Some(CellState::Free) if explored[y * w + x] => [170, 200, 255],
+                Some(CellState::Free) => [255, 255, 255],
+                Some(CellState::Occupied) => [0, 0, 0],
+                _ => [128, 128, 128],
+            };
+            fill(x, y, c, &mut img);
+        }
+    }
+    // Segments between consecutive path points (any-angle paths have gaps).
+    for wnd in p.cells.windows(2) {
+        let (a, b) = (wnd[0], wnd[1]);
+        let n = (a.0.abs_diff(b.0).max(a.1.abs_diff(b.1)) * scale as usize * 2).max(1);
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            let x = ((a.0 as f64 + 0.5) + t * (b.0 as f64 - a.0 as f64)) * scale as f64;
+            let y = ((a.1 as f64 + 0.5) + t * (b.1 as f64 - a.1 as f64)) * scale as f64;
+            let (px, py) = (x as u32, y as u32);
+            let r = (scale / 4) as i64;
+            for oy in -r..=r {
+                for ox in -r..=r {
+                    let (qx, qy) = (px as i64 + ox, py as i64 + oy);
+                    if qx >= 0 && qy >= 0 && (qx as u32) < img.width() && (qy as u32) < img.height() {
+                        img.put_pixel(qx as u32, qy as u32, image::Rgb([220, 30, 30]));
+                    }
+                }
+            }
+        }
+    }
+    for (&&(x, y), c) in [p.cells.first(), p.cells.last()].iter().flatten().zip([[0, 170, 0], [0, 90, 230]]) {
+        fill(x, y, c, &mut img);
+    }
+    img.save(out).map_err(|e| Error::Format {
+        file: out.display().to_string(),
+        message: format!("cannot write the PNG: {e}"),
+    })
+}
+
+fn run_scen(scen: &Path, map: Option<&Path>, algo: Algo, s: &GridSettings) -> Result<()> {
+    let rows = load_scenarios(scen)?;
+    let Some(first) = rows.first() else {
+        return Err(Error::Format {
+            file: scen.display().to_string(),
+            message: "no scenarios".into(),
+        });
+    };
+    let map_path = match map {
+        Some(m) => m.to_path_buf(),
+        None => first.map_path_in(scen.parent().unwrap_or(Path::new("."))),
+    };
+    let grid = OccupancyGrid::from_file(&map_path)?;
+    let mut ws = GridSearch::new();
+    let mut agree = 0usize;
+    let mut total_time = 0.0f64;
+    let mut worst = 0.0f64;
+    for (k, r) in rows.iter().enumerate() {
+        if (r.width, r.height) != (grid.width(), grid.height()) {
+            return Err(Error::Format {
+                file: scen.display().to_string(),
+                message: format!(
+                    "row {k}: map is {}x{}, {} is {}x{}",
+                    r.width,
+                    r.height,
+                    map_path.display(),
+                    grid.width(),
+                    grid.height()
+                ),
+            });
+        }
+        let t0 = Instant::now();
+        let res = match algo {
+            Algo::Astar => ws.astar(&grid, r.start, r.goal, s),
+            Algo::Dijkstra => ws.dijkstra(&grid, r.start, r.goal, s),
+            Algo::Bfs => ws.bfs(&grid, r.start, r.goal, s),
+            Algo::Jps => ws.jps(&grid, r.start, r.goal, s),
+            Algo::Theta => ws.theta_star(&grid, r.start, r.goal, s),
+            Algo::LazyTheta => ws.lazy_theta_star(&grid, r.start, r.goal, s),
+            Algo::Dt => NavigationFunction::compute(&grid, r.goal, s).and_then(|n| n.descend(&grid, r.start)),
+            Algo::DstarLite => DStarLite::new(&grid, r.start, r.goal, s).and_then(|mut d| d.plan()),
+        };
+        total_time += t0.elapsed().as_secs_f64();
+        let ok = match &res {
+            Ok(p) => {
+                let rel = (p.length - r.optimal_length).abs() / r.optimal_length.max(1.0);
+                worst = worst.max(rel);
+                !r.expects_no_path() && rel <= 1e-5
+            }
+            Err(Error::NoPath { .. }) => r.expects_no_path(),
+            Err(e) => return Err(e.clone_message(k)),
+        };
+        agree += usize::from(ok);
+    }
+    println!("scenarios: {}", rows.len());
+    println!("map: {} ({}x{})", map_path.display(), grid.width(), grid.height());
+    println!("algo: {algo:?}");
+    println!("time per query: {:.3} ms", total_time * 1e3 / rows.len() as f64);
+    println!("largest relative error: {worst:.3e}");
+    println!("agreement: {agree}/{} within 1e-5", rows.len());
+    Ok(())
+}
+
+trait RowError {
+    fn clone_message(&self, row: usize) -> Error;
+}
+
+impl RowError for Error {
+    fn clone_message(&self, row: usize) -> Error {
+        Error::InvalidArgument {
+            what: format!("scenario row {row}"),
+            value: String::new(),
+            reason: self.to_string(),
+        }
+    }
+}
