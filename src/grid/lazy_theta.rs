@@ -6,6 +6,12 @@
 //! made once, when the cell is expanded, and if it fails the cell falls back
 //! to the best already-expanded neighbour. One line-of-sight check per
 //! expansion instead of one per generated neighbour.
+//!
+//! One deviation from the paper: when the check fails and the cell's `g`
+//! rises, the cell goes back on the open list with its corrected key instead
+//! of being expanded at once. Expansions then stay in true `f` order, which
+//! guarantees a path no longer than the 8-connected optimum (the paper's
+//! version can exceed it slightly).
 
 use super::los::los_padded;
 use super::search::{key, key_node, no_path, GridSearch};
@@ -74,6 +80,11 @@ impl GridSearch {
                 }
                 self.g[u] = best.0;
                 self.parent[u] = best.1;
+                // The optimistic g was too low: put the cell back with its
+                // true key, so that cells are still expanded in f order.
+                self.closed[u] = 0;
+                self.open.push(key(best.0 + euclid(pw, u, t), best.0, u));
+                continue;
             }
             if u == t {
                 let cells = self.trace(grid, t);

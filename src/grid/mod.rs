@@ -35,15 +35,16 @@
 //! use armplan::grid::{GridSearch, GridSettings, OccupancyGrid};
 //!
 //! let grid = OccupancyGrid::from_ascii_str(
-//!     "......\n\
-//!      .####.\n\
-//!      ......\n",
+//!     ".......\n\
+//!      ..###..\n\
+//!      .......\n",
 //!     "<string>",
 //! )?;
 //! let mut search = GridSearch::new();
-//! let path = search.astar(&grid, (0, 1), (5, 1), &GridSettings::default())?;
+//! let path = search.astar(&grid, (0, 1), (6, 1), &GridSettings::default())?;
 //! assert_eq!(path.cells.first(), Some(&(0, 1)));
-//! assert_eq!(path.cells.last(), Some(&(5, 1)));
+//! assert_eq!(path.cells.last(), Some(&(6, 1)));
+//! // Diagonal past the wall's ends, straight along it: 2·√2 + 4.
 //! assert!((path.length - (4.0 + 2.0 * 2f64.sqrt())).abs() < 1e-9);
 //! # Ok::<(), armplan::Error>(())
 //! ```
