@@ -46,14 +46,14 @@ impl GridSearch {
             h => h,
         };
         match h {
-            Heuristic::Manhattan => self.best_first(grid, start, goal, settings, |dx, dy| w * (dx + dy)),
+            Heuristic::Manhattan => self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| w * (dx + dy)),
             Heuristic::Octile | Heuristic::Auto => {
-                self.best_first(grid, start, goal, settings, |dx, dy| w * octile(dx, dy))
+                self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| w * octile(dx, dy))
             }
-            Heuristic::Euclidean => self.best_first(grid, start, goal, settings, |dx, dy| {
+            Heuristic::Euclidean => self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| {
                 w * (dx * dx + dy * dy).sqrt()
             }),
-            Heuristic::Zero => self.best_first(grid, start, goal, settings, |_, _| 0.0),
+            Heuristic::Zero => self.best_first(grid, start, goal, settings, w == 1.0, |_, _| 0.0),
         }
     }
 

@@ -26,7 +26,7 @@ impl GridSearch {
         goal: Cell,
         settings: &GridSettings,
     ) -> Result<GridPath> {
-        self.best_first(grid, start, goal, settings, |_, _| 0.0)
+        self.best_first(grid, start, goal, settings, true, |_, _| 0.0)
     }
 }
 

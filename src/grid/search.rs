@@ -23,6 +23,7 @@ pub struct GridSearch {
     pub(crate) closed: Vec<u32>,
     pub(crate) gen: u32,
     pub(crate) open: BinaryHeap<Reverse<u128>>,
+    pub(crate) stack: Vec<u32>,
 }
 
 /// Packs `(f, g, node)` into one heap key: smallest `f` first, then largest
@@ -97,13 +98,15 @@ impl GridSearch {
     }
 
     /// Best-first search with heuristic `h(|dx|, |dy|)` already weighted.
-    /// Closed cells are never reopened.
+    /// Closed cells are never reopened. `tie_stack` may be set only when `h`
+    /// is consistent (weight 1).
     pub(crate) fn best_first<H: Fn(f64, f64) -> f64>(
         &mut self,
         grid: &OccupancyGrid,
         start: Cell,
         goal: Cell,
         settings: &GridSettings,
+        tie_stack: bool,
         h: H,
     ) -> Result<GridPath> {
         grid.check_free("start", start)?;
@@ -128,8 +131,21 @@ impl GridSearch {
         let (sx, sy) = ((s % pw) as f64, (s / pw) as f64);
         self.open.push(key(h((sx - tx).abs(), (sy - ty).abs()), 0.0, s));
         let mut expansions = 0usize;
-        while let Some(k) = self.open.pop() {
-            let u = key_node(k);
+        // Cells whose f equals the f of the cell that generated them go on a
+        // LIFO stack that is served before the heap: they are minimal too
+        // (the heuristic is consistent, so f never drops below the current
+        // minimum), and on open maps most cells take this path, which saves
+        // most heap operations and breaks ties toward the deepest cell.
+        let exact_ties = tie_stack;
+        self.stack.clear();
+        loop {
+            let u = if let Some(u) = self.stack.pop() {
+                u as usize
+            } else if let Some(k) = self.open.pop() {
+                key_node(k)
+            } else {
+                break;
+            };
             if self.closed[u] == gen {
                 continue;
             }
@@ -145,6 +161,7 @@ impl GridSearch {
             expansions += 1;
             let gu = self.g[u];
             let (ux, uy) = ((u % pw) as f64, (u / pw) as f64);
+            let fu = gu + h((ux - tx).abs(), (uy - ty).abs()) + 1e-9 * (1.0 + gu);
             for (d, &o) in off.iter().enumerate().take(ndir) {
                 let v = (u as isize + o) as usize;
                 if pass[v] == 0 || self.closed[v] == gen {
@@ -160,7 +177,12 @@ impl GridSearch {
                     self.g[v] = ng;
                     self.parent[v] = u as u32;
                     let hv = h((ux + dx as f64 - tx).abs(), (uy + dy as f64 - ty).abs());
-                    self.open.push(key(ng + hv, ng, v));
+                    let fv = ng + hv;
+                    if exact_ties && fv <= fu {
+                        self.stack.push(v as u32);
+                    } else {
+                        self.open.push(key(fv, ng, v));
+                    }
                 }
             }
         }
