@@ -1,0 +1,189 @@
+//! Bad input gives typed errors, never a panic: malformed map files, start
+//! or goal outside the map or blocked, unreachable goals.
+
+use std::path::PathBuf;
+
+use armplan::grid::movingai::{load_scenarios, parse_scenarios};
+use armplan::grid::{
+    CellState, Connectivity, DStarLite, GridSearch, GridSettings, NavigationFunction, OccupancyGrid,
+};
+use armplan::Error;
+
+fn tmp(name: &str, bytes: &[u8]) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("armplan-grid-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).unwrap();
+    p
+}
+
+fn maps_dir() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/maps"))
+}
+
+#[test]
+fn ros_yaml_and_pgm_load() {
+    let g = OccupancyGrid::from_file(maps_dir().join("office.yaml")).unwrap();
+    let a = OccupancyGrid::from_file(maps_dir().join("office.txt")).unwrap();
+    assert_eq!((g.width(), g.height()), (40, 18));
+    assert_eq!(g.cells(), a.cells(), "the PGM and the ASCII map describe the same floor");
+    assert_eq!(g.resolution(), 0.1);
+    assert_eq!(g.origin(), [-2.0, -1.0, 0.0]);
+    assert_eq!(g.state(32, 15), Some(CellState::Unknown));
+    // Negated: dark pixels become free.
+    let neg = tmp(
+        "neg.yaml",
+        format!(
+            "image: {}\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 1\n",
+            maps_dir().join("office.pgm").display()
+        )
+        .as_bytes(),
+    );
+    let n = OccupancyGrid::from_file(&neg).unwrap();
+    assert_eq!(n.state(0, 0), Some(CellState::Free));
+    assert_eq!(n.state(1, 1), Some(CellState::Occupied));
+    // A plain PNG without YAML.
+    let png = tmp("plain.png", &[]);
+    image::GrayImage::from_fn(4, 3, |x, _| image::Luma([if x == 2 { 0 } else { 255 }]))
+        .save(&png)
+        .unwrap();
+    let p = OccupancyGrid::from_file(&png).unwrap();
+    assert_eq!((p.width(), p.height(), p.resolution()), (4, 3, 1.0));
+    assert!(p.is_free(0, 0) && !p.is_free(2, 1));
+}
+
+#[test]
+fn malformed_yaml_is_a_format_error() {
+    let pgm = maps_dir().join("office.pgm");
+    let cases = [
+        "image: [unclosed\n".to_string(),
+        "resolution: 0.1\norigin: [0, 0, 0]\n".to_string(), // no image
+        format!("image: {}\nresolution: -1\norigin: [0, 0, 0]\n", pgm.display()),
+        format!("image: {}\nresolution: 0.1\norigin: [0, 0]\n", pgm.display()),
+        format!("image: {}\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 7\n", pgm.display()),
+        format!("image: {}\nresolution: 0.1\norigin: [0, 0, 0]\nfree_thresh: 0.9\noccupied_thresh: 0.1\n", pgm.display()),
+        format!("image: {}\nresolution: 0.1\norigin: [0, 0, 0]\nmode: fancy\n", pgm.display()),
+    ];
+    for (k, c) in cases.iter().enumerate() {
+        let p = tmp(&format!("bad{k}.yaml"), c.as_bytes());
+        let e = OccupancyGrid::from_file(&p).unwrap_err();
+        assert!(matches!(e, Error::Format { .. }), "case {k}: {e}");
+        assert!(e.to_string().contains("bad"), "the message names the file: {e}");
+    }
+    // The image it names does not exist.
+    let p = tmp("missing.yaml", b"image: nowhere.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+    assert!(matches!(OccupancyGrid::from_file(&p), Err(Error::Io { .. })));
+}
+
+#[test]
+fn malformed_pgm_is_a_format_error() {
+    for (k, bytes) in [
+        b"P5\n4 4\n255\n\x00\x01".to_vec(), // truncated
+        b"P5\nfour 4\n255\n".to_vec(),
+        b"not an image at all".to_vec(),
+        Vec::new(),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let p = tmp(&format!("bad{k}.pgm"), bytes);
+        let e = OccupancyGrid::from_file(&p).unwrap_err();
+        assert!(matches!(e, Error::Format { .. }), "case {k}: {e}");
+    }
+    assert!(matches!(OccupancyGrid::from_file("/nonexistent/x.pgm"), Err(Error::Io { .. })));
+}
+
+#[test]
+fn malformed_movingai_map_is_a_format_error() {
+    for (k, text) in [
+        "type octile\nheight 2\nwidth 3\n..@\n...\n",         // no `map` line
+        "type octile\nheight 2\nwidth 3\nmap\n..@\n",         // too few rows
+        "type octile\nheight 2\nwidth 3\nmap\n..@\n....\n",   // row too long
+        "type octile\nheight 2\nwidth 3\nmap\n..@\n.x.\n",    // unknown terrain
+        "type octile\nheight -2\nwidth 3\nmap\n",             // bad number
+        "type octile\nwidth 3\nmap\n...\n",                   // no height
+        "type octile\nheight 1\nwidth 3\nmap\n...\n...\n",    // too many rows
+        "",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let e = OccupancyGrid::from_movingai_str(text, "bad.map").unwrap_err();
+        assert!(matches!(e, Error::Format { .. }), "case {k}: {e}");
+    }
+    assert!(matches!(parse_scenarios("version 1\n0\tm.map\t4\n", "s"), Err(Error::Format { .. })));
+    assert!(matches!(parse_scenarios("0 m.map 4 4 a 0 1 1 1.0\n", "s"), Err(Error::Format { .. })));
+    assert!(matches!(parse_scenarios("0 m.map 4 4 0 0 1 1 nan\n", "s"), Err(Error::Format { .. })));
+    assert!(matches!(load_scenarios("/nonexistent.scen"), Err(Error::Io { .. })));
+    // ASCII: ragged rows and unknown characters.
+    assert!(matches!(OccupancyGrid::from_ascii_str("...\n..\n", "a"), Err(Error::Format { .. })));
+    assert!(matches!(OccupancyGrid::from_ascii_str("..%\n", "a"), Err(Error::Format { .. })));
+    assert!(matches!(OccupancyGrid::from_ascii_str("\n\n", "a"), Err(Error::Format { .. })));
+    assert!(matches!(OccupancyGrid::new(0, 5), Err(Error::InvalidArgument { .. })));
+}
+
+fn small() -> OccupancyGrid {
+    OccupancyGrid::from_ascii_str(
+        "..#..\n\
+         ..#..\n\
+         ..#..\n",
+        "<small>",
+    )
+    .unwrap()
+}
+
+#[test]
+fn start_or_goal_outside_or_blocked() {
+    let g = small();
+    let st = GridSettings::default();
+    let mut ws = GridSearch::new();
+    type Planner = fn(&mut GridSearch, &OccupancyGrid, (usize, usize), (usize, usize), &GridSettings) -> armplan::Result<armplan::grid::GridPath>;
+    let planners: [Planner; 6] = [
+        GridSearch::astar,
+        GridSearch::dijkstra,
+        GridSearch::bfs,
+        GridSearch::jps,
+        GridSearch::theta_star,
+        GridSearch::lazy_theta_star,
+    ];
+    for p in planners {
+        assert!(matches!(p(&mut ws, &g, (9, 0), (0, 0), &st), Err(Error::OutOfGrid { what: "start", .. })));
+        assert!(matches!(p(&mut ws, &g, (0, 0), (0, 3), &st), Err(Error::OutOfGrid { what: "goal", .. })));
+        assert!(matches!(p(&mut ws, &g, (2, 1), (0, 0), &st), Err(Error::BlockedCell { what: "start", .. })));
+        assert!(matches!(p(&mut ws, &g, (0, 0), (2, 2), &st), Err(Error::BlockedCell { what: "goal", .. })));
+    }
+    assert!(matches!(NavigationFunction::compute(&g, (2, 0), &st), Err(Error::BlockedCell { .. })));
+    let nav = NavigationFunction::compute(&g, (0, 0), &st).unwrap();
+    assert!(matches!(nav.descend(&g, (7, 7)), Err(Error::OutOfGrid { .. })));
+    assert!(matches!(DStarLite::new(&g, (0, 0), (2, 0), &st), Err(Error::BlockedCell { .. })));
+    // JPS refuses settings it does not implement; weights below 1 are refused.
+    let four = GridSettings::with_connectivity(Connectivity::Four);
+    assert!(matches!(ws.jps(&g, (0, 0), (1, 1), &four), Err(Error::InvalidArgument { .. })));
+    assert!(matches!(ws.weighted_astar(&g, (0, 0), (1, 1), &st, 0.5), Err(Error::InvalidArgument { .. })));
+    let mut g2 = g.clone();
+    assert!(matches!(g2.set(5, 0, CellState::Free), Err(Error::OutOfGrid { .. })));
+}
+
+#[test]
+fn unreachable_goal_is_no_path() {
+    let g = small();
+    let st = GridSettings::default();
+    let mut ws = GridSearch::new();
+    let (s, t) = ((0, 0), (4, 2));
+    for r in [
+        ws.astar(&g, s, t, &st),
+        ws.dijkstra(&g, s, t, &st),
+        ws.bfs(&g, s, t, &st),
+        ws.jps(&g, s, t, &st),
+        ws.theta_star(&g, s, t, &st),
+        ws.lazy_theta_star(&g, s, t, &st),
+        NavigationFunction::compute(&g, t, &st).unwrap().descend(&g, s),
+        DStarLite::new(&g, s, t, &st).unwrap().plan(),
+    ] {
+        let e = r.unwrap_err();
+        assert!(matches!(e, Error::NoPath { .. }), "{e}");
+        assert_eq!(e.to_string(), "no path from cell (0, 0) to cell (4, 2)");
+    }
+    // The same workspace still answers a solvable query afterwards.
+    assert_eq!(ws.astar(&g, (0, 0), (1, 2), &st).unwrap().length, 1.0 + std::f64::consts::SQRT_2);
+}
