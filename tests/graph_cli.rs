@@ -7,7 +7,11 @@ const BIN: &str = env!("CARGO_BIN_EXE_armplan");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(BIN).args(args).current_dir(ROOT).output().unwrap();
+    let out = Command::new(BIN)
+        .args(args)
+        .current_dir(ROOT)
+        .output()
+        .unwrap();
     (
         out.status.success(),
         String::from_utf8(out.stdout).unwrap(),
@@ -18,20 +22,53 @@ fn run(args: &[&str]) -> (bool, String, String) {
 #[test]
 fn graph_prints_path_and_cost() {
     for algo in ["dijkstra", "astar", "bidirectional"] {
-        let (ok, out, err) = run(&["graph", "scenes/graphs/example.toml", "--from", "A", "--to", "Z", "--algo", algo]);
+        let (ok, out, err) = run(&[
+            "graph",
+            "scenes/graphs/example.toml",
+            "--from",
+            "A",
+            "--to",
+            "Z",
+            "--algo",
+            algo,
+        ]);
         assert!(ok, "{err}");
         let lines: Vec<&str> = out.lines().collect();
         assert_eq!(lines[0], "path: A C B D Z", "{algo}");
         assert_eq!(lines[1], "cost: 14", "{algo}");
         assert!(lines[2].starts_with("expansions: "));
     }
-    let (ok, out, _) = run(&["graph", "scenes/graphs/romania.toml", "--from", "Arad", "--to", "Bucharest", "--algo", "astar"]);
+    let (ok, out, _) = run(&[
+        "graph",
+        "scenes/graphs/romania.toml",
+        "--from",
+        "Arad",
+        "--to",
+        "Bucharest",
+        "--algo",
+        "astar",
+    ]);
     assert!(ok);
-    assert!(out.starts_with("path: Arad Sibiu Rimnicu_Vilcea Pitesti Bucharest\ncost: 418\n"), "{out}");
+    assert!(
+        out.starts_with("path: Arad Sibiu Rimnicu_Vilcea Pitesti Bucharest\ncost: 418\n"),
+        "{out}"
+    );
     // BFS: fewest edges; the cost is that path's weight.
-    let (ok, out, _) = run(&["graph", "scenes/graphs/romania.toml", "--from", "Arad", "--to", "Bucharest", "--algo", "bfs"]);
+    let (ok, out, _) = run(&[
+        "graph",
+        "scenes/graphs/romania.toml",
+        "--from",
+        "Arad",
+        "--to",
+        "Bucharest",
+        "--algo",
+        "bfs",
+    ]);
     assert!(ok);
-    assert!(out.starts_with("path: Arad Sibiu Fagaras Bucharest\ncost: 450\n"), "{out}");
+    assert!(
+        out.starts_with("path: Arad Sibiu Fagaras Bucharest\ncost: 450\n"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -45,9 +82,21 @@ fn graph_json_and_fractional_cost() {
             "nodes": {"s": {"x": 0, "y": 0}, "m": {"x": 0.1, "y": 0}, "t": {"x": 0.2, "y": 0.1}}}"#,
     )
     .unwrap();
-    let (ok, out, err) = run(&["graph", p.to_str().unwrap(), "--from", "s", "--to", "t", "--algo", "astar"]);
+    let (ok, out, err) = run(&[
+        "graph",
+        p.to_str().unwrap(),
+        "--from",
+        "s",
+        "--to",
+        "t",
+        "--algo",
+        "astar",
+    ]);
     assert!(ok, "{err}");
-    assert!(out.starts_with("path: s m t\ncost: 0.30000000000000004\n"), "{out}");
+    assert!(
+        out.starts_with("path: s m t\ncost: 0.30000000000000004\n"),
+        "{out}"
+    );
     // Directed: no way back.
     let (ok, _, err) = run(&["graph", p.to_str().unwrap(), "--from", "t", "--to", "s"]);
     assert!(!ok);
@@ -56,8 +105,25 @@ fn graph_json_and_fractional_cost() {
 
 #[test]
 fn graph_errors_exit_non_zero() {
-    let (ok, _, err) = run(&["graph", "scenes/graphs/example.toml", "--from", "A", "--to", "Q"]);
+    let (ok, _, err) = run(&[
+        "graph",
+        "scenes/graphs/example.toml",
+        "--from",
+        "A",
+        "--to",
+        "Q",
+    ]);
     assert!(!ok && err.contains("unknown graph node 'Q'"), "{err}");
-    let (ok, _, err) = run(&["graph", "scenes/graphs/missing.toml", "--from", "A", "--to", "Z"]);
-    assert!(!ok && err.starts_with("error: ") && err.contains("missing.toml"), "{err}");
+    let (ok, _, err) = run(&[
+        "graph",
+        "scenes/graphs/missing.toml",
+        "--from",
+        "A",
+        "--to",
+        "Z",
+    ]);
+    assert!(
+        !ok && err.starts_with("error: ") && err.contains("missing.toml"),
+        "{err}"
+    );
 }

@@ -2,8 +2,8 @@
 //! graphs (every algorithm agrees with Dijkstra).
 
 use armplan::graph::{
-    astar, astar_indexed, bfs, bidirectional_dijkstra, dijkstra, dijkstra_all, dijkstra_indexed, weighted_astar,
-    Graph, NamedGraph,
+    astar, astar_indexed, bfs, bidirectional_dijkstra, dijkstra, dijkstra_all, dijkstra_indexed,
+    weighted_astar, Graph, NamedGraph,
 };
 use armplan::Error;
 
@@ -42,7 +42,11 @@ fn dijkstra_textbook_distances_and_path() {
 }
 
 fn romania() -> NamedGraph {
-    NamedGraph::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/graphs/romania.toml")).unwrap()
+    NamedGraph::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/graphs/romania.toml"
+    ))
+    .unwrap()
 }
 
 #[test]
@@ -59,7 +63,12 @@ fn astar_romania_with_straight_line_heuristic() {
     let d = g.dijkstra("Arad", "Bucharest").unwrap();
     assert_eq!(d.cost, 418.0);
     // The heuristic prunes: A* expands fewer nodes than Dijkstra.
-    assert!(r.expansions < d.expansions, "{} vs {}", r.expansions, d.expansions);
+    assert!(
+        r.expansions < d.expansions,
+        "{} vs {}",
+        r.expansions,
+        d.expansions
+    );
     // Weighted A* with weight 2 goes greedy and takes Fagaras (450 ≤ 2·418).
     let (a, b) = (g.node("Arad").unwrap(), g.node("Bucharest").unwrap());
     let h = g.heuristic_to(b);
@@ -70,7 +79,11 @@ fn astar_romania_with_straight_line_heuristic() {
 
 #[test]
 fn example_file_answer_and_bfs() {
-    let g = NamedGraph::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/graphs/example.toml")).unwrap();
+    let g = NamedGraph::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/graphs/example.toml"
+    ))
+    .unwrap();
     for r in [g.dijkstra("A", "Z").unwrap(), g.astar("A", "Z").unwrap()] {
         assert_eq!(g.path_names(&r.path), vec!["A", "C", "B", "D", "Z"]);
         assert_eq!(r.cost, 14.0);
@@ -89,7 +102,10 @@ fn directed_edges_are_one_way() {
     g.add_edge(1, 2, 1.0).unwrap();
     assert_eq!(g.dijkstra(0, 2).unwrap().cost, 2.0);
     assert!(matches!(g.dijkstra(2, 0), Err(Error::NoPath { .. })));
-    assert!(matches!(g.bidirectional_dijkstra(2, 0), Err(Error::NoPath { .. })));
+    assert!(matches!(
+        g.bidirectional_dijkstra(2, 0),
+        Err(Error::NoPath { .. })
+    ));
     assert!(matches!(g.bfs(2, 0), Err(Error::NoPath { .. })));
     assert_eq!(g.bidirectional_dijkstra(0, 2).unwrap().path, vec![0, 1, 2]);
 }
@@ -97,22 +113,47 @@ fn directed_edges_are_one_way() {
 #[test]
 fn bad_graph_arguments_are_errors() {
     let mut g = Graph::undirected(2);
-    assert!(matches!(g.add_edge(0, 5, 1.0), Err(Error::InvalidArgument { .. })));
-    assert!(matches!(g.add_edge(0, 1, -1.0), Err(Error::InvalidArgument { .. })));
-    assert!(matches!(g.add_edge(0, 1, f64::NAN), Err(Error::InvalidArgument { .. })));
-    assert!(matches!(g.dijkstra(0, 9), Err(Error::InvalidArgument { .. })));
-    assert!(matches!(g.weighted_astar(0, 1, |_| 0.0, 0.5), Err(Error::InvalidArgument { .. })));
+    assert!(matches!(
+        g.add_edge(0, 5, 1.0),
+        Err(Error::InvalidArgument { .. })
+    ));
+    assert!(matches!(
+        g.add_edge(0, 1, -1.0),
+        Err(Error::InvalidArgument { .. })
+    ));
+    assert!(matches!(
+        g.add_edge(0, 1, f64::NAN),
+        Err(Error::InvalidArgument { .. })
+    ));
+    assert!(matches!(
+        g.dijkstra(0, 9),
+        Err(Error::InvalidArgument { .. })
+    ));
+    assert!(matches!(
+        g.weighted_astar(0, 1, |_| 0.0, 0.5),
+        Err(Error::InvalidArgument { .. })
+    ));
     let named = romania();
-    assert!(matches!(named.dijkstra("Arad", "Paris"), Err(Error::UnknownNode { .. })));
+    assert!(matches!(
+        named.dijkstra("Arad", "Paris"),
+        Err(Error::UnknownNode { .. })
+    ));
     for bad in [
-        "[[edges]]\nfrom = \"A\"\n",                                 // no `to`
-        "[[edges]]\nfrom = \"A\"\nto = \"B\"\ncost = -2.0\n",         // negative
+        "[[edges]]\nfrom = \"A\"\n",                                   // no `to`
+        "[[edges]]\nfrom = \"A\"\nto = \"B\"\ncost = -2.0\n",          // negative
         "[[edges]]\nfrom = \"A\"\nto = \"B\"\n[heuristic]\nQ = 1.0\n", // unknown node
         "directed = maybe\n",
     ] {
-        assert!(matches!(NamedGraph::from_toml_str(bad, "<t>"), Err(Error::Format { .. })), "{bad}");
+        assert!(
+            matches!(
+                NamedGraph::from_toml_str(bad, "<t>"),
+                Err(Error::Format { .. })
+            ),
+            "{bad}"
+        );
     }
-    let j = NamedGraph::from_json_str(r#"{"edges":[{"from":"A","to":"B","cost":3}]}"#, "<j>").unwrap();
+    let j =
+        NamedGraph::from_json_str(r#"{"edges":[{"from":"A","to":"B","cost":3}]}"#, "<j>").unwrap();
     assert_eq!(j.dijkstra("A", "B").unwrap().cost, 3.0);
 }
 
@@ -122,7 +163,12 @@ fn closure_searches_known_answers() {
     let succ = |n: i32| [(n + 1, 1.0), (n + 3, 2.0)];
     let h = |n: i32| (10 - n).max(0) as f64 * 2.0 / 3.0;
     let a = astar(0, succ, h, |n| n == 10).unwrap();
-    let d = dijkstra(0, |n: i32| if n <= 12 { succ(n).to_vec() } else { vec![] }, |n| n == 10).unwrap();
+    let d = dijkstra(
+        0,
+        |n: i32| if n <= 12 { succ(n).to_vec() } else { vec![] },
+        |n| n == 10,
+    )
+    .unwrap();
     assert_eq!(a.cost, 7.0); // 3+3+3+1
     assert_eq!(d.cost, 7.0);
     assert!(a.expansions <= d.expansions);
@@ -159,11 +205,16 @@ fn random_graphs_all_algorithms_agree_with_dijkstra() {
         let mut g = Graph::with_nodes(n, directed);
         // Points in the plane; edge cost ≥ Euclidean distance so that the
         // Euclidean heuristic is admissible and consistent.
-        let pts: Vec<(f64, f64)> = (0..n).map(|_| (rng.below(100) as f64, rng.below(100) as f64)).collect();
-        let dist = |a: usize, b: usize| ((pts[a].0 - pts[b].0).powi(2) + (pts[a].1 - pts[b].1).powi(2)).sqrt();
+        let pts: Vec<(f64, f64)> = (0..n)
+            .map(|_| (rng.below(100) as f64, rng.below(100) as f64))
+            .collect();
+        let dist = |a: usize, b: usize| {
+            ((pts[a].0 - pts[b].0).powi(2) + (pts[a].1 - pts[b].1).powi(2)).sqrt()
+        };
         for _ in 0..(n * 3) {
             let (a, b) = (rng.below(n as u64) as usize, rng.below(n as u64) as usize);
-            g.add_edge(a, b, dist(a, b) * (1.0 + rng.below(100) as f64 / 100.0)).unwrap();
+            g.add_edge(a, b, dist(a, b) * (1.0 + rng.below(100) as f64 / 100.0))
+                .unwrap();
         }
         let (s, t) = (rng.below(n as u64) as usize, rng.below(n as u64) as usize);
         let tree = g.dijkstra_all(s).unwrap();
@@ -174,19 +225,43 @@ fn random_graphs_all_algorithms_agree_with_dijkstra() {
             g.dijkstra(s, t),
             g.astar(s, t, |u| dist(u, t)),
             g.bidirectional_dijkstra(s, t),
-            astar_indexed(n, s, |u| g.successors(u).to_vec(), |u| dist(u, t), |u| u == t)
-                .ok_or(Error::NoPath { from: String::new(), to: String::new() }),
-            bidirectional_dijkstra(s, t, |u| g.successors(u).to_vec(), |u| g.predecessors(u).to_vec())
-                .ok_or(Error::NoPath { from: String::new(), to: String::new() }),
+            astar_indexed(
+                n,
+                s,
+                |u| g.successors(u).to_vec(),
+                |u| dist(u, t),
+                |u| u == t,
+            )
+            .ok_or(Error::NoPath {
+                from: String::new(),
+                to: String::new(),
+            }),
+            bidirectional_dijkstra(
+                s,
+                t,
+                |u| g.successors(u).to_vec(),
+                |u| g.predecessors(u).to_vec(),
+            )
+            .ok_or(Error::NoPath {
+                from: String::new(),
+                to: String::new(),
+            }),
         ];
         for (k, r) in results.into_iter().enumerate() {
             match r {
                 Ok(r) => {
-                    assert!((r.cost - want).abs() < 1e-9, "trial {trial} algo {k}: {} vs {want}", r.cost);
+                    assert!(
+                        (r.cost - want).abs() < 1e-9,
+                        "trial {trial} algo {k}: {} vs {want}",
+                        r.cost
+                    );
                     assert_eq!(r.path[0], s);
                     assert_eq!(*r.path.last().unwrap(), t);
                     let pc = g.path_cost(&r.path).unwrap();
-                    assert!((pc - want).abs() < 1e-9, "trial {trial} algo {k}: path cost {pc}");
+                    assert!(
+                        (pc - want).abs() < 1e-9,
+                        "trial {trial} algo {k}: path cost {pc}"
+                    );
                 }
                 Err(Error::NoPath { .. }) => assert!(want.is_infinite(), "trial {trial} algo {k}"),
                 Err(e) => panic!("{e}"),

@@ -8,7 +8,11 @@ const BIN: &str = env!("CARGO_BIN_EXE_armplan");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(BIN).args(args).current_dir(ROOT).output().unwrap();
+    let out = Command::new(BIN)
+        .args(args)
+        .current_dir(ROOT)
+        .output()
+        .unwrap();
     (
         out.status.success(),
         String::from_utf8(out.stdout).unwrap(),
@@ -30,7 +34,16 @@ fn grid_prints_length_expansions_time() {
     let png = dir.join("p.png");
     let json = dir.join("p.json");
     let mut lengths = Vec::new();
-    for algo in ["astar", "dijkstra", "jps", "dt", "dstar-lite", "bfs", "theta", "lazy-theta"] {
+    for algo in [
+        "astar",
+        "dijkstra",
+        "jps",
+        "dt",
+        "dstar-lite",
+        "bfs",
+        "theta",
+        "lazy-theta",
+    ] {
         let (ok, out, err) = run(&[
             "grid",
             "scenes/maps/office.txt",
@@ -48,7 +61,11 @@ fn grid_prints_length_expansions_time() {
         assert!(ok, "{algo}: {err}");
         let lines: Vec<&str> = out.lines().collect();
         assert_eq!(lines.len(), 3, "{out}");
-        assert!(lines[0].starts_with("length: ") && lines[1].starts_with("expansions: ") && lines[2].starts_with("time: "));
+        assert!(
+            lines[0].starts_with("length: ")
+                && lines[1].starts_with("expansions: ")
+                && lines[2].starts_with("time: ")
+        );
         let len: f64 = field(&out, "length: ").parse().unwrap();
         let exp: usize = field(&out, "expansions: ").parse().unwrap();
         assert!(field(&out, "time: ").ends_with(" ms"));
@@ -56,7 +73,8 @@ fn grid_prints_length_expansions_time() {
         lengths.push((algo, len));
         let img = image::open(&png).unwrap();
         assert!(img.width() >= 40 && img.height() >= 18);
-        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
         assert_eq!(v["cells"][0], serde_json::json!([2, 2]));
         assert_eq!(v["length_cells"].as_f64().unwrap(), len);
     }
@@ -64,7 +82,9 @@ fn grid_prints_length_expansions_time() {
     let opt = lengths[0].1;
     for &(algo, l) in &lengths {
         match algo {
-            "astar" | "dijkstra" | "jps" | "dt" | "dstar-lite" => assert!((l - opt).abs() < 1e-9, "{algo} {l}"),
+            "astar" | "dijkstra" | "jps" | "dt" | "dstar-lite" => {
+                assert!((l - opt).abs() < 1e-9, "{algo} {l}")
+            }
             "bfs" => assert!(l >= opt - 1e-9),
             _ => assert!(l <= opt + 1e-9, "{algo} {l}"),
         }
@@ -75,13 +95,38 @@ fn grid_prints_length_expansions_time() {
 fn grid_world_coordinates_and_inflation() {
     // office.yaml: 0.1 m cells, origin (-2, -1). Cell (2, 2) has its centre
     // at (-1.75, 0.55); (37, 15) at (1.75, -0.75).
-    let (ok, out, err) = run(&["grid", "scenes/maps/office.yaml", "--world", "--start", "-1.75,0.55", "--goal", "1.75,-0.75"]);
+    let (ok, out, err) = run(&[
+        "grid",
+        "scenes/maps/office.yaml",
+        "--world",
+        "--start",
+        "-1.75,0.55",
+        "--goal",
+        "1.75,-0.75",
+    ]);
     assert!(ok, "{err}");
-    let (ok2, out2, _) = run(&["grid", "scenes/maps/office.txt", "--start", "2,2", "--goal", "37,15"]);
+    let (ok2, out2, _) = run(&[
+        "grid",
+        "scenes/maps/office.txt",
+        "--start",
+        "2,2",
+        "--goal",
+        "37,15",
+    ]);
     assert!(ok2);
     assert_eq!(field(&out, "length: "), field(&out2, "length: "));
     // Inflating by 0.1 m closes the one-cell doors.
-    let (ok, _, err) = run(&["grid", "scenes/maps/office.yaml", "--world", "--start", "-1.75,0.55", "--goal", "1.75,-0.75", "--inflate", "0.1"]);
+    let (ok, _, err) = run(&[
+        "grid",
+        "scenes/maps/office.yaml",
+        "--world",
+        "--start",
+        "-1.75,0.55",
+        "--goal",
+        "1.75,-0.75",
+        "--inflate",
+        "0.1",
+    ]);
     assert!(!ok);
     assert!(err.starts_with("error: no path"), "{err}");
 }
@@ -89,15 +134,70 @@ fn grid_world_coordinates_and_inflation() {
 #[test]
 fn grid_errors_exit_non_zero() {
     for (args, want) in [
-        (vec!["grid", "scenes/maps/office.txt", "--start", "99,2", "--goal", "3,3"], "outside"),
-        (vec!["grid", "scenes/maps/office.txt", "--start", "0,0", "--goal", "3,3"], "not free"),
-        (vec!["grid", "scenes/maps/office.txt", "--start", "1,1", "--goal", "3,3", "--connectivity", "6"], "4 or 8"),
-        (vec!["grid", "scenes/maps/nope.map", "--start", "1,1", "--goal", "3,3"], "nope.map"),
-        (vec!["grid", "scenes/maps/office.txt", "--start", "1.5,1", "--goal", "3,3"], "whole numbers"),
+        (
+            vec![
+                "grid",
+                "scenes/maps/office.txt",
+                "--start",
+                "99,2",
+                "--goal",
+                "3,3",
+            ],
+            "outside",
+        ),
+        (
+            vec![
+                "grid",
+                "scenes/maps/office.txt",
+                "--start",
+                "0,0",
+                "--goal",
+                "3,3",
+            ],
+            "not free",
+        ),
+        (
+            vec![
+                "grid",
+                "scenes/maps/office.txt",
+                "--start",
+                "1,1",
+                "--goal",
+                "3,3",
+                "--connectivity",
+                "6",
+            ],
+            "4 or 8",
+        ),
+        (
+            vec![
+                "grid",
+                "scenes/maps/nope.map",
+                "--start",
+                "1,1",
+                "--goal",
+                "3,3",
+            ],
+            "nope.map",
+        ),
+        (
+            vec![
+                "grid",
+                "scenes/maps/office.txt",
+                "--start",
+                "1.5,1",
+                "--goal",
+                "3,3",
+            ],
+            "whole numbers",
+        ),
     ] {
         let (ok, out, err) = run(&args);
         assert!(!ok, "{args:?}: {out}");
-        assert!(err.starts_with("error: ") && err.contains(want), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && err.contains(want),
+            "{args:?}: {err}"
+        );
     }
 }
 
@@ -116,10 +216,20 @@ fn scen_runner_prints_agreement_line() {
     let scen = format!("{ROOT}/../shared/benchmarks/movingai/rmtst01.map.scen");
     let (ok, out, _) = run(&["grid", "--scen", &scen, "--map", &map, "--algo", "dijkstra"]);
     assert!(ok);
-    assert_eq!(out.lines().last().unwrap(), "agreement: 470/470 within 1e-5");
+    assert_eq!(
+        out.lines().last().unwrap(),
+        "agreement: 470/470 within 1e-5"
+    );
     let (ok, out, _) = run(&["grid", "--scen", &scen, "--algo", "theta"]);
     assert!(ok);
     let last = out.lines().last().unwrap();
-    let n: usize = last.strip_prefix("agreement: ").unwrap().split('/').next().unwrap().parse().unwrap();
+    let n: usize = last
+        .strip_prefix("agreement: ")
+        .unwrap()
+        .split('/')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!(n < 470 && last.ends_with("/470 within 1e-5"), "{last}");
 }

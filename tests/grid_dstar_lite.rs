@@ -21,7 +21,12 @@ impl SplitMix {
     }
 }
 
-fn fresh(grid: &OccupancyGrid, s: (usize, usize), t: (usize, usize), st: &GridSettings) -> Option<f64> {
+fn fresh(
+    grid: &OccupancyGrid,
+    s: (usize, usize),
+    t: (usize, usize),
+    st: &GridSettings,
+) -> Option<f64> {
     match GridSearch::new().astar(grid, s, t, st) {
         Ok(p) => Some(p.length),
         Err(Error::NoPath { .. }) => None,
@@ -34,15 +39,25 @@ fn dstar_lite_matches_fresh_astar_after_every_change() {
     let mut rng = SplitMix(2002);
     let (mut checks, mut first_work, mut replan_work, mut replans) = (0, 0usize, 0usize, 0usize);
     for trial in 0..60 {
-        let conn = if trial % 2 == 0 { Connectivity::Eight } else { Connectivity::Four };
+        let conn = if trial % 2 == 0 {
+            Connectivity::Eight
+        } else {
+            Connectivity::Four
+        };
         let st = GridSettings::with_connectivity(conn);
         let (w, h) = (10 + rng.below(30), 10 + rng.below(30));
         let density = 5 + rng.below(25);
         let cells = (0..w * h)
-            .map(|_| if rng.below(100) < density { CellState::Occupied } else { CellState::Free })
+            .map(|_| {
+                if rng.below(100) < density {
+                    CellState::Occupied
+                } else {
+                    CellState::Free
+                }
+            })
             .collect();
         let mut grid = OccupancyGrid::from_cells(w, h, cells).unwrap();
-        let mut pick = |rng: &mut SplitMix, g: &mut OccupancyGrid| {
+        let pick = |rng: &mut SplitMix, g: &mut OccupancyGrid| {
             let c = (rng.below(w), rng.below(h));
             g.set(c.0, c.1, CellState::Free).unwrap();
             c
@@ -55,7 +70,11 @@ fn dstar_lite_matches_fresh_astar_after_every_change() {
             let got = d.plan();
             match (&got, want) {
                 (Ok(p), Some(l)) => {
-                    assert!((p.length - l).abs() < 1e-9, "trial {trial} step {step}: D* Lite {} vs A* {l}", p.length);
+                    assert!(
+                        (p.length - l).abs() < 1e-9,
+                        "trial {trial} step {step}: D* Lite {} vs A* {l}",
+                        p.length
+                    );
                     assert!((d.cost() - l).abs() < 1e-9);
                     assert_eq!((p.cells[0], *p.cells.last().unwrap()), (start, goal));
                     for c in &p.cells {
@@ -84,8 +103,10 @@ fn dstar_lite_matches_fresh_astar_after_every_change() {
             for _ in 0..n {
                 let c = if rng.below(2) == 0 {
                     // Near the robot.
-                    let x = (start.0 as i64 + rng.below(7) as i64 - 3).clamp(0, w as i64 - 1) as usize;
-                    let y = (start.1 as i64 + rng.below(7) as i64 - 3).clamp(0, h as i64 - 1) as usize;
+                    let x =
+                        (start.0 as i64 + rng.below(7) as i64 - 3).clamp(0, w as i64 - 1) as usize;
+                    let y =
+                        (start.1 as i64 + rng.below(7) as i64 - 3).clamp(0, h as i64 - 1) as usize;
                     (x, y)
                 } else {
                     (rng.below(w), rng.below(h))
@@ -93,7 +114,11 @@ fn dstar_lite_matches_fresh_astar_after_every_change() {
                 if c == start || c == goal {
                     continue;
                 }
-                let s = if grid.is_free(c.0, c.1) { CellState::Occupied } else { CellState::Free };
+                let s = if grid.is_free(c.0, c.1) {
+                    CellState::Occupied
+                } else {
+                    CellState::Free
+                };
                 grid.set(c.0, c.1, s).unwrap();
                 changes.push((c, s));
             }
@@ -104,21 +129,37 @@ fn dstar_lite_matches_fresh_astar_after_every_change() {
     // Incremental repair is cheaper than the initial search on average.
     let first = first_work as f64 / 60.0;
     let re = replan_work as f64 / replans as f64;
-    assert!(re < first, "replanning {re} vs first plan {first} expansions");
+    assert!(
+        re < first,
+        "replanning {re} vs first plan {first} expansions"
+    );
 }
 
 #[test]
 fn dstar_lite_rejects_bad_cells() {
     let grid = OccupancyGrid::from_ascii_str("..#\n...\n", "<d>").unwrap();
     let st = GridSettings::default();
-    assert!(matches!(DStarLite::new(&grid, (2, 0), (0, 0), &st), Err(Error::BlockedCell { what: "start", .. })));
-    assert!(matches!(DStarLite::new(&grid, (0, 0), (5, 0), &st), Err(Error::OutOfGrid { what: "goal", .. })));
+    assert!(matches!(
+        DStarLite::new(&grid, (2, 0), (0, 0), &st),
+        Err(Error::BlockedCell { what: "start", .. })
+    ));
+    assert!(matches!(
+        DStarLite::new(&grid, (0, 0), (5, 0), &st),
+        Err(Error::OutOfGrid { what: "goal", .. })
+    ));
     let mut d = DStarLite::new(&grid, (0, 0), (2, 1), &st).unwrap();
-    assert!(matches!(d.update_cells(&[((2, 1), CellState::Occupied)]), Err(Error::BlockedCell { what: "goal", .. })));
-    assert!(matches!(d.update_cells(&[((9, 9), CellState::Occupied)]), Err(Error::OutOfGrid { .. })));
+    assert!(matches!(
+        d.update_cells(&[((2, 1), CellState::Occupied)]),
+        Err(Error::BlockedCell { what: "goal", .. })
+    ));
+    assert!(matches!(
+        d.update_cells(&[((9, 9), CellState::Occupied)]),
+        Err(Error::OutOfGrid { .. })
+    ));
     assert!(matches!(d.move_start((3, 0)), Err(Error::OutOfGrid { .. })));
     // Walling the goal off gives "no path", and opening it again a path.
-    d.update_cells(&[((1, 1), CellState::Occupied), ((1, 0), CellState::Occupied)]).unwrap();
+    d.update_cells(&[((1, 1), CellState::Occupied), ((1, 0), CellState::Occupied)])
+        .unwrap();
     assert!(matches!(d.plan(), Err(Error::NoPath { .. })));
     d.update_cells(&[((1, 0), CellState::Free)]).unwrap();
     assert!(matches!(d.plan(), Err(Error::NoPath { .. }))); // (2,0) is still a wall

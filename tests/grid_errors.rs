@@ -26,7 +26,11 @@ fn ros_yaml_and_pgm_load() {
     let g = OccupancyGrid::from_file(maps_dir().join("office.yaml")).unwrap();
     let a = OccupancyGrid::from_file(maps_dir().join("office.txt")).unwrap();
     assert_eq!((g.width(), g.height()), (40, 18));
-    assert_eq!(g.cells(), a.cells(), "the PGM and the ASCII map describe the same floor");
+    assert_eq!(
+        g.cells(),
+        a.cells(),
+        "the PGM and the ASCII map describe the same floor"
+    );
     assert_eq!(g.resolution(), 0.1);
     assert_eq!(g.origin(), [-2.0, -1.0, 0.0]);
     assert_eq!(g.state(32, 15), Some(CellState::Unknown));
@@ -68,11 +72,20 @@ fn malformed_yaml_is_a_format_error() {
         let p = tmp(&format!("bad{k}.yaml"), c.as_bytes());
         let e = OccupancyGrid::from_file(&p).unwrap_err();
         assert!(matches!(e, Error::Format { .. }), "case {k}: {e}");
-        assert!(e.to_string().contains("bad"), "the message names the file: {e}");
+        assert!(
+            e.to_string().contains("bad"),
+            "the message names the file: {e}"
+        );
     }
     // The image it names does not exist.
-    let p = tmp("missing.yaml", b"image: nowhere.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
-    assert!(matches!(OccupancyGrid::from_file(&p), Err(Error::Io { .. })));
+    let p = tmp(
+        "missing.yaml",
+        b"image: nowhere.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n",
+    );
+    assert!(matches!(
+        OccupancyGrid::from_file(&p),
+        Err(Error::Io { .. })
+    ));
 }
 
 #[test]
@@ -90,19 +103,22 @@ fn malformed_pgm_is_a_format_error() {
         let e = OccupancyGrid::from_file(&p).unwrap_err();
         assert!(matches!(e, Error::Format { .. }), "case {k}: {e}");
     }
-    assert!(matches!(OccupancyGrid::from_file("/nonexistent/x.pgm"), Err(Error::Io { .. })));
+    assert!(matches!(
+        OccupancyGrid::from_file("/nonexistent/x.pgm"),
+        Err(Error::Io { .. })
+    ));
 }
 
 #[test]
 fn malformed_movingai_map_is_a_format_error() {
     for (k, text) in [
-        "type octile\nheight 2\nwidth 3\n..@\n...\n",         // no `map` line
-        "type octile\nheight 2\nwidth 3\nmap\n..@\n",         // too few rows
-        "type octile\nheight 2\nwidth 3\nmap\n..@\n....\n",   // row too long
-        "type octile\nheight 2\nwidth 3\nmap\n..@\n.x.\n",    // unknown terrain
-        "type octile\nheight -2\nwidth 3\nmap\n",             // bad number
-        "type octile\nwidth 3\nmap\n...\n",                   // no height
-        "type octile\nheight 1\nwidth 3\nmap\n...\n...\n",    // too many rows
+        "type octile\nheight 2\nwidth 3\n..@\n...\n", // no `map` line
+        "type octile\nheight 2\nwidth 3\nmap\n..@\n", // too few rows
+        "type octile\nheight 2\nwidth 3\nmap\n..@\n....\n", // row too long
+        "type octile\nheight 2\nwidth 3\nmap\n..@\n.x.\n", // unknown terrain
+        "type octile\nheight -2\nwidth 3\nmap\n",     // bad number
+        "type octile\nwidth 3\nmap\n...\n",           // no height
+        "type octile\nheight 1\nwidth 3\nmap\n...\n...\n", // too many rows
         "",
     ]
     .iter()
@@ -111,15 +127,39 @@ fn malformed_movingai_map_is_a_format_error() {
         let e = OccupancyGrid::from_movingai_str(text, "bad.map").unwrap_err();
         assert!(matches!(e, Error::Format { .. }), "case {k}: {e}");
     }
-    assert!(matches!(parse_scenarios("version 1\n0\tm.map\t4\n", "s"), Err(Error::Format { .. })));
-    assert!(matches!(parse_scenarios("0 m.map 4 4 a 0 1 1 1.0\n", "s"), Err(Error::Format { .. })));
-    assert!(matches!(parse_scenarios("0 m.map 4 4 0 0 1 1 nan\n", "s"), Err(Error::Format { .. })));
-    assert!(matches!(load_scenarios("/nonexistent.scen"), Err(Error::Io { .. })));
+    assert!(matches!(
+        parse_scenarios("version 1\n0\tm.map\t4\n", "s"),
+        Err(Error::Format { .. })
+    ));
+    assert!(matches!(
+        parse_scenarios("0 m.map 4 4 a 0 1 1 1.0\n", "s"),
+        Err(Error::Format { .. })
+    ));
+    assert!(matches!(
+        parse_scenarios("0 m.map 4 4 0 0 1 1 nan\n", "s"),
+        Err(Error::Format { .. })
+    ));
+    assert!(matches!(
+        load_scenarios("/nonexistent.scen"),
+        Err(Error::Io { .. })
+    ));
     // ASCII: ragged rows and unknown characters.
-    assert!(matches!(OccupancyGrid::from_ascii_str("...\n..\n", "a"), Err(Error::Format { .. })));
-    assert!(matches!(OccupancyGrid::from_ascii_str("..%\n", "a"), Err(Error::Format { .. })));
-    assert!(matches!(OccupancyGrid::from_ascii_str("\n\n", "a"), Err(Error::Format { .. })));
-    assert!(matches!(OccupancyGrid::new(0, 5), Err(Error::InvalidArgument { .. })));
+    assert!(matches!(
+        OccupancyGrid::from_ascii_str("...\n..\n", "a"),
+        Err(Error::Format { .. })
+    ));
+    assert!(matches!(
+        OccupancyGrid::from_ascii_str("..%\n", "a"),
+        Err(Error::Format { .. })
+    ));
+    assert!(matches!(
+        OccupancyGrid::from_ascii_str("\n\n", "a"),
+        Err(Error::Format { .. })
+    ));
+    assert!(matches!(
+        OccupancyGrid::new(0, 5),
+        Err(Error::InvalidArgument { .. })
+    ));
 }
 
 fn small() -> OccupancyGrid {
@@ -137,7 +177,13 @@ fn start_or_goal_outside_or_blocked() {
     let g = small();
     let st = GridSettings::default();
     let mut ws = GridSearch::new();
-    type Planner = fn(&mut GridSearch, &OccupancyGrid, (usize, usize), (usize, usize), &GridSettings) -> armplan::Result<armplan::grid::GridPath>;
+    type Planner = fn(
+        &mut GridSearch,
+        &OccupancyGrid,
+        (usize, usize),
+        (usize, usize),
+        &GridSettings,
+    ) -> armplan::Result<armplan::grid::GridPath>;
     let planners: [Planner; 6] = [
         GridSearch::astar,
         GridSearch::dijkstra,
@@ -147,21 +193,51 @@ fn start_or_goal_outside_or_blocked() {
         GridSearch::lazy_theta_star,
     ];
     for p in planners {
-        assert!(matches!(p(&mut ws, &g, (9, 0), (0, 0), &st), Err(Error::OutOfGrid { what: "start", .. })));
-        assert!(matches!(p(&mut ws, &g, (0, 0), (0, 3), &st), Err(Error::OutOfGrid { what: "goal", .. })));
-        assert!(matches!(p(&mut ws, &g, (2, 1), (0, 0), &st), Err(Error::BlockedCell { what: "start", .. })));
-        assert!(matches!(p(&mut ws, &g, (0, 0), (2, 2), &st), Err(Error::BlockedCell { what: "goal", .. })));
+        assert!(matches!(
+            p(&mut ws, &g, (9, 0), (0, 0), &st),
+            Err(Error::OutOfGrid { what: "start", .. })
+        ));
+        assert!(matches!(
+            p(&mut ws, &g, (0, 0), (0, 3), &st),
+            Err(Error::OutOfGrid { what: "goal", .. })
+        ));
+        assert!(matches!(
+            p(&mut ws, &g, (2, 1), (0, 0), &st),
+            Err(Error::BlockedCell { what: "start", .. })
+        ));
+        assert!(matches!(
+            p(&mut ws, &g, (0, 0), (2, 2), &st),
+            Err(Error::BlockedCell { what: "goal", .. })
+        ));
     }
-    assert!(matches!(NavigationFunction::compute(&g, (2, 0), &st), Err(Error::BlockedCell { .. })));
+    assert!(matches!(
+        NavigationFunction::compute(&g, (2, 0), &st),
+        Err(Error::BlockedCell { .. })
+    ));
     let nav = NavigationFunction::compute(&g, (0, 0), &st).unwrap();
-    assert!(matches!(nav.descend(&g, (7, 7)), Err(Error::OutOfGrid { .. })));
-    assert!(matches!(DStarLite::new(&g, (0, 0), (2, 0), &st), Err(Error::BlockedCell { .. })));
+    assert!(matches!(
+        nav.descend(&g, (7, 7)),
+        Err(Error::OutOfGrid { .. })
+    ));
+    assert!(matches!(
+        DStarLite::new(&g, (0, 0), (2, 0), &st),
+        Err(Error::BlockedCell { .. })
+    ));
     // JPS refuses settings it does not implement; weights below 1 are refused.
     let four = GridSettings::with_connectivity(Connectivity::Four);
-    assert!(matches!(ws.jps(&g, (0, 0), (1, 1), &four), Err(Error::InvalidArgument { .. })));
-    assert!(matches!(ws.weighted_astar(&g, (0, 0), (1, 1), &st, 0.5), Err(Error::InvalidArgument { .. })));
+    assert!(matches!(
+        ws.jps(&g, (0, 0), (1, 1), &four),
+        Err(Error::InvalidArgument { .. })
+    ));
+    assert!(matches!(
+        ws.weighted_astar(&g, (0, 0), (1, 1), &st, 0.5),
+        Err(Error::InvalidArgument { .. })
+    ));
     let mut g2 = g.clone();
-    assert!(matches!(g2.set(5, 0, CellState::Free), Err(Error::OutOfGrid { .. })));
+    assert!(matches!(
+        g2.set(5, 0, CellState::Free),
+        Err(Error::OutOfGrid { .. })
+    ));
 }
 
 #[test]
@@ -177,7 +253,9 @@ fn unreachable_goal_is_no_path() {
         ws.jps(&g, s, t, &st),
         ws.theta_star(&g, s, t, &st),
         ws.lazy_theta_star(&g, s, t, &st),
-        NavigationFunction::compute(&g, t, &st).unwrap().descend(&g, s),
+        NavigationFunction::compute(&g, t, &st)
+            .unwrap()
+            .descend(&g, s),
         DStarLite::new(&g, s, t, &st).unwrap().plan(),
     ] {
         let e = r.unwrap_err();
@@ -185,5 +263,8 @@ fn unreachable_goal_is_no_path() {
         assert_eq!(e.to_string(), "no path from cell (0, 0) to cell (4, 2)");
     }
     // The same workspace still answers a solvable query afterwards.
-    assert_eq!(ws.astar(&g, (0, 0), (1, 2), &st).unwrap().length, 1.0 + std::f64::consts::SQRT_2);
+    assert_eq!(
+        ws.astar(&g, (0, 0), (1, 2), &st).unwrap().length,
+        1.0 + std::f64::consts::SQRT_2
+    );
 }

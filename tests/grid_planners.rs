@@ -3,8 +3,8 @@
 //! inflation, world ↔ cell conversion and path simplification.
 
 use armplan::grid::{
-    dijkstra_distances, line_of_sight, simplify_path, CellState, Connectivity, DistanceMap, GridSearch,
-    GridSettings, Heuristic, NavigationFunction, OccupancyGrid,
+    dijkstra_distances, line_of_sight, simplify_path, CellState, Connectivity, DistanceMap,
+    GridSearch, GridSettings, Heuristic, NavigationFunction, OccupancyGrid,
 };
 use armplan::Error;
 
@@ -133,13 +133,18 @@ fn random_maps_planners_agree() {
             // The wavefront equals Dijkstra's distances from the goal, cell by cell.
             let nav = NavigationFunction::compute(&grid, t, &st).unwrap();
             for (a, b) in nav.costs().iter().zip(&d) {
-                assert!(a == b || (a - b).abs() < 1e-9, "trial {trial}: wave {a} vs dijkstra {b}");
+                assert!(
+                    a == b || (a - b).abs() < 1e-9,
+                    "trial {trial}: wave {a} vs dijkstra {b}"
+                );
             }
             let mut results = vec![
                 ws.astar(&grid, s, t, &st),
                 ws.dijkstra(&grid, s, t, &st),
                 nav.descend(&grid, s),
-                armplan::grid::DStarLite::new(&grid, s, t, &st).unwrap().plan(),
+                armplan::grid::DStarLite::new(&grid, s, t, &st)
+                    .unwrap()
+                    .plan(),
             ];
             if conn == Connectivity::Eight {
                 results.push(ws.jps(&grid, s, t, &st));
@@ -147,10 +152,16 @@ fn random_maps_planners_agree() {
             for (k, r) in results.into_iter().enumerate() {
                 match r {
                     Ok(p) => {
-                        assert!((p.length - want).abs() < 1e-9, "trial {trial} {conn:?} planner {k}: {} vs {want}", p.length);
+                        assert!(
+                            (p.length - want).abs() < 1e-9,
+                            "trial {trial} {conn:?} planner {k}: {} vs {want}",
+                            p.length
+                        );
                         assert_eq!((p.cells[0], *p.cells.last().unwrap()), (s, t));
                     }
-                    Err(Error::NoPath { .. }) => assert!(want.is_infinite(), "trial {trial} planner {k}"),
+                    Err(Error::NoPath { .. }) => {
+                        assert!(want.is_infinite(), "trial {trial} planner {k}")
+                    }
                     Err(e) => panic!("{e}"),
                 }
             }
@@ -166,7 +177,12 @@ fn random_maps_planners_agree() {
                 ] {
                     assert!(p.cells.windows(2).all(|w| line_of_sight(&grid, w[0], w[1])));
                     if conn == Connectivity::Eight {
-                        assert!(p.length <= want + 1e-6, "trial {trial}: {} > {want} {:?}", p.length, p.cells);
+                        assert!(
+                            p.length <= want + 1e-6,
+                            "trial {trial}: {} > {want} {:?}",
+                            p.length,
+                            p.cells
+                        );
                     }
                 }
             }
@@ -189,9 +205,15 @@ fn edt_equals_brute_force() {
             for x in 0..grid.width() {
                 let brute = obstacles
                     .iter()
-                    .map(|&(ox, oy)| (ox as f64 - x as f64).powi(2) + (oy as f64 - y as f64).powi(2))
+                    .map(|&(ox, oy)| {
+                        (ox as f64 - x as f64).powi(2) + (oy as f64 - y as f64).powi(2)
+                    })
                     .fold(INF, f64::min);
-                assert_eq!(dm.squared_cells()[y * grid.width() + x], brute, "cell ({x}, {y})");
+                assert_eq!(
+                    dm.squared_cells()[y * grid.width() + x],
+                    brute,
+                    "cell ({x}, {y})"
+                );
             }
         }
     }
@@ -218,7 +240,10 @@ fn inflation_by_radius() {
         }
     }
     assert_eq!(fat.resolution(), 0.05);
-    assert!(matches!(grid.inflate(-1.0), Err(Error::InvalidArgument { .. })));
+    assert!(matches!(
+        grid.inflate(-1.0),
+        Err(Error::InvalidArgument { .. })
+    ));
     let dm = DistanceMap::from_grid(&grid);
     assert!((dm.metres(0, 2) - 0.2).abs() < 1e-12);
     assert_eq!(dm.clearance_cost(4, 2, 0.1, 10.0), 1.0);
@@ -261,7 +286,9 @@ fn simplify_and_line_of_sight() {
     )
     .unwrap();
     let mut ws = GridSearch::new();
-    let p = ws.astar(&grid, (0, 3), (9, 3), &GridSettings::default()).unwrap();
+    let p = ws
+        .astar(&grid, (0, 3), (9, 3), &GridSettings::default())
+        .unwrap();
     let s = simplify_path(&grid, &p);
     assert!(s.cells.len() >= 3 && s.cells.len() < p.cells.len());
     assert!(s.length < p.length);

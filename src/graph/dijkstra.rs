@@ -173,7 +173,11 @@ impl ShortestPathTree {
 /// assert_eq!(t.dist, vec![0.0, 3.0, 1.0, 4.0]);
 /// assert_eq!(t.path_to(3), Some(vec![0, 2, 1, 3]));
 /// ```
-pub fn dijkstra_indexed<FS, IS>(node_count: usize, source: usize, mut successors: FS) -> ShortestPathTree
+pub fn dijkstra_indexed<FS, IS>(
+    node_count: usize,
+    source: usize,
+    mut successors: FS,
+) -> ShortestPathTree
 where
     FS: FnMut(usize) -> IS,
     IS: IntoIterator<Item = (usize, f64)>,

@@ -81,7 +81,10 @@ impl NamedGraph {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         let name = path.display().to_string();
-        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        {
             Self::from_json_str(&text, &name)
         } else {
             Self::from_toml_str(&text, &name)
@@ -150,8 +153,11 @@ impl NamedGraph {
         for (a, b, c) in pairs {
             graph.add_edge(a, b, c)?;
         }
-        let index: HashMap<String, usize> =
-            names.iter().enumerate().map(|(i, n)| (n.clone(), i)).collect();
+        let index: HashMap<String, usize> = names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (n.clone(), i))
+            .collect();
         let heuristic = if f.heuristic.is_empty() {
             None
         } else {
@@ -197,9 +203,12 @@ impl NamedGraph {
 
     /// Index of a node by name ([`Error::UnknownNode`] if absent).
     pub fn node(&self, name: &str) -> Result<usize> {
-        self.index.get(name).copied().ok_or_else(|| Error::UnknownNode {
-            node: name.to_string(),
-        })
+        self.index
+            .get(name)
+            .copied()
+            .ok_or_else(|| Error::UnknownNode {
+                node: name.to_string(),
+            })
     }
 
     /// The names along a path of node indices.
@@ -230,14 +239,18 @@ impl NamedGraph {
     /// Cheapest path between two named nodes (Dijkstra).
     pub fn dijkstra(&self, from: &str, to: &str) -> Result<SearchResult<usize>> {
         let (a, b) = (self.node(from)?, self.node(to)?);
-        self.graph.dijkstra(a, b).map_err(|e| self.rename(e, from, to))
+        self.graph
+            .dijkstra(a, b)
+            .map_err(|e| self.rename(e, from, to))
     }
 
     /// Cheapest path between two named nodes by A* with [`Self::heuristic_to`].
     pub fn astar(&self, from: &str, to: &str) -> Result<SearchResult<usize>> {
         let (a, b) = (self.node(from)?, self.node(to)?);
         let h = self.heuristic_to(b);
-        self.graph.astar(a, b, |u| h[u]).map_err(|e| self.rename(e, from, to))
+        self.graph
+            .astar(a, b, |u| h[u])
+            .map_err(|e| self.rename(e, from, to))
     }
 
     /// Fewest-edges path between two named nodes (cost: sum of its weights).

@@ -33,7 +33,7 @@ mod heap;
 pub use astar::{astar, astar_indexed, weighted_astar};
 pub use bfs::bfs;
 pub use bidirectional::bidirectional_dijkstra;
-pub use dijkstra::{dijkstra, dijkstra_all, dijkstra_indexed, ShortestPaths, ShortestPathTree};
+pub use dijkstra::{dijkstra, dijkstra_all, dijkstra_indexed, ShortestPathTree, ShortestPaths};
 pub use file::NamedGraph;
 
 use crate::{Error, Result};
@@ -91,7 +91,11 @@ impl Graph {
         Graph {
             directed,
             out: vec![Vec::new(); n],
-            inc: if directed { vec![Vec::new(); n] } else { Vec::new() },
+            inc: if directed {
+                vec![Vec::new(); n]
+            } else {
+                Vec::new()
+            },
             edges: 0,
         }
     }
@@ -202,8 +206,12 @@ impl Graph {
     pub fn bfs(&self, from: usize, to: usize) -> Result<SearchResult<usize>> {
         self.check_node(from, "start node")?;
         self.check_node(to, "goal node")?;
-        let mut r = bfs(from, |u| self.successors(u).iter().map(|e| e.0), |u| u == to)
-            .ok_or_else(|| Self::no_path(from, to))?;
+        let mut r = bfs(
+            from,
+            |u| self.successors(u).iter().map(|e| e.0),
+            |u| u == to,
+        )
+        .ok_or_else(|| Self::no_path(from, to))?;
         r.cost = self.path_cost(&r.path).unwrap_or(f64::NAN);
         Ok(r)
     }

@@ -46,13 +46,21 @@ impl GridSearch {
             h => h,
         };
         match h {
-            Heuristic::Manhattan => self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| w * (dx + dy)),
-            Heuristic::Octile | Heuristic::Auto => {
-                self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| w * octile(dx, dy))
+            Heuristic::Manhattan => {
+                self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| {
+                    w * (dx + dy)
+                })
             }
-            Heuristic::Euclidean => self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| {
-                w * (dx * dx + dy * dy).sqrt()
-            }),
+            Heuristic::Octile | Heuristic::Auto => {
+                self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| {
+                    w * octile(dx, dy)
+                })
+            }
+            Heuristic::Euclidean => {
+                self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| {
+                    w * (dx * dx + dy * dy).sqrt()
+                })
+            }
             Heuristic::Zero => self.best_first(grid, start, goal, settings, w == 1.0, |_, _| 0.0),
         }
     }
@@ -68,7 +76,10 @@ impl GridSearch {
         settings: &GridSettings,
         weight: f64,
     ) -> Result<GridPath> {
-        let s = GridSettings { weight, ..*settings };
+        let s = GridSettings {
+            weight,
+            ..*settings
+        };
         self.astar(grid, start, goal, &s)
     }
 }

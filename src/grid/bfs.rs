@@ -6,7 +6,9 @@
 use std::collections::VecDeque;
 
 use super::search::{no_path, GridSearch};
-use super::{dir_count, move_ok, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
+use super::{
+    dir_count, move_ok, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid, DIRS,
+};
 use crate::Result;
 
 impl GridSearch {

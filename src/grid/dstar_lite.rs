@@ -15,7 +15,10 @@ use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
 
 use super::search::no_path;
-use super::{dir_count, move_ok, octile, Cell, CellState, Connectivity, GridPath, GridSettings, OccupancyGrid, DIRS};
+use super::{
+    dir_count, move_ok, octile, Cell, CellState, Connectivity, GridPath, GridSettings,
+    OccupancyGrid, DIRS,
+};
 use crate::{Error, Result};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,7 +89,12 @@ pub struct DStarLite {
 
 impl DStarLite {
     /// Sets up a search on a copy of `grid`; start and goal must be free.
-    pub fn new(grid: &OccupancyGrid, start: Cell, goal: Cell, settings: &GridSettings) -> Result<Self> {
+    pub fn new(
+        grid: &OccupancyGrid,
+        start: Cell,
+        goal: Cell,
+        settings: &GridSettings,
+    ) -> Result<Self> {
         grid.check_free("start", start)?;
         grid.check_free("goal", goal)?;
         let n = grid.pass.len();
@@ -167,7 +175,8 @@ impl DStarLite {
             if !self.inside(v) {
                 continue;
             }
-            let ok = self.pass[u] != 0 && move_ok(&self.pass, self.pw, u, dx, dy, self.settings.corner_cutting);
+            let ok = self.pass[u] != 0
+                && move_ok(&self.pass, self.pw, u, dx, dy, self.settings.corner_cutting);
             f(v, if ok { c } else { f64::INFINITY });
         }
     }
@@ -200,8 +209,7 @@ impl DStarLite {
 
     fn compute_shortest_path(&mut self) -> usize {
         let mut expanded = 0;
-        loop {
-            let Some((k_old, u)) = self.top() else { break };
+        while let Some((k_old, u)) = self.top() {
             let ks = self.key(self.start);
             if !(k_old.less(ks) || self.rhs[self.start] != self.g[self.start]) {
                 break;
@@ -323,7 +331,11 @@ impl DStarLite {
                     height: self.height,
                 });
             }
-            if self.idx((x, y)) == self.goal && changes.iter().any(|c| c.0 == (x, y) && c.1 != CellState::Free) {
+            if self.idx((x, y)) == self.goal
+                && changes
+                    .iter()
+                    .any(|c| c.0 == (x, y) && c.1 != CellState::Free)
+            {
                 return Err(Error::BlockedCell { what: "goal", x, y });
             }
         }

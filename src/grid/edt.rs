@@ -48,7 +48,8 @@ fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
                 break;
             }
             let p = v[k as usize];
-            let s = ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q as f64 - p as f64));
+            let s =
+                ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q as f64 - p as f64));
             if s <= z[k as usize] {
                 k -= 1;
                 continue;
@@ -105,7 +106,13 @@ impl DistanceMap {
         let mut sq: Vec<f64> = grid
             .cells()
             .iter()
-            .map(|&c| if c == CellState::Occupied { 0.0 } else { f64::INFINITY })
+            .map(|&c| {
+                if c == CellState::Occupied {
+                    0.0
+                } else {
+                    f64::INFINITY
+                }
+            })
             .collect();
         let n = w.max(h);
         let (mut f, mut d) = (vec![0.0; n], vec![0.0; n]);

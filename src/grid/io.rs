@@ -129,7 +129,11 @@ impl OccupancyGrid {
                     '.' | ' ' | 'G' | 'S' => CellState::Free,
                     '#' | '@' | 'O' | 'T' | 'W' | 'X' => CellState::Occupied,
                     '?' => CellState::Unknown,
-                    c => return Err(bad(format!("row {y}, column {x}: unknown cell character '{c}'"))),
+                    c => {
+                        return Err(bad(format!(
+                            "row {y}, column {x}: unknown cell character '{c}'"
+                        )))
+                    }
                 });
             }
         }
@@ -157,7 +161,10 @@ impl OccupancyGrid {
             return Err(bad(format!("resolution {} must be > 0", y.resolution)));
         }
         if y.origin.len() != 3 || y.origin.iter().any(|v| !v.is_finite()) {
-            return Err(bad(format!("origin {:?} must be three finite numbers [x, y, yaw]", y.origin)));
+            return Err(bad(format!(
+                "origin {:?} must be three finite numbers [x, y, yaw]",
+                y.origin
+            )));
         }
         let (occ, free) = (y.occupied_thresh, y.free_thresh);
         if !(0.0..=1.0).contains(&occ) || !(0.0..=1.0).contains(&free) || free > occ {
@@ -184,7 +191,13 @@ impl OccupancyGrid {
 
     /// Loads a plain PGM or PNG (trinary, default thresholds, resolution 1).
     pub fn from_image(path: impl AsRef<Path>) -> Result<Self> {
-        Self::decode_image(path.as_ref(), default_occ(), default_free(), false, Mode::Trinary)
+        Self::decode_image(
+            path.as_ref(),
+            default_occ(),
+            default_free(),
+            false,
+            Mode::Trinary,
+        )
     }
 
     fn decode_image(path: &Path, occ: f64, free: f64, negate: bool, mode: Mode) -> Result<Self> {
@@ -201,7 +214,11 @@ impl OccupancyGrid {
                 let v = p.0[0] as f64;
                 match mode {
                     Mode::Trinary => {
-                        let p = if negate { v / 255.0 } else { (255.0 - v) / 255.0 };
+                        let p = if negate {
+                            v / 255.0
+                        } else {
+                            (255.0 - v) / 255.0
+                        };
                         if p > occ {
                             CellState::Occupied
                         } else if p < free {

@@ -189,7 +189,9 @@ impl GridSearch {
             }
             let gu = self.g[u];
             for &(dx, dy) in &dirs {
-                let Some(v) = j.jump(ui, dx, dy) else { continue };
+                let Some(v) = j.jump(ui, dx, dy) else {
+                    continue;
+                };
                 let v = v as usize;
                 if self.closed[v] == gen {
                     continue;

@@ -16,7 +16,9 @@
 use super::los::los_padded;
 use super::search::{key, key_node, no_path, GridSearch};
 use super::theta::euclid;
-use super::{dir_count, move_ok, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
+use super::{
+    dir_count, move_ok, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid, DIRS,
+};
 use crate::Result;
 
 impl GridSearch {

@@ -165,7 +165,10 @@ pub struct GridPath {
 impl GridPath {
     /// Cell centres in world coordinates (metres).
     pub fn world_points(&self, grid: &OccupancyGrid) -> Vec<(f64, f64)> {
-        self.cells.iter().map(|&(x, y)| grid.cell_to_world(x, y)).collect()
+        self.cells
+            .iter()
+            .map(|&(x, y)| grid.cell_to_world(x, y))
+            .collect()
     }
 }
 
@@ -409,7 +412,14 @@ pub(crate) fn dir_count(c: Connectivity) -> usize {
 /// Whether the move from padded index `u` in direction `(dx, dy)` is allowed
 /// (target free; for a diagonal, the side cells per the corner rule).
 #[inline]
-pub(crate) fn move_ok(pass: &[u8], pw: usize, u: usize, dx: i32, dy: i32, corner_cutting: bool) -> bool {
+pub(crate) fn move_ok(
+    pass: &[u8],
+    pw: usize,
+    u: usize,
+    dx: i32,
+    dy: i32,
+    corner_cutting: bool,
+) -> bool {
     let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
     if pass[v] == 0 {
         return false;

@@ -81,7 +81,8 @@ pub fn parse_scenarios(text: &str, file: &str) -> Result<Vec<Scenario>> {
             return Err(bad(&format!("expected 9 fields, found {}", f.len())));
         }
         let int = |i: usize, name: &str| -> Result<usize> {
-            f[i].parse::<usize>().map_err(|_| bad(&format!("{name} '{}' is not a cell index", f[i])))
+            f[i].parse::<usize>()
+                .map_err(|_| bad(&format!("{name} '{}' is not a cell index", f[i])))
         };
         let optimal_length: f64 = f[8]
             .parse()
@@ -129,11 +130,12 @@ impl OccupancyGrid {
                 (Some("map"), None) => break,
                 (Some("type"), Some(_)) => {}
                 (Some(key @ ("height" | "width")), Some(v)) => {
-                    let n: usize = v
-                        .parse()
-                        .ok()
-                        .filter(|&n| n > 0)
-                        .ok_or_else(|| bad(format!("line {}: {key} '{v}' is not a positive integer", k + 1)))?;
+                    let n: usize = v.parse().ok().filter(|&n| n > 0).ok_or_else(|| {
+                        bad(format!(
+                            "line {}: {key} '{v}' is not a positive integer",
+                            k + 1
+                        ))
+                    })?;
                     if key == "height" {
                         h = Some(n)
                     } else {
@@ -141,7 +143,12 @@ impl OccupancyGrid {
                     }
                 }
                 (None, None) => {}
-                _ => return Err(bad(format!("line {}: unexpected header line '{line}'", k + 1))),
+                _ => {
+                    return Err(bad(format!(
+                        "line {}: unexpected header line '{line}'",
+                        k + 1
+                    )))
+                }
             }
         }
         let w = w.ok_or_else(|| bad("header has no width".into()))?;

@@ -129,7 +129,8 @@ impl GridSearch {
         self.parent[s] = u32::MAX;
         self.seen[s] = gen;
         let (sx, sy) = ((s % pw) as f64, (s / pw) as f64);
-        self.open.push(key(h((sx - tx).abs(), (sy - ty).abs()), 0.0, s));
+        self.open
+            .push(key(h((sx - tx).abs(), (sy - ty).abs()), 0.0, s));
         let mut expansions = 0usize;
         // Cells whose f equals the f of the cell that generated them go on a
         // LIFO stack that is served before the heap: they are minimal too

@@ -184,7 +184,10 @@ impl NavigationFunction {
                 if !move_ok(&grid.pass, pw, u, dx, dy, self.settings.corner_cutting) {
                     continue;
                 }
-                let (nx, ny) = ((x as i64 + dx as i64) as usize, (y as i64 + dy as i64) as usize);
+                let (nx, ny) = (
+                    (x as i64 + dx as i64) as usize,
+                    (y as i64 + dy as i64) as usize,
+                );
                 let there = self.cost(nx, ny);
                 if there >= here {
                     continue;

@@ -46,10 +46,12 @@ pub fn run(a: Args) -> Result<()> {
         Algo::Bfs => g.bfs(&a.from, &a.to)?,
         Algo::Bidirectional => {
             let (s, t) = (g.node(&a.from)?, g.node(&a.to)?);
-            g.graph.bidirectional_dijkstra(s, t).map_err(|_| armplan::Error::NoPath {
-                from: format!("'{}'", a.from),
-                to: format!("'{}'", a.to),
-            })?
+            g.graph
+                .bidirectional_dijkstra(s, t)
+                .map_err(|_| armplan::Error::NoPath {
+                    from: format!("'{}'", a.from),
+                    to: format!("'{}'", a.to),
+                })?
         }
     };
     println!("path: {}", g.path_names(&r.path).join(" "));

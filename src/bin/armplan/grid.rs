@@ -14,8 +14,8 @@ use std::time::Instant;
 
 use armplan::grid::movingai::load_scenarios;
 use armplan::grid::{
-    Cell, CellState, Connectivity, DStarLite, GridPath, GridSearch, GridSettings, NavigationFunction,
-    OccupancyGrid,
+    Cell, CellState, Connectivity, DStarLite, GridPath, GridSearch, GridSettings,
+    NavigationFunction, OccupancyGrid,
 };
 use armplan::{Error, Result};
 
@@ -86,15 +86,30 @@ pub struct Args {
 pub fn run(a: Args) -> Result<()> {
     let settings = settings(&a)?;
     if let Some(scen) = &a.scen {
-        return run_scen(scen, a.map.as_deref().or(a.map_file.as_deref()), a.algo, &settings);
+        return run_scen(
+            scen,
+            a.map.as_deref().or(a.map_file.as_deref()),
+            a.algo,
+            &settings,
+        );
     }
     let map_file = a.map_file.as_ref().ok_or_else(|| missing("MAP"))?;
     let mut grid = OccupancyGrid::from_file(map_file)?;
     if let Some(r) = a.inflate {
         grid = grid.inflate(r)?;
     }
-    let start = parse_point(a.start.as_deref().ok_or_else(|| missing("--start"))?, "--start", &grid, a.world)?;
-    let goal = parse_point(a.goal.as_deref().ok_or_else(|| missing("--goal"))?, "--goal", &grid, a.world)?;
+    let start = parse_point(
+        a.start.as_deref().ok_or_else(|| missing("--start"))?,
+        "--start",
+        &grid,
+        a.world,
+    )?;
+    let goal = parse_point(
+        a.goal.as_deref().ok_or_else(|| missing("--goal"))?,
+        "--goal",
+        &grid,
+        a.world,
+    )?;
     let t0 = Instant::now();
     let mut explored = vec![false; grid.width() * grid.height()];
     let path = plan(&grid, start, goal, a.algo, &settings, &mut explored)?;
@@ -149,15 +164,17 @@ fn parse_point(s: &str, what: &'static str, grid: &OccupancyGrid, world: bool) -
         });
     }
     if world {
-        return grid.world_to_cell(v[0], v[1]).ok_or_else(|| Error::InvalidArgument {
-            what: what.into(),
-            value: s.into(),
-            reason: format!(
-                "world point outside the map (resolution {} m, origin {:?})",
-                grid.resolution(),
-                grid.origin()
-            ),
-        });
+        return grid
+            .world_to_cell(v[0], v[1])
+            .ok_or_else(|| Error::InvalidArgument {
+                what: what.into(),
+                value: s.into(),
+                reason: format!(
+                    "world point outside the map (resolution {} m, origin {:?})",
+                    grid.resolution(),
+                    grid.origin()
+                ),
+            });
     }
     if v.iter().any(|c| c.fract() != 0.0 || !c.is_finite()) {
         return Err(Error::InvalidArgument {
@@ -167,16 +184,23 @@ fn parse_point(s: &str, what: &'static str, grid: &OccupancyGrid, world: bool) -
         });
     }
     let (x, y) = (v[0] as i64, v[1] as i64);
-    grid.check_inside(what.trim_start_matches('-'), x, y).map_err(|e| match e {
-        Error::OutOfGrid { x, y, width, height, .. } => Error::OutOfGrid {
-            what: if what == "--start" { "start" } else { "goal" },
-            x,
-            y,
-            width,
-            height,
-        },
-        e => e,
-    })?;
+    grid.check_inside(what.trim_start_matches('-'), x, y)
+        .map_err(|e| match e {
+            Error::OutOfGrid {
+                x,
+                y,
+                width,
+                height,
+                ..
+            } => Error::OutOfGrid {
+                what: if what == "--start" { "start" } else { "goal" },
+                x,
+                y,
+                width,
+                height,
+            },
+            e => e,
+        })?;
     Ok((x as usize, y as usize))
 }
 
@@ -276,14 +300,19 @@ fn write_png(out: &Path, grid: &OccupancyGrid, p: &GridPath, explored: &[bool]) 
             for oy in -r..=r {
                 for ox in -r..=r {
                     let (qx, qy) = (px as i64 + ox, py as i64 + oy);
-                    if qx >= 0 && qy >= 0 && (qx as u32) < img.width() && (qy as u32) < img.height() {
+                    if qx >= 0 && qy >= 0 && (qx as u32) < img.width() && (qy as u32) < img.height()
+                    {
                         img.put_pixel(qx as u32, qy as u32, image::Rgb([220, 30, 30]));
                     }
                 }
             }
         }
     }
-    for (&&(x, y), c) in [p.cells.first(), p.cells.last()].iter().flatten().zip([[0, 170, 0], [0, 90, 230]]) {
+    for (&&(x, y), c) in [p.cells.first(), p.cells.last()]
+        .iter()
+        .flatten()
+        .zip([[0, 170, 0], [0, 90, 230]])
+    {
         fill(x, y, c, &mut img);
     }
     img.save(out).map_err(|e| Error::Format {
@@ -331,7 +360,8 @@ fn run_scen(scen: &Path, map: Option<&Path>, algo: Algo, s: &GridSettings) -> Re
             Algo::Jps => ws.jps(&grid, r.start, r.goal, s),
             Algo::Theta => ws.theta_star(&grid, r.start, r.goal, s),
             Algo::LazyTheta => ws.lazy_theta_star(&grid, r.start, r.goal, s),
-            Algo::Dt => NavigationFunction::compute(&grid, r.goal, s).and_then(|n| n.descend(&grid, r.start)),
+            Algo::Dt => NavigationFunction::compute(&grid, r.goal, s)
+                .and_then(|n| n.descend(&grid, r.start)),
             Algo::DstarLite => DStarLite::new(&grid, r.start, r.goal, s).and_then(|mut d| d.plan()),
         };
         total_time += t0.elapsed().as_secs_f64();
@@ -347,9 +377,17 @@ fn run_scen(scen: &Path, map: Option<&Path>, algo: Algo, s: &GridSettings) -> Re
         agree += usize::from(ok);
     }
     println!("scenarios: {}", rows.len());
-    println!("map: {} ({}x{})", map_path.display(), grid.width(), grid.height());
+    println!(
+        "map: {} ({}x{})",
+        map_path.display(),
+        grid.width(),
+        grid.height()
+    );
     println!("algo: {algo:?}");
-    println!("time per query: {:.3} ms", total_time * 1e3 / rows.len() as f64);
+    println!(
+        "time per query: {:.3} ms",
+        total_time * 1e3 / rows.len() as f64
+    );
     println!("largest relative error: {worst:.3e}");
     println!("agreement: {agree}/{} within 1e-5", rows.len());
     Ok(())
