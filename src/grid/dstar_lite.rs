@@ -63,7 +63,8 @@ impl Ord for Item {
 /// // The robot senses a wall in its way and replans.
 /// d.update_cells(&[((5, 1), CellState::Occupied), ((5, 2), CellState::Occupied), ((5, 3), CellState::Occupied)])?;
 /// let p = d.plan()?;
-/// assert!((p.length - (7.0 + 2.0 * 2f64.sqrt())).abs() < 1e-9);
+/// // Around the wall's top end: 5 + 4·√2 (no corner cutting).
+/// assert!((p.length - (5.0 + 4.0 * 2f64.sqrt())).abs() < 1e-9);
 /// // It moves along and plans again from where it is.
 /// d.move_start(p.cells[3])?;
 /// assert!(d.plan()?.length < p.length);

@@ -42,10 +42,11 @@ impl NavigationFunction {
     ///
     /// let grid = OccupancyGrid::from_ascii_str("....\n.##.\n....\n", "<string>")?;
     /// let nav = NavigationFunction::compute(&grid, (3, 1), &GridSettings::default())?;
-    /// assert_eq!(nav.cost(0, 1), 4.0); // around the wall, no corner cutting
+    /// // Up, along the top row and down: no corner cutting past the wall.
+    /// assert_eq!(nav.cost(0, 1), 5.0);
     /// let p = nav.descend(&grid, (0, 1))?;
     /// assert_eq!((p.cells[0], *p.cells.last().unwrap()), ((0, 1), (3, 1)));
-    /// assert_eq!(p.length, 4.0);
+    /// assert_eq!(p.length, 5.0);
     /// # Ok::<(), armplan::Error>(())
     /// ```
     pub fn compute(grid: &OccupancyGrid, goal: Cell, settings: &GridSettings) -> Result<Self> {
