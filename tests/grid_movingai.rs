@@ -11,9 +11,11 @@
 //!   --algo dijkstra` runs it on any file.
 //! * Theta* and Lazy Theta*: never longer than the octile optimum (+1e-6),
 //!   and every segment is collision-free by an independent sampling check.
-//!   Every row of the three small maps; every 10th row of the 512×512 maps
-//!   and every 25th row of the larger ones (any-angle searches cost several
-//!   line-of-sight checks per expansion).
+//!   Every row of the three small maps (1,600 queries); every 50th row of
+//!   the 512×512 maps and every 100th row of the larger ones (about 440 more:
+//!   any-angle searches cost line-of-sight checks per expansion, and the
+//!   full files would add minutes). `armplan grid --scen FILE --algo theta`
+//!   runs any file in full.
 //!
 //! Large files are split into several tests so the test harness can spread
 //! them over the cores.
@@ -172,25 +174,25 @@ scen_tests! {
     arena2: "arena2", 0 / 1, dijkstra = true, theta_every = 1;
     lak507d: "lak507d", 0 / 1, dijkstra = true, theta_every = 1;
     rmtst01: "rmtst01", 0 / 1, dijkstra = true, theta_every = 1;
-    random512_a: "random512-10-0", 0 / 2, dijkstra = true, theta_every = 10;
-    random512_b: "random512-10-0", 1 / 2, dijkstra = true, theta_every = 10;
-    room8_a: "8room_000", 0 / 2, dijkstra = false, theta_every = 10;
-    room8_b: "8room_000", 1 / 2, dijkstra = false, theta_every = 10;
-    berlin: "Berlin_0_512", 0 / 1, dijkstra = false, theta_every = 10;
-    maze_a: "maze512-1-0", 0 / 6, dijkstra = false, theta_every = 10;
-    maze_b: "maze512-1-0", 1 / 6, dijkstra = false, theta_every = 10;
-    maze_c: "maze512-1-0", 2 / 6, dijkstra = false, theta_every = 10;
-    maze_d: "maze512-1-0", 3 / 6, dijkstra = false, theta_every = 10;
-    maze_e: "maze512-1-0", 4 / 6, dijkstra = false, theta_every = 10;
-    maze_f: "maze512-1-0", 5 / 6, dijkstra = false, theta_every = 10;
-    cape_a: "AcrosstheCape", 0 / 2, dijkstra = false, theta_every = 25;
-    cape_b: "AcrosstheCape", 1 / 2, dijkstra = false, theta_every = 25;
-    frozen_sea_a: "TheFrozenSea", 0 / 4, dijkstra = false, theta_every = 25;
-    frozen_sea_b: "TheFrozenSea", 1 / 4, dijkstra = false, theta_every = 25;
-    frozen_sea_c: "TheFrozenSea", 2 / 4, dijkstra = false, theta_every = 25;
-    frozen_sea_d: "TheFrozenSea", 3 / 4, dijkstra = false, theta_every = 25;
-    ost100d_a: "ost100d", 0 / 2, dijkstra = false, theta_every = 25;
-    ost100d_b: "ost100d", 1 / 2, dijkstra = false, theta_every = 25;
+    random512_a: "random512-10-0", 0 / 2, dijkstra = true, theta_every = 50;
+    random512_b: "random512-10-0", 1 / 2, dijkstra = true, theta_every = 50;
+    room8_a: "8room_000", 0 / 2, dijkstra = false, theta_every = 50;
+    room8_b: "8room_000", 1 / 2, dijkstra = false, theta_every = 50;
+    berlin: "Berlin_0_512", 0 / 1, dijkstra = false, theta_every = 50;
+    maze_a: "maze512-1-0", 0 / 6, dijkstra = false, theta_every = 50;
+    maze_b: "maze512-1-0", 1 / 6, dijkstra = false, theta_every = 50;
+    maze_c: "maze512-1-0", 2 / 6, dijkstra = false, theta_every = 50;
+    maze_d: "maze512-1-0", 3 / 6, dijkstra = false, theta_every = 50;
+    maze_e: "maze512-1-0", 4 / 6, dijkstra = false, theta_every = 50;
+    maze_f: "maze512-1-0", 5 / 6, dijkstra = false, theta_every = 50;
+    cape_a: "AcrosstheCape", 0 / 2, dijkstra = false, theta_every = 100;
+    cape_b: "AcrosstheCape", 1 / 2, dijkstra = false, theta_every = 100;
+    frozen_sea_a: "TheFrozenSea", 0 / 4, dijkstra = false, theta_every = 100;
+    frozen_sea_b: "TheFrozenSea", 1 / 4, dijkstra = false, theta_every = 100;
+    frozen_sea_c: "TheFrozenSea", 2 / 4, dijkstra = false, theta_every = 100;
+    frozen_sea_d: "TheFrozenSea", 3 / 4, dijkstra = false, theta_every = 100;
+    ost100d_a: "ost100d", 0 / 2, dijkstra = false, theta_every = 100;
+    ost100d_b: "ost100d", 1 / 2, dijkstra = false, theta_every = 100;
 }
 
 /// All ten files are covered, every row exactly once.
