@@ -299,3 +299,52 @@ fn simplify_and_line_of_sight() {
     assert!(!line_of_sight(&grid, (3, 4), (6, 1)));
     assert!(line_of_sight(&grid, (0, 0), (9, 1)));
 }
+
+#[test]
+fn clearance_aware_wavefront_keeps_away_from_walls() {
+    // A wide corridor with a pillar near the straight line.
+    let grid = OccupancyGrid::from_ascii_str(
+        "....................\n\
+         ....................\n\
+         ....................\n\
+         .........##.........\n\
+         ....................\n\
+         ....................\n\
+         ....................\n",
+        "<c>",
+    )
+    .unwrap();
+    let s = GridSettings::default();
+    let dm = DistanceMap::from_grid(&grid);
+    let extra: Vec<f64> = (0..grid.height())
+        .flat_map(|y| (0..grid.width()).map(move |x| (x, y)))
+        .map(|(x, y)| 5.0 * dm.clearance_cost(x, y, 1.0, 1.0))
+        .collect();
+    let plain = NavigationFunction::compute(&grid, (19, 3), &s)
+        .unwrap()
+        .descend(&grid, (0, 3))
+        .unwrap();
+    let safe = NavigationFunction::compute_with_costs(&grid, (19, 3), &s, Some(&extra))
+        .unwrap()
+        .descend(&grid, (0, 3))
+        .unwrap();
+    let min_clear = |p: &armplan::grid::GridPath| {
+        p.cells
+            .iter()
+            .map(|&(x, y)| dm.cells(x, y))
+            .fold(INF, f64::min)
+    };
+    assert!(
+        min_clear(&safe) > min_clear(&plain),
+        "{} vs {}",
+        min_clear(&safe),
+        min_clear(&plain)
+    );
+    assert!(safe.length >= plain.length);
+    assert_eq!(*safe.cells.last().unwrap(), (19, 3));
+    // Bad extra costs are refused.
+    assert!(matches!(
+        NavigationFunction::compute_with_costs(&grid, (19, 3), &s, Some(&[1.0])),
+        Err(Error::InvalidArgument { .. })
+    ));
+}

@@ -296,7 +296,7 @@ fn write_png(out: &Path, grid: &OccupancyGrid, p: &GridPath, explored: &[bool]) 
             let x = ((a.0 as f64 + 0.5) + t * (b.0 as f64 - a.0 as f64)) * scale as f64;
             let y = ((a.1 as f64 + 0.5) + t * (b.1 as f64 - a.1 as f64)) * scale as f64;
             let (px, py) = (x as u32, y as u32);
-            let r = (scale / 4) as i64;
+            let r = (scale / 4).max(1) as i64;
             for oy in -r..=r {
                 for ox in -r..=r {
                     let (qx, qy) = (px as i64 + ox, py as i64 + oy);
@@ -308,12 +308,22 @@ fn write_png(out: &Path, grid: &OccupancyGrid, p: &GridPath, explored: &[bool]) 
             }
         }
     }
+    // Start (green) and goal (blue) markers, at least 6 pixels wide.
+    let half = (scale as i64 / 2).max(3);
     for (&&(x, y), c) in [p.cells.first(), p.cells.last()]
         .iter()
         .flatten()
         .zip([[0, 170, 0], [0, 90, 230]])
     {
-        fill(x, y, c, &mut img);
+        let cx = (x as i64 * 2 + 1) * scale as i64 / 2;
+        let cy = (y as i64 * 2 + 1) * scale as i64 / 2;
+        for py in cy - half..cy + half {
+            for px in cx - half..cx + half {
+                if px >= 0 && py >= 0 && (px as u32) < img.width() && (py as u32) < img.height() {
+                    img.put_pixel(px as u32, py as u32, image::Rgb(c));
+                }
+            }
+        }
     }
     img.save(out).map_err(|e| Error::Format {
         file: out.display().to_string(),
