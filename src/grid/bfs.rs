@@ -39,12 +39,12 @@ impl GridSearch {
         let pass = &grid.pass[..];
         let s = grid.pidx(start.0, start.1);
         let t = grid.pidx(goal.0, goal.1);
-        self.seen[s] = gen;
-        self.parent[s] = u32::MAX;
+        self.node[s].stamp = gen;
+        self.node[s].parent = u32::MAX;
         let mut queue = VecDeque::from([s]);
         let mut expansions = 0;
         while let Some(u) = queue.pop_front() {
-            self.closed[u] = gen;
+            self.node[u].stamp = gen + 1;
             if u == t {
                 let cells = self.trace(grid, t);
                 let length = polyline_length(&cells);
@@ -57,11 +57,11 @@ impl GridSearch {
             expansions += 1;
             for &(dx, dy, _) in DIRS.iter().take(dir_count(settings.connectivity)) {
                 let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
-                if self.seen[v] == gen || !move_ok(pass, pw, u, dx, dy, settings.corner_cutting) {
+                if self.node[v].stamp >= gen || !move_ok(pass, pw, u, dx, dy, settings.corner_cutting) {
                     continue;
                 }
-                self.seen[v] = gen;
-                self.parent[v] = u as u32;
+                self.node[v].stamp = gen;
+                self.node[v].parent = u as u32;
                 queue.push_back(v);
             }
         }

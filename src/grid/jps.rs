@@ -138,18 +138,18 @@ impl GridSearch {
         };
         let (tx, ty) = ((t % pwu) as f64, (t / pwu) as f64);
         let h = |v: usize| octile((v % pwu) as f64 - tx, (v / pwu) as f64 - ty);
-        self.g[s] = 0.0;
-        self.parent[s] = u32::MAX;
-        self.seen[s] = gen;
+        self.node[s].g = 0.0;
+        self.node[s].parent = u32::MAX;
+        self.node[s].stamp = gen;
         self.open.push(key(h(s), 0.0, s));
         let mut expansions = 0;
         let mut dirs: Vec<(isize, isize)> = Vec::with_capacity(8);
         while let Some(k) = self.open.pop() {
             let u = key_node(k);
-            if self.closed[u] == gen {
+            if self.node[u].stamp == gen + 1 {
                 continue;
             }
-            self.closed[u] = gen;
+            self.node[u].stamp = gen + 1;
             if u == t {
                 return Ok(self.fill(grid, t, expansions));
             }
@@ -157,7 +157,7 @@ impl GridSearch {
             let ui = u as isize;
             let (ux, uy) = ((u % pwu) as isize, (u / pwu) as isize);
             dirs.clear();
-            if self.parent[u] == u32::MAX {
+            if self.node[u].parent == u32::MAX {
                 for dy in -1..=1 {
                     for dx in -1..=1 {
                         if (dx, dy) != (0, 0) {
@@ -166,7 +166,7 @@ impl GridSearch {
                     }
                 }
             } else {
-                let p = self.parent[u] as usize;
+                let p = self.node[u].parent as usize;
                 let dx = (ux - (p % pwu) as isize).signum();
                 let dy = (uy - (p / pwu) as isize).signum();
                 if dx != 0 && dy != 0 {
@@ -187,21 +187,21 @@ impl GridSearch {
                     }
                 }
             }
-            let gu = self.g[u];
+            let gu = self.node[u].g;
             for &(dx, dy) in &dirs {
                 let Some(v) = j.jump(ui, dx, dy) else {
                     continue;
                 };
                 let v = v as usize;
-                if self.closed[v] == gen {
+                if self.node[v].stamp == gen + 1 {
                     continue;
                 }
                 let (vx, vy) = ((v % pwu) as isize, (v / pwu) as isize);
                 let ng = gu + octile((vx - ux) as f64, (vy - uy) as f64);
-                if self.seen[v] != gen || ng < self.g[v] {
-                    self.seen[v] = gen;
-                    self.g[v] = ng;
-                    self.parent[v] = u as u32;
+                if self.node[v].stamp < gen || ng < self.node[v].g {
+                    self.node[v].stamp = gen;
+                    self.node[v].g = ng;
+                    self.node[v].parent = u as u32;
                     self.open.push(key(ng + h(v), ng, v));
                 }
             }
@@ -225,7 +225,7 @@ impl GridSearch {
         }
         GridPath {
             cells,
-            length: self.g[t],
+            length: self.node[t].g,
             expansions,
         }
     }

@@ -55,36 +55,36 @@ impl GridSearch {
         let cc = settings.corner_cutting;
         let s = grid.pidx(start.0, start.1);
         let t = grid.pidx(goal.0, goal.1);
-        self.g[s] = 0.0;
-        self.parent[s] = u32::MAX;
-        self.seen[s] = gen;
+        self.node[s].g = 0.0;
+        self.node[s].parent = u32::MAX;
+        self.node[s].stamp = gen;
         self.open.push(key(euclid(pw, s, t), 0.0, s));
         let mut expansions = 0;
         while let Some(k) = self.open.pop() {
             let u = key_node(k);
-            if self.closed[u] == gen {
+            if self.node[u].stamp == gen + 1 {
                 continue;
             }
-            self.closed[u] = gen;
+            self.node[u].stamp = gen + 1;
             // SetVertex: verify the optimistic parent.
-            let pu = self.parent[u];
+            let pu = self.node[u].parent;
             if pu != u32::MAX && !los_padded(pass, pw, pu as usize, u) {
                 let mut best = (f64::INFINITY, u32::MAX);
                 for &(dx, dy, c) in DIRS.iter().take(ndir) {
                     // The reverse move v → u is legal iff u → v is.
                     let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
-                    if self.closed[v] == gen && move_ok(pass, pw, u, dx, dy, cc) {
-                        let cand = self.g[v] + c;
+                    if self.node[v].stamp == gen + 1 && move_ok(pass, pw, u, dx, dy, cc) {
+                        let cand = self.node[v].g + c;
                         if cand < best.0 {
                             best = (cand, v as u32);
                         }
                     }
                 }
-                self.g[u] = best.0;
-                self.parent[u] = best.1;
+                self.node[u].g = best.0;
+                self.node[u].parent = best.1;
                 // The optimistic g was too low: put the cell back with its
                 // true key, so that cells are still expanded in f order.
-                self.closed[u] = 0;
+                self.node[u].stamp = gen;
                 self.open.push(key(best.0 + euclid(pw, u, t), best.0, u));
                 continue;
             }
@@ -98,22 +98,22 @@ impl GridSearch {
                 });
             }
             expansions += 1;
-            let pu = self.parent[u];
+            let pu = self.node[u].parent;
             let (p, gp) = if pu == u32::MAX {
-                (u, self.g[u])
+                (u, self.node[u].g)
             } else {
-                (pu as usize, self.g[pu as usize])
+                (pu as usize, self.node[pu as usize].g)
             };
             for &(dx, dy, _) in DIRS.iter().take(ndir) {
                 let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
-                if self.closed[v] == gen || !move_ok(pass, pw, u, dx, dy, cc) {
+                if self.node[v].stamp == gen + 1 || !move_ok(pass, pw, u, dx, dy, cc) {
                     continue;
                 }
                 let ng = gp + euclid(pw, p, v);
-                if self.seen[v] != gen || ng < self.g[v] {
-                    self.seen[v] = gen;
-                    self.g[v] = ng;
-                    self.parent[v] = p as u32;
+                if self.node[v].stamp < gen || ng < self.node[v].g {
+                    self.node[v].stamp = gen;
+                    self.node[v].g = ng;
+                    self.node[v].parent = p as u32;
                     self.open.push(key(ng + euclid(pw, v, t), ng, v));
                 }
             }

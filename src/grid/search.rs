@@ -1,10 +1,12 @@
 //! The reusable workspace of the grid searches and their shared best-first
 //! core.
 //!
-//! A [`GridSearch`] owns the per-cell arrays (g, parent, "seen" and "closed"
-//! stamps) and the open list. The arrays are stamped with a generation
-//! number, so starting a new query costs O(1) instead of clearing them; one
-//! workspace answers any number of queries on grids of any size.
+//! A [`GridSearch`] owns one record per cell — `g`, parent and a generation
+//! stamp, 16 bytes together so that a neighbour costs one cache line — and
+//! the open list. Each query takes a fresh even generation `gen`: a stamp
+//! below `gen` means "not reached in this query", `gen` means "reached" and
+//! `gen + 1` "expanded". Starting a query is O(1) instead of clearing the
+//! arrays; one workspace answers any number of queries on grids of any size.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -17,13 +19,32 @@ use crate::Result;
 /// [`GridSearch::lazy_theta_star`].
 #[derive(Debug, Clone, Default)]
 pub struct GridSearch {
-    pub(crate) g: Vec<f64>,
-    pub(crate) parent: Vec<u32>,
-    pub(crate) seen: Vec<u32>,
-    pub(crate) closed: Vec<u32>,
+    pub(crate) node: Vec<Node>,
     pub(crate) gen: u32,
     pub(crate) open: BinaryHeap<Reverse<u128>>,
     pub(crate) stack: Vec<u32>,
+}
+
+/// Per-cell search record.
+#[derive(Debug, Clone, Copy)]
+#[repr(C)]
+pub(crate) struct Node {
+    /// Cost from the start.
+    pub g: f64,
+    /// Padded index of the parent (`u32::MAX` for the start).
+    pub parent: u32,
+    /// Generation stamp (see the module notes).
+    pub stamp: u32,
+}
+
+impl Default for Node {
+    fn default() -> Self {
+        Node {
+            g: 0.0,
+            parent: u32::MAX,
+            stamp: 0,
+        }
+    }
 }
 
 /// Packs `(f, g, node)` into one heap key: smallest `f` first, then largest
@@ -51,18 +72,14 @@ impl GridSearch {
     /// Starts a query on `grid`: sizes the arrays and bumps the generation.
     pub(crate) fn begin(&mut self, grid: &OccupancyGrid) {
         let n = grid.pass.len();
-        if self.g.len() < n {
-            self.g.resize(n, 0.0);
-            self.parent.resize(n, u32::MAX);
-            self.seen.resize(n, 0);
-            self.closed.resize(n, 0);
+        if self.node.len() < n {
+            self.node.resize(n, Node::default());
         }
-        self.gen = self.gen.wrapping_add(1);
-        if self.gen == 0 {
-            self.seen.iter_mut().for_each(|s| *s = 0);
-            self.closed.iter_mut().for_each(|s| *s = 0);
-            self.gen = 1;
+        if self.gen >= u32::MAX - 4 {
+            self.node.iter_mut().for_each(|s| s.stamp = 0);
+            self.gen = 0;
         }
+        self.gen += 2;
         self.open.clear();
     }
 
@@ -73,7 +90,7 @@ impl GridSearch {
             return false;
         }
         let i = grid.pidx(x, y);
-        self.closed.get(i) == Some(&self.gen) && self.gen != 0
+        self.gen != 0 && self.node.get(i).is_some_and(|n| n.stamp == self.gen + 1)
     }
 
     /// Whether the last query reached (generated) this cell.
@@ -82,15 +99,15 @@ impl GridSearch {
             return false;
         }
         let i = grid.pidx(x, y);
-        self.seen.get(i) == Some(&self.gen) && self.gen != 0
+        self.gen != 0 && self.node.get(i).is_some_and(|n| n.stamp >= self.gen)
     }
 
     /// Follows parents from padded index `t` back to the start.
     pub(crate) fn trace(&self, grid: &OccupancyGrid, t: usize) -> Vec<Cell> {
         let mut out = vec![grid.pcell(t)];
         let mut k = t;
-        while self.parent[k] != u32::MAX {
-            k = self.parent[k] as usize;
+        while self.node[k].parent != u32::MAX {
+            k = self.node[k].parent as usize;
             out.push(grid.pcell(k));
         }
         out.reverse();
@@ -125,9 +142,9 @@ impl GridSearch {
         for (k, o) in off.iter_mut().enumerate() {
             *o = DIRS[k].0 as isize + DIRS[k].1 as isize * pw as isize;
         }
-        self.g[s] = 0.0;
-        self.parent[s] = u32::MAX;
-        self.seen[s] = gen;
+        self.node[s].g = 0.0;
+        self.node[s].parent = u32::MAX;
+        self.node[s].stamp = gen;
         let (sx, sy) = ((s % pw) as f64, (s / pw) as f64);
         self.open
             .push(key(h((sx - tx).abs(), (sy - ty).abs()), 0.0, s));
@@ -147,25 +164,25 @@ impl GridSearch {
             } else {
                 break;
             };
-            if self.closed[u] == gen {
+            if self.node[u].stamp == gen + 1 {
                 continue;
             }
-            self.closed[u] = gen;
+            self.node[u].stamp = gen + 1;
             if u == t {
                 let cells = self.trace(grid, t);
                 return Ok(GridPath {
                     cells,
-                    length: self.g[t],
+                    length: self.node[t].g,
                     expansions,
                 });
             }
             expansions += 1;
-            let gu = self.g[u];
+            let gu = self.node[u].g;
             let (ux, uy) = ((u % pw) as f64, (u / pw) as f64);
             let fu = gu + h((ux - tx).abs(), (uy - ty).abs()) + 1e-9 * (1.0 + gu);
             for (d, &o) in off.iter().enumerate().take(ndir) {
                 let v = (u as isize + o) as usize;
-                if pass[v] == 0 || self.closed[v] == gen {
+                if pass[v] == 0 || self.node[v].stamp == gen + 1 {
                     continue;
                 }
                 let (dx, dy, c) = DIRS[d];
@@ -173,10 +190,10 @@ impl GridSearch {
                     continue;
                 }
                 let ng = gu + c;
-                if self.seen[v] != gen || ng < self.g[v] {
-                    self.seen[v] = gen;
-                    self.g[v] = ng;
-                    self.parent[v] = u as u32;
+                if self.node[v].stamp < gen || ng < self.node[v].g {
+                    self.node[v].stamp = gen;
+                    self.node[v].g = ng;
+                    self.node[v].parent = u as u32;
                     let hv = h((ux + dx as f64 - tx).abs(), (uy + dy as f64 - ty).abs());
                     let fv = ng + hv;
                     if exact_ties && fv <= fu {

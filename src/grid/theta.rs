@@ -50,17 +50,17 @@ impl GridSearch {
         let pass = &grid.pass[..];
         let s = grid.pidx(start.0, start.1);
         let t = grid.pidx(goal.0, goal.1);
-        self.g[s] = 0.0;
-        self.parent[s] = u32::MAX;
-        self.seen[s] = gen;
+        self.node[s].g = 0.0;
+        self.node[s].parent = u32::MAX;
+        self.node[s].stamp = gen;
         self.open.push(key(euclid(pw, s, t), 0.0, s));
         let mut expansions = 0;
         while let Some(k) = self.open.pop() {
             let u = key_node(k);
-            if self.closed[u] == gen {
+            if self.node[u].stamp == gen + 1 {
                 continue;
             }
-            self.closed[u] = gen;
+            self.node[u].stamp = gen + 1;
             if u == t {
                 let cells = self.trace(grid, t);
                 let length = polyline_length(&cells);
@@ -71,21 +71,21 @@ impl GridSearch {
                 });
             }
             expansions += 1;
-            let pu = self.parent[u];
+            let pu = self.node[u].parent;
             for &(dx, dy, c) in DIRS.iter().take(dir_count(settings.connectivity)) {
                 let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
-                if self.closed[v] == gen || !move_ok(pass, pw, u, dx, dy, settings.corner_cutting) {
+                if self.node[v].stamp == gen + 1 || !move_ok(pass, pw, u, dx, dy, settings.corner_cutting) {
                     continue;
                 }
                 let (ng, par) = if pu != u32::MAX && los_padded(pass, pw, pu as usize, v) {
-                    (self.g[pu as usize] + euclid(pw, pu as usize, v), pu)
+                    (self.node[pu as usize].g + euclid(pw, pu as usize, v), pu)
                 } else {
-                    (self.g[u] + c, u as u32)
+                    (self.node[u].g + c, u as u32)
                 };
-                if self.seen[v] != gen || ng < self.g[v] {
-                    self.seen[v] = gen;
-                    self.g[v] = ng;
-                    self.parent[v] = par;
+                if self.node[v].stamp < gen || ng < self.node[v].g {
+                    self.node[v].stamp = gen;
+                    self.node[v].g = ng;
+                    self.node[v].parent = par;
                     self.open.push(key(ng + euclid(pw, v, t), ng, v));
                 }
             }
