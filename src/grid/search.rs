@@ -22,7 +22,7 @@ pub struct GridSearch {
     pub(crate) node: Vec<Node>,
     pub(crate) gen: u32,
     pub(crate) open: BinaryHeap<Reverse<u128>>,
-    pub(crate) stack: Vec<u32>,
+    pub(crate) stack: Vec<(u32, f64)>,
 }
 
 /// Per-cell search record.
@@ -157,10 +157,10 @@ impl GridSearch {
         let exact_ties = tie_stack;
         self.stack.clear();
         loop {
-            let u = if let Some(u) = self.stack.pop() {
-                u as usize
+            let (u, fk) = if let Some((u, f)) = self.stack.pop() {
+                (u as usize, f)
             } else if let Some(k) = self.open.pop() {
-                key_node(k)
+                (key_node(k), f64::from_bits((k.0 >> 64) as u64))
             } else {
                 break;
             };
@@ -178,8 +178,8 @@ impl GridSearch {
             }
             expansions += 1;
             let gu = self.node[u].g;
-            let (ux, uy) = ((u % pw) as f64, (u / pw) as f64);
-            let fu = gu + h((ux - tx).abs(), (uy - ty).abs()) + 1e-9 * (1.0 + gu);
+            let (ux, uy) = ((u as u32 % pw as u32) as f64, (u as u32 / pw as u32) as f64);
+            let fu = fk + 1e-9 * (1.0 + gu);
             for (d, &o) in off.iter().enumerate().take(ndir) {
                 let v = (u as isize + o) as usize;
                 if pass[v] == 0 || self.node[v].stamp == gen + 1 {
@@ -197,7 +197,7 @@ impl GridSearch {
                     let hv = h((ux + dx as f64 - tx).abs(), (uy + dy as f64 - ty).abs());
                     let fv = ng + hv;
                     if exact_ties && fv <= fu {
-                        self.stack.push(v as u32);
+                        self.stack.push((v as u32, fv));
                     } else {
                         self.open.push(key(fv, ng, v));
                     }
