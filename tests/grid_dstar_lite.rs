@@ -21,6 +21,8 @@ impl SplitMix {
     }
 }
 
+const TRIALS: usize = 150;
+
 fn fresh(
     grid: &OccupancyGrid,
     s: (usize, usize),
@@ -38,7 +40,7 @@ fn fresh(
 fn dstar_lite_matches_fresh_astar_after_every_change() {
     let mut rng = SplitMix(2002);
     let (mut checks, mut first_work, mut replan_work, mut replans) = (0, 0usize, 0usize, 0usize);
-    for trial in 0..60 {
+    for trial in 0..TRIALS {
         let conn = if trial % 2 == 0 {
             Connectivity::Eight
         } else {
@@ -46,7 +48,7 @@ fn dstar_lite_matches_fresh_astar_after_every_change() {
         };
         let st = GridSettings::with_connectivity(conn);
         let (w, h) = (10 + rng.below(30), 10 + rng.below(30));
-        let density = 5 + rng.below(25);
+        let density = rng.below(30);
         let cells = (0..w * h)
             .map(|_| {
                 if rng.below(100) < density {
@@ -125,9 +127,9 @@ fn dstar_lite_matches_fresh_astar_after_every_change() {
             d.update_cells(&changes).unwrap();
         }
     }
-    assert_eq!(checks, 60 * 25);
+    assert_eq!(checks, TRIALS * 25);
     // Incremental repair is cheaper than the initial search on average.
-    let first = first_work as f64 / 60.0;
+    let first = first_work as f64 / TRIALS as f64;
     let re = replan_work as f64 / replans as f64;
     assert!(
         re < first,
@@ -165,4 +167,26 @@ fn dstar_lite_rejects_bad_cells() {
     assert!(matches!(d.plan(), Err(Error::NoPath { .. }))); // (2,0) is still a wall
     d.update_cells(&[((1, 1), CellState::Free)]).unwrap();
     assert_eq!(d.plan().unwrap().length, 1.0 + std::f64::consts::SQRT_2);
+}
+
+/// Regression: on open floors many vertices tie with the start's key up to
+/// rounding; the search must still repair them (office map, a cell of the
+/// corridor the plan uses becomes blocked after the robot has moved).
+#[test]
+fn dstar_lite_repairs_paths_whose_keys_tie_with_the_start() {
+    let mut grid = OccupancyGrid::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/maps/office.yaml"
+    ))
+    .unwrap();
+    let st = GridSettings::default();
+    let (start, goal) = ((2, 2), (37, 15));
+    let mut d = DStarLite::new(&grid, start, goal, &st).unwrap();
+    let p = d.plan().unwrap();
+    d.move_start(p.cells[5]).unwrap();
+    grid.set(20, 12, CellState::Occupied).unwrap();
+    d.update_cells(&[((20, 12), CellState::Occupied)]).unwrap();
+    let want = fresh(&grid, p.cells[5], goal, &st).unwrap();
+    let got = d.plan().unwrap();
+    assert!((got.length - want).abs() < 1e-9, "{} vs {want}", got.length);
 }

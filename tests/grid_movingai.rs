@@ -4,8 +4,8 @@
 //!   published optimal length within a relative 1e-5, or "no path" where the
 //!   file marks the pair unsolvable; every returned path is checked move by
 //!   move (legal 8-moves, no corner cutting, length = sum of the steps).
-//! * Dijkstra: every row of arena2, lak507d, rmtst01 and random512-10-0
-//!   (3,380 queries). It is left out on the other maps to keep
+//! * Dijkstra: every row of the three small maps, arena2, lak507d and
+//!   rmtst01 (1,600 queries). It is left out on the 512+ maps to keep
 //!   `cargo test --release` within a few minutes on 2 cores (Dijkstra over
 //!   the 12,120 maze rows alone takes minutes); `armplan grid --scen FILE
 //!   --algo dijkstra` runs it on any file.
@@ -174,8 +174,8 @@ scen_tests! {
     arena2: "arena2", 0 / 1, dijkstra = true, theta_every = 1;
     lak507d: "lak507d", 0 / 1, dijkstra = true, theta_every = 1;
     rmtst01: "rmtst01", 0 / 1, dijkstra = true, theta_every = 1;
-    random512_a: "random512-10-0", 0 / 2, dijkstra = true, theta_every = 50;
-    random512_b: "random512-10-0", 1 / 2, dijkstra = true, theta_every = 50;
+    random512_a: "random512-10-0", 0 / 2, dijkstra = false, theta_every = 50;
+    random512_b: "random512-10-0", 1 / 2, dijkstra = false, theta_every = 50;
     room8_a: "8room_000", 0 / 2, dijkstra = false, theta_every = 50;
     room8_b: "8room_000", 1 / 2, dijkstra = false, theta_every = 50;
     berlin: "Berlin_0_512", 0 / 1, dijkstra = false, theta_every = 50;

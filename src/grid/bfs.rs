@@ -57,7 +57,9 @@ impl GridSearch {
             expansions += 1;
             for &(dx, dy, _) in DIRS.iter().take(dir_count(settings.connectivity)) {
                 let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
-                if self.node[v].stamp >= gen || !move_ok(pass, pw, u, dx, dy, settings.corner_cutting) {
+                if self.node[v].stamp >= gen
+                    || !move_ok(pass, pw, u, dx, dy, settings.corner_cutting)
+                {
                     continue;
                 }
                 self.node[v].stamp = gen;

@@ -25,8 +25,23 @@ use crate::{Error, Result};
 struct Key(f64, f64);
 
 impl Key {
+    /// `self < o`, treating first components within a relative 1e-9 as
+    /// equal. Path costs are sums of 1 and √2 computed in different orders,
+    /// so a vertex on the optimal path can get a first key one rounding
+    /// error above the start's; an exact test would then stop the search
+    /// before that vertex is repaired.
     fn less(self, o: Key) -> bool {
-        self.cmp_key(o) == Ordering::Less
+        if !(self.0.is_finite() && o.0.is_finite()) {
+            return self.cmp_key(o) == Ordering::Less;
+        }
+        let eps = 1e-9 * (1.0 + self.0.abs().max(o.0.abs()));
+        if self.0 < o.0 - eps {
+            true
+        } else if self.0 > o.0 + eps {
+            false
+        } else {
+            self.1 < o.1 - eps
+        }
     }
     fn cmp_key(self, o: Key) -> Ordering {
         self.0.total_cmp(&o.0).then(self.1.total_cmp(&o.1))

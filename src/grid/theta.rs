@@ -74,7 +74,9 @@ impl GridSearch {
             let pu = self.node[u].parent;
             for &(dx, dy, c) in DIRS.iter().take(dir_count(settings.connectivity)) {
                 let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
-                if self.node[v].stamp == gen + 1 || !move_ok(pass, pw, u, dx, dy, settings.corner_cutting) {
+                if self.node[v].stamp == gen + 1
+                    || !move_ok(pass, pw, u, dx, dy, settings.corner_cutting)
+                {
                     continue;
                 }
                 let (ng, par) = if pu != u32::MAX && los_padded(pass, pw, pu as usize, v) {
