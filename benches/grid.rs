@@ -12,7 +12,9 @@
 //! heuristic in the same unit; the successor function applies the same
 //! no-corner-cutting rule.
 //!
-//! Run: `cargo bench --bench grid`.
+//! Run: `cargo bench --bench grid`. After criterion's wall-clock figures it
+//! prints a table of CPU time per query (thread CPU time, which a busy
+//! shared machine disturbs much less than wall time).
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -20,7 +22,7 @@ use std::time::Duration;
 
 use armplan::grid::movingai::{load_scenarios, Scenario};
 use armplan::grid::{GridSearch, GridSettings, OccupancyGrid};
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, Criterion};
 
 const MAPS: [&str; 4] = ["random512-10-0", "8room_000", "Berlin_0_512", "maze512-1-0"];
 const QUERIES: usize = 20;
@@ -155,5 +157,82 @@ fn bench(c: &mut Criterion) {
     }
 }
 
+/// CPU time (user + system) of this thread in seconds, from
+/// `/proc/thread-self/stat` (Linux; clock ticks of 10 ms). Unlike wall
+/// time it does not count the time other processes hold the cores, so the
+/// ratios below stay meaningful on a shared machine.
+fn thread_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+/// Runs `f` (one pass over the queries) until it has used about 3 s of CPU
+/// and returns the CPU milliseconds per query.
+fn cpu_ms_per_query(n_queries: usize, mut f: impl FnMut()) -> Option<f64> {
+    f(); // warm up
+    let t0 = thread_cpu_seconds()?;
+    let mut passes = 0usize;
+    loop {
+        f();
+        passes += 1;
+        let t = thread_cpu_seconds()? - t0;
+        if t >= 3.0 {
+            return Some(t * 1e3 / (passes * n_queries) as f64);
+        }
+    }
+}
+
+/// The CPU-time table printed after the criterion runs.
+fn cpu_summary() {
+    let s = GridSettings::default();
+    println!();
+    println!("CPU time per query (ms), 20 hardest scenarios per map:");
+    println!("| map | armplan A* | armplan JPS | armplan Dijkstra | pathfinding A* | A* speed-up vs pathfinding | JPS speed-up vs A* |");
+    println!("|---|---:|---:|---:|---:|---:|---:|");
+    for name in MAPS {
+        let (grid, rows) = load(name);
+        let mut ws = GridSearch::new();
+        let n = rows.len();
+        let a = cpu_ms_per_query(n, || {
+            for r in &rows {
+                black_box(ws.astar(&grid, r.start, r.goal, &s).unwrap().length);
+            }
+        });
+        let j = cpu_ms_per_query(n, || {
+            for r in &rows {
+                black_box(ws.jps(&grid, r.start, r.goal, &s).unwrap().length);
+            }
+        });
+        let d = cpu_ms_per_query(n, || {
+            for r in &rows {
+                black_box(ws.dijkstra(&grid, r.start, r.goal, &s).unwrap().length);
+            }
+        });
+        let p = cpu_ms_per_query(n, || {
+            for r in &rows {
+                black_box(pf_astar(&grid, r).unwrap());
+            }
+        });
+        if let (Some(a), Some(j), Some(d), Some(p)) = (a, j, d, p) {
+            println!(
+                "| {name} | {a:.2} | {j:.2} | {d:.2} | {p:.2} | {:.2}x | {:.2}x |",
+                p / a,
+                a / j
+            );
+        }
+    }
+}
+
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    // `cargo bench --bench grid -- <filter>` runs only the criterion part.
+    if std::env::args().skip(1).all(|a| a.starts_with('-')) {
+        cpu_summary();
+    }
+}
