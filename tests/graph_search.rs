@@ -3,7 +3,7 @@
 
 use armplan::graph::{
     astar, astar_indexed, bfs, bidirectional_dijkstra, dijkstra, dijkstra_all, dijkstra_indexed,
-    weighted_astar, Graph, NamedGraph,
+    weighted_astar, Graph, NamedGraph, UnionFind,
 };
 use armplan::Error;
 
@@ -273,4 +273,41 @@ fn random_graphs_all_algorithms_agree_with_dijkstra() {
             assert!(w.cost <= 1.5 * want + 1e-9 && w.cost >= want - 1e-9);
         }
     }
+}
+
+#[test]
+fn union_find_matches_graph_reachability() {
+    let mut rng = SplitMix(99);
+    for _ in 0..50 {
+        let n = 1 + rng.below(60) as usize;
+        let mut g = Graph::undirected(n);
+        let mut uf = UnionFind::new(n);
+        for _ in 0..rng.below(2 * n as u64) {
+            let (a, b) = (rng.below(n as u64) as usize, rng.below(n as u64) as usize);
+            g.add_edge(a, b, 1.0).unwrap();
+            uf.union(a, b);
+        }
+        let mut comps = 0;
+        let mut seen = vec![false; n];
+        for s in 0..n {
+            let t = g.dijkstra_all(s).unwrap();
+            if !seen[s] {
+                comps += 1;
+                for v in 0..n {
+                    if t.dist[v].is_finite() {
+                        seen[v] = true;
+                    }
+                }
+            }
+            for v in 0..n {
+                assert_eq!(uf.connected(s, v), t.dist[v].is_finite());
+            }
+        }
+        assert_eq!(uf.components(), comps);
+    }
+    let mut uf = UnionFind::new(2);
+    assert_eq!(uf.find(5), None);
+    assert!(!uf.union(0, 7));
+    let c = uf.push();
+    assert!(uf.union(c, 0) && uf.components() == 2 && uf.len() == 3);
 }

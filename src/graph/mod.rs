@@ -21,7 +21,8 @@
 //! (they do not reopen closed nodes). Every search reports the path, its cost
 //! and the number of node expansions.
 //!
-//! Graph files for the CLI (`armplan graph`) are read by [`NamedGraph`].
+//! Graph files for the CLI (`armplan graph`) are read by [`NamedGraph`];
+//! [`UnionFind`] tracks connected components (e.g. of a roadmap).
 
 mod astar;
 mod bfs;
@@ -29,12 +30,14 @@ mod bidirectional;
 mod dijkstra;
 mod file;
 mod heap;
+mod union_find;
 
 pub use astar::{astar, astar_indexed, weighted_astar};
 pub use bfs::bfs;
 pub use bidirectional::bidirectional_dijkstra;
 pub use dijkstra::{dijkstra, dijkstra_all, dijkstra_indexed, ShortestPathTree, ShortestPaths};
 pub use file::NamedGraph;
+pub use union_find::UnionFind;
 
 use crate::{Error, Result};
 
