@@ -293,8 +293,8 @@ fn union_find_matches_graph_reachability() {
             let t = g.dijkstra_all(s).unwrap();
             if !seen[s] {
                 comps += 1;
-                for v in 0..n {
-                    if t.dist[v].is_finite() {
+                for (v, d) in t.dist.iter().enumerate() {
+                    if d.is_finite() {
                         seen[v] = true;
                     }
                 }
