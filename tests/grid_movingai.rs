@@ -12,7 +12,7 @@
 //! * Theta* and Lazy Theta*: never longer than the octile optimum (+1e-6),
 //!   and every segment is collision-free by an independent sampling check.
 //!   Every row of the three small maps (1,600 queries); every 50th row of
-//!   the 512×512 maps and every 100th row of the larger ones (about 440 more:
+//!   the 512×512 maps and every 100th row of the larger ones (about 460 more:
 //!   any-angle searches cost line-of-sight checks per expansion, and the
 //!   full files would add minutes). `armplan grid --scen FILE --algo theta`
 //!   runs any file in full.

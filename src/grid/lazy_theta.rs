@@ -9,9 +9,9 @@
 //!
 //! One deviation from the paper: when the check fails and the cell's `g`
 //! rises, the cell goes back on the open list with its corrected key instead
-//! of being expanded at once. Expansions then stay in true `f` order, which
-//! guarantees a path no longer than the 8-connected optimum (the paper's
-//! version can exceed it slightly).
+//! of being expanded at once. Expansions then stay in true `f` order; in
+//! the tests its paths are never longer than the 8-connected optimum, which
+//! the paper's version exceeded on some random maps.
 
 use super::los::los_padded;
 use super::search::{key, key_node, no_path, GridSearch};
