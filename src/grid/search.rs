@@ -11,7 +11,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::{dir_count, move_ok, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
+use super::{dir_count, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
 use crate::Result;
 
 /// Reusable state for [`GridSearch::astar`], [`GridSearch::dijkstra`],
@@ -23,6 +23,10 @@ pub struct GridSearch {
     pub(crate) gen: u32,
     pub(crate) open: BinaryHeap<Reverse<u128>>,
     pub(crate) stack: Vec<(u32, f64)>,
+    /// A* / Dijkstra: per query, a copy of the padded passability with
+    /// expanded cells marked 2, so "blocked or expanded" is one byte load
+    /// from an array 16 times smaller than the records.
+    pub(crate) cell_state: Vec<u8>,
 }
 
 /// Per-cell search record.
@@ -156,6 +160,9 @@ impl GridSearch {
         // most heap operations and breaks ties toward the deepest cell.
         let exact_ties = tie_stack;
         self.stack.clear();
+        let mut state = std::mem::take(&mut self.cell_state);
+        state.clear();
+        state.extend_from_slice(pass);
         loop {
             let (u, fk) = if let Some((u, f)) = self.stack.pop() {
                 (u as usize, f)
@@ -164,11 +171,13 @@ impl GridSearch {
             } else {
                 break;
             };
-            if self.node[u].stamp == gen + 1 {
+            if state[u] == 2 {
                 continue;
             }
+            state[u] = 2;
             self.node[u].stamp = gen + 1;
             if u == t {
+                self.cell_state = state;
                 let cells = self.trace(grid, t);
                 return Ok(GridPath {
                     cells,
@@ -182,12 +191,16 @@ impl GridSearch {
             let fu = fk + 1e-9 * (1.0 + gu);
             for (d, &o) in off.iter().enumerate().take(ndir) {
                 let v = (u as isize + o) as usize;
-                if pass[v] == 0 || self.node[v].stamp == gen + 1 {
-                    continue;
+                if state[v] != 1 {
+                    continue; // blocked or expanded
                 }
                 let (dx, dy, c) = DIRS[d];
-                if d >= 4 && !move_ok(pass, pw, u, dx, dy, cc) {
-                    continue;
+                if d >= 4 {
+                    let a = state[(u as isize + dx as isize) as usize] != 0;
+                    let b = state[(u as isize + dy as isize * pw as isize) as usize] != 0;
+                    if !(if cc { a || b } else { a && b }) {
+                        continue;
+                    }
                 }
                 let ng = gu + c;
                 if self.node[v].stamp < gen || ng < self.node[v].g {
@@ -204,6 +217,7 @@ impl GridSearch {
                 }
             }
         }
+        self.cell_state = state;
         Err(no_path(start, goal))
     }
 }
