@@ -88,8 +88,8 @@ fn example_file_answer_and_bfs() {
         assert_eq!(g.path_names(&r.path), vec!["A", "C", "B", "D", "Z"]);
         assert_eq!(r.cost, 14.0);
     }
-    // Fewest edges: A-B-D-Z (3 edges, cost 15) ties A-C-D-Z and A-C-E-Z in
-    // edge count; all have 3 edges.
+    // Fewest edges: three (A-B-D-Z, A-C-D-Z and A-C-E-Z all have three);
+    // BFS returns one of them, and its cost is that path's weight.
     let b = g.bfs("A", "Z").unwrap();
     assert_eq!(b.path.len(), 4);
     assert_eq!(g.graph.path_cost(&b.path), Some(b.cost));
