@@ -17,6 +17,8 @@
 
 pub mod collision;
 pub mod error;
+pub mod graph;
+pub mod grid;
 pub mod math;
 pub mod mesh;
 pub mod nn;
