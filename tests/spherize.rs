@@ -29,7 +29,8 @@ const SHIPPED: [&str; 8] = [
     "gen/planar_3dof",
 ];
 
-/// Slack for the 1 µm rounding of sphere files and `f32` storage.
+/// Floating-point slack of the coverage checks (the generator's 1 µm
+/// rounding only ever grows spheres).
 const EPS: f64 = 1e-9;
 
 fn covered(spheres: &[Sphere], p: &Point3<f64>, eps: f64) -> bool {
@@ -87,16 +88,13 @@ fn surface_point(shape: &Shape, rng: &mut Xoshiro256PlusPlus) -> Vector3<f64> {
                     rng.random_range(-length / 2.0..=length / 2.0),
                 )
             } else {
-                // Include the rim: radii up to exactly `radius`.
-                let r = radius
-                    * rng
-                        .random_range(0.0..=1.0f64)
-                        .sqrt()
-                        .max(if rng.random_range(0..8) == 0 {
-                            1.0
-                        } else {
-                            0.0
-                        });
+                // A cap, uniformly; one point in eight exactly on the rim,
+                // where spheres fit worst.
+                let r = if rng.random_range(0..8) == 0 {
+                    radius
+                } else {
+                    radius * rng.random_range(0.0..=1.0f64).sqrt()
+                };
                 let z = if rng.random_range(0..2) == 0 {
                     -length / 2.0
                 } else {
@@ -507,9 +505,12 @@ fn shipped_sphere_files_match_the_generator_and_cover() {
             let disk = &on_disk[link];
             assert_eq!(disk.len(), spheres.len(), "{file}: {link}: regenerate");
             for (a, b) in disk.iter().zip(spheres) {
-                let d = (Vector3::from(a.center) - Vector3::from(b.center)).norm()
-                    + (a.radius - b.radius).abs();
-                assert!(d < 1e-9, "{file}: {link}: {a:?} != {b:?}; regenerate");
+                // Equal up to the file's last digit (another libm may round
+                // a trigonometric result differently).
+                let d = (Vector3::from(a.center) - Vector3::from(b.center))
+                    .amax()
+                    .max((a.radius - b.radius).abs());
+                assert!(d <= 2.5e-6, "{file}: {link}: {a:?} != {b:?}; regenerate");
             }
         }
         let model = SphereModel::from_file(&robot, &file).unwrap();
@@ -583,6 +584,18 @@ fn malformed_mesh_is_format_error() {
     match spherize(&robot, &SpherizeSettings::default()) {
         Err(e @ Error::Format { .. }) => assert!(e.to_string().contains("bad.stl"), "{e}"),
         other => panic!("expected Format, got {other:?}"),
+    }
+}
+
+#[test]
+fn absurd_primitive_sizes_are_invalid_arguments() {
+    let (_, robot) = one_link_urdf(
+        "huge",
+        r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="1e7 1 1"/></geometry></collision>"#,
+    );
+    match spherize(&robot, &SpherizeSettings::default()) {
+        Err(e @ Error::InvalidArgument { .. }) => assert!(e.to_string().contains("body"), "{e}"),
+        other => panic!("expected InvalidArgument, got {other:?}"),
     }
 }
 
@@ -699,7 +712,11 @@ fn cli_bad_input_fails_and_writes_nothing() {
     )
     .unwrap();
     let u = urdf.to_str().unwrap();
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["spherize", "robots/gen/arm_2dof.urdf", "-o", "spheres.txt"],
+            ".toml or .json",
+        ),
         (&["spherize", "no/such.urdf", "-o", f], "no/such.urdf"),
         (
             &[
@@ -780,4 +797,71 @@ fn cli_evaluates_an_existing_sphere_file() {
         .unwrap();
     assert!(l1.contains("NOT covered (misses by up to"), "{l1}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn more_elements_than_budget_are_merged_and_still_covered() {
+    // Panda link5 has three elements; with one or two spheres they are merged.
+    let robot = shipped("panda/panda");
+    for k in [1, 2] {
+        let (map, reports) = spherize(&robot, &settings(k, 0.0)).unwrap();
+        assert_eq!(report(&reports, "panda_link5").spheres, k);
+        assert!(reports.iter().all(|r| r.covered && r.spheres <= k));
+        assert_primitives_covered(&robot, &map, 2_000, EPS);
+    }
+}
+
+#[test]
+fn an_obj_cube_with_big_triangles_is_covered() {
+    // 12 triangles, 0.2 m edges: the cover step must cut them up.
+    let (dir, robot) = one_link_urdf(
+        "obj",
+        r#"<collision><origin xyz="0.1 0 0" rpy="0 0 0.3"/><geometry><mesh filename="cube.obj" scale="1 2 1"/></geometry></collision>"#,
+    );
+    let mut obj = String::new();
+    for x in [-0.1, 0.1] {
+        for y in [-0.1, 0.1] {
+            for z in [-0.1, 0.1] {
+                obj.push_str(&format!("v {x} {y} {z}\n"));
+            }
+        }
+    }
+    // Vertex i = 4·[x>0] + 2·[y>0] + [z>0] + 1 (OBJ counts from 1).
+    for f in [
+        [1, 3, 4, 2],
+        [5, 6, 8, 7],
+        [1, 2, 6, 5],
+        [3, 7, 8, 4],
+        [1, 5, 7, 3],
+        [2, 4, 8, 6],
+    ] {
+        obj.push_str(&format!(
+            "f {} {} {}\nf {} {} {}\n",
+            f[0], f[1], f[2], f[0], f[2], f[3]
+        ));
+    }
+    std::fs::write(dir.join("cube.obj"), obj).unwrap();
+    let (map, reports) = spherize(&robot, &settings(8, 0.0)).unwrap();
+    let r = report(&reports, "body");
+    assert!(r.covered && r.spheres <= 8, "{r:?}");
+    // A 0.2 × 0.4 × 0.2 box: one sphere would reach √(0.1² + 0.2² + 0.1²) − 0.1 = 0.145 m out.
+    assert!(r.worst_protrusion < 0.1, "{r:?}");
+    assert_meshes_covered(&robot, &map, 400, EPS);
+}
+
+#[test]
+fn cli_writes_json_by_extension() {
+    let out = std::env::temp_dir().join(format!("armplan-spherize-{}.json", std::process::id()));
+    let (ok, _, stderr) = armplan(&[
+        "spherize",
+        "robots/gen/arm_2dof.urdf",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let robot = shipped("gen/arm_2dof");
+    let from_json = read_sphere_file(&out).unwrap();
+    let (now, _) = spherize(&robot, &SpherizeSettings::default()).unwrap();
+    assert_eq!(from_json, now);
+    std::fs::remove_file(&out).ok();
 }

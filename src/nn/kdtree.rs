@@ -38,10 +38,7 @@ impl KdTree {
     /// stride are ignored; `dof == 0` gives an empty tree.
     pub fn build(points: &[f32], dof: usize, weights: &[f32]) -> KdTree {
         let never = || false;
-        match KdTree::build_until(points, dof, weights, &never) {
-            Some(t) => t,
-            None => KdTree::default(),
-        }
+        KdTree::build_until(points, dof, weights, &never).unwrap_or_default()
     }
 
     /// [`KdTree::build`] that polls `abort` at every node over more than 2048

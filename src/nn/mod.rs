@@ -101,7 +101,7 @@ impl Neighbours {
     #[inline]
     pub fn offer(&mut self, d2: f32, i: u32) {
         // NaN never enters.
-        if !(d2 <= self.r2) || self.k == 0 {
+        if d2.is_nan() || d2 > self.r2 || self.k == 0 {
             return;
         }
         let key = (d2, i);

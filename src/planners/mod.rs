@@ -188,8 +188,8 @@ impl Stop {
         self.cancel.store(true, Ordering::Relaxed);
     }
 
-    /// Why to stop now after `iterations`, if at all. Reads the clock only
-    /// every 64 iterations.
+    /// Why to stop now after `iterations`, if at all. Reads the clock every
+    /// call (about 25 ns; a planner iteration costs microseconds).
     pub fn reason(&self, iterations: u64) -> Option<Termination> {
         if self.is_cancelled() {
             return Some(Termination::Cancelled);
@@ -199,26 +199,12 @@ impl Stop {
                 return Some(Termination::IterationLimit);
             }
         }
-        if iterations % 64 == 0 {
-            if let Some(d) = self.deadline {
-                if Instant::now() >= d {
-                    return Some(Termination::Timeout);
-                }
+        if let Some(d) = self.deadline {
+            if Instant::now() >= d {
+                return Some(Termination::Timeout);
             }
         }
         None
-    }
-
-    /// Like [`Stop::reason`] but reads the clock every call: for loops whose
-    /// iterations are long (an RRT* rewire, a batch of roadmap edges).
-    pub fn reason_now(&self, iterations: u64) -> Option<Termination> {
-        if let Some(t) = self.reason(iterations) {
-            return Some(t);
-        }
-        match self.deadline {
-            Some(d) if Instant::now() >= d => Some(Termination::Timeout),
-            _ => None,
-        }
     }
 
     fn is_cancelled(&self) -> bool {

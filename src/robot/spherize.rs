@@ -1,63 +1,105 @@
 //! Sphere models generated from a robot's collision geometry (`armplan spherize`).
 //!
 //! [`spherize`] turns every link's collision elements into spheres in the link
-//! frame, the input of the sphere-based collision checker (see
-//! [`crate::robot::spheres`]).
+//! frame (metres), the input of the sphere-based collision checker (see
+//! [`crate::robot::spheres`]); [`evaluate`] measures any sphere model (ours,
+//! hand-made, another tool's) against the same geometry.
 //!
-//! # Guarantee
-//! The spheres of a link **cover** its geometry:
-//! - primitives (box, sphere, cylinder, capsule) are covered exactly, as solids:
-//!   every sphere encloses one cell of a decomposition of the primitive;
-//! - a mesh's whole surface is covered: each triangle is cut into sub-triangles
-//!   and each sub-triangle is made to lie inside one sphere, which (a ball
-//!   being convex) covers every point of it, vertices included. The interior is
-//!   covered at the interior samples used for clustering.
+//! ```
+//! use armplan::robot::spherize::{spherize, SpherizeSettings};
+//! use armplan::robot::spheres::{write_sphere_toml, SphereModel};
 //!
-//! Centres are rounded to 1 µm as written by [`crate::robot::spheres::write_sphere_toml`], and
-//! radii grown (rounded up) so that rounding keeps the guarantee.
+//! let robot = armplan::Robot::from_urdf_file("robots/gen/planar_3dof.urdf")?;
+//! let settings = SpherizeSettings { max_per_link: 6, ..SpherizeSettings::default() };
+//! let (map, reports) = spherize(&robot, &settings)?;
+//! for r in &reports {
+//!     assert!(r.covered && r.spheres <= 6);
+//! }
+//! let toml = write_sphere_toml(&map, "generated for the docs");
+//! assert!(toml.contains("[collision_spheres]"));
+//! let model = SphereModel::from_map(&robot, &map, "<docs>")?;
+//! assert_eq!(model.len(), reports.iter().map(|r| r.spheres).sum::<usize>());
+//! # Ok::<(), armplan::Error>(())
+//! ```
 //!
-//! # Method
+//! # Guarantee: coverage
+//! The spheres of a link **cover** its geometry; the generator grows radii
+//! rather than give this up, whatever the budget:
+//! - primitives (box, sphere, cylinder, capsule) are covered exactly, as
+//!   solids: each sphere encloses one cell of a decomposition of the primitive;
+//! - a mesh's whole surface is covered: each triangle is cut into
+//!   sub-triangles (edges ≤ half the sample spacing) and each sub-triangle is
+//!   made to lie inside one sphere, which, a ball being convex, covers every
+//!   point of it, vertices included. The interior is covered at the interior
+//!   samples used for clustering (and so wherever it is near the surface).
+//!
+//! Centres are rounded to 1 µm, the precision
+//! [`crate::robot::spheres::write_sphere_toml`] writes, and radii are grown by
+//! the rounding and rounded up, so the written file keeps the guarantee.
+//!
+//! # Method per element
 //! - **Sphere**: the sphere itself.
 //! - **Capsule**: a row of `n` equal spheres whose centres run from one end of
 //!   the segment to the other (radius `√(r² + (d/2)²)` for spacing `d`).
-//! - **Cylinder**: `n` slabs along the axis; each slab is one disc, `m` pie
-//!   sectors, or a central disc plus a ring of `m` sectors; each cell gets its
-//!   smallest enclosing sphere (computed in closed form up to a 1D convex
-//!   minimisation). Every layout with at most the allowed number of spheres is
-//!   tried; the one with the least protrusion wins. Flat cylinders (bases) use
-//!   the sector layouts, long ones a row.
+//! - **Cylinder**: `n` equal slabs along the axis, each one disc, `m` pie
+//!   sectors, or a central disc plus a ring of `m` sectors; or two thin end
+//!   slabs split into sectors with a row between them (a flat cap's rim is
+//!   where a sphere on the axis must bulge out most: at least `(√2 − 1)·r`).
+//!   Each cell gets its smallest enclosing sphere (closed form up to a 1D convex
+//!   minimisation). Every layout with the allowed count is tried.
 //! - **Box**: an `nx × ny × nz` grid of cells, each enclosed by its
-//!   circumscribed sphere; every grid with at most the allowed count is tried.
+//!   circumscribed sphere; every grid with the allowed count is tried.
 //! - **Mesh** (STL/OBJ/DAE through [`crate::mesh::load_mesh`], found with
 //!   [`Robot::resolve_mesh`]): the vertices, an area-weighted random sample of
 //!   the surface (`samples_per_m2`, seeded [`Xoshiro256PlusPlus`]) and interior
-//!   samples (rejection sampling in the bounding box with a generalized
-//!   winding-number inside test, Jacobson et al. 2013) are clustered into `k`
-//!   groups: farthest-point seeding (Gonzalez 1985) and Lloyd iterations
-//!   (k-means), then each group's approximate minimum enclosing ball
-//!   (Bădoiu & Clarkson 2003). The surface cover step above then grows radii
+//!   samples (rejection in the bounding box with a generalized winding-number
+//!   test, Jacobson et al. 2013, evaluated fast after Barill et al. 2018) are
+//!   clustered into `k` spheres two ways, and the one with less protrusion is
+//!   kept: (1) centres at interior samples, costing a surface point
+//!   `|p − c| − depth(c)`, farthest-point seeding (Gonzalez 1985) and
+//!   Lloyd-style iterations under that cost; (2) plain k-means on all points
+//!   with each cluster's approximate minimum enclosing ball (Bădoiu & Clarkson
+//!   2003). One refinement pass then moves each sphere, worst first, to the
+//!   nearby interior sample that protrudes least (measured, not estimated)
+//!   while keeping the points it holds, and the surface cover step grows radii
 //!   where needed.
 //!
-//! # Budget
-//! A link's budget, [`SpherizeSettings::max_per_link`], is shared by its
-//! collision elements. Each element starts with one sphere; the element with
-//! the worst protrusion gets more until every element is within
-//! [`SpherizeSettings::tolerance`] or the budget is spent. Each element's fit
-//! for `k` spheres is the best fit with at most `k`, so more budget never
-//! makes a link's protrusion worse. A link with more elements than the
-//! budget starts from one sphere per element and merges the pair whose
-//! enclosing sphere is smallest until the budget is met.
+//! For each `k` the best fit with *at most* `k` spheres is kept, so an
+//! element's protrusion never grows with `k`.
 //!
-//! # Protrusion
-//! How far the spheres reach outside the geometry: the largest distance from a
-//! point on a sphere's surface to the element the sphere was fitted for
-//! (merged spheres: to the union of their elements), 0 inside. It is an upper
-//! bound of the distance to the link's whole geometry, as another element may
-//! fill what one element leaves out. It is estimated at 142 points per sphere
-//! (128 Fibonacci-lattice directions, the 6 axis and 8 diagonal directions):
-//! for primitives with the exact distance to the primitive, for meshes with
-//! the exact distance to the nearest triangle (0 where the winding number
-//! says the point is inside).
+//! # Budget per link
+//! [`SpherizeSettings::max_per_link`] is shared by a link's elements. Each
+//! starts with one sphere; the element with the worst protrusion gets the
+//! fewest extra spheres (a mesh: up to 16 at a time, or as many as it has)
+//! that lower it by at least
+//! [`MIN_GAIN`] each (else it is left as it is), until every element is within
+//! [`SpherizeSettings::tolerance`] or the budget is spent. Then each element
+//! gives back spheres that lower no maximum: it keeps the fewest whose
+//! protrusion stays within the link's worst. More budget therefore never makes
+//! a link's reported protrusion worse. A link with more elements than budget
+//! gets one sphere per element, then the pair whose enclosing sphere is
+//! smallest is merged until the budget is met.
+//!
+//! # Protrusion (how far the spheres reach outside the geometry)
+//! For each sphere, the largest distance from a point of the ball to the
+//! element the sphere was fitted for (merged spheres: the largest over their
+//! elements); 0 inside. It is an upper bound of the reach beyond the link's
+//! whole geometry, since another element may fill what one leaves out
+//! ([`evaluate`] measures against the union instead).
+//! - Primitives: exact, in closed form. For a convex set and a ball of radius
+//!   `r` whose centre lies at depth `d` inside, it is `r − d` (see
+//!   `primitive_protrusion`); the layouts are compared with it too.
+//! - Meshes: estimated at 142 points per sphere (128 Fibonacci-lattice
+//!   directions, the 6 axis and 8 diagonal directions) as the exact distance
+//!   to the nearest triangle (0 where the winding number says inside); a
+//!   sampled maximum, so the true worst may be slightly larger.
+//!
+//! # Cost
+//! Links are independent and run in parallel with the `parallel` feature; the
+//! result does not depend on it. Mesh queries go through a bounding-volume
+//! hierarchy. Vendor collision meshes of the Panda, UR5 and iiwa (a few
+//! thousand triangles per link) take about 3–7 s of CPU in release with the
+//! default settings; primitives take milliseconds.
 
 use nalgebra::{Isometry3, Point3};
 use rand::SeedableRng;
@@ -77,12 +119,23 @@ mod primitive;
 use cluster::{cluster, deep_cluster};
 use geometry::{cover_points, cover_triangles, protrusion, pt, quantize, QUANTUM};
 use mesh::LinkMesh;
-use primitive::{primitive_area, primitive_distance, primitive_layouts, sample_primitive_surface};
+use primitive::{
+    primitive_area, primitive_distance, primitive_layouts, primitive_protrusion,
+    sample_primitive_surface,
+};
 
 type P = Point3<f64>;
 
 /// The largest [`SpherizeSettings::max_per_link`] accepted.
 pub const MAX_SPHERES_PER_LINK: usize = 64;
+/// Extra spheres tried at once for a mesh before it is left as it is (or as
+/// many as it has, if more).
+const MESH_LOOKAHEAD: usize = 16;
+/// Least protrusion gain (m) per extra sphere worth spending budget on.
+pub const MIN_GAIN: f64 = 2.5e-4;
+/// Largest primitive size or mesh extent (m) accepted: beyond it sampling
+/// densities and floating-point sums stop making sense.
+const MAX_SIZE: f64 = 1e4;
 /// Surface samples per element are clamped to this range.
 const SURFACE_SAMPLES: (usize, usize) = (256, 20_000);
 
@@ -290,11 +343,9 @@ fn spherize_link(
         .iter()
         .zip(&spheres)
         .map(|(own, s)| {
-            protrusion(s, |q| {
-                own.iter()
-                    .map(|&i| parts[i].distance(q))
-                    .fold(f64::INFINITY, f64::min)
-            })
+            own.iter()
+                .map(|&i| parts[i].sphere_protrusion(s))
+                .fold(0.0, f64::max)
         })
         .fold(0.0, f64::max);
     let report = LinkReport {
@@ -353,10 +404,17 @@ fn fit_link(parts: &mut [Part], settings: &SpherizeSettings) -> (Vec<Sphere>, Ve
         if used >= budget {
             break;
         }
-        // The fewest extra spheres that improve this element, if any.
+        // The fewest extra spheres that improve this element by at least
+        // MIN_GAIN each, if any (meshes, whose fits are costly: up to
+        // MESH_LOOKAHEAD at a time, or doubling the count).
         let mut improved = false;
-        for extra in 1..=budget - used {
-            if parts[i].best(counts[i] + extra).protrusion < current - 1e-12 {
+        let lookahead = if parts[i].is_mesh() {
+            MESH_LOOKAHEAD.max(counts[i])
+        } else {
+            budget
+        };
+        for extra in 1..=(budget - used).min(lookahead) {
+            if parts[i].best(counts[i] + extra).protrusion <= current - MIN_GAIN * extra as f64 {
                 counts[i] += extra;
                 improved = true;
                 break;
@@ -364,6 +422,17 @@ fn fit_link(parts: &mut [Part], settings: &SpherizeSettings) -> (Vec<Sphere>, Ve
         }
         if !improved {
             saturated[i] = true;
+        }
+    }
+    // Give back what does not lower the link's worst protrusion (spheres an
+    // element got while another element, which could not improve, kept the
+    // worst): each element keeps the fewest spheres within that worst.
+    let worst = (0..parts.len())
+        .map(|i| parts[i].best(counts[i]).protrusion)
+        .fold(settings.tolerance, f64::max);
+    for (i, part) in parts.iter_mut().enumerate() {
+        while counts[i] > 1 && part.best(counts[i] - 1).protrusion <= worst {
+            counts[i] -= 1;
         }
     }
     let mut spheres = Vec::new();
@@ -494,6 +563,15 @@ impl Part {
                     })
                     .collect();
                 let mesh = LinkMesh::new(tris);
+                if !(mesh.area.is_finite() && mesh.extent() <= MAX_SIZE) {
+                    return Err(Error::Format {
+                        file: path.display().to_string(),
+                        message: format!(
+                            "mesh of link '{link}' spans {} m (scaled), more than the {MAX_SIZE} m spherize accepts",
+                            mesh.extent()
+                        ),
+                    });
+                }
                 let n = count(mesh.area);
                 let samples = mesh.sample_surface(n, &mut rng);
                 let interior = mesh.sample_interior(n / 2, &mut rng);
@@ -549,13 +627,34 @@ impl Part {
         vertices.iter().chain(&self.samples)
     }
 
+    /// `true` for a mesh element.
+    fn is_mesh(&self) -> bool {
+        matches!(self.kind, Kind::Mesh { .. })
+    }
+
+    /// How far sphere `s` (link frame) reaches outside this element (m):
+    /// exact for primitives, estimated at probe points for meshes.
+    fn sphere_protrusion(&self, s: &Sphere) -> f64 {
+        match &self.kind {
+            Kind::Primitive { shape, origin } => {
+                let c = origin.inverse_transform_point(&pt(s.center));
+                primitive_protrusion(shape, [c.x, c.y, c.z], s.radius)
+            }
+            Kind::Mesh { mesh, .. } => protrusion(s, |q| mesh.distance(q)),
+        }
+    }
+
     /// The best fit with at most `k` spheres (memoised, so monotone in `k`).
     fn best(&mut self, k: usize) -> &Fit {
         while self.memo.len() < k {
             let n = self.memo.len() + 1;
             let mut fit = self.fit_exactly(n);
             if let Some(prev) = self.memo.last() {
-                if fit.as_ref().is_none_or(|f| f.protrusion >= prev.protrusion) {
+                // A new fit must win by more than the 1 µm rounding can undo.
+                if fit
+                    .as_ref()
+                    .is_none_or(|f| f.protrusion >= prev.protrusion - 1e-5)
+                {
                     fit = Some(prev.clone());
                 }
             }
@@ -576,7 +675,7 @@ impl Part {
                 for local in primitive_layouts(shape, n) {
                     let p = local
                         .iter()
-                        .map(|s| protrusion(s, |q| primitive_distance(shape, [q.x, q.y, q.z])))
+                        .map(|s| primitive_protrusion(shape, s.center, s.radius))
                         .fold(0.0, f64::max);
                     if best.as_ref().is_none_or(|b| p < b.protrusion) {
                         best = Some(Fit {
@@ -621,9 +720,104 @@ impl Part {
                         });
                     }
                 }
+                if let Some(b) = &best {
+                    let r = refine(&b.spheres, &surface, &all, interior, mesh, *cell);
+                    if r.protrusion < b.protrusion {
+                        best = Some(r);
+                    }
+                }
                 best
             }
         }
+    }
+}
+
+/// One refinement pass over a mesh fit, with the real protrusion as the
+/// objective: each of the (at most 4) spheres protruding at least 3/4 of the
+/// worst, worst first,
+/// moves to the interior sample (of the 16 nearest its centre) that protrudes
+/// least while still enclosing the surface points it holds (those it contains
+/// with the largest margin); then the cover step runs again. The caller keeps
+/// the result only if it protrudes less.
+fn refine(
+    spheres: &[Sphere],
+    surface: &[P],
+    all: &[P],
+    interior: &[P],
+    mesh: &LinkMesh,
+    cell: f64,
+) -> Fit {
+    const CANDIDATES: usize = 16;
+    /// Only spheres protruding at least this share of the worst are moved,
+    /// at most `MOVED` of them.
+    const WORST_SHARE: f64 = 0.75;
+    const MOVED: usize = 4;
+    let prot = |s: &Sphere| protrusion(s, |q| mesh.distance(q));
+    let mut cur: Vec<Sphere> = spheres.to_vec();
+    // Each surface point's holder: the sphere containing it with the largest
+    // margin. A sphere that moves keeps enclosing what it holds, and every
+    // other sphere keeps its own points, so nothing is uncovered on the way.
+    let holder: Vec<usize> = surface
+        .iter()
+        .map(|p| {
+            (0..cur.len())
+                .min_by(|&a, &b| {
+                    ((p - pt(cur[a].center)).norm() - cur[a].radius)
+                        .total_cmp(&((p - pt(cur[b].center)).norm() - cur[b].radius))
+                        .then(a.cmp(&b))
+                })
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut order: Vec<(f64, usize)> = cur.iter().enumerate().map(|(i, s)| (prot(s), i)).collect();
+    order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    let worst = order.first().map(|o| o.0).unwrap_or(0.0);
+    for &(pj, j) in order
+        .iter()
+        .take(MOVED)
+        .take_while(|o| o.0 >= WORST_SHARE * worst)
+    {
+        let held: Vec<&P> = holder
+            .iter()
+            .zip(surface)
+            .filter(|(h, _)| **h == j)
+            .map(|(_, p)| p)
+            .collect();
+        if held.is_empty() {
+            continue;
+        }
+        let c0 = pt(cur[j].center);
+        let mut near: Vec<(f64, usize)> = interior
+            .iter()
+            .enumerate()
+            .map(|(i, c)| ((c - c0).norm_squared(), i))
+            .collect();
+        let k = CANDIDATES.min(near.len());
+        if k == 0 {
+            continue;
+        }
+        near.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut best = (pj, cur[j]);
+        for &(_, i) in &near[..k] {
+            let c = interior[i];
+            let r = held.iter().map(|p| (*p - c).norm()).fold(0.0, f64::max);
+            let cand = Sphere {
+                center: [c.x, c.y, c.z],
+                radius: r,
+            };
+            let pc = prot(&cand);
+            if pc < best.0 - 1e-9 {
+                best = (pc, cand);
+            }
+        }
+        cur[j] = best.1;
+    }
+    cover_triangles(&mut cur, &mesh.tris, cell);
+    cover_points(&mut cur, all.iter());
+    let protrusion = cur.iter().map(prot).fold(0.0, f64::max);
+    Fit {
+        spheres: cur,
+        protrusion,
     }
 }
 
@@ -636,11 +830,14 @@ fn check_primitive(robot: &Robot, link: &str, shape: &Shape) -> Result<()> {
         }
         Shape::Mesh { .. } => Vec::new(),
     };
-    match dims.iter().find(|d| !(d.is_finite() && **d >= 0.0)) {
+    match dims
+        .iter()
+        .find(|d| !(d.is_finite() && **d >= 0.0 && **d <= MAX_SIZE))
+    {
         Some(d) => Err(Error::InvalidArgument {
             what: format!("collision geometry of link '{link}' in {}", robot.source()),
             value: d.to_string(),
-            reason: "primitive sizes must be finite and ≥ 0".into(),
+            reason: format!("primitive sizes must be finite, ≥ 0 and ≤ {MAX_SIZE} m"),
         }),
         None => Ok(()),
     }

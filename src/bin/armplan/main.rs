@@ -10,6 +10,8 @@ use clap::{Parser, Subcommand};
 mod acm;
 mod check;
 mod gen_arm;
+mod graph;
+mod grid;
 mod inspect;
 mod plan;
 mod spherize;
@@ -35,8 +37,12 @@ enum Command {
     Check(check::Args),
     /// Find link pairs that never or always collide; write SRDF disable_collisions.
     Acm(acm::Args),
-    /// Generate a sphere model (TOML) from a robot's collision geometry.
+    /// Generate a sphere model from a robot's collision geometry, or measure one.
     Spherize(spherize::Args),
+    /// Plan on a 2D occupancy grid, or run a Moving AI scenario file.
+    Grid(grid::Args),
+    /// Cheapest path between two nodes of a graph file.
+    Graph(graph::Args),
 }
 
 fn main() -> ExitCode {
@@ -48,6 +54,8 @@ fn main() -> ExitCode {
         Some(Command::Check(a)) => check::run(a),
         Some(Command::Acm(a)) => acm::run(a),
         Some(Command::Spherize(a)) => spherize::run(a),
+        Some(Command::Grid(a)) => grid::run(a),
+        Some(Command::Graph(a)) => graph::run(a),
         None => plan::run(plan::Args::bundled_default()),
     };
     match result {

@@ -79,7 +79,7 @@ pub(crate) fn astar(
         }
         closed[u] = true;
         expanded += 1;
-        if expanded % 256 == 0 && abort() {
+        if expanded.is_multiple_of(256) && abort() {
             return None;
         }
         succ.clear();

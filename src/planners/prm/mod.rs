@@ -8,6 +8,8 @@
 
 mod astar;
 pub mod lazy_prm;
+// One planner per file in its family folder (DESIGN.md), as `rrt/rrt.rs`.
+#[allow(clippy::module_inception)]
 pub mod prm;
 pub mod prm_star;
 pub mod roadmap;
@@ -91,7 +93,7 @@ pub(crate) fn solve_growing(
     let mut cache = QueryCache::default();
     let mut batch = settings.initial_batch.max(1);
     loop {
-        if let Some(t) = stop.reason_now(roadmap.attempts()) {
+        if let Some(t) = stop.reason(roadmap.attempts()) {
             return done(None, t, stats(Some(&roadmap)));
         }
         // Within the last few milliseconds before the deadline work stays on

@@ -383,7 +383,7 @@ impl Roadmap {
             }
             let e = h / 2;
             let edge = &self.edges[e as usize];
-            let other = if h % 2 == 0 { edge.b } else { edge.a };
+            let other = if h.is_multiple_of(2) { edge.b } else { edge.a };
             h = self.next[h as usize];
             Some((e, other))
         })
@@ -468,9 +468,9 @@ impl Roadmap {
             let res = map_indexed(
                 parallel,
                 chunk,
-                || Worker::new(checker, &sink),
+                || Worker::new(checker, sink),
                 |w: &mut Worker, i| {
-                    if let Some(t) = stop.reason_now(base + i as u64) {
+                    if let Some(t) = stop.reason(base + i as u64) {
                         return Err(t);
                     }
                     this.sample_at(base + i as u64, &mut w.q);
@@ -513,7 +513,7 @@ impl Roadmap {
         let mut nodes = self.nodes.clone();
         nodes.extend_from_slice(fresh);
         let attempts = self.attempts;
-        let fired = || stop.reason_now(attempts);
+        let fired = || stop.reason(attempts);
         let Some(tree) = KdTree::build_until(&nodes, dof, &self.weights, &|| fired().is_some())
         else {
             return Some(fired().unwrap_or(Termination::Timeout));
@@ -580,7 +580,7 @@ impl Roadmap {
                 cands.len(),
                 || Worker::new(checker, sink),
                 |w: &mut Worker, e| {
-                    if let Some(t) = stop.reason_now(attempts) {
+                    if let Some(t) = stop.reason(attempts) {
                         return Err(t);
                     }
                     let (a, b, _) = cands[e];
@@ -733,10 +733,9 @@ impl Roadmap {
                     Some(&ok) => ok,
                     None if self.lazy => true,
                     None => {
-                        if stop.reason_now(self.attempts).is_some() {
+                        if stop.reason(self.attempts).is_some() {
                             return QueryOutcome::Stopped(
-                                stop.reason_now(self.attempts)
-                                    .unwrap_or(Termination::Timeout),
+                                stop.reason(self.attempts).unwrap_or(Termination::Timeout),
                             );
                         }
                         let ok = checker.is_motion_valid32(
@@ -798,7 +797,7 @@ impl Roadmap {
                     }
                 },
                 || {
-                    aborted = stop.reason_now(this.attempts);
+                    aborted = stop.reason(this.attempts);
                     aborted.is_some()
                 },
             );
@@ -813,7 +812,7 @@ impl Roadmap {
                 // invalid one and search again.
                 let mut invalid = false;
                 for w in path.windows(2) {
-                    if let Some(t) = stop.reason_now(self.attempts) {
+                    if let Some(t) = stop.reason(self.attempts) {
                         return QueryOutcome::Stopped(t);
                     }
                     let (u, v) = (w[0], w[1]);

@@ -204,7 +204,7 @@ impl Planner for RrtStar {
         let mut sample = vec![0.0f32; dof];
         let mut iter = 0u64;
         let termination = 'main: loop {
-            if let Some(t) = stop.reason_now(iter) {
+            if let Some(t) = stop.reason(iter) {
                 break t;
             }
             iter += 1;
@@ -247,7 +247,7 @@ impl Planner for RrtStar {
                 if c >= parent.1 {
                     break;
                 }
-                if let Some(t) = stop.reason_now(iter) {
+                if let Some(t) = stop.reason(iter) {
                     break 'main t;
                 }
                 let qj = tree.node(j).to_vec();
@@ -267,7 +267,7 @@ impl Planner for RrtStar {
                 if c + 1e-9 >= tree.cost[j] {
                     continue;
                 }
-                if stop.reason_now(iter).is_some() {
+                if stop.reason(iter).is_some() {
                     break;
                 }
                 let qj = tree.node(j).to_vec();

@@ -29,6 +29,37 @@ pub(super) fn primitive_distance(shape: &Shape, p: [f64; 3]) -> f64 {
     }
 }
 
+/// Exactly how far a ball (centre `c` in the shape frame, radius `r`) reaches
+/// outside a primitive (m).
+///
+/// For a convex set `G` and a centre inside it at depth `d` (distance to the
+/// boundary), the worst point is `r − d` out, straight through the nearest
+/// boundary point: the ball of radius `d` around `c` lies in `G`, so no point
+/// of the ball is farther than `r − d` from `G`, and the supporting plane at
+/// the nearest boundary point shows `r − d` is reached. For a centre outside
+/// at distance `e`, the same argument gives `e + r`.
+pub(super) fn primitive_protrusion(shape: &Shape, c: [f64; 3], r: f64) -> f64 {
+    let outside = primitive_distance(shape, c);
+    if outside > 0.0 {
+        return outside + r;
+    }
+    let depth = match *shape {
+        Shape::Box { size } => (0..3)
+            .map(|k| size[k] / 2.0 - c[k].abs())
+            .fold(f64::INFINITY, f64::min),
+        Shape::Sphere { radius } => radius - pt(c).coords.norm(),
+        Shape::Cylinder { radius, length } => {
+            (radius - c[0].hypot(c[1])).min(length / 2.0 - c[2].abs())
+        }
+        Shape::Capsule { radius, length } => {
+            let z = c[2].clamp(-length / 2.0, length / 2.0);
+            radius - Vector3::new(c[0], c[1], c[2] - z).norm()
+        }
+        Shape::Mesh { .. } => 0.0,
+    };
+    (r - depth.max(0.0)).max(0.0)
+}
+
 pub(super) fn primitive_area(shape: &Shape) -> f64 {
     use std::f64::consts::PI;
     match *shape {
@@ -162,11 +193,36 @@ pub(super) fn primitive_layouts(shape: &Shape, n: usize) -> Vec<Vec<Sphere>> {
                     out.push(cylinder_layout(radius, length, slabs, layout));
                 }
             }
+            // Capped layouts: 2 end slabs of `per` cells, the rest a row.
+            for per in 2..=17usize {
+                if 2 * per >= n {
+                    break;
+                }
+                let middle = n - 2 * per;
+                let mut ends = Vec::new();
+                if per <= 16 {
+                    ends.push(DiscLayout::Pie(per));
+                }
+                if per >= 4 {
+                    ends.push(DiscLayout::Ring(per - 1));
+                }
+                for layout in ends {
+                    for f in END_SLABS {
+                        let t = f * radius;
+                        if 2.0 * t < length {
+                            out.push(capped_cylinder_layout(radius, length, layout, t, middle));
+                        }
+                    }
+                }
+            }
             out
         }
         Shape::Mesh { .. } => Vec::new(),
     }
 }
+
+/// End-slab thicknesses of capped cylinder layouts, in radii.
+const END_SLABS: [f64; 4] = [0.5, 0.75, 1.0, 1.25];
 
 /// Circumscribed spheres of an `nx × ny × nz` grid of cells over a box.
 pub(super) fn box_grid(size: [f64; 3], n: [usize; 3]) -> Vec<Sphere> {
@@ -195,25 +251,21 @@ pub(super) enum DiscLayout {
     Ring(usize),
 }
 
-pub(super) fn cylinder_layout(
-    radius: f64,
-    length: f64,
-    slabs: usize,
-    layout: DiscLayout,
-) -> Vec<Sphere> {
-    let h = length / slabs as f64;
-    // (radial offset of centre, 2D radius) of the cells of one slab; offset 0 = on the axis.
-    let mut cells: Vec<(f64, f64, f64)> = Vec::new(); // (offset, angle, 2D radius)
+/// Cells of one slab's cross-section: (distance of the centre from the axis,
+/// its angle, 2D enclosing radius).
+fn disc_cells(radius: f64, layout: DiscLayout) -> Vec<(f64, f64, f64)> {
+    use std::f64::consts::PI;
+    let mut cells = Vec::new();
     match layout {
         DiscLayout::Disc => cells.push((0.0, 0.0, radius)),
         DiscLayout::Pie(m) => {
-            let (c, r2) = sector_circle(0.0, radius, std::f64::consts::PI / m as f64);
+            let (c, r2) = sector_circle(0.0, radius, PI / m as f64);
             for j in 0..m {
-                cells.push((c, 2.0 * std::f64::consts::PI * j as f64 / m as f64, r2));
+                cells.push((c, 2.0 * PI * j as f64 / m as f64, r2));
             }
         }
         DiscLayout::Ring(m) => {
-            let alpha = std::f64::consts::PI / m as f64;
+            let alpha = PI / m as f64;
             // Inner radius where the inner disc and the sectors need the same radius.
             let (mut lo, mut hi) = (0.0, radius);
             for _ in 0..60 {
@@ -228,16 +280,57 @@ pub(super) fn cylinder_layout(
             cells.push((0.0, 0.0, inner));
             let (c, r2) = sector_circle(inner, radius, alpha);
             for j in 0..m {
-                cells.push((c, 2.0 * std::f64::consts::PI * j as f64 / m as f64, r2));
+                cells.push((c, 2.0 * PI * j as f64 / m as f64, r2));
             }
         }
     }
+    cells
+}
+
+/// Spheres enclosing the cells of a slab `z0 ≤ z ≤ z1`.
+fn slab(cells: &[(f64, f64, f64)], z0: f64, z1: f64, out: &mut Vec<Sphere>) {
+    let (z, h) = ((z0 + z1) / 2.0, z1 - z0);
+    for &(c, a, r2) in cells {
+        out.push(sphere([c * a.cos(), c * a.sin(), z], r2.hypot(h / 2.0)));
+    }
+}
+
+/// `slabs` equal slabs, each split by `layout`.
+pub(super) fn cylinder_layout(
+    radius: f64,
+    length: f64,
+    slabs: usize,
+    layout: DiscLayout,
+) -> Vec<Sphere> {
+    let h = length / slabs as f64;
+    let cells = disc_cells(radius, layout);
     let mut out = Vec::with_capacity(slabs * cells.len());
     for s in 0..slabs {
-        let z = -length / 2.0 + h * (s as f64 + 0.5);
-        for &(c, a, r2) in &cells {
-            out.push(sphere([c * a.cos(), c * a.sin(), z], r2.hypot(h / 2.0)));
-        }
+        let z0 = -length / 2.0 + h * s as f64;
+        slab(&cells, z0, z0 + h, &mut out);
+    }
+    out
+}
+
+/// Two end slabs of thickness `t` split by `ends`, and `middle` equal slabs
+/// of one sphere each between them: small spheres along the rims of the flat
+/// caps, where a row of spheres on the axis must bulge out.
+pub(super) fn capped_cylinder_layout(
+    radius: f64,
+    length: f64,
+    ends: DiscLayout,
+    t: f64,
+    middle: usize,
+) -> Vec<Sphere> {
+    let cells = disc_cells(radius, ends);
+    let mut out = Vec::with_capacity(2 * cells.len() + middle);
+    slab(&cells, -length / 2.0, -length / 2.0 + t, &mut out);
+    slab(&cells, length / 2.0 - t, length / 2.0, &mut out);
+    let disc = disc_cells(radius, DiscLayout::Disc);
+    let h = (length - 2.0 * t) / middle as f64;
+    for s in 0..middle {
+        let z0 = -length / 2.0 + t + h * s as f64;
+        slab(&disc, z0, z0 + h, &mut out);
     }
     out
 }
@@ -265,4 +358,152 @@ pub(super) fn sector_circle(inner: f64, outer: f64, alpha: f64) -> (f64, f64) {
     let c = (lo + hi) / 2.0;
     // Tiny round-off margin: the cells must be enclosed.
     (c, f(c) * (1.0 + 1e-12) + 1e-12)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// Every layout of every count covers its primitive as a solid: surface
+    /// points (rims and corners included) and interior points.
+    #[test]
+    fn every_layout_covers_its_primitive() {
+        let shapes = [
+            Shape::Cylinder {
+                radius: 0.1,
+                length: 0.02,
+            },
+            Shape::Cylinder {
+                radius: 0.05,
+                length: 0.4,
+            },
+            Shape::Cylinder {
+                radius: 0.06,
+                length: 0.12,
+            },
+            Shape::Capsule {
+                radius: 0.04,
+                length: 0.3,
+            },
+            Shape::Box {
+                size: [0.3, 0.1, 0.05],
+            },
+            Shape::Sphere { radius: 0.07 },
+        ];
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+        let mut layouts = 0;
+        for shape in &shapes {
+            let mut points: Vec<[f64; 3]> = (0..3000)
+                .map(|_| sample_primitive_surface(shape, &mut rng))
+                .collect();
+            // Rims and corners exactly.
+            match *shape {
+                Shape::Cylinder { radius, length } => {
+                    for i in 0..360 {
+                        let a = (i as f64).to_radians();
+                        for z in [-length / 2.0, length / 2.0] {
+                            points.push([radius * a.cos(), radius * a.sin(), z]);
+                        }
+                    }
+                }
+                Shape::Box { size } => {
+                    for i in 0..8 {
+                        points.push([0, 1, 2].map(|k| {
+                            if i >> k & 1 == 1 {
+                                size[k] / 2.0
+                            } else {
+                                -size[k] / 2.0
+                            }
+                        }));
+                    }
+                }
+                _ => {}
+            }
+            // Interior: shrink surface points towards the centre.
+            let inner: Vec<[f64; 3]> = points
+                .iter()
+                .take(2000)
+                .map(|p| {
+                    let f = rng.random_range(0.0..1.0);
+                    p.map(|v| v * f)
+                })
+                .collect();
+            points.extend(inner);
+            for n in 1..=24 {
+                for layout in primitive_layouts(shape, n) {
+                    assert_eq!(layout.len(), n, "{shape:?}");
+                    layouts += 1;
+                    for p in &points {
+                        let inside = layout
+                            .iter()
+                            .any(|s| (pt(*p) - pt(s.center)).norm() <= s.radius + 1e-12);
+                        assert!(inside, "{shape:?} n={n}: {p:?} outside {layout:?}");
+                    }
+                }
+            }
+        }
+        assert!(layouts > 200, "{layouts}");
+    }
+
+    /// The closed form is never below a dense probe of the ball's surface,
+    /// and equals it up to the probe resolution.
+    #[test]
+    fn exact_protrusion_matches_probing() {
+        let shapes = [
+            Shape::Cylinder {
+                radius: 0.1,
+                length: 0.02,
+            },
+            Shape::Capsule {
+                radius: 0.04,
+                length: 0.3,
+            },
+            Shape::Box {
+                size: [0.3, 0.1, 0.05],
+            },
+            Shape::Sphere { radius: 0.07 },
+        ];
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(8);
+        let unit = Shape::Sphere { radius: 1.0 };
+        for shape in &shapes {
+            for _ in 0..200 {
+                let c = sample_primitive_surface(shape, &mut rng)
+                    .map(|v| v * rng.random_range(0.0..1.2));
+                let r = rng.random_range(0.0..0.2);
+                let exact = primitive_protrusion(shape, c, r);
+                let mut probed: f64 = 0.0;
+                for _ in 0..20_000 {
+                    let u = sample_primitive_surface(&unit, &mut rng);
+                    probed = probed.max(primitive_distance(
+                        shape,
+                        [0, 1, 2].map(|k| c[k] + r * u[k]),
+                    ));
+                }
+                assert!(
+                    probed <= exact + 1e-12,
+                    "{shape:?} {c:?} {r}: {probed} > {exact}"
+                );
+                assert!(
+                    exact - probed < 0.02 * r + 1e-9,
+                    "{shape:?} {c:?} {r}: {probed} ≪ {exact}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn sector_circle_known_answers() {
+        use std::f64::consts::PI;
+        // Half disc (α = 90°): its diameter is the longest chord, so the
+        // circle is centred on the axis with radius 1.
+        let (c, r) = sector_circle(0.0, 1.0, PI / 2.0);
+        assert!(c.abs() < 1e-6 && (r - 1.0).abs() < 1e-6, "{c} {r}");
+        // 120° pie: chord √3, centre at 1/2, radius √3/2.
+        let (c, r) = sector_circle(0.0, 1.0, PI / 3.0);
+        assert!(
+            (c - 0.5).abs() < 1e-6 && (r - 3f64.sqrt() / 2.0).abs() < 1e-6,
+            "{c} {r}"
+        );
+    }
 }
