@@ -6,7 +6,6 @@
 //! [`Stop`](crate::planners::Stop) fires. For many queries in one scene,
 //! build a [`Roadmap`] once and call [`Roadmap::query`] on it.
 
-mod astar;
 pub mod lazy_prm;
 // One planner per file in its family folder (DESIGN.md), as `rrt/rrt.rs`.
 #[allow(clippy::module_inception)]

@@ -25,6 +25,11 @@
 //! each item a pure function of its index, results collected in index order:
 //! the roadmap for a seed is the same whatever the number of threads.
 //!
+//! A query searches with the shared [`crate::graph::astar_indexed`]
+//! (Hart, Nilsson & Raphael 1968), the straight-line joint-space distance to
+//! the goal as its heuristic (consistent: edge costs are straight-line
+//! lengths).
+//!
 //! # File format
 //!
 //! [`Roadmap::save`] writes JSON (`serde_json`), one object:
@@ -51,8 +56,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::collision::{CheckScratch, CollisionChecker, MotionChecker, StateChecker};
 use crate::error::{Error, Result};
+use crate::graph::astar_indexed;
 use crate::nn::{distance2, KdTree, Neighbours};
-use crate::planners::prm::astar::astar;
 use crate::planners::{Stop, Termination};
 use crate::space::{ConfigSpace, JointSpace};
 
@@ -771,11 +776,14 @@ impl Roadmap {
             let goal_links: HashMap<u32, f32> = links[1].iter().copied().collect();
             let this = &*self;
             let mut aborted = None;
-            let found = astar(
+            // The shared A* of `crate::graph`; a stop is seen through the
+            // goal test (polled every 256 expansions), its "path" discarded.
+            let mut polls = 0u32;
+            let found = astar_indexed(
                 n + 2,
                 sv,
-                gv,
-                |u, out| {
+                |u| {
+                    let mut out: Vec<(usize, f64)> = Vec::new();
                     if u == sv {
                         out.extend(links[0].iter().map(|&(o, l)| (o as usize, l as f64)));
                     } else if u < n {
@@ -786,6 +794,7 @@ impl Roadmap {
                             out.push((gv, l as f64));
                         }
                     }
+                    out
                 },
                 |v| {
                     if v == gv {
@@ -796,11 +805,15 @@ impl Roadmap {
                         distance2(this.node(v), &g32, &this.weights).sqrt() as f64
                     }
                 },
-                || {
-                    aborted = stop.reason(this.attempts);
-                    aborted.is_some()
+                |u| {
+                    polls += 1;
+                    if polls.is_multiple_of(256) {
+                        aborted = stop.reason(this.attempts);
+                    }
+                    u == gv || aborted.is_some()
                 },
-            );
+            )
+            .map(|r| r.path);
             if let Some(t) = aborted {
                 return QueryOutcome::Stopped(t);
             }
