@@ -116,11 +116,14 @@ fn every_planner_solves_every_bundled_query() {
                     );
                     // …and, for a few seeds, the exact checker on the link geometry.
                     // Not for rrt-star (KNOWN GAP, to be fixed in the sphere
-                    // model): its near-optimal paths graze the obstacles, and on
-                    // panda_table/over_the_box the shortcut output has states
-                    // where panda_link5's exact geometry is 3–5 mm into the box
-                    // while the shipped spheres are clear (padding them by 5 mm
-                    // catches it). Every other check above applies to it.
+                    // models): its near-optimal paths graze the obstacles, and
+                    // the shortcut output then has states where a link's exact
+                    // geometry touches an obstacle the spheres clear. Seen with
+                    // the spheres before main's conservative ones on
+                    // panda_table/over_the_box (panda_link5 3–5 mm into the box;
+                    // padding the spheres by 5 mm catches it) and, with them,
+                    // on ur5_table/around_the_box seed 1 (1 of 21 runs of seeds
+                    // 0–2 over all queries). Every other check applies to it.
                     if seed < 3 && *planner != "rrt-star" {
                         assert!(
                             exact_dense_ok(&s, &path),
