@@ -35,8 +35,15 @@ fn main() -> armplan::Result<()> {
     let root = env!("CARGO_MANIFEST_DIR");
     let threads = rayon::current_num_threads();
     println!("rayon threads: {threads}");
-    // The machine's own ceiling: the same pure-compute job, once per thread,
-    // on 1 thread then on all (a throughput of N means N real cores).
+    // The machine's own ceilings, each job once per thread, first on 1
+    // thread then on all: a latency-bound FP chain (reaches N on N
+    // hyperthreads of one core) and independent sphere checks of uniform
+    // configurations, each job with its own checker (the roadmap's workload
+    // without any sharing: its speedup bounds the roadmap's).
+    let shelf = Setup::load(
+        format!("{root}/scenes/panda_shelf.toml"),
+        &SetupOptions::default(),
+    )?;
     let spin = || {
         let mut x = 1.0f64;
         for i in 0..std::hint::black_box(200_000_000u64) {
@@ -44,18 +51,43 @@ fn main() -> armplan::Result<()> {
         }
         x
     };
-    let t = Instant::now();
-    for _ in 0..threads {
-        std::hint::black_box(spin());
+    let checks = || {
+        use rand::{RngExt, SeedableRng};
+        let c = shelf.checker.as_ref().clone();
+        let mut s = c.scratch();
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(1);
+        let b: Vec<(f32, f32)> = c
+            .robot()
+            .position_limits()
+            .iter()
+            .map(|&(l, u)| (l as f32, u as f32))
+            .collect();
+        let mut q = vec![0.0f32; b.len()];
+        let mut free = 0u32;
+        for _ in 0..300_000 {
+            for (v, &(l, u)) in q.iter_mut().zip(&b) {
+                *v = rng.random_range(l..u);
+            }
+            free += c.is_valid32(&q, &mut s) as u32;
+        }
+        free as f64
+    };
+    let jobs: [(&str, &(dyn Fn() -> f64 + Sync)); 2] =
+        [("fp chain", &spin), ("sphere checks", &checks)];
+    for (name, job) in jobs {
+        let t = Instant::now();
+        for _ in 0..threads {
+            std::hint::black_box(job());
+        }
+        let serial = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        rayon::broadcast(|_| std::hint::black_box(job()));
+        let parallel = t.elapsed().as_secs_f64();
+        println!(
+            "ceiling ({name}): {threads} jobs take {serial:.2} s on 1 thread, {parallel:.2} s on {threads}: {:.2}x",
+            serial / parallel
+        );
     }
-    let serial = t.elapsed().as_secs_f64();
-    let t = Instant::now();
-    rayon::broadcast(|_| std::hint::black_box(spin()));
-    let parallel = t.elapsed().as_secs_f64();
-    println!(
-        "ceiling: {threads} compute jobs take {serial:.2} s on 1 thread, {parallel:.2} s on {threads}: {:.2}x",
-        serial / parallel
-    );
     println!("\nRoadmap::build({nodes} nodes), median of 5 runs");
     println!(
         "{:<14} {:>8} {:>10} {:>10} {:>8}",
