@@ -1,7 +1,8 @@
 //! Speedups of the parallel planners on this machine's rayon pool:
 //! roadmap construction on 1 thread vs N (same roadmap, asserted), and
 //! parallel RRT-Connect vs RRT-Connect (mean and median planning time over
-//! many seeds, every bundled and generated scene).
+//! many seeds, every bundled and generated scene, and the MotionBenchMaker
+//! Panda problems when `../shared/benchmarks/mbm` is present).
 //!
 //! `cargo run --release --example parallel_speedup [-- NODES SEEDS]`
 
@@ -174,5 +175,84 @@ fn main() -> armplan::Result<()> {
         "sum of means: rrt-connect {all_rc:.4} s, parallel {all_prc:.4} s ({:.2}x)",
         all_rc / all_prc
     );
+    mbm(root, seeds.min(3))
+}
+
+/// The MotionBenchMaker Panda problems (`../shared/benchmarks/mbm`, when
+/// present): the first 30 valid problems of each set, `seeds` seeds each.
+fn mbm(root: &str, seeds: u64) -> armplan::Result<()> {
+    use armplan::scene::moveit;
+    use std::path::PathBuf;
+    let base = format!("{root}/../shared/benchmarks/mbm/panda");
+    if !std::path::Path::new(&base).exists() {
+        println!("\n(no {base}: MBM comparison skipped)");
+        return Ok(());
+    }
+    let opts = SetupOptions {
+        robot: Some(PathBuf::from(format!("{base}/panda_spherized.urdf"))),
+        srdf: Some(PathBuf::from(format!("{base}/panda.srdf"))),
+        group: Some("panda_arm".into()),
+        ..Default::default()
+    };
+    println!("\nMBM Panda, first 30 valid problems per set x {seeds} seeds, 10 s limit");
+    println!(
+        "{:<20} {:>10} {:>10} {:>8} {:>10} {:>10} {:>8}",
+        "set", "rc mean", "prc mean", "x", "rc med", "prc med", "x"
+    );
+    for set in [
+        "bookshelf_small",
+        "bookshelf_tall",
+        "bookshelf_thin",
+        "box",
+        "cage",
+        "table_pick",
+        "table_under_pick",
+    ] {
+        let mut t = [Vec::new(), Vec::new()];
+        let mut valid = 0;
+        for i in 1..=100 {
+            if valid == 30 {
+                break;
+            }
+            let dir = format!("{base}/problems/{set}_panda");
+            let s = Setup::load(format!("{dir}/scene{i:04}.yaml"), &opts)?;
+            let req = moveit::load_motion_plan_request(
+                &PathBuf::from(format!("{dir}/request{i:04}.yaml")),
+                &s.robot,
+            )?;
+            let problem = Problem::new(s.checker.clone(), req.query.start, req.query.goal);
+            if problem.validate().is_err() {
+                continue;
+            }
+            valid += 1;
+            for seed in 0..seeds {
+                for (k, name) in ["rrt-connect", "parallel-rrt-connect"]
+                    .into_iter()
+                    .enumerate()
+                {
+                    let sol = planner_by_name(name, seed)?
+                        .solve(&problem, &Stop::after(Duration::from_secs(10)))?;
+                    if sol.path.is_some() {
+                        t[k].push(sol.stats.time_s);
+                    } else {
+                        t[k].push(10.0);
+                    }
+                }
+            }
+        }
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let (m0, m1) = (mean(&t[0]), mean(&t[1]));
+        let (d0, d1) = (median(&mut t[0]), median(&mut t[1]));
+        println!(
+            "{:<20} {:>10.5} {:>10.5} {:>7.2}x {:>10.5} {:>10.5} {:>7.2}x",
+            set,
+            m0,
+            m1,
+            m0 / m1,
+            d0,
+            d1,
+            d0 / d1
+        );
+    }
     Ok(())
 }

@@ -5,8 +5,10 @@
 //! of the portfolio is the minimum of K draws of RRT-Connect's, so its gain
 //! is largest where that time varies most (narrow passages).
 //!
-//! The searches advance in rounds of [`ParallelRrtConnectSettings::round`]
-//! iterations on the rayon pool. When search `i` connects, the searches with
+//! Search 0 first runs [`ParallelRrtConnectSettings::solo`] iterations alone
+//! (easy problems end there, without pool overhead); then the searches
+//! advance in rounds of [`ParallelRrtConnectSettings::round`] iterations on
+//! the rayon pool. When search `i` connects, the searches with
 //! a higher index are cancelled at once (each has its own
 //! [`Stop::child`] flag); those with a lower index finish the round, and the
 //! lowest-indexed success of the round wins. The answer is therefore the
@@ -33,6 +35,10 @@ pub struct ParallelRrtConnectSettings {
     pub seed: u64,
     /// Iterations per search per round.
     pub round: u64,
+    /// Iterations search 0 runs alone before the others start: easy
+    /// problems (most bundled queries solve in under 100) then cost no
+    /// thread-pool round trips. The answer is still the same for a seed.
+    pub solo: u64,
     /// Try the straight edge start → goal first.
     pub try_direct: bool,
 }
@@ -43,7 +49,8 @@ impl Default for ParallelRrtConnectSettings {
             instances: None,
             range: None,
             seed: 1,
-            round: 16,
+            round: 32,
+            solo: 64,
             try_direct: true,
         }
     }
@@ -117,7 +124,20 @@ impl Planner for ParallelRrtConnect {
             .collect();
         let flags: Vec<_> = slots.iter().map(|s| s.stop.cancel_flag()).collect();
         let round = self.settings.round.max(1);
+        // Search 0 alone first (its first iterations are the same either way).
+        let solo = {
+            let s0 = &mut slots[0];
+            s0.state = s0.run.advance(problem, &s0.stop, self.settings.solo);
+            match std::mem::replace(&mut s0.state, RunState::Running) {
+                RunState::Solved(path) => Some((Some(path), Termination::Exact)),
+                RunState::Stopped(t) => Some((None, t)),
+                RunState::Running => None,
+            }
+        };
         let outcome = loop {
+            if let Some(done) = solo {
+                break done;
+            }
             let winner = AtomicUsize::new(usize::MAX);
             let step = |i: usize, slot: &mut Slot| {
                 slot.state = slot.run.advance(problem, &slot.stop, round);
