@@ -3,7 +3,7 @@
 //! As single-query planners (`solve`) they grow a roadmap in batches —
 //! [`PrmSettings::initial_batch`] valid nodes, doubling each round — and
 //! query it after every batch, until start and goal connect or the
-//! [`Stop`](crate::planners::Stop) fires. For many queries in one scene,
+//! [`Stop`] fires. For many queries in one scene,
 //! build a [`Roadmap`] once and call [`Roadmap::query`] on it.
 
 pub mod lazy_prm;
