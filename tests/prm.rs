@@ -261,6 +261,12 @@ fn prm_planners_give_valid_paths_on_every_scene() {
                         "{scene} {planner} {seed}"
                     );
                     assert!(sol.stats.nodes >= 2);
+                    if sol.stats.nodes > 2 {
+                        // A roadmap was grown: its workers' checks are counted.
+                        assert!(sol.stats.iterations >= sol.stats.nodes - 2);
+                        assert!(sol.stats.validity_checks >= sol.stats.nodes - 2);
+                        assert!(sol.stats.motion_checks > 0);
+                    }
                 }
             }
         }
