@@ -27,7 +27,10 @@ use crate::planners::{Planner, Problem, Solution, Stats, Stop, Termination};
 /// Settings of [`ParallelRrtConnect`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParallelRrtConnectSettings {
-    /// Number of searches; `None`: the rayon pool's thread count (at least 2).
+    /// Number of searches; `None`: the rayon pool's thread count (at least 2),
+    /// so the answer for a seed depends on the pool size only through this
+    /// default. A [`Stop`] iteration cap applies to each search; the reported
+    /// iterations are their sum.
     pub instances: Option<usize>,
     /// Longest extension; `None`: [`crate::planners::default_range`].
     pub range: Option<f64>,
