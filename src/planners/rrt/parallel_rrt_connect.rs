@@ -11,9 +11,12 @@
 //! the rayon pool. When search `i` connects, the searches with
 //! a higher index are cancelled at once (each has its own
 //! [`Stop::child`] flag); those with a lower index finish the round, and the
-//! lowest-indexed success of the round wins. The answer is therefore the
-//! same for a seed whatever the number of threads, and search 0 uses the
-//! seed itself, so with `instances = 1` this is RRT-Connect.
+//! lowest-indexed success of the round wins. For a seed and a number of
+//! searches the answer is therefore the same whatever the number of threads
+//! that run them (the default number of searches is the pool's thread
+//! count: set `instances` for answers that do not depend on the machine).
+//! Search 0 uses the seed itself, so with `instances = 1` this is
+//! RRT-Connect.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
