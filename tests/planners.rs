@@ -275,3 +275,46 @@ fn another_thread_can_cancel() {
         (Termination::IterationLimit, 500)
     );
 }
+
+#[test]
+fn smoothing_cuts_corners_and_stays_valid() {
+    use armplan::path::{max_turn, smooth_chaikin};
+    let s = setup("panda_narrow");
+    let q = &s.scene.queries[0];
+    let dense = Arc::new(
+        s.checker
+            .as_ref()
+            .clone()
+            .with_resolution(DENSE_RESOLUTION)
+            .unwrap(),
+    );
+    let problem = Problem::new(s.checker.clone(), q.start.clone(), q.goal.clone());
+    let raw = planner_by_name("rrt-connect", 2)
+        .unwrap()
+        .solve(&problem, &Stop::after(Duration::from_secs(2)))
+        .unwrap()
+        .path
+        .unwrap();
+    let path = postprocess(
+        &s.checker,
+        &dense,
+        &problem.space,
+        &raw,
+        0,
+        2,
+        &Stop::after(Duration::from_secs(2)),
+    )
+    .unwrap();
+    let smooth = smooth_chaikin(&dense, &problem.space, &path, 3);
+    assert_eq!(first_invalid_segment(&dense, &smooth), None);
+    assert_eq!((smooth.first(), smooth.last()), (path.first(), path.last()));
+    if path.len() >= 3 {
+        assert!(smooth.len() > path.len());
+        assert!(
+            max_turn(&smooth) < max_turn(&path),
+            "{} !< {}",
+            max_turn(&smooth),
+            max_turn(&path)
+        );
+    }
+}

@@ -178,3 +178,73 @@ pub fn postprocess(
     };
     repair_dense(dense, &p, seed, stop)
 }
+
+/// Corner-cutting smoothing (Chaikin, "An algorithm for high-speed curve
+/// generation", 1974): each pass replaces every interior waypoint by the two
+/// points ¼ and ¾ of the way along its neighbouring segments; repeated, the
+/// path tends to the quadratic B-spline of the original waypoints. A cut is
+/// kept only when its new edges pass `checker` (every state at the checker's
+/// resolution), so the result stays valid. Start and goal are unchanged.
+pub fn smooth_chaikin(
+    checker: &CollisionChecker,
+    space: &JointSpace,
+    path: &[Vec<f64>],
+    passes: usize,
+) -> Vec<Vec<f64>> {
+    let mut p = path.to_vec();
+    let dim = space.dim();
+    for _ in 0..passes {
+        if p.len() < 3 {
+            break;
+        }
+        let mut out = vec![p[0].clone()];
+        for i in 1..p.len() - 1 {
+            let mut a = vec![0.0; dim];
+            let mut b = vec![0.0; dim];
+            space.interpolate(&p[i], &p[i - 1], 0.25, &mut a);
+            space.interpolate(&p[i], &p[i + 1], 0.25, &mut b);
+            let prev = out.last().cloned().unwrap_or_else(|| p[i - 1].clone());
+            // The cut replaces prev → p[i] → … by prev → a → b → …; b → p[i+1]
+            // is part of the old segment, so only these two edges are new.
+            if checker.is_valid_f64(&a)
+                && checker.is_motion_valid(&prev, &a)
+                && checker.is_motion_valid(&a, &b)
+            {
+                out.push(a);
+                out.push(b);
+            } else {
+                out.push(p[i].clone());
+            }
+        }
+        out.push(p[p.len() - 1].clone());
+        // Re-check the joins to the next waypoint kept from the old path.
+        if out
+            .windows(2)
+            .all(|w| checker.is_motion_valid(&w[0], &w[1]))
+        {
+            p = out;
+        } else {
+            break;
+        }
+    }
+    p
+}
+
+/// Largest turning angle (rad) between consecutive segments of `path`, in
+/// joint space; 0 for paths with fewer than three waypoints.
+pub fn max_turn(path: &[Vec<f64>]) -> f64 {
+    path.windows(3)
+        .map(|w| {
+            let u: Vec<f64> = w[1].iter().zip(&w[0]).map(|(a, b)| a - b).collect();
+            let v: Vec<f64> = w[2].iter().zip(&w[1]).map(|(a, b)| a - b).collect();
+            let dot: f64 = u.iter().zip(&v).map(|(a, b)| a * b).sum();
+            let nu = u.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let nv = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if nu < 1e-12 || nv < 1e-12 {
+                0.0
+            } else {
+                (dot / (nu * nv)).clamp(-1.0, 1.0).acos()
+            }
+        })
+        .fold(0.0, f64::max)
+}

@@ -7,7 +7,9 @@ use std::time::{Duration, Instant};
 
 use armplan::collision::{MotionChecker, StateChecker};
 use armplan::path::output::{TrajectoryFile, TrajectoryStats};
-use armplan::path::{path_length, postprocess, time_parameterize, DENSE_RESOLUTION};
+use armplan::path::{
+    path_length, postprocess, smooth_chaikin, time_parameterize, DENSE_RESOLUTION,
+};
 use armplan::planners::{planner_by_name, Problem, Stop};
 use armplan::scene::{moveit, Setup, SetupOptions};
 
@@ -37,6 +39,9 @@ pub struct Args {
     /// Shortcut attempts.
     #[arg(long, default_value_t = 200)]
     shortcuts: usize,
+    /// Corner-cutting smoothing passes after simplification (each cut checked densely).
+    #[arg(long, default_value_t = 0)]
+    smooth: usize,
     /// Acceleration limit for every joint (rad/s² or m/s²).
     #[arg(long, default_value_t = 2.0)]
     max_accel: f64,
@@ -71,6 +76,7 @@ impl Args {
             seed: 1,
             no_simplify: false,
             shortcuts: 200,
+            smooth: 0,
             max_accel: 2.0,
             out: PathBuf::from("out/trajectory.json"),
             csv: None,
@@ -176,6 +182,11 @@ pub fn run(a: Args) -> armplan::Result<()> {
             "fails the dense re-check at {DENSE_RESOLUTION} rad and could not be repaired"
         ),
     })?;
+    let path = if a.smooth > 0 {
+        smooth_chaikin(&dense, &problem.space, &path, a.smooth)
+    } else {
+        path
+    };
     let simplify_s = t_simplify.elapsed().as_secs_f64();
     let (raw_len, len) = (
         path_length(&problem.space, &raw),
