@@ -1,25 +1,12 @@
 //! CLI contract of `armplan check`: exact line forms and exit codes.
 
-use std::process::Command;
+mod common;
+use common::armplan;
 
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 const MBM: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../shared/benchmarks/mbm/panda"
 );
-
-fn armplan(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_armplan"))
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 #[test]
 fn start_valid_goal_in_collision() {

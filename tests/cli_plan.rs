@@ -1,21 +1,7 @@
 //! CLI contract of `armplan plan`: the default job, the summary, the trajectory JSON keys.
 
-use std::process::Command;
-
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
-fn armplan(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_armplan"))
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::armplan;
 
 #[test]
 fn default_job_plans_the_bundled_panda_and_writes_the_trajectory() {
