@@ -84,6 +84,8 @@ fn plan_bad_input() {
     for args in [
         vec!["plan", "--planner", "nope"],
         vec!["plan", "--time", "-1"],
+        vec!["plan", "--time", "1e300"],
+        vec!["plan", "--max-accel", "0"],
         vec!["plan", "scenes/panda_table.toml", "--query", "missing"],
         vec!["plan", "no_such.toml"],
     ] {

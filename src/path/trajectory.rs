@@ -56,14 +56,44 @@ impl Trajectory {
 
 /// Times `path` with per-joint velocity limits `vmax` and acceleration limits `amax`.
 ///
-/// Infinite or zero limits are treated as 1 rad/s and 1 rad/s² respectively
-/// would be unsafe, so non-positive or non-finite entries fall back to
-/// `1.0` (documented: callers should pass real limits).
-pub fn time_parameterize(path: &[Vec<f64>], vmax: &[f64], amax: &[f64]) -> Trajectory {
-    let fix = |v: f64| if v.is_finite() && v > 0.0 { v } else { 1.0 };
+/// Every limit must be a positive finite number: a URDF joint without a
+/// velocity limit gives [`crate::Error::InvalidArgument`] naming its index,
+/// as do mismatched lengths.
+pub fn time_parameterize(
+    path: &[Vec<f64>],
+    vmax: &[f64],
+    amax: &[f64],
+) -> crate::Result<Trajectory> {
+    let n = path.first().map(|q| q.len()).unwrap_or(0);
+    for (what, lim) in [("velocity limit", vmax), ("acceleration limit", amax)] {
+        if lim.len() != n {
+            return Err(crate::Error::InvalidArgument {
+                what: what.into(),
+                value: format!("{} values", lim.len()),
+                reason: format!("the path has {n} joints"),
+            });
+        }
+        if let Some((i, v)) = lim
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !(v.is_finite() && **v > 0.0))
+        {
+            return Err(crate::Error::InvalidArgument {
+                what: format!("{what} of joint {i}"),
+                value: v.to_string(),
+                reason: "must be a positive finite number".into(),
+            });
+        }
+    }
+    if path.iter().any(|q| q.len() != n) {
+        return Err(crate::Error::InvalidArgument {
+            what: "path".into(),
+            value: "waypoints of different lengths".into(),
+            reason: "every waypoint needs one value per joint".into(),
+        });
+    }
     let mut points = Vec::new();
     let mut t0 = 0.0;
-    let n = path.first().map(|q| q.len()).unwrap_or(0);
     if let Some(q) = path.first() {
         points.push(TrajectoryPoint {
             t: 0.0,
@@ -79,8 +109,8 @@ pub fn time_parameterize(path: &[Vec<f64>], vmax: &[f64], amax: &[f64]) -> Traje
         for i in 0..n {
             let d = delta[i].abs();
             if d > 0.0 {
-                sd_max = sd_max.min(fix(vmax[i]) / d);
-                sdd_max = sdd_max.min(fix(amax[i]) / d);
+                sd_max = sd_max.min(vmax[i] / d);
+                sdd_max = sdd_max.min(amax[i] / d);
             }
         }
         if !sd_max.is_finite() {
@@ -122,7 +152,7 @@ pub fn time_parameterize(path: &[Vec<f64>], vmax: &[f64], amax: &[f64]) -> Traje
         });
         t0 = t_end;
     }
-    Trajectory { points }
+    Ok(Trajectory { points })
 }
 
 #[cfg(test)]
@@ -132,14 +162,14 @@ mod tests {
     #[test]
     fn trapezoid_known_answer() {
         // 2 rad at v = 1, a = 1: accelerate 1 s (0.5 rad), cruise 1 s, decelerate 1 s: 3 s.
-        let tr = time_parameterize(&[vec![0.0], vec![2.0]], &[1.0], &[1.0]);
+        let tr = time_parameterize(&[vec![0.0], vec![2.0]], &[1.0], &[1.0]).unwrap();
         assert!((tr.duration() - 3.0).abs() < 1e-12);
         assert_eq!(tr.points.len(), 4);
         assert!(
             (tr.points[1].q[0] - 0.5).abs() < 1e-12 && (tr.points[1].qd[0] - 1.0).abs() < 1e-12
         );
         // Triangle: 0.5 rad at v = 1, a = 1: 2·sqrt(0.5) s.
-        let tr = time_parameterize(&[vec![0.0], vec![0.5]], &[1.0], &[1.0]);
+        let tr = time_parameterize(&[vec![0.0], vec![0.5]], &[1.0], &[1.0]).unwrap();
         assert!((tr.duration() - 2.0 * 0.5f64.sqrt()).abs() < 1e-12);
         assert_eq!(tr.points.last().unwrap().q, vec![0.5]);
     }
@@ -154,7 +184,10 @@ mod tests {
         ];
         let v = [1.0, 0.5, 2.0];
         let a = [2.0, 1.0, 4.0];
-        let tr = time_parameterize(&path, &v, &a);
+        let tr = time_parameterize(&path, &v, &a).unwrap();
+        assert!(time_parameterize(&path, &[1.0, f64::INFINITY, 1.0], &a).is_err());
+        assert!(time_parameterize(&path, &v, &[1.0, 0.0, 1.0]).is_err());
+        assert!(time_parameterize(&path, &v[..2], &a).is_err());
         assert_eq!(tr.points.first().unwrap().q, path[0]);
         assert_eq!(tr.points.last().unwrap().q, path[3]);
         for w in tr.points.windows(2) {

@@ -90,10 +90,10 @@ impl Default for Stop {
 }
 
 impl Stop {
-    /// Stop `limit` from now.
+    /// Stop `limit` from now (no deadline when that instant is not representable).
     pub fn after(limit: Duration) -> Stop {
         Stop {
-            deadline: Some(Instant::now() + limit),
+            deadline: Instant::now().checked_add(limit),
             max_iterations: None,
             cancel: Arc::new(AtomicBool::new(false)),
         }

@@ -89,11 +89,18 @@ impl Args {
 }
 
 pub fn run(a: Args) -> armplan::Result<()> {
-    if !(a.time.is_finite() && a.time > 0.0) {
+    if !(a.max_accel.is_finite() && a.max_accel > 0.0) {
+        return Err(armplan::Error::InvalidArgument {
+            what: "--max-accel".into(),
+            value: a.max_accel.to_string(),
+            reason: "must be a positive number".into(),
+        });
+    }
+    if !(a.time.is_finite() && a.time > 0.0 && a.time <= 1e6) {
         return Err(armplan::Error::InvalidArgument {
             what: "--time".into(),
             value: a.time.to_string(),
-            reason: "must be positive seconds".into(),
+            reason: "must be positive seconds, at most 1e6".into(),
         });
     }
     let planner = planner_by_name(&a.planner, a.seed)?;
@@ -203,7 +210,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
     println!("dense re-check ({DENSE_RESOLUTION} rad): valid");
     let vmax = setup.robot.velocity_limits();
     let amax = vec![a.max_accel; vmax.len()];
-    let traj = time_parameterize(&path, &vmax, &amax);
+    let traj = time_parameterize(&path, &vmax, &amax)?;
     println!(
         "duration: {:.3} s (trapezoidal; URDF velocity limits, {} rad/s^2)",
         traj.duration(),
