@@ -114,17 +114,27 @@ fn verdict(setup: &Setup, exact: Option<&ExactChecker>, q: &[f64]) -> armplan::R
 fn sample(setup: &Setup, n: usize, seed: u64) {
     use rand::SeedableRng;
     let space = JointSpace::of_robot(&setup.robot);
+    let dim = space.dim().max(1);
     let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
-    let mut qs = vec![0.0; n * space.dim()];
-    for q in qs.chunks_mut(space.dim().max(1)) {
-        space.sample(&mut rng, q);
+    // Sample in chunks (memory stays bounded for any N); only checks are timed.
+    let chunk = 4096;
+    let mut qs = vec![0.0; chunk * dim];
+    let (mut valid, mut done, mut secs) = (0usize, 0usize, 0.0f64);
+    while done < n {
+        let m = chunk.min(n - done);
+        for q in qs.chunks_mut(dim).take(m) {
+            space.sample(&mut rng, q);
+        }
+        let t = Instant::now();
+        valid += qs
+            .chunks(dim)
+            .take(m)
+            .filter(|q| setup.checker.is_valid(q))
+            .count();
+        secs += t.elapsed().as_secs_f64();
+        done += m;
     }
-    let t = Instant::now();
-    let valid = qs
-        .chunks(space.dim().max(1))
-        .filter(|q| setup.checker.is_valid(q))
-        .count();
-    let secs = t.elapsed().as_secs_f64().max(1e-12);
+    let secs = secs.max(1e-12);
     println!(
         "sampled: {valid}/{n} valid ({:.1}%), {:.0} checks per second ({:.0} ns per check)",
         100.0 * valid as f64 / n.max(1) as f64,
