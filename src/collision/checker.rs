@@ -320,20 +320,27 @@ impl CollisionChecker {
         true
     }
 
-    /// Self-collision of links `a` and `b` from the world batches: each real
-    /// sphere of `a` against `b`'s batches, 8 lanes at a time.
+    /// Self-collision of links `a` and `b` from the world batches: `a`'s
+    /// spheres against `b`'s bounding sphere first (one 8-lane test), then
+    /// only the spheres of `a` near `b` against `b`'s batches.
     fn batch_pair_hits(&self, s: &CheckScratch, a: usize, b: usize) -> bool {
-        let n_a = self.spheres.ranges[a].len();
-        for (ci, ka) in self.chunk_ranges[a].clone().enumerate() {
+        use crate::collision::kernels::sphere_sphere::sphere_mask_vs_batch;
+        let bb = s.bounds[b];
+        for ka in self.chunk_ranges[a].clone() {
             let ba = &s.batches[ka];
+            let mut near = sphere_mask_vs_batch([bb[0], bb[1], bb[2]], bb[3], ba);
+            if near == 0 {
+                continue;
+            }
             let (x, y, z, r) = (
                 ba.x.to_array(),
                 ba.y.to_array(),
                 ba.z.to_array(),
                 ba.r.to_array(),
             );
-            let real = (n_a - ci * 8).min(8);
-            for i in 0..real {
+            while near != 0 {
+                let i = near.trailing_zeros() as usize;
+                near &= near - 1;
                 for kb in self.chunk_ranges[b].clone() {
                     if sphere_vs_batch([x[i], y[i], z[i]], r[i], &s.batches[kb]) {
                         return true;

@@ -87,6 +87,19 @@ pub fn sphere_vs_batch(c: [f32; 3], r: f32, batch: &super::SphereBatch) -> bool 
     (dx * dx + dy * dy + dz * dz).simd_le(s * s).any()
 }
 
+/// Bit `k` set when sphere `k` of `batch` overlaps `(c, r)`; padding lanes
+/// (radius −1) never set.
+#[inline(always)]
+pub fn sphere_mask_vs_batch(c: [f32; 3], r: f32, batch: &super::SphereBatch) -> u32 {
+    use wide::f32x8;
+    let dx = batch.x - f32x8::splat(c[0]);
+    let dy = batch.y - f32x8::splat(c[1]);
+    let dz = batch.z - f32x8::splat(c[2]);
+    let s = batch.r + f32x8::splat(r);
+    (dx * dx + dy * dy + dz * dz).simd_le(s * s).to_bitmask()
+        & batch.r.simd_ge(f32x8::ZERO).to_bitmask()
+}
+
 /// Scalar sphere–sphere overlap test (touching counts as overlap).
 #[inline]
 pub fn sphere_sphere_one(c1: [f32; 3], r1: f32, c2: [f32; 3], r2: f32) -> bool {
