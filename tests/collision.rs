@@ -389,3 +389,33 @@ fn moveit_scene_poses_compose() {
     let t = s.obstacles[0].pose.translation.vector;
     assert!((t - nalgebra::Vector3::new(1.0, 0.5, 0.0)).norm() < 1e-12);
 }
+
+#[test]
+fn sphere_padding_grows_every_radius_and_is_validated() {
+    let text = std::fs::read_to_string(format!("{ROOT}/scenes/panda_table.toml")).unwrap();
+    let dir = format!("{ROOT}/scenes");
+    let write = |name: &str, body: String| {
+        let p = PathBuf::from(&dir).join(name);
+        std::fs::write(&p, body).unwrap();
+        p
+    };
+    let none = write(
+        ".pad0.toml",
+        text.replace("sphere_padding = 0.002", "sphere_padding = 0.0"),
+    );
+    let bad = write(
+        ".padbad.toml",
+        text.replace("sphere_padding = 0.002", "sphere_padding = -0.01"),
+    );
+    let padded = Setup::load(format!("{dir}/panda_table.toml"), &SetupOptions::default()).unwrap();
+    let plain = Setup::load(&none, &SetupOptions::default()).unwrap();
+    let (a, b) = (padded.checker.spheres(), plain.checker.spheres());
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.r.iter().zip(&b.r) {
+        assert!((x - y - 0.002).abs() < 1e-6, "{x} vs {y}");
+    }
+    let e = Setup::load(&bad, &SetupOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("sphere_padding"), "{e}");
+    let _ = std::fs::remove_file(none);
+    let _ = std::fs::remove_file(bad);
+}

@@ -8,6 +8,7 @@
 //! srdf = "…"                                       # optional
 //! base_link = "panda_link0"                        # optional chain selection
 //! tip_link = "panda_hand"
+//! sphere_padding = 0.002                           # optional margin on every sphere (m)
 //!
 //! [[obstacles]]
 //! name = "table"
@@ -68,6 +69,8 @@ pub struct RobotSpec {
     pub base_link: Option<String>,
     /// Chain tip.
     pub tip_link: Option<String>,
+    /// Safety margin added to every sphere radius (m).
+    pub sphere_padding: Option<f64>,
 }
 
 /// A loaded scene: robot reference, obstacles, queries, extra allowed pairs.
@@ -105,6 +108,7 @@ struct RobotEntry {
     srdf: Option<PathBuf>,
     base_link: Option<String>,
     tip_link: Option<String>,
+    sphere_padding: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -216,6 +220,7 @@ fn load_own(path: &Path, ext: &str) -> Result<Scene> {
         srdf: r.srdf.as_deref().map(rel),
         base_link: r.base_link,
         tip_link: r.tip_link,
+        sphere_padding: r.sphere_padding,
     });
     let mut obstacles = Vec::with_capacity(parsed.obstacles.len());
     for o in parsed.obstacles {

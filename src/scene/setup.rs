@@ -78,8 +78,17 @@ impl Setup {
             }
         }
         let robot = Arc::new(Robot::from_urdf_file_with(&urdf, &chain)?);
-        let spheres =
+        let mut spheres =
             SphereModel::load_for(&robot, opts.spheres.as_deref().or(spec.spheres.as_deref()))?;
+        if let Some(pad) = spec.sphere_padding {
+            if !(pad.is_finite() && (0.0..=0.1).contains(&pad)) {
+                return Err(Error::Format {
+                    file: scene.file.display().to_string(),
+                    message: format!("robot.sphere_padding is {pad}, expected 0 to 0.1 m"),
+                });
+            }
+            spheres = spheres.padded(pad);
+        }
         let mut acm = AllowedCollisionMatrix::adjacent(&robot, |l| !spheres.ranges[l].is_empty());
         let mut skipped = Vec::new();
         if let (Some(text), Some(p)) = (&srdf_text, &srdf_path) {
