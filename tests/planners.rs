@@ -115,16 +115,7 @@ fn every_planner_solves_every_bundled_query() {
                         (Some(&query.start), Some(&query.goal))
                     );
                     // …and, for a few seeds, the exact checker on the link geometry.
-                    // Not for rrt-star (KNOWN GAP, to be fixed in the sphere
-                    // models): its near-optimal paths graze the obstacles, and
-                    // the shortcut output then has states where a link's exact
-                    // geometry touches an obstacle the spheres clear. Seen with
-                    // the spheres before main's conservative ones on
-                    // panda_table/over_the_box (panda_link5 3–5 mm into the box;
-                    // padding the spheres by 5 mm catches it) and, with them,
-                    // on ur5_table/around_the_box seed 1 (1 of 21 runs of seeds
-                    // 0–2 over all queries). Every other check applies to it.
-                    if seed < 3 && *planner != "rrt-star" {
+                    if seed < 3 {
                         assert!(
                             exact_dense_ok(&s, &path),
                             "{name} {planner} seed {seed}: exact re-check"
