@@ -24,7 +24,7 @@ pub struct Args {
     /// Query of the scene (default: the first).
     #[arg(long)]
     query: Option<String>,
-    /// Planner.
+    /// Planner: rrt-connect, rrt, rrt-star, prm, prm-star, lazy-prm, parallel-rrt-connect.
     #[arg(long, default_value = "rrt-connect")]
     planner: String,
     /// Planning time limit (s).
