@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use armplan::collision::{Contact, ExactChecker, StateChecker};
-use armplan::scene::{moveit, Setup, SetupOptions};
+use armplan::scene::Setup;
 use armplan::space::{ConfigSpace, JointSpace};
 
 /// Arguments of `armplan check`.
@@ -17,18 +17,8 @@ use armplan::space::{ConfigSpace, JointSpace};
 pub struct Args {
     /// Scene file (TOML/JSON, or a MoveIt PlanningScene YAML).
     scene: PathBuf,
-    /// Robot URDF (for scenes that name none, e.g. MoveIt YAML).
-    #[arg(long)]
-    robot: Option<PathBuf>,
-    /// SRDF whose disable_collisions pairs are honoured.
-    #[arg(long)]
-    srdf: Option<PathBuf>,
-    /// Sphere file (collision_spheres layout).
-    #[arg(long)]
-    spheres: Option<PathBuf>,
-    /// MoveIt MotionPlanRequest YAML: check its start and goal.
-    #[arg(long)]
-    request: Option<PathBuf>,
+    #[command(flatten)]
+    with: crate::scene_args::SceneArgs,
     /// Query of the scene to check (default: the first).
     #[arg(long)]
     query: Option<String>,
@@ -47,26 +37,14 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> armplan::Result<()> {
-    let group = match &a.request {
-        Some(r) => moveit::request_group(r)?,
-        None => None,
-    };
-    let opts = SetupOptions {
-        robot: a.robot.clone(),
-        srdf: a.srdf.clone(),
-        spheres: a.spheres.clone(),
-        group,
-        ..Default::default()
-    };
-    let setup = Setup::load(&a.scene, &opts)?;
+    let setup = a.with.setup(&a.scene)?;
     let exact = if a.exact { Some(setup.exact()?) } else { None };
     let mut configs: Vec<(String, Vec<f64>)> = Vec::new();
     if let Some(s) = &a.q {
         let q = crate::parse_list(s, "--q")?;
         setup.robot.check_configuration(&q)?;
         configs.push(("q".into(), q));
-    } else if let Some(r) = &a.request {
-        let query = setup.request(r)?;
+    } else if let Some(query) = a.with.request_query(&setup)? {
         configs.push(("start".into(), query.start));
         configs.push(("goal".into(), query.goal));
     } else if !setup.scene.queries.is_empty() {

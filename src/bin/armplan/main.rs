@@ -14,6 +14,7 @@ mod graph;
 mod grid;
 mod inspect;
 mod plan;
+mod scene_args;
 mod spherize;
 
 /// Motion planning for robot arms and mobile bases.
@@ -46,6 +47,14 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Rust ignores SIGPIPE, so printing into a closed pipe (`armplan … | head`)
+    // would panic; take the default action (quiet exit) as other CLIs do.
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to SIG_DFL at start-up, before
+    // any other thread exists, has no preconditions.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Plan(a)) => plan::run(a),

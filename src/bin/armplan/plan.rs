@@ -11,7 +11,6 @@ use armplan::path::{
     path_length, postprocess, smooth_chaikin, time_parameterize, DENSE_RESOLUTION,
 };
 use armplan::planners::{planner_by_name, Problem, Stop};
-use armplan::scene::{moveit, Setup, SetupOptions};
 
 /// The bundled default scene.
 pub const DEFAULT_SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/panda_table.toml");
@@ -51,18 +50,8 @@ pub struct Args {
     /// Also write the trajectory as CSV.
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// Robot URDF (for MoveIt scenes).
-    #[arg(long)]
-    robot: Option<PathBuf>,
-    /// SRDF.
-    #[arg(long)]
-    srdf: Option<PathBuf>,
-    /// Sphere file.
-    #[arg(long)]
-    spheres: Option<PathBuf>,
-    /// MoveIt MotionPlanRequest YAML (start and goal).
-    #[arg(long)]
-    request: Option<PathBuf>,
+    #[command(flatten)]
+    with: crate::scene_args::SceneArgs,
 }
 
 impl Args {
@@ -80,10 +69,7 @@ impl Args {
             max_accel: 2.0,
             out: PathBuf::from("out/trajectory.json"),
             csv: None,
-            robot: None,
-            srdf: None,
-            spheres: None,
-            request: None,
+            with: Default::default(),
         }
     }
 }
@@ -108,20 +94,9 @@ pub fn run(a: Args) -> armplan::Result<()> {
         .scene
         .clone()
         .unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
-    let group = match &a.request {
-        Some(r) => moveit::request_group(r)?,
-        None => None,
-    };
-    let opts = SetupOptions {
-        robot: a.robot.clone(),
-        srdf: a.srdf.clone(),
-        spheres: a.spheres.clone(),
-        group,
-        ..Default::default()
-    };
-    let setup = Setup::load(&scene_path, &opts)?;
-    let query = match &a.request {
-        Some(r) => setup.request(r)?,
+    let setup = a.with.setup(&scene_path)?;
+    let query = match a.with.request_query(&setup)? {
+        Some(q) => q,
         None => setup.scene.query(a.query.as_deref())?.clone(),
     };
     let problem = Problem::new(
