@@ -51,7 +51,7 @@ impl Default for PrmSettings {
 const SERIAL_TAIL: std::time::Duration = std::time::Duration::from_millis(30);
 
 /// Largest batch of the single-query loop (valid nodes).
-pub const MAX_BATCH: usize = 2048;
+pub const MAX_BATCH: usize = 512;
 
 /// The single-query loop of the family.
 pub(crate) fn solve_growing(
