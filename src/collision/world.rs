@@ -118,7 +118,7 @@ pub struct World {
     mesh_ids: Vec<usize>,
     prims: Vec<Prim>,
     /// Bounding spheres of the primitive obstacles (same order as `prim_ids`),
-    /// for the coarse pass of [`World::link_hits`].
+    /// for the coarse pass of [`World::link_hits_batches`].
     prim_bounds: SphereSoa,
     /// Obstacle index (into `prims`) of each bounding sphere.
     prim_ids: Vec<usize>,
@@ -354,30 +354,12 @@ impl World {
             .find(|&i| self.mesh_hit_one(i, c, r))
     }
 
-    /// `true` when any of a link's spheres (world frame, SoA slices) touches
-    /// an obstacle. Coarse to fine: the link's bounding sphere `bound`
-    /// (`[x, y, z, r]`) against every primitive's bounding sphere, 8 lanes at
-    /// a time; then only the obstacles it overlaps against the link's spheres.
-    /// Point clouds and meshes: the bound first, then each sphere.
-    #[inline]
-    pub fn link_hits(
-        &self,
-        bound: [f32; 4],
-        xs: &[f32],
-        ys: &[f32],
-        zs: &[f32],
-        rs: &[f32],
-    ) -> bool {
-        use crate::collision::kernels::SphereBatch;
-        let batches: Vec<SphereBatch> = (0..xs.len())
-            .step_by(8)
-            .map(|i| SphereBatch::load(xs, ys, zs, rs, i))
-            .collect();
-        self.link_hits_batches(bound, &batches)
-    }
-
-    /// [`World::link_hits`] on a link's spheres already in 8-lane batches
-    /// (padding lanes have radius −1). No allocation.
+    /// `true` when any of a link's spheres touches an obstacle; the spheres
+    /// come in 8-lane batches (world frame, padding lanes have radius −1).
+    /// Coarse to fine: the link's bounding sphere `bound` (`[x, y, z, r]`)
+    /// against every primitive's bounding sphere, 8 lanes at a time; then only
+    /// the obstacles it overlaps against the batches. Point clouds and meshes:
+    /// the bound first, then each sphere. No allocation.
     #[inline]
     pub fn link_hits_batches(
         &self,

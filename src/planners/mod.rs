@@ -64,6 +64,17 @@ impl Problem {
         }
     }
 
+    /// Sets the first and last waypoints of `path` to the exact (f64) start
+    /// and goal, replacing the f32 copies a planner searched with.
+    pub fn pin_endpoints(&self, path: &mut [Vec<f64>]) {
+        if let Some(first) = path.first_mut() {
+            first.clone_from(&self.start);
+        }
+        if let Some(last) = path.last_mut() {
+            last.clone_from(&self.goal);
+        }
+    }
+
     /// Checks dimension, finiteness, limits and validity of start and goal.
     pub fn validate(&self) -> Result<()> {
         let robot = self.checker.robot();

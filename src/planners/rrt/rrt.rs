@@ -97,8 +97,7 @@ impl Planner for Rrt {
                 if d > 0.0 {
                     path.push(problem.goal.clone());
                 }
-                *path.first_mut().expect("path has the start") = problem.start.clone();
-                *path.last_mut().expect("path has the goal") = problem.goal.clone();
+                problem.pin_endpoints(&mut path);
                 return Ok(Solution {
                     path: Some(path),
                     termination: Termination::Exact,

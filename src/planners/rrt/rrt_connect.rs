@@ -241,8 +241,7 @@ impl ConnectRun {
                         pa.reverse();
                     }
                     // Endpoints exactly as given (f64), not their f32 copies.
-                    *pa.first_mut().expect("path has the start") = problem.start.clone();
-                    *pa.last_mut().expect("path has the goal") = problem.goal.clone();
+                    problem.pin_endpoints(&mut pa);
                     return RunState::Solved(pa);
                 }
             }
