@@ -36,6 +36,13 @@ pub struct SphereBatch {
 }
 
 impl SphereBatch {
+    /// Lanes `k` with `d2[k] ≤ reach[k]²` among the real spheres (padding
+    /// lanes, radius −1, never count): bit `k` of the result.
+    #[inline(always)]
+    pub fn within(&self, d2: wide::f32x8, reach: wide::f32x8) -> u32 {
+        d2.simd_le(reach * reach).to_bitmask() & self.r.simd_ge(wide::f32x8::ZERO).to_bitmask()
+    }
+
     /// Loads spheres `start..start + 8` (or fewer) of the slices.
     #[inline(always)]
     pub fn load(xs: &[f32], ys: &[f32], zs: &[f32], rs: &[f32], start: usize) -> SphereBatch {

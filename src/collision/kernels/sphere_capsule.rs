@@ -116,11 +116,7 @@ pub fn capsule_vs_batch(c: &Capsule, batch: &super::SphereBatch) -> bool {
         .min(f32x8::ONE);
     let e = [w[0] - t * dv[0], w[1] - t * dv[1], w[2] - t * dv[2]];
     let s = batch.r + f32x8::splat(c.radius);
-    (e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
-        .simd_le(s * s)
-        .to_bitmask()
-        & batch.r.simd_ge(f32x8::ZERO).to_bitmask()
-        != 0
+    batch.within(e[0] * e[0] + e[1] * e[1] + e[2] * e[2], s) != 0
 }
 
 /// Scalar sphere–capsule test (touching counts as overlap).

@@ -122,8 +122,8 @@ pub fn cuboid_vs_batch(b: &Cuboid, batch: &super::SphereBatch) -> bool {
         let q = (l.abs() - f32x8::splat(b.half[j])).max(f32x8::ZERO);
         dist2 += q * q;
     }
-    // Padding lanes have r = -1: r² = 1 would be wrong, so mask them by r ≥ 0.
-    dist2.simd_le(batch.r * batch.r).to_bitmask() & batch.r.simd_ge(f32x8::ZERO).to_bitmask() != 0
+    // Padding lanes have r = -1 (r² = 1 would match): `within` masks them.
+    batch.within(dist2, batch.r) != 0
 }
 
 /// Scalar sphere–box test (touching counts as overlap).

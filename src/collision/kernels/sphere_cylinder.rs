@@ -111,9 +111,7 @@ pub fn cylinder_vs_batch(c: &Cylinder, batch: &super::SphereBatch) -> bool {
         .sqrt();
     let qa = (a.abs() - f32x8::splat(c.half_length)).max(f32x8::ZERO);
     let qr = (rho - f32x8::splat(c.radius)).max(f32x8::ZERO);
-    (qa * qa + qr * qr).simd_le(batch.r * batch.r).to_bitmask()
-        & batch.r.simd_ge(f32x8::ZERO).to_bitmask()
-        != 0
+    batch.within(qa * qa + qr * qr, batch.r) != 0
 }
 
 /// Scalar sphere–cylinder test (touching counts as overlap).

@@ -96,8 +96,7 @@ pub fn sphere_mask_vs_batch(c: [f32; 3], r: f32, batch: &super::SphereBatch) -> 
     let dy = batch.y - f32x8::splat(c[1]);
     let dz = batch.z - f32x8::splat(c[2]);
     let s = batch.r + f32x8::splat(r);
-    (dx * dx + dy * dy + dz * dz).simd_le(s * s).to_bitmask()
-        & batch.r.simd_ge(f32x8::ZERO).to_bitmask()
+    batch.within(dx * dx + dy * dy + dz * dz, s)
 }
 
 /// Scalar sphere–sphere overlap test (touching counts as overlap).
