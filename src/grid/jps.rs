@@ -123,14 +123,10 @@ impl GridSearch {
                 reason: "Jump Point Search here needs 8-connectivity without corner cutting".into(),
             });
         }
-        grid.check_free("start", start)?;
-        grid.check_free("goal", goal)?;
-        self.begin(grid);
+        let (s, t) = self.start_query(grid, start, goal)?;
         let gen = self.gen;
         let pwu = grid.pw();
         let pw = pwu as isize;
-        let s = grid.pidx(start.0, start.1);
-        let t = grid.pidx(goal.0, goal.1);
         let j = Jumper {
             pass: &grid.pass,
             pw,

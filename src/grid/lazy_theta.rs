@@ -45,16 +45,12 @@ impl GridSearch {
         goal: Cell,
         settings: &GridSettings,
     ) -> Result<GridPath> {
-        grid.check_free("start", start)?;
-        grid.check_free("goal", goal)?;
-        self.begin(grid);
+        let (s, t) = self.start_query(grid, start, goal)?;
         let gen = self.gen;
         let pw = grid.pw();
         let pass = &grid.pass[..];
         let ndir = dir_count(settings.connectivity);
         let cc = settings.corner_cutting;
-        let s = grid.pidx(start.0, start.1);
-        let t = grid.pidx(goal.0, goal.1);
         self.node[s].g = 0.0;
         self.node[s].parent = u32::MAX;
         self.node[s].stamp = gen;

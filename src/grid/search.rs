@@ -74,6 +74,20 @@ impl GridSearch {
     }
 
     /// Starts a query on `grid`: sizes the arrays and bumps the generation.
+    /// Checks that `start` and `goal` are free cells of `grid`, starts a new
+    /// query (see [`Self::begin`]) and returns their padded indices.
+    pub(crate) fn start_query(
+        &mut self,
+        grid: &OccupancyGrid,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<(usize, usize)> {
+        grid.check_free("start", start)?;
+        grid.check_free("goal", goal)?;
+        self.begin(grid);
+        Ok((grid.pidx(start.0, start.1), grid.pidx(goal.0, goal.1)))
+    }
+
     pub(crate) fn begin(&mut self, grid: &OccupancyGrid) {
         let n = grid.pass.len();
         if self.node.len() < n {
@@ -130,13 +144,9 @@ impl GridSearch {
         tie_stack: bool,
         h: H,
     ) -> Result<GridPath> {
-        grid.check_free("start", start)?;
-        grid.check_free("goal", goal)?;
-        self.begin(grid);
+        let (s, t) = self.start_query(grid, start, goal)?;
         let pw = grid.pw();
         let pass = &grid.pass[..];
-        let s = grid.pidx(start.0, start.1);
-        let t = grid.pidx(goal.0, goal.1);
         let (tx, ty) = ((t % pw) as f64, (t / pw) as f64);
         let gen = self.gen;
         let ndir = dir_count(settings.connectivity);
