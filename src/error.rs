@@ -263,6 +263,15 @@ pub enum Error {
         message: String,
     },
 
+    /// A plot could not be drawn or encoded.
+    #[error("cannot draw plot {file}: {message}")]
+    Plot {
+        /// The plot file.
+        file: String,
+        /// What the plotting or rendering library said.
+        message: String,
+    },
+
     // ---- grid and graph
     /// A grid cell given as start, goal or update lies outside the grid.
     #[error("{what} cell ({x}, {y}) is outside the {width}x{height} grid")]

@@ -15,6 +15,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod collision;
 pub mod error;
 pub mod graph;

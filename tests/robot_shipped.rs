@@ -116,7 +116,7 @@ fn generated_arms_keep_their_reach() {
 
 #[test]
 fn committed_samples_match_the_generator() {
-    for dof in [2, 4, 7, 14, 30] {
+    for dof in [2, 3, 4, 6, 7, 10, 14, 20, 30] {
         let path = format!("{ROOT}/robots/gen/arm_{dof}dof.urdf");
         let committed = std::fs::read_to_string(&path).unwrap();
         let fresh = generate_arm(&ArmSpec {

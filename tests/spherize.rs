@@ -18,13 +18,17 @@ const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared");
 
 /// The robots this project ships, with their sphere files.
-const SHIPPED: [&str; 8] = [
+const SHIPPED: [&str; 12] = [
     "panda/panda",
     "ur5/ur5",
     "gen/arm_2dof",
+    "gen/arm_3dof",
     "gen/arm_4dof",
+    "gen/arm_6dof",
     "gen/arm_7dof",
+    "gen/arm_10dof",
     "gen/arm_14dof",
+    "gen/arm_20dof",
     "gen/arm_30dof",
     "gen/planar_3dof",
 ];

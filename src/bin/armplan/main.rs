@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod acm;
+mod bench;
 mod check;
 mod gen_arm;
 mod graph;
@@ -44,6 +45,8 @@ enum Command {
     Grid(grid::Args),
     /// Cheapest path between two nodes of a graph file.
     Graph(graph::Args),
+    /// Run a benchmark suite (records), or summarize records (`bench report DIR`).
+    Bench(bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +68,7 @@ fn main() -> ExitCode {
         Some(Command::Spherize(a)) => spherize::run(a),
         Some(Command::Grid(a)) => grid::run(a),
         Some(Command::Graph(a)) => graph::run(a),
+        Some(Command::Bench(a)) => bench::run(a),
         None => plan::run(plan::Args::bundled_default()),
     };
     match result {
