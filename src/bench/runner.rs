@@ -595,8 +595,14 @@ fn pool_error(e: rayon::ThreadPoolBuildError) -> Error {
     }
 }
 
-/// Why `path` is not a valid answer to `problem` under `dense`, if it is not.
-fn revalidate(problem: &Problem, dense: &CollisionChecker, path: &[Vec<f64>]) -> Option<String> {
+/// Why `path` is not a valid answer to `problem` under `dense`, if it is
+/// not: it must start at the start and end at the goal (within 1e-9), keep
+/// every waypoint within the joint limits, and pass `dense`'s edge checks.
+pub fn revalidate(
+    problem: &Problem,
+    dense: &CollisionChecker,
+    path: &[Vec<f64>],
+) -> Option<String> {
     let (Some(first), Some(last)) = (path.first(), path.last()) else {
         return Some("empty path".into());
     };
