@@ -1,6 +1,7 @@
 //! Collision checking: Panda (59-sphere MBM model) against MotionBenchMaker
 //! scenes — `is_valid` per configuration (FK included), a batch, a 1-rad
-//! edge at the default resolution — and a 100k-point cloud.
+//! edge at the default resolution — a 100k-point cloud, and the generated
+//! arms of 2 to 30 joints in the DoF benchmark scene (`scenes/bench/`).
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -142,5 +143,56 @@ fn points(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, mbm, points);
+/// `is_valid` (FK included) and a 1-rad edge for the generated arms of the
+/// DoF suite (`scenes/bench/dof.toml`) in its window scene.
+fn dof(c: &mut Criterion) {
+    use armplan::bench::runner::{prepare, RunOptions};
+    use armplan::bench::suite::Suite;
+    let suite = Suite::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/bench/dof.toml"
+    ))
+    .unwrap();
+    let prepared = prepare(suite, &RunOptions::default()).unwrap();
+    let mut g = c.benchmark_group("collision/dof");
+    for case in &prepared.cases {
+        let ch = case.checker.as_ref();
+        let dof = case.start.len();
+        let mut scratch = ch.scratch();
+        let qs = samples(ch, 1024);
+        let mut k = 0;
+        g.bench_function(format!("is_valid_uniform/{dof}"), |b| {
+            b.iter(|| {
+                k = (k + 1) % 1024;
+                black_box(ch.is_valid32(&qs[k * dof..(k + 1) * dof], &mut scratch))
+            })
+        });
+        // 1 rad from the start towards the goal (the straight edge hits the wall).
+        let d: f64 = case
+            .start
+            .iter()
+            .zip(&case.goal)
+            .map(|(a, b)| (b - a) * (b - a))
+            .sum::<f64>()
+            .sqrt();
+        let end: Vec<f64> = case
+            .start
+            .iter()
+            .zip(&case.goal)
+            .map(|(a, b)| a + (b - a) / d)
+            .collect();
+        g.bench_function(format!("edge_1rad/{dof}"), |b| {
+            b.iter(|| {
+                black_box(armplan::collision::MotionChecker::is_motion_valid(
+                    ch,
+                    &case.start,
+                    &end,
+                ))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, mbm, points, dof);
 criterion_main!(benches);

@@ -27,7 +27,7 @@ fn panda(c: &mut Criterion) {
 
 fn generated(c: &mut Criterion) {
     let mut g = c.benchmark_group("fk/gen_f32");
-    for dof in [2, 4, 7, 14, 30] {
+    for dof in [2, 3, 4, 6, 7, 10, 14, 20, 30] {
         let r = Robot::from_urdf_file(format!("{ROOT}/robots/gen/arm_{dof}dof.urdf")).unwrap();
         let q = vec![0.3f32; dof];
         let mut frames = r.new_frames32();

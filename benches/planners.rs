@@ -2,8 +2,10 @@
 //! (single query, seed varied per iteration) on the bundled Panda scenes and
 //! on generated 7- and 14-DoF arms in a cluttered cell
 //! (`scenes/gen_arm_{7,14}.toml`), and roadmap construction on 1 and 2
-//! threads. Every solve is asserted to return a path valid under the
-//! planning checker, so the bench doubles as a correctness check.
+//! threads; RRT-Connect and lazy PRM on the DoF suite's generated arms of 2
+//! to 30 joints (`scenes/bench/dof.toml`). Every solve is asserted to return
+//! a path valid under the planning checker, so the bench doubles as a
+//! correctness check.
 //!
 //! `cargo bench --bench planners -- --warm-up-time 1 --measurement-time 2`
 
@@ -96,5 +98,35 @@ fn roadmap(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, solve, roadmap);
+/// The DoF suite's window query for every arm it lists (2 to 30 joints).
+fn dof(c: &mut Criterion) {
+    use armplan::bench::runner::{prepare, RunOptions};
+    use armplan::bench::suite::Suite;
+    let suite = Suite::load(format!("{ROOT}/scenes/bench/dof.toml")).unwrap();
+    let prepared = prepare(suite, &RunOptions::default()).unwrap();
+    let mut g = c.benchmark_group("planners/dof");
+    g.sample_size(20);
+    for case in &prepared.cases {
+        let dof = case.start.len();
+        let problem = Problem::new(case.checker.clone(), case.start.clone(), case.goal.clone());
+        for planner in ["rrt-connect", "lazy-prm"] {
+            let mut seed = 0u64;
+            g.bench_with_input(BenchmarkId::new(planner, dof), &problem, |b, p| {
+                b.iter(|| {
+                    seed += 1;
+                    let sol = planner_by_name(planner, seed)
+                        .unwrap()
+                        .solve(p, &Stop::after(Duration::from_secs(10)))
+                        .unwrap();
+                    let path = sol.path.expect("solved");
+                    assert_eq!(first_invalid_segment(&case.checker, &path), None);
+                    path.len()
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, solve, roadmap, dof);
 criterion_main!(benches);

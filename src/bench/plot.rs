@@ -103,10 +103,11 @@ fn line_chart(c: &Chart, series: &[Series], file: &str) -> Result<String> {
         }
     };
     let (x0, x1) = pad(x0, x1, log_x);
-    let (y0, y1) = if y_range.is_some() {
-        (y0, y1)
-    } else {
-        pad(y0, y1, log_y)
+    let (y0, y1) = match (y_range, log_y) {
+        (Some(_), _) => (y0, y1),
+        // Two decades of headroom keep the top-left legend clear of the data.
+        (None, true) => (y0.max(1e-9) / 1.5, y1.max(1e-9) * 100.0),
+        (None, false) => pad(y0, y1, false),
     };
     let mut svg = String::new();
     {
