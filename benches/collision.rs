@@ -1,6 +1,7 @@
 //! Collision checking: Panda (59-sphere MBM model) against MotionBenchMaker
-//! scenes — `is_valid` per configuration (FK included), a batch, a 1-rad
-//! edge at the default resolution — a 100k-point cloud, and the generated
+//! scenes — `is_valid` per configuration (FK included), a batch of 1024 one
+//! at a time and 8 at a time (`valid_batch32`), a 1-rad edge at the default
+//! resolution — a 100k-point cloud, and the generated
 //! arms of 2 to 30 joints in the DoF benchmark scene (`scenes/bench/`).
 
 use std::hint::black_box;
@@ -50,7 +51,7 @@ fn samples(c: &CollisionChecker, n: usize) -> Vec<f32> {
 
 fn mbm(c: &mut Criterion) {
     let mut g = c.benchmark_group("collision/mbm_panda");
-    for set in ["table_pick", "bookshelf_small", "cage"] {
+    for set in ["table_pick", "bookshelf_small", "cage", "box"] {
         let (s, start, goal) = setup(set, 1);
         let ch = s.checker.clone();
         let mut scratch = ch.scratch();
@@ -74,6 +75,15 @@ fn mbm(c: &mut Criterion) {
                 qs.chunks(dof)
                     .filter(|q| ch.is_valid32(q, &mut scratch))
                     .count()
+            })
+        });
+        // The same 1024 configurations through the 8-lane checker.
+        let mut sx = ch.scratch_x8();
+        let mut out = vec![false; 1024];
+        g.bench_function(format!("{set}/batch_1024_uniform_x8"), |b| {
+            b.iter(|| {
+                ch.valid_batch32(&qs, &mut out, &mut sx);
+                out.iter().filter(|&&v| v).count()
             })
         });
         // A 1-rad edge from the start towards the goal, at the default resolution.

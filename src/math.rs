@@ -31,6 +31,35 @@ pub fn sin_cos_f32(x: f32) -> (f32, f32) {
     }
 }
 
+/// [`sin_cos_f32`] on 8 lanes at once (the same reduction and polynomials,
+/// operation for operation, so each lane equals the scalar result bit for
+/// bit); the quadrant rotation is done with lane selects.
+#[inline(always)]
+pub fn sin_cos_f32x8(x: wide::f32x8) -> (wide::f32x8, wide::f32x8) {
+    use wide::f32x8;
+    let k = (x * f32x8::splat(std::f32::consts::FRAC_2_PI) + f32x8::splat(12_582_912.0))
+        - f32x8::splat(12_582_912.0);
+    let r = (x - k * f32x8::splat(1.570_312_5)) - k * f32x8::splat(4.838_268e-4);
+    let r2 = r * r;
+    let one = f32x8::ONE;
+    let s = r
+        * (one
+            + r2 * (f32x8::splat(-1.0 / 6.0)
+                + r2 * (f32x8::splat(1.0 / 120.0)
+                    + r2 * (f32x8::splat(-1.0 / 5040.0) + r2 * f32x8::splat(1.0 / 362_880.0)))));
+    let c = one
+        + r2 * (f32x8::splat(-0.5)
+            + r2 * (f32x8::splat(1.0 / 24.0)
+                + r2 * (f32x8::splat(-1.0 / 720.0) + r2 * f32x8::splat(1.0 / 40_320.0))));
+    // k mod 4 from the fractional parts of k/2 and k/4 (k is integral).
+    let half = k * f32x8::splat(0.5);
+    let swap = (half - half.floor()).simd_ne(f32x8::ZERO);
+    let quarter = k * f32x8::splat(0.25);
+    let negate = (quarter - quarter.floor()).simd_ge(f32x8::splat(0.5));
+    let (a, b) = (swap.bitselect(c, s), swap.bitselect(-s, c));
+    (negate.bitselect(-a, a), negate.bitselect(-b, b))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -48,5 +77,25 @@ mod tests {
             x += 0.000_731;
         }
         assert!(worst < 2e-7, "worst error {worst}");
+    }
+
+    #[test]
+    fn lanes_equal_the_scalar_form() {
+        let mut x = -50.0f32;
+        while x <= 50.0 {
+            let xs: [f32; 8] = std::array::from_fn(|i| x + i as f32 * 0.377);
+            let (s8, c8) = sin_cos_f32x8(xs.into());
+            let (s8, c8) = (s8.to_array(), c8.to_array());
+            for i in 0..8 {
+                let (s, c) = sin_cos_f32(xs[i]);
+                assert_eq!(
+                    (s.to_bits(), c.to_bits()),
+                    (s8[i].to_bits(), c8[i].to_bits()),
+                    "{}",
+                    xs[i]
+                );
+            }
+            x += 0.0913;
+        }
     }
 }

@@ -18,7 +18,7 @@ use crate::collision::kernels::SphereBatch;
 use crate::collision::world::World;
 use crate::collision::{MotionChecker, StateChecker};
 use crate::error::{Error, Result};
-use crate::robot::kinematics::Pose32;
+use crate::robot::kinematics::{Pose32, Pose32x8};
 use crate::robot::{JointKind, Robot, SphereModel};
 
 /// One contact found by [`CollisionChecker::contacts`].
@@ -62,6 +62,29 @@ pub struct CheckScratch {
     batches: Vec<SphereBatch>,
     q32: Vec<f32>,
     q64: Vec<f64>,
+    /// The 8-lane buffers of edge checks (made on the first edge).
+    x8: Option<Box<CheckScratchX8>>,
+}
+
+/// Caller-owned buffers of the 8-configuration check
+/// ([`CollisionChecker::valid_lanes_x8`]); reused, so a check allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct CheckScratchX8 {
+    frames: Vec<Pose32x8>,
+    /// Per link: its bounding sphere in the 8 configurations.
+    bounds: Vec<SphereBatch>,
+    /// Per sphere: its world position in the 8 configurations.
+    spheres: Vec<SphereBatch>,
+    /// Per link: spheres placed in this call.
+    placed: Vec<bool>,
+    /// Coarse-pass candidates `(primitive, lanes)`.
+    cands: Vec<(u32, u32)>,
+    /// One lane's configuration (fallback for clouds and meshes).
+    q1: Vec<f32>,
+    /// Lanes of an edge check.
+    lanes: Vec<wide::f32x8>,
+    /// The scalar scratch of the fallback.
+    one: CheckScratch,
 }
 
 thread_local! {
@@ -320,6 +343,226 @@ impl CollisionChecker {
         true
     }
 
+    /// Buffers for [`Self::valid_lanes_x8`].
+    pub fn scratch_x8(&self) -> CheckScratchX8 {
+        let mut s = CheckScratchX8::default();
+        self.fit_x8(&mut s);
+        s
+    }
+
+    fn fit_x8(&self, s: &mut CheckScratchX8) {
+        let nl = self.robot.links().len();
+        let far = SphereBatch {
+            x: wide::f32x8::splat(1.0e6),
+            y: wide::f32x8::splat(1.0e6),
+            z: wide::f32x8::splat(1.0e6),
+            r: wide::f32x8::splat(-1.0),
+        };
+        if s.frames.len() != nl {
+            s.frames = vec![Pose32x8::IDENTITY; nl];
+            s.bounds = vec![far; nl];
+            s.placed = vec![false; nl];
+        }
+        if s.spheres.len() != self.spheres.len() {
+            s.spheres = vec![far; self.spheres.len()];
+        }
+        let d = self.robot.dof();
+        if s.q1.len() != d {
+            s.q1 = vec![0.0; d];
+            s.lanes = vec![wide::f32x8::ZERO; d];
+        }
+        self.fit(&mut s.one);
+    }
+
+    /// Validity of 8 configurations at once: `q[i]` holds joint `i` of
+    /// configuration `k` in lane `k`; bit `k` of the result is set when
+    /// configuration `k` is within the limits and collision-free. Each lane's
+    /// verdict equals [`Self::is_valid32`]'s for that configuration (FK,
+    /// sphere placement and kernels do the same arithmetic lane by lane).
+    ///
+    /// The layout of vectorized planners (Thomason et al., "Motions in
+    /// Microseconds via Vectorized Sampling-Based Planning", ICRA 2024): FK
+    /// and every sphere test run once for 8 configurations, so their cost is
+    /// shared; lanes found in collision drop out, and the call returns as
+    /// soon as none is left. Worlds with point clouds or meshes are checked
+    /// lane by lane. Counts 8 validity checks.
+    pub fn valid_lanes_x8(&self, q: &[wide::f32x8], s: &mut CheckScratchX8) -> u32 {
+        self.validity.fetch_add(8, Ordering::Relaxed);
+        self.lanes_valid(q, s)
+    }
+
+    /// [`Self::valid_lanes_x8`] without counting.
+    fn lanes_valid(&self, q: &[wide::f32x8], s: &mut CheckScratchX8) -> u32 {
+        use wide::f32x8;
+        if q.len() != self.lower32.len() {
+            return 0;
+        }
+        let mut alive = 0xffu32;
+        for (i, &v) in q.iter().enumerate() {
+            // NaN fails every comparison, so it is invalid too.
+            alive &= v.abs().simd_lt(f32x8::splat(f32::INFINITY)).to_bitmask();
+            if self.bounded[i] {
+                alive &= (v.simd_ge(f32x8::splat(self.lower32[i]))
+                    & v.simd_le(f32x8::splat(self.upper32[i])))
+                .to_bitmask();
+            }
+        }
+        if alive == 0 {
+            return 0;
+        }
+        self.fit_x8(s);
+        if self.world.has_clouds_or_meshes() {
+            let mut valid = 0;
+            for k in 0..8 {
+                if alive & (1 << k) == 0 {
+                    continue;
+                }
+                for (j, v) in q.iter().enumerate() {
+                    s.q1[j] = v.to_array()[k];
+                }
+                self.robot.fk32(&s.q1, &mut s.one.frames);
+                if self.collision_free(&mut s.one) {
+                    valid |= 1 << k;
+                }
+            }
+            return valid;
+        }
+        self.robot.fk32x8(q, &mut s.frames);
+        s.placed.fill(false);
+        let m = &self.spheres;
+        for &l in &self.env_links {
+            let b = &m.bounds[l];
+            let c = s.frames[l].transform_point([
+                b.center[0] as f32,
+                b.center[1] as f32,
+                b.center[2] as f32,
+            ]);
+            let bound = SphereBatch {
+                x: c[0],
+                y: c[1],
+                z: c[2],
+                r: f32x8::splat(b.radius as f32),
+            };
+            s.bounds[l] = bound;
+            s.cands.clear();
+            self.world.prim_candidates_x8(&bound, alive, &mut s.cands);
+            if s.cands.is_empty() {
+                continue;
+            }
+            self.place_x8(s, l);
+            let mut hit = 0u32;
+            for &(id, lanes) in &s.cands {
+                let mut need = lanes & !hit;
+                for k in m.ranges[l].clone() {
+                    if need == 0 {
+                        break;
+                    }
+                    let h = self.world.prim_mask_x8(id, &s.spheres[k]) & need;
+                    hit |= h;
+                    need &= !h;
+                }
+            }
+            alive &= !hit;
+            if alive == 0 {
+                return 0;
+            }
+        }
+        for &(a, b) in &self.self_pairs {
+            let (ba, bb) = (s.bounds[a], s.bounds[b]);
+            let (dx, dy, dz) = (ba.x - bb.x, ba.y - bb.y, ba.z - bb.z);
+            let rr = ba.r + bb.r;
+            let mut near = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & alive;
+            if near == 0 {
+                continue;
+            }
+            self.place_x8(s, a);
+            self.place_x8(s, b);
+            let mut hit = 0u32;
+            'pair: for i in m.ranges[a].clone() {
+                let sa = s.spheres[i];
+                // Sphere i of a against b's bounding sphere first.
+                let (dx, dy, dz) = (bb.x - sa.x, bb.y - sa.y, bb.z - sa.z);
+                let rr = bb.r + sa.r;
+                let mut want = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & near;
+                for j in m.ranges[b].clone() {
+                    if want == 0 {
+                        break;
+                    }
+                    let sb = &s.spheres[j];
+                    let (dx, dy, dz) = (sb.x - sa.x, sb.y - sa.y, sb.z - sa.z);
+                    let rr = sb.r + sa.r;
+                    let h = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & want;
+                    hit |= h;
+                    near &= !h;
+                    want &= !h;
+                }
+                if near == 0 {
+                    break 'pair;
+                }
+            }
+            alive &= !hit;
+            if alive == 0 {
+                return 0;
+            }
+        }
+        alive
+    }
+
+    /// World positions of link `l`'s spheres in the 8 configurations (once per call).
+    #[inline]
+    fn place_x8(&self, s: &mut CheckScratchX8, l: usize) {
+        use wide::f32x8;
+        if s.placed[l] {
+            return;
+        }
+        s.placed[l] = true;
+        let t = &s.frames[l].m;
+        let m = &self.spheres;
+        for k in m.ranges[l].clone() {
+            let (lx, ly, lz) = (
+                f32x8::splat(m.x[k]),
+                f32x8::splat(m.y[k]),
+                f32x8::splat(m.z[k]),
+            );
+            // The scalar batch formula, term for term.
+            s.spheres[k] = SphereBatch {
+                x: t[0][0] * lx + t[1][0] * ly + t[2][0] * lz + t[3][0],
+                y: t[0][1] * lx + t[1][1] * ly + t[2][1] * lz + t[3][1],
+                z: t[0][2] * lx + t[1][2] * ly + t[2][2] * lz + t[3][2],
+                r: f32x8::splat(m.r[k]),
+            };
+        }
+    }
+
+    /// Validity of many configurations (`qs`: `n × dof` values, f32), 8 at a
+    /// time through [`Self::valid_lanes_x8`]; `out[i]` for configuration `i`.
+    /// Counts `n` validity checks.
+    pub fn valid_batch32(&self, qs: &[f32], out: &mut [bool], s: &mut CheckScratchX8) {
+        let d = self.lower32.len().max(1);
+        let n = (qs.len() / d).min(out.len());
+        self.fit_x8(s);
+        let mut start = 0;
+        while start < n {
+            let take = (n - start).min(8);
+            for j in 0..d {
+                let mut lane = [0.0f32; 8];
+                for (k, v) in lane.iter_mut().enumerate() {
+                    // Short groups repeat their last configuration.
+                    *v = qs[(start + k.min(take - 1)) * d + j];
+                }
+                s.lanes[j] = lane.into();
+            }
+            let lanes = std::mem::take(&mut s.lanes);
+            self.validity.fetch_add(take as u64, Ordering::Relaxed);
+            let valid = self.lanes_valid(&lanes, s);
+            s.lanes = lanes;
+            for k in 0..take {
+                out[start + k] = valid & (1 << k) != 0;
+            }
+            start += take;
+        }
+    }
+
     /// Self-collision of links `a` and `b` from the world batches: `a`'s
     /// spheres against `b`'s bounding sphere first (one 8-lane test), then
     /// only the spheres of `a` near `b` against `b`'s batches.
@@ -488,7 +731,11 @@ impl CollisionChecker {
 
     /// Edge check in f32: `b` first, then the interior states at the
     /// resolution, coarse to fine (states whose index has the most factors of
-    /// two first, a bisection order without a queue). `a` is assumed valid.
+    /// two first, a bisection order without a queue), 8 states at a time
+    /// through the 8-lane checker (the "rake" of vectorized planners): the
+    /// verdict is the scalar one, found with a fraction of the work. `a` is
+    /// assumed valid; `q` is a buffer of the dof's length. Counts one validity
+    /// check per state tested.
     pub fn is_motion_valid32(
         &self,
         a: &[f32],
@@ -501,26 +748,80 @@ impl CollisionChecker {
             return false;
         }
         let n = motion_steps(a, b, self.resolution);
-        let mut step = if n > 1 {
-            1usize << (usize::BITS - 1 - (n - 1).leading_zeros())
-        } else {
-            1
-        };
+        if n <= 1 || q.len() != a.len() || b.len() != a.len() {
+            return true;
+        }
+        let x8 = s.x8.get_or_insert_with(|| Box::new(self.scratch_x8()));
+        let mut group = [0usize; 8];
+        let mut g = 0;
+        let mut step = 1usize << (usize::BITS - 1 - (n - 1).leading_zeros());
         while step >= 1 {
             let mut k = step;
             while k < n {
-                let t = k as f32 / n as f32;
-                for j in 0..q.len() {
-                    q[j] = a[j] + t * (b[j] - a[j]);
-                }
-                if !self.is_valid32(q, s) {
-                    return false;
+                group[g] = k;
+                g += 1;
+                if g == 8 {
+                    if !self.rake(a, b, n, &group, x8, q) {
+                        return false;
+                    }
+                    g = 0;
                 }
                 k += 2 * step;
             }
             step /= 2;
         }
-        true
+        g == 0 || self.rake(a, b, n, &group[..g], x8, q)
+    }
+
+    /// The states `a + (k/n)(b − a)` for the `ks` (1 to 8) in one 8-lane
+    /// check (short groups repeat their last state); `true` when all are valid.
+    fn rake(
+        &self,
+        a: &[f32],
+        b: &[f32],
+        n: usize,
+        ks: &[usize],
+        x8: &mut CheckScratchX8,
+        q: &mut [f32],
+    ) -> bool {
+        self.validity.fetch_add(ks.len() as u64, Ordering::Relaxed);
+        self.fit_x8(x8);
+        let mut cols = [[0.0f32; 8]; 64];
+        let d = a.len();
+        if d > cols.len() {
+            // More joints than the stack buffer holds: state by state.
+            return ks.iter().all(|&k| {
+                let t = k as f32 / n as f32;
+                for j in 0..d {
+                    q[j] = a[j] + t * (b[j] - a[j]);
+                }
+                self.robot.fk32(q, &mut x8.one.frames);
+                self.within_limits32(q) && self.collision_free(&mut x8.one)
+            });
+        }
+        for lane in 0..8 {
+            let t = ks[lane.min(ks.len() - 1)] as f32 / n as f32;
+            // The scalar interpolation, term for term.
+            for j in 0..d {
+                q[j] = a[j] + t * (b[j] - a[j]);
+                cols[j][lane] = q[j];
+            }
+        }
+        for (lane, col) in x8.lanes.iter_mut().zip(&cols[..d]) {
+            *lane = (*col).into();
+        }
+        let lanes = std::mem::take(&mut x8.lanes);
+        let valid = self.lanes_valid(&lanes, x8);
+        x8.lanes = lanes;
+        let want = (1u32 << ks.len()) - 1;
+        valid & want == want
+    }
+
+    /// Limits (and finiteness) of an f32 configuration, as [`Self::is_valid32`] tests them.
+    fn within_limits32(&self, q: &[f32]) -> bool {
+        q.iter().enumerate().all(|(i, &v)| {
+            v.is_finite() && (!self.bounded[i] || (v >= self.lower32[i] && v <= self.upper32[i]))
+        })
     }
 
     /// Edge check from f64 states with a per-thread scratch.

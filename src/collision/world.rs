@@ -122,6 +122,9 @@ pub struct World {
     prim_bounds: SphereSoa,
     /// Obstacle index (into `prims`) of each bounding sphere.
     prim_ids: Vec<usize>,
+    /// The same bounding spheres as a list `(centre, radius, prim)`, for the
+    /// 8-configuration pass ([`World::prim_candidates_x8`]).
+    prim_list: Vec<([f32; 3], f32, usize)>,
 }
 
 impl std::fmt::Debug for World {
@@ -299,6 +302,11 @@ impl World {
                 w.prim_ids.push(id);
             }
         }
+        w.prim_list = bounds
+            .iter()
+            .zip(&w.prim_ids)
+            .map(|(&(c, r), &id)| (c, r, id))
+            .collect();
         w.prim_bounds = SphereSoa::new(&bounds);
         w.spheres = SphereSoa::new(&spheres);
         w.cuboids = CuboidSoa::new(&boxes);
@@ -367,8 +375,10 @@ impl World {
         batches: &[crate::collision::kernels::SphereBatch],
     ) -> bool {
         use crate::collision::kernels::{
-            sphere_capsule::capsule_vs_batch, sphere_cuboid::cuboid_vs_batch,
-            sphere_cylinder::cylinder_vs_batch, sphere_sphere::sphere_vs_batch,
+            sphere_capsule::{capsule_vs_batch, sphere_capsule_one},
+            sphere_cuboid::{cuboid_vs_batch, sphere_cuboid_one},
+            sphere_cylinder::{cylinder_vs_batch, sphere_cylinder_one},
+            sphere_sphere::sphere_vs_batch,
         };
         let c = [bound[0], bound[1], bound[2]];
         let pb = &self.prim_bounds;
@@ -383,6 +393,17 @@ impl World {
                 m &= m - 1;
                 let id = self.prim_ids[blk * 8 + lane];
                 let prim = &self.prims[id];
+                // The link's bounding sphere against the primitive itself
+                // (bounding spheres of long boxes and cylinders are loose).
+                let near = match prim {
+                    Prim::Cuboid(k) => sphere_cuboid_one(c, bound[3], k),
+                    Prim::Cylinder(k) => sphere_cylinder_one(c, bound[3], k),
+                    Prim::Capsule(k) => sphere_capsule_one(c, bound[3], k),
+                    Prim::Sphere(..) | Prim::Cloud(_) | Prim::Mesh => true,
+                };
+                if !near {
+                    continue;
+                }
                 for b in batches {
                     let hit = match prim {
                         Prim::Cuboid(k) => cuboid_vs_batch(k, b),
@@ -417,6 +438,58 @@ impl World {
             return lanes(&|p, r| self.mesh_hit(p, r).is_some());
         }
         false
+    }
+
+    /// `true` when the world holds point clouds or meshes, which the
+    /// 8-configuration pass does not handle (the checker then tests lane by lane).
+    pub fn has_clouds_or_meshes(&self) -> bool {
+        !self.clouds.is_empty() || !self.mesh_ids.is_empty()
+    }
+
+    /// The 8-configuration coarse pass: for a link's bounding sphere in 8
+    /// configurations (`bound`, one lane each), pushes `(primitive, lanes)`
+    /// for every primitive obstacle it touches in a lane of `alive` (the
+    /// primitive's bounding sphere first, then the primitive itself).
+    #[inline]
+    pub(crate) fn prim_candidates_x8(
+        &self,
+        bound: &crate::collision::kernels::SphereBatch,
+        alive: u32,
+        out: &mut Vec<(u32, u32)>,
+    ) {
+        use crate::collision::kernels::sphere_sphere::sphere_mask_vs_batch;
+        for &(c, r, id) in &self.prim_list {
+            let mut m = sphere_mask_vs_batch(c, r, bound) & alive;
+            if m != 0 {
+                // The link's bounding sphere against the primitive itself:
+                // long thin boxes and cylinders have loose bounding spheres.
+                m &= self.prim_mask_x8(id as u32, bound);
+                if m != 0 {
+                    out.push((id as u32, m));
+                }
+            }
+        }
+    }
+
+    /// Lanes in which the robot sphere `batch` (one sphere in 8
+    /// configurations) overlaps primitive `id` (from [`World::prim_candidates_x8`]).
+    #[inline(always)]
+    pub(crate) fn prim_mask_x8(
+        &self,
+        id: u32,
+        batch: &crate::collision::kernels::SphereBatch,
+    ) -> u32 {
+        use crate::collision::kernels::{
+            sphere_capsule::capsule_mask_vs_batch, sphere_cuboid::cuboid_mask_vs_batch,
+            sphere_cylinder::cylinder_mask_vs_batch, sphere_sphere::sphere_mask_vs_batch,
+        };
+        match &self.prims[id as usize] {
+            Prim::Cuboid(k) => cuboid_mask_vs_batch(k, batch),
+            Prim::Cylinder(k) => cylinder_mask_vs_batch(k, batch),
+            Prim::Sphere(pc, pr) => sphere_mask_vs_batch(*pc, *pr, batch),
+            Prim::Capsule(k) => capsule_mask_vs_batch(k, batch),
+            Prim::Cloud(_) | Prim::Mesh => 0,
+        }
     }
 
     /// Every obstacle the sphere `(c, r)` touches (by index, ascending), for reports.

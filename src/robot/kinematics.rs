@@ -295,6 +295,142 @@ fn apply_motion(frame: &Pose32, motion: Motion, v: f32) -> Pose32 {
     }
 }
 
+/// Eight poses at once, one per lane (lane k of every entry belongs to
+/// configuration k): columns of the rotation and the translation, rows x, y,
+/// z (the homogeneous row is implicit). The layout of [`Robot::fk32x8`].
+#[derive(Debug, Clone, Copy)]
+pub struct Pose32x8 {
+    /// `m[j][i]`: row `i` of column `j` (columns 0–2 rotation, 3 translation).
+    pub m: [[wide::f32x8; 3]; 4],
+}
+
+impl Pose32x8 {
+    /// The identity in every lane.
+    pub const IDENTITY: Pose32x8 = {
+        use wide::f32x8;
+        let (o, z) = (f32x8::ONE, f32x8::ZERO);
+        Pose32x8 {
+            m: [[o, z, z], [z, o, z], [z, z, o], [z, z, z]],
+        }
+    };
+
+    /// `self · o` for a pose `o` shared by all lanes, in the operation order
+    /// of [`Pose32::mul`] (so each lane equals the scalar product exactly).
+    #[inline(always)]
+    pub fn mul_shared(&self, o: &Pose32) -> Pose32x8 {
+        use wide::f32x8;
+        let mut out = [[f32x8::ZERO; 3]; 4];
+        for (j, col) in out.iter_mut().enumerate().take(3) {
+            for k in 0..3 {
+                let w = f32x8::splat(o.m[j][k]);
+                for (c, &m) in col.iter_mut().zip(&self.m[k]) {
+                    *c += m * w;
+                }
+            }
+        }
+        out[3] = self.m[3];
+        for k in 0..3 {
+            let w = f32x8::splat(o.m[3][k]);
+            for (c, &m) in out[3].iter_mut().zip(&self.m[k]) {
+                *c += m * w;
+            }
+        }
+        Pose32x8 { m: out }
+    }
+
+    /// `R·p + t` for a point shared by all lanes (order of [`Pose32::transform_point`]).
+    #[inline(always)]
+    pub fn transform_point(&self, p: [f32; 3]) -> [wide::f32x8; 3] {
+        let mut acc = self.m[3];
+        for (col, &pk) in self.m.iter().zip(&p) {
+            let w = wide::f32x8::splat(pk);
+            for i in 0..3 {
+                acc[i] += col[i] * w;
+            }
+        }
+        acc
+    }
+
+    /// Lane `k` as a scalar pose.
+    pub fn lane(&self, k: usize) -> Pose32 {
+        let mut p = Pose32::IDENTITY;
+        for j in 0..4 {
+            for i in 0..3 {
+                p.m[j][i] = self.m[j][i].to_array()[k];
+            }
+        }
+        p
+    }
+}
+
+/// [`apply_motion`] on 8 lanes, operation for operation.
+#[inline(always)]
+fn apply_motion_x8(frame: &Pose32x8, motion: Motion, v: wide::f32x8) -> Pose32x8 {
+    use wide::f32x8;
+    let mix = |a: usize, b: usize, s: f32x8, c: f32x8| {
+        let mut p = *frame;
+        for k in 0..3 {
+            p.m[a][k] = frame.m[a][k] * c + frame.m[b][k] * s;
+            p.m[b][k] = frame.m[b][k] * c - frame.m[a][k] * s;
+        }
+        p
+    };
+    match motion {
+        Motion::Fixed => *frame,
+        Motion::RevolvePrincipal { axis, sign } => {
+            let (s, c) = crate::math::sin_cos_f32x8(f32x8::splat(sign) * v);
+            match axis {
+                0 => mix(1, 2, s, c),
+                1 => mix(2, 0, s, c),
+                _ => mix(0, 1, s, c),
+            }
+        }
+        Motion::Revolve { axis: k } => {
+            let (s, c) = crate::math::sin_cos_f32x8(v);
+            let t = f32x8::ONE - c;
+            let kk = k.map(f32x8::splat);
+            // The scalar Rodrigues matrix, entry by entry (columns).
+            let rot = [
+                [
+                    c + t * kk[0] * kk[0],
+                    t * kk[1] * kk[0] + s * kk[2],
+                    t * kk[2] * kk[0] - s * kk[1],
+                ],
+                [
+                    t * kk[0] * kk[1] - s * kk[2],
+                    c + t * kk[1] * kk[1],
+                    t * kk[2] * kk[1] + s * kk[0],
+                ],
+                [
+                    t * kk[0] * kk[2] + s * kk[1],
+                    t * kk[1] * kk[2] - s * kk[0],
+                    c + t * kk[2] * kk[2],
+                ],
+            ];
+            let mut out = [[f32x8::ZERO; 3]; 4];
+            for (j, col) in out.iter_mut().enumerate().take(3) {
+                for (kx, &w) in rot[j].iter().enumerate() {
+                    for (c, &m) in col.iter_mut().zip(&frame.m[kx]) {
+                        *c += m * w;
+                    }
+                }
+            }
+            out[3] = frame.m[3];
+            Pose32x8 { m: out }
+        }
+        Motion::Slide { axis: k } => {
+            let mut p = *frame;
+            for (j, &kj) in k.iter().enumerate() {
+                let w = v * f32x8::splat(kj);
+                for i in 0..3 {
+                    p.m[3][i] += frame.m[j][i] * w;
+                }
+            }
+            p
+        }
+    }
+}
+
 impl Robot {
     /// A frame buffer for [`Robot::fk`]: one pose per link, indexed like [`Robot::links`].
     pub fn new_frames(&self) -> Vec<Isometry3<f64>> {
@@ -381,6 +517,31 @@ impl Robot {
             let v = value32(&s.source, q);
             let joint_frame = frames[s.parent].mul(&s.origin32);
             frames[s.link] = apply_motion(&joint_frame, s.motion, v);
+        }
+    }
+
+    /// [`Robot::fk32`] for 8 configurations at once: `q[i]` holds joint `i`
+    /// of configuration `k` in lane `k`. Each lane equals `fk32` of its
+    /// configuration exactly (same operations in the same order), so the
+    /// 8-lane checker agrees with the scalar one bit for bit.
+    ///
+    /// `q.len()` must equal [`Robot::dof`] and `frames.len()` the number of links.
+    #[inline]
+    pub fn fk32x8(&self, q: &[wide::f32x8], frames: &mut [Pose32x8]) {
+        let plan = &self.fk;
+        debug_assert_eq!(q.len(), self.dof());
+        debug_assert_eq!(frames.len(), plan.n_links);
+        frames[plan.root] = Pose32x8::IDENTITY;
+        for s in &plan.steps {
+            let v = match s.source.index {
+                Some(i) => {
+                    wide::f32x8::splat(s.source.scale as f32) * q[i]
+                        + wide::f32x8::splat(s.source.offset as f32)
+                }
+                None => wide::f32x8::splat(s.source.offset as f32),
+            };
+            let joint_frame = frames[s.parent].mul_shared(&s.origin32);
+            frames[s.link] = apply_motion_x8(&joint_frame, s.motion, v);
         }
     }
 

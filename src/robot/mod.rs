@@ -8,7 +8,7 @@ pub mod spheres;
 pub mod spherize;
 pub mod urdf;
 
-pub use kinematics::Pose32;
+pub use kinematics::{Pose32, Pose32x8};
 pub use model::{Chain, Geometry, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
 pub use spheres::{Sphere, SphereModel};
 pub use urdf::ChainSpec;

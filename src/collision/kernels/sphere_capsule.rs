@@ -99,9 +99,9 @@ impl CapsuleSoa {
     }
 }
 
-/// Any robot sphere of `batch` overlapping capsule `c`.
+/// Bit `k` set when sphere `k` of `batch` (a real sphere, radius ≥ 0) overlaps capsule `c`.
 #[inline(always)]
-pub fn capsule_vs_batch(c: &Capsule, batch: &super::SphereBatch) -> bool {
+pub fn capsule_mask_vs_batch(c: &Capsule, batch: &super::SphereBatch) -> u32 {
     use wide::f32x8;
     let l2 = c.d[0] * c.d[0] + c.d[1] * c.d[1] + c.d[2] * c.d[2];
     let inv = if l2 > 0.0 { 1.0 / l2 } else { 0.0 };
@@ -116,7 +116,13 @@ pub fn capsule_vs_batch(c: &Capsule, batch: &super::SphereBatch) -> bool {
         .min(f32x8::ONE);
     let e = [w[0] - t * dv[0], w[1] - t * dv[1], w[2] - t * dv[2]];
     let s = batch.r + f32x8::splat(c.radius);
-    batch.within(e[0] * e[0] + e[1] * e[1] + e[2] * e[2], s) != 0
+    batch.within(e[0] * e[0] + e[1] * e[1] + e[2] * e[2], s)
+}
+
+/// Any robot sphere of `batch` overlapping `c`.
+#[inline(always)]
+pub fn capsule_vs_batch(c: &Capsule, batch: &super::SphereBatch) -> bool {
+    capsule_mask_vs_batch(c, batch) != 0
 }
 
 /// Scalar sphere–capsule test (touching counts as overlap).

@@ -106,9 +106,9 @@ impl CuboidSoa {
     }
 }
 
-/// Any robot sphere of `batch` overlapping box `b`.
+/// Bit `k` set when sphere `k` of `batch` (a real sphere, radius ≥ 0) overlaps box `b`.
 #[inline(always)]
-pub fn cuboid_vs_batch(b: &Cuboid, batch: &super::SphereBatch) -> bool {
+pub fn cuboid_mask_vs_batch(b: &Cuboid, batch: &super::SphereBatch) -> u32 {
     use wide::f32x8;
     let d = [
         batch.x - f32x8::splat(b.center[0]),
@@ -123,7 +123,13 @@ pub fn cuboid_vs_batch(b: &Cuboid, batch: &super::SphereBatch) -> bool {
         dist2 += q * q;
     }
     // Padding lanes have r = -1 (r² = 1 would match): `within` masks them.
-    batch.within(dist2, batch.r) != 0
+    batch.within(dist2, batch.r)
+}
+
+/// Any robot sphere of `batch` overlapping `b`.
+#[inline(always)]
+pub fn cuboid_vs_batch(b: &Cuboid, batch: &super::SphereBatch) -> bool {
+    cuboid_mask_vs_batch(b, batch) != 0
 }
 
 /// Scalar sphere–box test (touching counts as overlap).

@@ -94,9 +94,9 @@ impl CylinderSoa {
     }
 }
 
-/// Any robot sphere of `batch` overlapping cylinder `c`.
+/// Bit `k` set when sphere `k` of `batch` (a real sphere, radius ≥ 0) overlaps cylinder `c`.
 #[inline(always)]
-pub fn cylinder_vs_batch(c: &Cylinder, batch: &super::SphereBatch) -> bool {
+pub fn cylinder_mask_vs_batch(c: &Cylinder, batch: &super::SphereBatch) -> u32 {
     use wide::f32x8;
     let d = [
         batch.x - f32x8::splat(c.center[0]),
@@ -111,7 +111,13 @@ pub fn cylinder_vs_batch(c: &Cylinder, batch: &super::SphereBatch) -> bool {
         .sqrt();
     let qa = (a.abs() - f32x8::splat(c.half_length)).max(f32x8::ZERO);
     let qr = (rho - f32x8::splat(c.radius)).max(f32x8::ZERO);
-    batch.within(qa * qa + qr * qr, batch.r) != 0
+    batch.within(qa * qa + qr * qr, batch.r)
+}
+
+/// Any robot sphere of `batch` overlapping `c`.
+#[inline(always)]
+pub fn cylinder_vs_batch(c: &Cylinder, batch: &super::SphereBatch) -> bool {
+    cylinder_mask_vs_batch(c, batch) != 0
 }
 
 /// Scalar sphere–cylinder test (touching counts as overlap).
