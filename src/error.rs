@@ -302,6 +302,17 @@ pub enum Error {
         /// The goal, as text.
         to: String,
     },
+
+    // ---------------------------------------------------------------- visualization
+    /// A rerun recording could not be created, written, sent or read back
+    /// (or armplan was built without the `rerun` feature).
+    #[error("recording {target}: {message}")]
+    Recording {
+        /// Where the recording goes: the `.rrd` file, `viewer` or the viewer's address.
+        target: String,
+        /// What went wrong.
+        message: String,
+    },
 }
 
 impl Error {

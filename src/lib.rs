@@ -27,6 +27,8 @@ pub mod planners;
 pub mod robot;
 pub mod scene;
 pub mod space;
+#[cfg(feature = "rerun")]
+pub mod viz;
 
 pub use error::{Error, Result};
 pub use robot::{ChainSpec, Robot};

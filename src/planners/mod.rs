@@ -21,6 +21,7 @@
 
 pub mod prm;
 pub mod rrt;
+pub mod trace;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -38,6 +39,7 @@ pub use rrt::parallel_rrt_connect::{ParallelRrtConnect, ParallelRrtConnectSettin
 pub use rrt::rrt::{Rrt, RrtSettings};
 pub use rrt::rrt_connect::{RrtConnect, RrtConnectSettings};
 pub use rrt::rrt_star::{NearSet, RrtStar, RrtStarSettings};
+pub use trace::{SearchKind, SearchTrace};
 
 /// A planning problem: checker (robot + world), space, start and goal.
 #[derive(Debug, Clone)]
@@ -278,6 +280,9 @@ pub struct Solution {
     pub stats: Stats,
     /// `(time s, best cost)` samples for anytime planners.
     pub cost_history: Vec<(f64, f64)>,
+    /// The trees or roadmap the planner searched (`None` when it returned
+    /// before searching, e.g. on a free straight edge start → goal).
+    pub search: Option<SearchTrace>,
 }
 
 impl Solution {

@@ -2,8 +2,14 @@
 //! scenario file.
 //!
 //! * `armplan grid MAP --start X,Y --goal X,Y [--algo …] [--connectivity 4|8]
-//!   [--inflate METRES] [--world] [--out path.json] [--png path.png]`
+//!   [--inflate METRES] [--world] [--out path.json] [--png path.png]
+//!   [--rrd FILE | --spawn] [--block X,Y …]`
 //! * `armplan grid --scen FILE.scen [--map FILE.map] [--algo …]`
+//!
+//! With `--algo dstar-lite` and `--block`, the base walks its plan one cell
+//! per step; the `--block` cells, free in the map, turn out to be occupied
+//! when the base comes within 2 cells of them, and D* Lite repairs the plan
+//! (each step recorded on the `replan_step` timeline with `--rrd`).
 //!
 //! Start and goal are cells `x,y` (column, row from the top) unless `--world`
 //! is given, in which case they are world metres using the map's resolution
@@ -81,9 +87,16 @@ pub struct Args {
     /// The `.map` of --scen (default: the scen's map name, looked up next to the scen).
     #[arg(long)]
     map: Option<PathBuf>,
+    /// With `--algo dstar-lite`: a cell `X,Y` (column,row) that is free in the map
+    /// but found occupied when the base comes near; repeat for more.
+    #[arg(long, value_name = "X,Y", requires = "start")]
+    block: Vec<String>,
+    #[command(flatten)]
+    viz: crate::viz_args::VizArgs,
 }
 
 pub fn run(a: Args) -> Result<()> {
+    a.viz.check_available()?;
     let settings = settings(&a)?;
     if let Some(scen) = &a.scen {
         return run_scen(
@@ -123,6 +136,126 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(png) = &a.png {
         write_png(png, &grid, &path, &explored)?;
     }
+    let blocks = a
+        .block
+        .iter()
+        .map(|b| parse_point(b, "--block", &grid, false))
+        .collect::<Result<Vec<Cell>>>()?;
+    if !blocks.is_empty() && a.algo != Algo::DstarLite {
+        return Err(Error::InvalidArgument {
+            what: "--block".into(),
+            value: a.block.join(" "),
+            reason: "replanning needs --algo dstar-lite".into(),
+        });
+    }
+    let walk = if blocks.is_empty() {
+        None
+    } else {
+        let w = walk_dstar(&grid, start, goal, &settings, &blocks)?;
+        println!("replans: {}", w.replans);
+        match w.steps.last().and_then(|s| s.path.as_ref()) {
+            Some(_) => println!("walked: {} cells to the goal", w.steps.len() - 1),
+            None => println!("walked: {} cells, then no path", w.steps.len() - 1),
+        }
+        Some(w)
+    };
+    record(&a, &grid, &path, &explored, walk.as_ref())
+}
+
+/// One step of the D* Lite walk: where the base is, its plan, what it sensed.
+#[cfg_attr(not(feature = "rerun"), allow(dead_code))] // read by the recording
+struct WalkStep {
+    at: Cell,
+    path: Option<GridPath>,
+    changed: Vec<Cell>,
+}
+
+/// A D* Lite walk with hidden obstacles.
+struct Walk {
+    steps: Vec<WalkStep>,
+    replans: usize,
+}
+
+/// Walks the D* Lite plan one cell per step; `blocks` are revealed within
+/// 2 cells (Chebyshev) and the plan repaired. Stops at the goal or when no
+/// path is left.
+fn walk_dstar(
+    grid: &OccupancyGrid,
+    start: Cell,
+    goal: Cell,
+    s: &GridSettings,
+    blocks: &[Cell],
+) -> Result<Walk> {
+    let mut d = DStarLite::new(grid, start, goal, s)?;
+    let mut hidden: Vec<Cell> = blocks.to_vec();
+    let mut at = start;
+    let mut steps = Vec::new();
+    let mut replans = 0;
+    let mut path = Some(d.plan()?);
+    let limit = grid.width() * grid.height();
+    loop {
+        let near = |c: &Cell| c.0.abs_diff(at.0) <= 2 && c.1.abs_diff(at.1) <= 2;
+        let changed: Vec<Cell> = hidden.iter().copied().filter(near).collect();
+        hidden.retain(|c| !near(c));
+        if !changed.is_empty() {
+            let updates: Vec<(Cell, CellState)> =
+                changed.iter().map(|&c| (c, CellState::Occupied)).collect();
+            d.update_cells(&updates)?;
+            replans += 1;
+            path = match d.plan() {
+                Ok(p) => Some(p),
+                Err(Error::NoPath { .. }) => None,
+                Err(e) => return Err(e),
+            };
+        }
+        let next = path.as_ref().and_then(|p| p.cells.get(1).copied());
+        steps.push(WalkStep {
+            at,
+            path: path.clone(),
+            changed,
+        });
+        match next {
+            Some(n) if at != goal && steps.len() <= limit => {
+                at = n;
+                d.move_start(at)?;
+                path = Some(d.plan()?);
+            }
+            _ => break,
+        }
+    }
+    Ok(Walk { steps, replans })
+}
+
+#[cfg(feature = "rerun")]
+fn record(
+    a: &Args,
+    grid: &OccupancyGrid,
+    path: &GridPath,
+    explored: &[bool],
+    walk: Option<&Walk>,
+) -> Result<()> {
+    let Some(rec) = a.viz.open()? else {
+        return Ok(());
+    };
+    rec.log_grid(grid)?;
+    rec.log_grid_search(grid, Some(path), explored)?;
+    for (k, st) in walk.map_or(&[][..], |w| &w.steps[..]).iter().enumerate() {
+        let step = armplan::viz::DStarStep {
+            step: k as i64,
+            robot: st.at,
+            path: st.path.as_ref(),
+            changed: &st.changed,
+        };
+        rec.log_dstar_step(grid, &step)?;
+    }
+    rec.finish()?;
+    println!("recording: {}", a.viz.describe());
+    Ok(())
+}
+
+#[cfg(not(feature = "rerun"))]
+fn record(_: &Args, _: &OccupancyGrid, _: &GridPath, _: &[bool], _: Option<&Walk>) -> Result<()> {
+    // check_available() has already refused a recording.
     Ok(())
 }
 
@@ -193,7 +326,11 @@ fn parse_point(s: &str, what: &'static str, grid: &OccupancyGrid, world: bool) -
                 height,
                 ..
             } => Error::OutOfGrid {
-                what: if what == "--start" { "start" } else { "goal" },
+                what: match what {
+                    "--start" => "start",
+                    "--goal" => "goal",
+                    _ => "blocked",
+                },
                 x,
                 y,
                 width,

@@ -16,6 +16,8 @@ mod inspect;
 mod plan;
 mod scene_args;
 mod spherize;
+mod view;
+mod viz_args;
 
 /// Motion planning for robot arms and mobile bases.
 #[derive(Debug, Parser)]
@@ -44,6 +46,8 @@ enum Command {
     Grid(grid::Args),
     /// Cheapest path between two nodes of a graph file.
     Graph(graph::Args),
+    /// Write a rerun recording of a robot in a scene at a configuration, without planning.
+    View(view::Args),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +69,7 @@ fn main() -> ExitCode {
         Some(Command::Spherize(a)) => spherize::run(a),
         Some(Command::Grid(a)) => grid::run(a),
         Some(Command::Graph(a)) => graph::run(a),
+        Some(Command::View(a)) => view::run(a),
         None => plan::run(plan::Args::bundled_default()),
     };
     match result {

@@ -1,5 +1,6 @@
 //! `armplan plan [SCENE] [--query NAME] [--planner NAME] [--time S] [--seed N]
-//! [--no-simplify] [--out FILE] [--csv FILE] [--robot URDF --srdf FILE --spheres FILE --request REQ.yaml]`.
+//! [--no-simplify] [--out FILE] [--csv FILE] [--rrd FILE | --spawn]
+//! [--robot URDF --srdf FILE --spheres FILE --request REQ.yaml]`.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -52,6 +53,8 @@ pub struct Args {
     csv: Option<PathBuf>,
     #[command(flatten)]
     with: crate::scene_args::SceneArgs,
+    #[command(flatten)]
+    viz: crate::viz_args::VizArgs,
 }
 
 impl Args {
@@ -70,6 +73,11 @@ impl Args {
             out: PathBuf::from("out/trajectory.json"),
             csv: None,
             with: Default::default(),
+            // With rerun compiled in, the default job also writes a recording.
+            viz: crate::viz_args::VizArgs {
+                rrd: cfg!(feature = "rerun").then(|| PathBuf::from("out/plan.rrd")),
+                spawn: false,
+            },
         }
     }
 }
@@ -89,6 +97,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
             reason: "must be positive seconds, at most 1e6".into(),
         });
     }
+    a.viz.check_available()?;
     let planner = planner_by_name(&a.planner, a.seed)?;
     let scene_path = a
         .scene
@@ -212,6 +221,19 @@ pub fn run(a: Args) -> armplan::Result<()> {
     if let Some(c) = &a.csv {
         write_file(c, &traj.to_csv(&names))?;
         println!("csv: {}", c.display());
+    }
+    #[cfg(feature = "rerun")]
+    if let Some(mut rec) = a.viz.open()? {
+        rec.log_world(&setup.world)?;
+        rec.log_robot(&setup.robot, Some(setup.checker.spheres()))?;
+        if let Some(search) = &sol.search {
+            rec.log_search(&setup.robot, search, Some(raw.as_slice()))?;
+        }
+        rec.log_planner_stats(&sol)?;
+        rec.log_path(&setup.robot, &raw, "raw")?;
+        rec.log_trajectory(&setup.robot, &traj, "simplified")?;
+        rec.finish()?;
+        println!("recording: {}", a.viz.describe());
     }
     Ok(())
 }

@@ -19,7 +19,7 @@ pub use roadmap::{star_k, Connection, EdgeState, Roadmap, RoadmapSettings};
 
 use crate::collision::{MotionChecker, StateChecker};
 use crate::error::Result;
-use crate::planners::{Problem, Solution, Stats, Stop, Termination};
+use crate::planners::{Problem, SearchTrace, Solution, Stats, Stop, Termination};
 use roadmap::{QueryCache, QueryOutcome};
 
 /// Settings shared by [`prm::Prm`], [`prm_star::PrmStar`] and [`lazy_prm::LazyPrm`].
@@ -76,24 +76,29 @@ pub(crate) fn solve_growing(
             motion_checks: checker.motion_checks() + w.motion_checks,
         }
     };
-    let done = |path, termination, stats| {
+    let done = |path, termination, roadmap: Option<&Roadmap>| {
+        let stats = stats(roadmap);
+        let search = roadmap.map(|r| {
+            SearchTrace::from_roadmap(r).with_final_checks(stats.time_s, stats.validity_checks)
+        });
         Ok(Solution {
             path,
             termination,
             stats,
             cost_history: Vec::new(),
+            search,
         })
     };
     if settings.try_direct && checker.is_motion_valid(&problem.start, &problem.goal) {
         let path = vec![problem.start.clone(), problem.goal.clone()];
-        return done(Some(path), Termination::Exact, stats(None));
+        return done(Some(path), Termination::Exact, None);
     }
     let mut roadmap = Roadmap::empty(&problem.space, connection, lazy, settings.seed);
     let mut cache = QueryCache::default();
     let mut batch = settings.initial_batch.max(1);
     loop {
         if let Some(t) = stop.reason(roadmap.attempts()) {
-            return done(None, t, stats(Some(&roadmap)));
+            return done(None, t, Some(&roadmap));
         }
         // Within the last few milliseconds before the deadline work stays on
         // this thread: on a loaded machine waking pool workers can cost a
@@ -102,13 +107,13 @@ pub(crate) fn solve_growing(
             .deadline()
             .is_none_or(|d| d.saturating_duration_since(Instant::now()) > SERIAL_TAIL);
         if let Some(t) = roadmap.grow_on(&checker, batch, stop, parallel) {
-            return done(None, t, stats(Some(&roadmap)));
+            return done(None, t, Some(&roadmap));
         }
         match roadmap.query_cached(&checker, &problem.start, &problem.goal, &mut cache, stop) {
             QueryOutcome::Found(path) => {
-                return done(Some(path), Termination::Exact, stats(Some(&roadmap)))
+                return done(Some(path), Termination::Exact, Some(&roadmap))
             }
-            QueryOutcome::Stopped(t) => return done(None, t, stats(Some(&roadmap))),
+            QueryOutcome::Stopped(t) => return done(None, t, Some(&roadmap)),
             QueryOutcome::NotConnected => {}
         }
         // Doubling keeps the kd-tree rebuilds O(n log n) in all; the cap

@@ -25,7 +25,9 @@ use crate::collision::{MotionChecker, StateChecker};
 use crate::error::Result;
 use crate::planners::prm::roadmap::splitmix64;
 use crate::planners::rrt::rrt_connect::{ConnectRun, RunState};
-use crate::planners::{Planner, Problem, Solution, Stats, Stop, Termination};
+use crate::planners::{
+    Planner, Problem, SearchKind, SearchTrace, Solution, Stats, Stop, Termination,
+};
 
 /// Settings of [`ParallelRrtConnect`].
 #[derive(Debug, Clone, PartialEq)]
@@ -111,6 +113,7 @@ impl Planner for ParallelRrtConnect {
                     motion_checks: checker.motion_checks(),
                 },
                 cost_history: Vec::new(),
+                search: None,
             });
         }
         let k = self.instances();
@@ -197,11 +200,17 @@ impl Planner for ParallelRrtConnect {
                     .map(|s| s.run.ctx.checker.motion_checks())
                     .sum::<u64>(),
         };
+        let mut search = SearchTrace::empty(SearchKind::Trees, problem.start.len());
+        for (i, s) in slots.iter().enumerate() {
+            s.run.push_trees(&mut search, 2 * i as u32);
+        }
+        let search = search.with_final_checks(stats.time_s, stats.validity_checks);
         Ok(Solution {
             path: outcome.0,
             termination: outcome.1,
             stats,
             cost_history: Vec::new(),
+            search: Some(search),
         })
     }
 }

@@ -12,7 +12,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use crate::error::Result;
 use crate::planners::rrt::rrt_connect::Ctx;
 use crate::planners::rrt::tree::Tree;
-use crate::planners::{Planner, Problem, Solution, Stop, Termination};
+use crate::planners::{Planner, Problem, SearchTrace, Solution, Stop, Termination};
 
 /// Settings of [`Rrt`].
 #[derive(Debug, Clone, PartialEq)]
@@ -70,11 +70,15 @@ impl Planner for Rrt {
         let mut iter = 0u64;
         loop {
             if let Some(t) = stop.reason(iter) {
+                let stats = ctx.stats(started, iter, tree.len());
+                let search = SearchTrace::from_trees(&[&tree])
+                    .with_final_checks(stats.time_s, stats.validity_checks);
                 return Ok(Solution {
                     path: None,
                     termination: t,
-                    stats: ctx.stats(started, iter, tree.len()),
+                    stats,
                     cost_history: Vec::new(),
+                    search: Some(search),
                 });
             }
             iter += 1;
@@ -98,11 +102,15 @@ impl Planner for Rrt {
                     path.push(problem.goal.clone());
                 }
                 problem.pin_endpoints(&mut path);
+                let stats = ctx.stats(started, iter, tree.len());
+                let search = SearchTrace::from_trees(&[&tree])
+                    .with_final_checks(stats.time_s, stats.validity_checks);
                 return Ok(Solution {
                     path: Some(path),
                     termination: Termination::Exact,
-                    stats: ctx.stats(started, iter, tree.len()),
+                    stats,
                     cost_history: Vec::new(),
+                    search: Some(search),
                 });
             }
         }

@@ -16,7 +16,9 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use crate::collision::{MotionChecker, StateChecker};
 use crate::error::Result;
 use crate::planners::rrt::tree::Tree;
-use crate::planners::{default_range, Planner, Problem, Solution, Stats, Stop, Termination};
+use crate::planners::{
+    default_range, Planner, Problem, SearchKind, SearchTrace, Solution, Stats, Stop, Termination,
+};
 use crate::space::ConfigSpace;
 
 /// Settings of [`RrtConnect`].
@@ -215,6 +217,17 @@ impl ConnectRun {
         self.ta.len() + self.tb.len()
     }
 
+    /// Appends the start tree as group `first` and the goal tree as `first + 1`.
+    pub fn push_trees(&self, trace: &mut SearchTrace, first: u32) {
+        let (start, goal) = if self.a_is_start {
+            (&self.ta, &self.tb)
+        } else {
+            (&self.tb, &self.ta)
+        };
+        trace.push_tree(&start.q, &start.parent, first);
+        trace.push_tree(&goal.q, &goal.parent, first + 1);
+    }
+
     /// Runs until solved, stopped, or `slice` more iterations are done.
     pub fn advance(&mut self, problem: &Problem, stop: &Stop, slice: u64) -> RunState {
         let end = self.iter.saturating_add(slice);
@@ -270,6 +283,7 @@ impl Planner for RrtConnect {
                     termination: Termination::Exact,
                     stats: run.ctx.stats(started, 0, 2),
                     cost_history: Vec::new(),
+                    search: None,
                 });
             }
         }
@@ -279,11 +293,16 @@ impl Planner for RrtConnect {
                 RunState::Solved(p) => (Some(p), Termination::Exact),
                 RunState::Stopped(t) => (None, t),
             };
+            let stats = run.ctx.stats(started, run.iter, run.nodes());
+            let mut search = SearchTrace::empty(SearchKind::Trees, problem.start.len());
+            run.push_trees(&mut search, 0);
+            let search = search.with_final_checks(stats.time_s, stats.validity_checks);
             return Ok(Solution {
                 path,
                 termination,
-                stats: run.ctx.stats(started, run.iter, run.nodes()),
+                stats,
                 cost_history: Vec::new(),
+                search: Some(search),
             });
         }
     }

@@ -24,11 +24,12 @@ use std::time::Instant;
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
+use crate::collision::StateChecker;
 use crate::error::Result;
 use crate::nn::{distance2, DynamicKdTree};
 use crate::planners::prm::star_k;
 use crate::planners::rrt::rrt_connect::Ctx;
-use crate::planners::{Planner, Problem, Solution, Stop, Termination};
+use crate::planners::{Planner, Problem, SearchKind, SearchTrace, Solution, Stop, Termination};
 use crate::space::ConfigSpace;
 
 /// How RRT* picks the near neighbours of a new node.
@@ -175,6 +176,7 @@ impl Planner for RrtStar {
                 termination: Termination::Exact,
                 stats: ctx.stats(started, 0, 2),
                 cost_history: vec![(started.elapsed().as_secs_f64(), c)],
+                search: None,
             });
         }
         let d = dof.max(1) as f64;
@@ -201,6 +203,8 @@ impl Planner for RrtStar {
         let mut goal_links: Vec<(usize, f64)> = Vec::new();
         let mut best: Option<(usize, f64)> = None;
         let mut history = Vec::new();
+        // `(time, validity checks)` at every improvement, for the trace.
+        let mut checks = Vec::new();
         let mut sample = vec![0.0f32; dof];
         let mut iter = 0u64;
         let termination = 'main: loop {
@@ -287,7 +291,9 @@ impl Planner for RrtStar {
             if let Some((i, c)) = now_best {
                 if best.is_none_or(|(_, b)| c < b) {
                     best = Some((i, c));
-                    history.push((started.elapsed().as_secs_f64(), c));
+                    let t = started.elapsed().as_secs_f64();
+                    history.push((t, c));
+                    checks.push((t, ctx.checker.validity_checks()));
                 }
             }
         };
@@ -297,12 +303,17 @@ impl Planner for RrtStar {
             .map(|&(i, dg)| (i, tree.cost[i] + dg, dg))
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
         let stats = ctx.stats(started, iter, tree.len());
+        let mut search = SearchTrace::empty(SearchKind::Trees, dof);
+        search.push_tree(&tree.q, &tree.parent, 0);
+        search.checks_over_time = checks;
+        let search = Some(search.with_final_checks(stats.time_s, stats.validity_checks));
         let Some((i, c, dg)) = best else {
             return Ok(Solution {
                 path: None,
                 termination,
                 stats,
                 cost_history: history,
+                search,
             });
         };
         if history.last().is_some_and(|&(_, h)| c < h) {
@@ -318,6 +329,7 @@ impl Planner for RrtStar {
             termination: Termination::Exact,
             stats,
             cost_history: history,
+            search,
         })
     }
 }

@@ -1,0 +1,182 @@
+//! 2D occupancy grids in world coordinates: the map, explored cells, paths,
+//! D* Lite replanning steps.
+
+use crate::error::Result;
+use crate::grid::{Cell, CellState, GridPath, OccupancyGrid};
+
+use super::{Recorder, REPLAN_STEP};
+
+/// Height of overlays above the map plane (m), so they are drawn on top.
+const LIFT: f32 = 0.01;
+
+/// One D* Lite replanning step for [`Recorder::log_dstar_step`].
+#[derive(Debug, Clone, Copy)]
+pub struct DStarStep<'a> {
+    /// Step number on the [`REPLAN_STEP`] timeline.
+    pub step: i64,
+    /// Where the base is.
+    pub robot: Cell,
+    /// The plan from there (after repairing), if one exists.
+    pub path: Option<&'a GridPath>,
+    /// Cells sensed as changed at this step.
+    pub changed: &'a [Cell],
+}
+
+impl Recorder {
+    /// Logs `grid` at `grid/map` (static) as a rerun `GridMap`: one texel
+    /// per cell, `resolution` metres wide, its lower-left corner at the
+    /// map's origin and turned by its yaw (ROS `map_server` placement), in
+    /// ROS occupancy colours (free, occupied, unknown).
+    pub fn log_grid(&self, grid: &OccupancyGrid) -> Result<()> {
+        let (w, h) = (grid.width(), grid.height());
+        // ROS OccupancyGrid order: row 0 of the data is the bottom row;
+        // row 0 of our grid is the top one.
+        let mut data = Vec::with_capacity(w * h);
+        for up in 0..h {
+            let y = h - 1 - up;
+            data.extend(grid.cells()[y * w..(y + 1) * w].iter().map(|c| match c {
+                CellState::Free => 0u8,
+                CellState::Occupied => 100,
+                CellState::Unknown => 255,
+            }));
+        }
+        let [ox, oy, yaw] = grid.origin();
+        let half = (yaw / 2.0) as f32;
+        let map = rerun::GridMap::new(
+            data,
+            rerun::components::ImageFormat::from_color_model(
+                [w as u32, h as u32],
+                rerun::ColorModel::L,
+                rerun::ChannelDatatype::U8,
+            ),
+            grid.resolution() as f32,
+        )
+        .with_translation([ox as f32, oy as f32, 0.0])
+        .with_quaternion(rerun::Quaternion::from_xyzw([
+            0.0,
+            0.0,
+            half.sin(),
+            half.cos(),
+        ]))
+        .with_colormap(rerun::components::Colormap::RvizMap);
+        self.rec
+            .log_static("grid/map", &map)
+            .map_err(|e| self.error(e))
+    }
+
+    /// Logs a grid query (static): the explored cells (`explored[y · width +
+    /// x]`) at `grid/explored`, and the path as a line strip through cell
+    /// centres at `grid/path`, with its ends at `grid/start` and `grid/goal`.
+    pub fn log_grid_search(
+        &self,
+        grid: &OccupancyGrid,
+        path: Option<&GridPath>,
+        explored: &[bool],
+    ) -> Result<()> {
+        let w = grid.width();
+        let cells: Vec<[f32; 3]> = explored
+            .iter()
+            .enumerate()
+            .filter(|(_, &e)| e)
+            .map(|(i, _)| centre(grid, (i % w, i / w)))
+            .collect();
+        self.rec
+            .log_static(
+                "grid/explored",
+                &rerun::Points3D::new(cells)
+                    .with_radii([(grid.resolution() * 0.3) as f32])
+                    .with_colors([rerun::Rgba32::from_unmultiplied_rgba(90, 140, 255, 150)]),
+            )
+            .map_err(|e| self.error(e))?;
+        if let Some(p) = path {
+            self.log_grid_path("grid/path", grid, p, rerun::Rgba32::from_rgb(230, 40, 40))?;
+            let ends = [
+                ("grid/start", p.cells.first()),
+                ("grid/goal", p.cells.last()),
+            ];
+            for ((name, cell), colour) in ends.into_iter().zip([[0, 170, 0], [0, 90, 230]]) {
+                if let Some(&c) = cell {
+                    self.rec
+                        .log_static(
+                            name,
+                            &rerun::Points3D::new([centre(grid, c)])
+                                .with_radii([(grid.resolution() * 0.6) as f32])
+                                .with_colors([rerun::Rgba32::from(colour)]),
+                        )
+                        .map_err(|e| self.error(e))?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Logs one D* Lite replanning step on the [`REPLAN_STEP`] timeline:
+    /// the base at `grid/dstar/robot`, its current plan at
+    /// `grid/dstar/path` (cleared when there is none) and the cells sensed
+    /// changed at `grid/dstar/changed`.
+    pub fn log_dstar_step(&self, grid: &OccupancyGrid, step: &DStarStep<'_>) -> Result<()> {
+        self.rec.set_time_sequence(REPLAN_STEP, step.step);
+        let result = (|| {
+            self.rec
+                .log(
+                    "grid/dstar/robot",
+                    &rerun::Points3D::new([centre(grid, step.robot)])
+                        .with_radii([(grid.resolution() * 0.7) as f32])
+                        .with_colors([rerun::Rgba32::from_rgb(250, 170, 0)]),
+                )
+                .map_err(|e| self.error(e))?;
+            match step.path {
+                Some(p) => self.log_grid_path_temporal(grid, p)?,
+                None => self
+                    .rec
+                    .log("grid/dstar/path", &rerun::LineStrips3D::clear_fields())
+                    .map_err(|e| self.error(e))?,
+            }
+            let changed: Vec<[f32; 3]> = step.changed.iter().map(|&c| centre(grid, c)).collect();
+            self.rec
+                .log(
+                    "grid/dstar/changed",
+                    &rerun::Points3D::new(changed)
+                        .with_radii([(grid.resolution() * 0.5) as f32])
+                        .with_colors([rerun::Rgba32::from_rgb(120, 0, 160)]),
+                )
+                .map_err(|e| self.error(e))
+        })();
+        self.rec.reset_time();
+        result
+    }
+
+    fn log_grid_path(
+        &self,
+        path_name: &str,
+        grid: &OccupancyGrid,
+        p: &GridPath,
+        colour: rerun::Rgba32,
+    ) -> Result<()> {
+        self.rec
+            .log_static(path_name, &strip(grid, p, colour))
+            .map_err(|e| self.error(e))
+    }
+
+    fn log_grid_path_temporal(&self, grid: &OccupancyGrid, p: &GridPath) -> Result<()> {
+        self.rec
+            .log(
+                "grid/dstar/path",
+                &strip(grid, p, rerun::Rgba32::from_rgb(250, 120, 0)),
+            )
+            .map_err(|e| self.error(e))
+    }
+}
+
+fn strip(grid: &OccupancyGrid, p: &GridPath, colour: rerun::Rgba32) -> rerun::LineStrips3D {
+    let pts = p.cells.iter().map(|&c| centre(grid, c));
+    rerun::LineStrips3D::new([rerun::LineStrip3D::from_iter(pts)])
+        .with_colors([colour])
+        .with_radii([(grid.resolution() * 0.15) as f32])
+}
+
+/// A cell centre in world coordinates, just above the map plane.
+fn centre(grid: &OccupancyGrid, (x, y): Cell) -> [f32; 3] {
+    let (wx, wy) = grid.cell_to_world(x, y);
+    [wx as f32, wy as f32, LIFT]
+}
