@@ -11,6 +11,7 @@ use std::time::Duration;
 use armplan::collision::world::{pose_rpy, Obstacle, ObstacleShape, World};
 use armplan::grid::{CellState, DStarLite, GridSearch, GridSettings, OccupancyGrid};
 use armplan::mesh::TriangleMesh;
+use armplan::path::trajectory::{Trajectory, TrajectoryPoint};
 use armplan::path::{postprocess, time_parameterize, DENSE_RESOLUTION};
 use armplan::planners::{
     Planner, Prm, PrmSettings, Problem, RrtConnect, RrtStar, RrtStarSettings, SearchKind, Stop,
@@ -69,8 +70,8 @@ fn planned_panda_trajectory_reads_back_with_one_frame_per_point() {
         .unwrap();
     rec.finish().unwrap();
 
-    // The shipped Panda has primitive visuals on its 11 links; 51 spheres on 9.
-    assert_eq!(report.visual_links, 11, "{report:?}");
+    // The shipped Panda: primitive visuals and 51 spheres on its 9 links with geometry.
+    assert_eq!(report.visual_links, 9, "{report:?}");
     assert_eq!(report.sphere_links, 9);
     assert!(report.problems.is_empty(), "{report:?}");
 
@@ -146,12 +147,27 @@ fn line(from: &[f64], to: &[f64], points: usize) -> Vec<Vec<f64>> {
 }
 
 fn record_frames(robot: &Robot, points: usize, name: &str) -> (u64, PathBuf) {
-    let start = vec![0.0, -0.5, 0.0, -2.0, 0.0, 1.6, 0.8];
-    let goal = vec![0.8, 0.2, 0.3, -1.5, 0.2, 2.0, 0.2];
-    let path = line(&start, &goal, points);
-    let vmax = robot.velocity_limits();
-    let traj = time_parameterize(&path, &vmax, &vec![2.0; vmax.len()]).unwrap();
-    assert_eq!(traj.points.len(), points);
+    // Inside the limits of the 7 arm joints; any further joints at their middle.
+    let limits = robot.position_limits();
+    let pick = |v: [f64; 7]| -> Vec<f64> {
+        (0..robot.dof())
+            .map(|j| v.get(j).copied().unwrap_or((limits[j].0 + limits[j].1) / 2.0))
+            .collect()
+    };
+    let start = pick([0.0, -0.5, 0.0, -2.0, 0.0, 1.6, 0.8]);
+    let goal = pick([0.8, 0.2, 0.3, -1.5, 0.2, 2.0, 0.2]);
+    // A trajectory of exactly `points` frames, 50 ms apart.
+    let traj = Trajectory {
+        points: line(&start, &goal, points)
+            .into_iter()
+            .enumerate()
+            .map(|(i, q)| TrajectoryPoint {
+                t: i as f64 * 0.05,
+                qd: vec![0.0; q.len()],
+                q,
+            })
+            .collect(),
+    };
     let file = tmp(name);
     let mut rec = Recorder::save(&file).unwrap();
     let report = rec.log_robot(robot, None).unwrap();
