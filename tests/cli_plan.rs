@@ -94,3 +94,19 @@ fn plan_bad_input() {
         assert!(err.starts_with("error: "), "{err}");
     }
 }
+
+#[cfg(not(feature = "rerun"))]
+#[test]
+fn rrd_needs_the_rerun_feature() {
+    let rrd = std::env::temp_dir().join(format!("armplan-no-rerun-{}.rrd", std::process::id()));
+    for args in [
+        vec!["plan", "--rrd", rrd.to_str().unwrap()],
+        vec!["view", "--rrd", rrd.to_str().unwrap()],
+        vec!["view"],
+    ] {
+        let (ok, _, err) = armplan(&args);
+        assert!(!ok, "{args:?}");
+        assert!(err.contains("without the `rerun` feature"), "{err}");
+    }
+    assert!(!rrd.exists());
+}

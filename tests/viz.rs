@@ -151,7 +151,11 @@ fn record_frames(robot: &Robot, points: usize, name: &str) -> (u64, PathBuf) {
     let limits = robot.position_limits();
     let pick = |v: [f64; 7]| -> Vec<f64> {
         (0..robot.dof())
-            .map(|j| v.get(j).copied().unwrap_or((limits[j].0 + limits[j].1) / 2.0))
+            .map(|j| {
+                v.get(j)
+                    .copied()
+                    .unwrap_or((limits[j].0 + limits[j].1) / 2.0)
+            })
             .collect()
     };
     let start = pick([0.0, -0.5, 0.0, -2.0, 0.0, 1.6, 0.8]);
@@ -508,12 +512,23 @@ fn cli_plan_view_and_grid_write_recordings() {
         "37,15",
         "--algo",
         "dstar-lite",
+        "--block",
+        "11,5",
         "--rrd",
         grid.to_str().unwrap(),
     ]);
     assert!(ok, "{err}\n{stdout}");
+    assert!(stdout.lines().any(|l| l == "replans: 1"), "{stdout}");
+    let walked: usize = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("walked: "))
+        .and_then(|l| l.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{stdout}"));
     let s = read_recording(&grid).unwrap();
     assert!(s.entity("grid/map").is_some() && s.entity("grid/path").is_some());
+    let robot = s.entity("grid/dstar/robot").unwrap();
+    assert_eq!(robot.frames("replan_step"), walked + 1);
     for f in [plan, view, grid, out] {
         std::fs::remove_file(f).ok();
     }
