@@ -29,17 +29,18 @@ impl Recorder {
     /// ROS occupancy colours (free, occupied, unknown).
     pub fn log_grid(&self, grid: &OccupancyGrid) -> Result<()> {
         let (w, h) = (grid.width(), grid.height());
-        // ROS OccupancyGrid order: row 0 of the data is the bottom row;
-        // row 0 of our grid is the top one.
-        let mut data = Vec::with_capacity(w * h);
-        for up in 0..h {
-            let y = h - 1 - up;
-            data.extend(grid.cells()[y * w..(y + 1) * w].iter().map(|c| match c {
+        // Rows as in the image (row 0 on top): the viewer puts the last row
+        // at the lower-left corner (checked in its web viewer against the
+        // world-coordinate path and markers).
+        let data: Vec<u8> = grid
+            .cells()
+            .iter()
+            .map(|c| match c {
                 CellState::Free => 0u8,
                 CellState::Occupied => 100,
                 CellState::Unknown => 255,
-            }));
-        }
+            })
+            .collect();
         let [ox, oy, yaw] = grid.origin();
         let half = (yaw / 2.0) as f32;
         let map = rerun::GridMap::new(
