@@ -62,8 +62,12 @@ fn planned_panda_trajectory_reads_back_with_one_frame_per_point() {
     let report = rec
         .log_robot(&setup.robot, Some(setup.checker.spheres()))
         .unwrap();
-    rec.log_search(&setup.robot, sol.search.as_ref().unwrap(), Some(&raw))
-        .unwrap();
+    rec.log_search(
+        &setup.robot,
+        &sol.search.as_ref().unwrap().trace(),
+        Some(&raw),
+    )
+    .unwrap();
     rec.log_planner_stats(&sol).unwrap();
     rec.log_path(&setup.robot, &raw, "raw").unwrap();
     rec.log_trajectory(&setup.robot, &traj, "simplified")
@@ -313,7 +317,7 @@ fn roadmaps_trees_and_rrt_star_series() {
     })
     .solve(&problem, &Stop::after(Duration::from_secs(10)))
     .unwrap();
-    let trace = prm.search.as_ref().unwrap();
+    let trace = prm.search.as_ref().unwrap().trace();
     assert_eq!(trace.kind, SearchKind::Roadmap);
     assert_eq!(trace.len() as u64, prm.stats.nodes);
     assert!(trace
@@ -329,7 +333,7 @@ fn roadmaps_trees_and_rrt_star_series() {
     assert!(!star.cost_history.is_empty());
     let file = tmp("search");
     let rec = Recorder::save(&file).unwrap();
-    rec.log_search(&setup.robot, trace, prm.path.as_deref())
+    rec.log_search(&setup.robot, &trace, prm.path.as_deref())
         .unwrap();
     rec.log_planner_stats(&star).unwrap();
     rec.finish().unwrap();

@@ -39,7 +39,7 @@ pub use rrt::parallel_rrt_connect::{ParallelRrtConnect, ParallelRrtConnectSettin
 pub use rrt::rrt::{Rrt, RrtSettings};
 pub use rrt::rrt_connect::{RrtConnect, RrtConnectSettings};
 pub use rrt::rrt_star::{NearSet, RrtStar, RrtStarSettings};
-pub use trace::{SearchKind, SearchTrace};
+pub use trace::{SearchGraph, SearchKind, SearchRecord, SearchTrace};
 
 /// A planning problem: checker (robot + world), space, start and goal.
 #[derive(Debug, Clone)]
@@ -282,7 +282,7 @@ pub struct Solution {
     pub cost_history: Vec<(f64, f64)>,
     /// The trees or roadmap the planner searched (`None` when it returned
     /// before searching, e.g. on a free straight edge start → goal).
-    pub search: Option<SearchTrace>,
+    pub search: Option<SearchRecord>,
 }
 
 impl Solution {

@@ -1,9 +1,11 @@
-//! What a planner searched: its trees or roadmap as one flat graph, kept in
-//! the [`Solution`](crate::planners::Solution) for visualization and analysis
+//! What a planner searched, kept in the
+//! [`Solution`](crate::planners::Solution) for visualization and analysis
 //! (`armplan::viz` draws it).
 //!
-//! Built once at the end of `solve`, after the statistics are taken, so it
-//! costs nothing inside the search and is not counted in `Stats::time_s`.
+//! A planner moves its trees or roadmap into a [`SearchRecord`] when it
+//! returns: nothing is copied or built at the end of `solve` (so the stop's
+//! deadline is met as before), and the memory is freed when the solution is
+//! dropped. [`SearchRecord::trace`] flattens it into one graph on demand.
 
 use crate::graph::UnionFind;
 use crate::planners::prm::Roadmap;
@@ -19,7 +21,58 @@ pub enum SearchKind {
     Roadmap,
 }
 
-/// The nodes and edges a planner explored.
+/// The trees or roadmap of a search, as the planner built them.
+#[derive(Debug, Clone)]
+pub enum SearchGraph {
+    /// RRT family: RRT-Connect's start tree, then its goal tree (parallel
+    /// RRT-Connect: those of search 0, then search 1, …); RRT and RRT* have one.
+    Trees(Vec<Tree>),
+    /// PRM family: the roadmap (without the query's start and goal).
+    Roadmap(Box<Roadmap>),
+}
+
+/// What a planner searched, and how its validity checks grew.
+#[derive(Debug, Clone)]
+pub struct SearchRecord {
+    /// The trees or roadmap.
+    pub graph: SearchGraph,
+    /// `(time s, validity checks so far)` samples: at every cost improvement
+    /// for RRT*, and the total at the end of the search for every planner.
+    pub checks_over_time: Vec<(f64, u64)>,
+}
+
+impl SearchRecord {
+    /// A record of `graph` with one final `(time s, validity checks)` sample.
+    pub(crate) fn new(graph: SearchGraph, time_s: f64, checks: u64) -> SearchRecord {
+        SearchRecord {
+            graph,
+            checks_over_time: vec![(time_s, checks)],
+        }
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        match &self.graph {
+            SearchGraph::Trees(t) => t.iter().map(Tree::len).sum(),
+            SearchGraph::Roadmap(r) => r.len(),
+        }
+    }
+
+    /// `true` without nodes.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The search as one flat graph (allocates; for drawing and analysis).
+    pub fn trace(&self) -> SearchTrace {
+        match &self.graph {
+            SearchGraph::Trees(t) => SearchTrace::from_trees(t),
+            SearchGraph::Roadmap(r) => SearchTrace::from_roadmap(r),
+        }
+    }
+}
+
+/// The nodes and edges a planner explored, flattened into one graph.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SearchTrace {
     /// Trees or roadmap.
@@ -35,9 +88,6 @@ pub struct SearchTrace {
     /// has trees `2i` (start) and `2i + 1` (goal). Roadmaps: the connected
     /// component, numbered by first node (component 0 holds node 0).
     pub groups: Vec<u32>,
-    /// `(time s, validity checks so far)` samples: at every cost improvement
-    /// for RRT*, and the total at the end of the search for every planner.
-    pub checks_over_time: Vec<(f64, u64)>,
 }
 
 impl SearchTrace {
@@ -61,17 +111,8 @@ impl SearchTrace {
         self.groups.iter().max().map_or(0, |&g| g as usize + 1)
     }
 
-    /// An empty trace of `kind` with no nodes.
-    pub(crate) fn empty(kind: SearchKind, dof: usize) -> SearchTrace {
-        SearchTrace {
-            kind,
-            dof,
-            ..SearchTrace::default()
-        }
-    }
-
     /// Appends a flat tree as group `group`.
-    pub(crate) fn push_tree(&mut self, nodes: &[f32], parents: &[u32], group: u32) {
+    fn push_tree(&mut self, nodes: &[f32], parents: &[u32], group: u32) {
         let base = self.len() as u32;
         self.nodes.extend_from_slice(nodes);
         for (i, &p) in parents.iter().enumerate() {
@@ -84,9 +125,12 @@ impl SearchTrace {
     }
 
     /// The trace of RRT-family trees, in group order.
-    pub(crate) fn from_trees(trees: &[&Tree]) -> SearchTrace {
-        let dof = trees.first().map_or(0, |t| t.dof);
-        let mut s = SearchTrace::empty(SearchKind::Trees, dof);
+    pub fn from_trees(trees: &[Tree]) -> SearchTrace {
+        let mut s = SearchTrace {
+            kind: SearchKind::Trees,
+            dof: trees.first().map_or(0, |t| t.dof),
+            ..SearchTrace::default()
+        };
         for (g, t) in trees.iter().enumerate() {
             s.push_tree(&t.q, &t.parent, g as u32);
         }
@@ -94,7 +138,7 @@ impl SearchTrace {
     }
 
     /// The trace of a roadmap: its nodes, live edges and components.
-    pub(crate) fn from_roadmap(r: &Roadmap) -> SearchTrace {
+    pub fn from_roadmap(r: &Roadmap) -> SearchTrace {
         let n = r.len();
         let edges: Vec<[u32; 2]> = r.edges().into_iter().map(|(a, b, _)| [a, b]).collect();
         let mut uf = UnionFind::new(n);
@@ -120,16 +164,7 @@ impl SearchTrace {
             nodes: r.nodes().to_vec(),
             edges,
             groups,
-            checks_over_time: Vec::new(),
         }
-    }
-
-    /// Adds the final `(time, validity checks)` sample and returns `self`.
-    pub(crate) fn with_final_checks(mut self, time_s: f64, checks: u64) -> SearchTrace {
-        if self.checks_over_time.last() != Some(&(time_s, checks)) {
-            self.checks_over_time.push((time_s, checks));
-        }
-        self
     }
 }
 
@@ -144,12 +179,14 @@ mod tests {
         a.push(&[1.0, 1.0], 1);
         let mut b = Tree::new(&[5.0, 5.0]);
         b.push(&[4.0, 5.0], 0);
-        let s = SearchTrace::from_trees(&[&a, &b]).with_final_checks(0.5, 9);
+        let r = SearchRecord::new(SearchGraph::Trees(vec![a, b]), 0.5, 9);
+        assert_eq!(r.len(), 5);
+        let s = r.trace();
         assert_eq!(s.len(), 5);
         assert_eq!(s.edges, vec![[0, 1], [1, 2], [3, 4]]);
         assert_eq!(s.groups, vec![0, 0, 0, 1, 1]);
         assert_eq!(s.group_count(), 2);
         assert_eq!(s.node(4), &[4.0, 5.0]);
-        assert_eq!(s.checks_over_time, vec![(0.5, 9)]);
+        assert_eq!(r.checks_over_time, vec![(0.5, 9)]);
     }
 }

@@ -149,7 +149,7 @@ impl Recorder {
 
     /// Logs a planner's time series on the [`PLAN_TIME`] timeline: the best
     /// cost after every improvement (`plan/cost`, RRT*), and the validity
-    /// checks done so far (`plan/validity_checks`, from the search trace).
+    /// checks done so far (`plan/validity_checks`, from the search record).
     pub fn log_planner_stats(&self, solution: &Solution) -> Result<()> {
         let series = |path: &str, name: &str| {
             self.rec

@@ -227,7 +227,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
         rec.log_world(&setup.world)?;
         rec.log_robot(&setup.robot, Some(setup.checker.spheres()))?;
         if let Some(search) = &sol.search {
-            rec.log_search(&setup.robot, search, Some(raw.as_slice()))?;
+            rec.log_search(&setup.robot, &search.trace(), Some(raw.as_slice()))?;
         }
         rec.log_planner_stats(&sol)?;
         rec.log_path(&setup.robot, &raw, "raw")?;

@@ -19,7 +19,7 @@ pub use roadmap::{star_k, Connection, EdgeState, Roadmap, RoadmapSettings};
 
 use crate::collision::{MotionChecker, StateChecker};
 use crate::error::Result;
-use crate::planners::{Problem, SearchTrace, Solution, Stats, Stop, Termination};
+use crate::planners::{Problem, SearchGraph, SearchRecord, Solution, Stats, Stop, Termination};
 use roadmap::{QueryCache, QueryOutcome};
 
 /// Settings shared by [`prm::Prm`], [`prm_star::PrmStar`] and [`lazy_prm::LazyPrm`].
@@ -76,10 +76,14 @@ pub(crate) fn solve_growing(
             motion_checks: checker.motion_checks() + w.motion_checks,
         }
     };
-    let done = |path, termination, roadmap: Option<&Roadmap>| {
-        let stats = stats(roadmap);
+    let done = |path, termination, roadmap: Option<Roadmap>| {
+        let stats = stats(roadmap.as_ref());
         let search = roadmap.map(|r| {
-            SearchTrace::from_roadmap(r).with_final_checks(stats.time_s, stats.validity_checks)
+            SearchRecord::new(
+                SearchGraph::Roadmap(Box::new(r)),
+                stats.time_s,
+                stats.validity_checks,
+            )
         });
         Ok(Solution {
             path,
@@ -98,7 +102,7 @@ pub(crate) fn solve_growing(
     let mut batch = settings.initial_batch.max(1);
     loop {
         if let Some(t) = stop.reason(roadmap.attempts()) {
-            return done(None, t, Some(&roadmap));
+            return done(None, t, Some(roadmap));
         }
         // Within the last few milliseconds before the deadline work stays on
         // this thread: on a loaded machine waking pool workers can cost a
@@ -107,13 +111,13 @@ pub(crate) fn solve_growing(
             .deadline()
             .is_none_or(|d| d.saturating_duration_since(Instant::now()) > SERIAL_TAIL);
         if let Some(t) = roadmap.grow_on(&checker, batch, stop, parallel) {
-            return done(None, t, Some(&roadmap));
+            return done(None, t, Some(roadmap));
         }
         match roadmap.query_cached(&checker, &problem.start, &problem.goal, &mut cache, stop) {
             QueryOutcome::Found(path) => {
-                return done(Some(path), Termination::Exact, Some(&roadmap))
+                return done(Some(path), Termination::Exact, Some(roadmap))
             }
-            QueryOutcome::Stopped(t) => return done(None, t, Some(&roadmap)),
+            QueryOutcome::Stopped(t) => return done(None, t, Some(roadmap)),
             QueryOutcome::NotConnected => {}
         }
         // Doubling keeps the kd-tree rebuilds O(n log n) in all; the cap

@@ -26,7 +26,7 @@ use crate::error::Result;
 use crate::planners::prm::roadmap::splitmix64;
 use crate::planners::rrt::rrt_connect::{ConnectRun, RunState};
 use crate::planners::{
-    Planner, Problem, SearchKind, SearchTrace, Solution, Stats, Stop, Termination,
+    Planner, Problem, SearchGraph, SearchRecord, Solution, Stats, Stop, Termination,
 };
 
 /// Settings of [`ParallelRrtConnect`].
@@ -200,11 +200,12 @@ impl Planner for ParallelRrtConnect {
                     .map(|s| s.run.ctx.checker.motion_checks())
                     .sum::<u64>(),
         };
-        let mut search = SearchTrace::empty(SearchKind::Trees, problem.start.len());
-        for (i, s) in slots.iter().enumerate() {
-            s.run.push_trees(&mut search, 2 * i as u32);
-        }
-        let search = search.with_final_checks(stats.time_s, stats.validity_checks);
+        let trees = slots.into_iter().flat_map(|s| s.run.into_trees()).collect();
+        let search = SearchRecord::new(
+            SearchGraph::Trees(trees),
+            stats.time_s,
+            stats.validity_checks,
+        );
         Ok(Solution {
             path: outcome.0,
             termination: outcome.1,

@@ -12,7 +12,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use crate::error::Result;
 use crate::planners::rrt::rrt_connect::Ctx;
 use crate::planners::rrt::tree::Tree;
-use crate::planners::{Planner, Problem, SearchTrace, Solution, Stop, Termination};
+use crate::planners::{Planner, Problem, SearchGraph, SearchRecord, Solution, Stop, Termination};
 
 /// Settings of [`Rrt`].
 #[derive(Debug, Clone, PartialEq)]
@@ -71,8 +71,11 @@ impl Planner for Rrt {
         loop {
             if let Some(t) = stop.reason(iter) {
                 let stats = ctx.stats(started, iter, tree.len());
-                let search = SearchTrace::from_trees(&[&tree])
-                    .with_final_checks(stats.time_s, stats.validity_checks);
+                let search = SearchRecord::new(
+                    SearchGraph::Trees(vec![tree]),
+                    stats.time_s,
+                    stats.validity_checks,
+                );
                 return Ok(Solution {
                     path: None,
                     termination: t,
@@ -103,8 +106,11 @@ impl Planner for Rrt {
                 }
                 problem.pin_endpoints(&mut path);
                 let stats = ctx.stats(started, iter, tree.len());
-                let search = SearchTrace::from_trees(&[&tree])
-                    .with_final_checks(stats.time_s, stats.validity_checks);
+                let search = SearchRecord::new(
+                    SearchGraph::Trees(vec![tree]),
+                    stats.time_s,
+                    stats.validity_checks,
+                );
                 return Ok(Solution {
                     path: Some(path),
                     termination: Termination::Exact,

@@ -17,7 +17,7 @@ use crate::collision::{MotionChecker, StateChecker};
 use crate::error::Result;
 use crate::planners::rrt::tree::Tree;
 use crate::planners::{
-    default_range, Planner, Problem, SearchKind, SearchTrace, Solution, Stats, Stop, Termination,
+    default_range, Planner, Problem, SearchGraph, SearchRecord, Solution, Stats, Stop, Termination,
 };
 use crate::space::ConfigSpace;
 
@@ -217,15 +217,13 @@ impl ConnectRun {
         self.ta.len() + self.tb.len()
     }
 
-    /// Appends the start tree as group `first` and the goal tree as `first + 1`.
-    pub fn push_trees(&self, trace: &mut SearchTrace, first: u32) {
-        let (start, goal) = if self.a_is_start {
-            (&self.ta, &self.tb)
+    /// The start tree and the goal tree, in that order (moved out).
+    pub fn into_trees(self) -> [Tree; 2] {
+        if self.a_is_start {
+            [self.ta, self.tb]
         } else {
-            (&self.tb, &self.ta)
-        };
-        trace.push_tree(&start.q, &start.parent, first);
-        trace.push_tree(&goal.q, &goal.parent, first + 1);
+            [self.tb, self.ta]
+        }
     }
 
     /// Runs until solved, stopped, or `slice` more iterations are done.
@@ -294,9 +292,8 @@ impl Planner for RrtConnect {
                 RunState::Stopped(t) => (None, t),
             };
             let stats = run.ctx.stats(started, run.iter, run.nodes());
-            let mut search = SearchTrace::empty(SearchKind::Trees, problem.start.len());
-            run.push_trees(&mut search, 0);
-            let search = search.with_final_checks(stats.time_s, stats.validity_checks);
+            let trees = SearchGraph::Trees(run.into_trees().into());
+            let search = SearchRecord::new(trees, stats.time_s, stats.validity_checks);
             return Ok(Solution {
                 path,
                 termination,

@@ -29,7 +29,8 @@ use crate::error::Result;
 use crate::nn::{distance2, DynamicKdTree};
 use crate::planners::prm::star_k;
 use crate::planners::rrt::rrt_connect::Ctx;
-use crate::planners::{Planner, Problem, SearchKind, SearchTrace, Solution, Stop, Termination};
+use crate::planners::rrt::tree::Tree;
+use crate::planners::{Planner, Problem, SearchGraph, SearchRecord, Solution, Stop, Termination};
 use crate::space::ConfigSpace;
 
 /// How RRT* picks the near neighbours of a new node.
@@ -303,11 +304,17 @@ impl Planner for RrtStar {
             .map(|&(i, dg)| (i, tree.cost[i] + dg, dg))
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
         let stats = ctx.stats(started, iter, tree.len());
-        let mut search = SearchTrace::empty(SearchKind::Trees, dof);
-        search.push_tree(&tree.q, &tree.parent, 0);
-        search.checks_over_time = checks;
-        let search = Some(search.with_final_checks(stats.time_s, stats.validity_checks));
-        let Some((i, c, dg)) = best else {
+        checks.push((stats.time_s, stats.validity_checks));
+        let found = best.map(|(i, c, dg)| (tree.path_to(i), c, dg));
+        let search = Some(SearchRecord {
+            graph: SearchGraph::Trees(vec![Tree {
+                q: tree.q,
+                parent: tree.parent,
+                dof,
+            }]),
+            checks_over_time: checks,
+        });
+        let Some((mut path, c, dg)) = found else {
             return Ok(Solution {
                 path: None,
                 termination,
@@ -319,7 +326,6 @@ impl Planner for RrtStar {
         if history.last().is_some_and(|&(_, h)| c < h) {
             history.push((started.elapsed().as_secs_f64(), c));
         }
-        let mut path = tree.path_to(i);
         if dg > 0.0 {
             path.push(problem.goal.clone());
         }
