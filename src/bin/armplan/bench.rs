@@ -39,6 +39,9 @@ pub struct Args {
     /// Data folder for the suite's MoveIt problem sets (e.g. ../shared/benchmarks/mbm/panda).
     #[arg(long)]
     data: Option<PathBuf>,
+    /// Also log the summary (success rate and median time per planner over DoF) to rerun.
+    #[command(flatten)]
+    viz: crate::viz_args::VizArgs,
 }
 
 #[derive(Debug, clap::Subcommand)]
@@ -58,6 +61,9 @@ struct ReportArgs {
     /// Print the table only.
     #[arg(long)]
     no_plots: bool,
+    /// Also log the summary to rerun.
+    #[command(flatten)]
+    viz: crate::viz_args::VizArgs,
 }
 
 pub fn run(a: Args) -> Result<()> {
@@ -71,6 +77,7 @@ pub fn run(a: Args) -> Result<()> {
             reason: "give a suite file (armplan bench SUITE) or `armplan bench report DIR`".into(),
         });
     };
+    a.viz.check_available()?;
     let shard = a.shard.as_deref().map(parse_shard).transpose()?;
     let suite = Suite::load(&suite_path)?;
     let threads = a.threads.unwrap_or_else(|| {
@@ -151,17 +158,45 @@ pub fn run(a: Args) -> Result<()> {
     print!("{}", markdown(&records));
     println!();
     println!("plots: armplan bench report {}", out_dir.display());
+    record_summary(&a.viz, &records)
+}
+
+/// Logs the per-DoF summary scalars when a recording was asked for.
+#[cfg(feature = "rerun")]
+fn record_summary(viz: &crate::viz_args::VizArgs, records: &[Record]) -> Result<()> {
+    let Some(rec) = viz.open()? else {
+        return Ok(());
+    };
+    let rows = armplan::bench::report::summarize(records, false);
+    let summary: Vec<armplan::viz::BenchSummary<'_>> = rows
+        .iter()
+        .map(|r| armplan::viz::BenchSummary {
+            planner: &r.planner,
+            dof: r.dof,
+            success_rate: r.success_rate(),
+            median_time_s: r.time_s.map_or(f64::NAN, |t| t.0),
+        })
+        .collect();
+    rec.log_bench_summary(&summary)?;
+    rec.finish()?;
+    println!("recording: {}", viz.describe());
+    Ok(())
+}
+
+#[cfg(not(feature = "rerun"))]
+fn record_summary(_viz: &crate::viz_args::VizArgs, _records: &[Record]) -> Result<()> {
     Ok(())
 }
 
 fn report(a: ReportArgs) -> Result<()> {
+    a.viz.check_available()?;
     let records = read_records_dir(&a.dir)?;
     print!("{}", markdown(&records));
-    if a.no_plots {
-        return Ok(());
+    if !a.no_plots {
+        let dir = a.plots.clone().unwrap_or_else(|| a.dir.clone());
+        write_plots(&records, &dir)?;
     }
-    let dir = a.plots.unwrap_or_else(|| a.dir.clone());
-    write_plots(&records, &dir)
+    record_summary(&a.viz, &records)
 }
 
 #[cfg(feature = "plots")]

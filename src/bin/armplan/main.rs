@@ -17,6 +17,8 @@ mod inspect;
 mod plan;
 mod scene_args;
 mod spherize;
+mod view;
+mod viz_args;
 
 /// Motion planning for robot arms and mobile bases.
 #[derive(Debug, Parser)]
@@ -47,6 +49,8 @@ enum Command {
     Graph(graph::Args),
     /// Run a benchmark suite (records), or summarize records (`bench report DIR`).
     Bench(bench::Args),
+    /// Write a rerun recording of a robot in a scene at a configuration, without planning.
+    View(view::Args),
 }
 
 fn main() -> ExitCode {
@@ -69,6 +73,7 @@ fn main() -> ExitCode {
         Some(Command::Grid(a)) => grid::run(a),
         Some(Command::Graph(a)) => graph::run(a),
         Some(Command::Bench(a)) => bench::run(a),
+        Some(Command::View(a)) => view::run(a),
         None => plan::run(plan::Args::bundled_default()),
     };
     match result {

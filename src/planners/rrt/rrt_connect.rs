@@ -16,7 +16,9 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use crate::collision::{MotionChecker, StateChecker};
 use crate::error::Result;
 use crate::planners::rrt::tree::Tree;
-use crate::planners::{default_range, Planner, Problem, Solution, Stats, Stop, Termination};
+use crate::planners::{
+    default_range, Planner, Problem, SearchGraph, SearchRecord, Solution, Stats, Stop, Termination,
+};
 use crate::space::ConfigSpace;
 
 /// Settings of [`RrtConnect`].
@@ -215,6 +217,15 @@ impl ConnectRun {
         self.ta.len() + self.tb.len()
     }
 
+    /// The start tree and the goal tree, in that order (moved out).
+    pub fn into_trees(self) -> [Tree; 2] {
+        if self.a_is_start {
+            [self.ta, self.tb]
+        } else {
+            [self.tb, self.ta]
+        }
+    }
+
     /// Runs until solved, stopped, or `slice` more iterations are done.
     pub fn advance(&mut self, problem: &Problem, stop: &Stop, slice: u64) -> RunState {
         let end = self.iter.saturating_add(slice);
@@ -270,6 +281,7 @@ impl Planner for RrtConnect {
                     termination: Termination::Exact,
                     stats: run.ctx.stats(started, 0, 2),
                     cost_history: Vec::new(),
+                    search: None,
                 });
             }
         }
@@ -279,11 +291,15 @@ impl Planner for RrtConnect {
                 RunState::Solved(p) => (Some(p), Termination::Exact),
                 RunState::Stopped(t) => (None, t),
             };
+            let stats = run.ctx.stats(started, run.iter, run.nodes());
+            let trees = SearchGraph::Trees(run.into_trees().into());
+            let search = SearchRecord::new(trees, stats.time_s, stats.validity_checks);
             return Ok(Solution {
                 path,
                 termination,
-                stats: run.ctx.stats(started, run.iter, run.nodes()),
+                stats,
                 cost_history: Vec::new(),
+                search: Some(search),
             });
         }
     }
