@@ -103,6 +103,12 @@ fn rrd_needs_the_rerun_feature() {
         vec!["plan", "--rrd", rrd.to_str().unwrap()],
         vec!["view", "--rrd", rrd.to_str().unwrap()],
         vec!["view"],
+        vec![
+            "bench",
+            "scenes/bench/dof.toml",
+            "--rrd",
+            rrd.to_str().unwrap(),
+        ],
     ] {
         let (ok, _, err) = armplan(&args);
         assert!(!ok, "{args:?}");

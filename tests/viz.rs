@@ -537,3 +537,38 @@ fn cli_plan_view_and_grid_write_recordings() {
         std::fs::remove_file(f).ok();
     }
 }
+
+#[test]
+fn cli_bench_logs_its_summary() {
+    let file = tmp("cli-bench");
+    let out = std::env::temp_dir().join(format!("armplan-viz-{}-bench-out", std::process::id()));
+    let (ok, stdout, err) = common::armplan(&[
+        "bench",
+        "scenes/bench/dof.toml",
+        "--runs",
+        "1",
+        "--planner",
+        "rrt-connect",
+        "--out",
+        out.to_str().unwrap(),
+        "--rrd",
+        file.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stdout}\n{err}");
+    assert!(stdout.contains(&format!("recording: {}", file.display())));
+    let s = read_recording(&file).unwrap();
+    // One point per DoF of the suite on the `dof` timeline.
+    let e = s.entity("bench/rrt-connect/success_rate").unwrap();
+    assert_eq!(
+        e.times["dof"].iter().copied().collect::<Vec<_>>(),
+        vec![2, 3, 4, 6, 7, 10, 14, 20, 30]
+    );
+    assert_eq!(
+        s.entity("bench/rrt-connect/median_time_s")
+            .unwrap()
+            .frames("dof"),
+        9
+    );
+    std::fs::remove_file(&file).ok();
+    std::fs::remove_dir_all(&out).ok();
+}
