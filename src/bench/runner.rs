@@ -469,7 +469,10 @@ impl Prepared {
     where
         F: FnMut(Record) -> Result<()> + Send,
     {
+        #[cfg(feature = "parallel")]
         let threads = threads.max(1);
+        #[cfg(not(feature = "parallel"))]
+        let _ = threads;
         let sink = Mutex::new(sink);
         let failed: Mutex<Option<Error>> = Mutex::new(None);
         let stop = AtomicBool::new(false);
@@ -490,8 +493,16 @@ impl Prepared {
             .jobs
             .iter()
             .partition(|j| is_parallel_planner(&self.planners[j.planner]));
-        self.run_serial(&serial, threads, &stop, &deliver)?;
-        self.run_parallel(&parallel, threads, &stop, &deliver)?;
+        #[cfg(feature = "parallel")]
+        {
+            self.run_serial(&serial, threads, &stop, &deliver)?;
+            self.run_parallel(&parallel, threads, &stop, &deliver)?;
+        }
+        #[cfg(not(feature = "parallel"))]
+        {
+            self.run_in_order(&serial, &stop, &deliver);
+            self.run_in_order(&parallel, &stop, &deliver);
+        }
         match failed.into_inner().unwrap_or_else(|p| p.into_inner()) {
             Some(e) => Err(e),
             None => Ok(()),
@@ -527,21 +538,15 @@ impl Prepared {
         Ok(())
     }
 
+    /// Without rayon: every job on this thread, in order.
     #[cfg(not(feature = "parallel"))]
-    fn run_serial(
-        &self,
-        jobs: &[Job],
-        _threads: usize,
-        stop: &AtomicBool,
-        deliver: &(dyn Fn(Record) + Sync),
-    ) -> Result<()> {
+    fn run_in_order(&self, jobs: &[Job], stop: &AtomicBool, deliver: &(dyn Fn(Record) + Sync)) {
         for j in jobs {
             if stop.load(Ordering::Relaxed) {
                 break;
             }
             deliver(self.run_job(j, 1, 1));
         }
-        Ok(())
     }
 
     #[cfg(feature = "parallel")]
@@ -564,23 +569,6 @@ impl Prepared {
                 break;
             }
             deliver(pool.install(|| self.run_job(j, threads, 1)));
-        }
-        Ok(())
-    }
-
-    #[cfg(not(feature = "parallel"))]
-    fn run_parallel(
-        &self,
-        jobs: &[Job],
-        _threads: usize,
-        stop: &AtomicBool,
-        deliver: &(dyn Fn(Record) + Sync),
-    ) -> Result<()> {
-        for j in jobs {
-            if stop.load(Ordering::Relaxed) {
-                break;
-            }
-            deliver(self.run_job(j, 1, 1));
         }
         Ok(())
     }
