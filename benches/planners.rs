@@ -29,6 +29,29 @@ fn setup(name: &str) -> Setup {
     .unwrap()
 }
 
+/// Times `planner` on `problem`, a new seed per iteration, asserting each
+/// path passes the planning checker.
+fn bench_solve(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    id: BenchmarkId,
+    planner: &str,
+    problem: &Problem,
+) {
+    let mut seed = 0u64;
+    g.bench_with_input(id, problem, |b, p| {
+        b.iter(|| {
+            seed += 1;
+            let sol = planner_by_name(planner, seed)
+                .unwrap()
+                .solve(p, &Stop::after(Duration::from_secs(10)))
+                .unwrap();
+            let path = sol.path.expect("solved");
+            assert_eq!(first_invalid_segment(&p.checker, &path), None);
+            path.len()
+        })
+    });
+}
+
 fn solve(c: &mut Criterion) {
     let mut g = c.benchmark_group("planners/solve");
     g.sample_size(20);
@@ -37,19 +60,7 @@ fn solve(c: &mut Criterion) {
         let q = &s.scene.queries[0];
         let problem = Problem::new(s.checker.clone(), q.start.clone(), q.goal.clone());
         for planner in ["rrt-connect", "parallel-rrt-connect", "prm", "lazy-prm"] {
-            let mut seed = 0u64;
-            g.bench_with_input(BenchmarkId::new(planner, scene), &problem, |b, p| {
-                b.iter(|| {
-                    seed += 1;
-                    let sol = planner_by_name(planner, seed)
-                        .unwrap()
-                        .solve(p, &Stop::after(Duration::from_secs(10)))
-                        .unwrap();
-                    let path = sol.path.expect("solved");
-                    assert_eq!(first_invalid_segment(&s.checker, &path), None);
-                    path.len()
-                })
-            });
+            bench_solve(&mut g, BenchmarkId::new(planner, scene), planner, &problem);
         }
     }
     g.finish();
@@ -110,19 +121,7 @@ fn dof(c: &mut Criterion) {
         let dof = case.start.len();
         let problem = Problem::new(case.checker.clone(), case.start.clone(), case.goal.clone());
         for planner in ["rrt-connect", "lazy-prm"] {
-            let mut seed = 0u64;
-            g.bench_with_input(BenchmarkId::new(planner, dof), &problem, |b, p| {
-                b.iter(|| {
-                    seed += 1;
-                    let sol = planner_by_name(planner, seed)
-                        .unwrap()
-                        .solve(p, &Stop::after(Duration::from_secs(10)))
-                        .unwrap();
-                    let path = sol.path.expect("solved");
-                    assert_eq!(first_invalid_segment(&case.checker, &path), None);
-                    path.len()
-                })
-            });
+            bench_solve(&mut g, BenchmarkId::new(planner, dof), planner, &problem);
         }
     }
     g.finish();
