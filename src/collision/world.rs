@@ -122,9 +122,6 @@ pub struct World {
     prim_bounds: SphereSoa,
     /// Obstacle index (into `prims`) of each bounding sphere.
     prim_ids: Vec<usize>,
-    /// The same bounding spheres as a list `(centre, radius, prim)`, for the
-    /// 8-configuration pass ([`World::prim_candidates_x8`]).
-    prim_list: Vec<([f32; 3], f32, usize)>,
 }
 
 impl std::fmt::Debug for World {
@@ -302,11 +299,6 @@ impl World {
                 w.prim_ids.push(id);
             }
         }
-        w.prim_list = bounds
-            .iter()
-            .zip(&w.prim_ids)
-            .map(|(&(c, r), &id)| (c, r, id))
-            .collect();
         w.prim_bounds = SphereSoa::new(&bounds);
         w.spheres = SphereSoa::new(&spheres);
         w.cuboids = CuboidSoa::new(&boxes);
@@ -458,8 +450,11 @@ impl World {
         out: &mut Vec<(u32, u32)>,
     ) {
         use crate::collision::kernels::sphere_sphere::sphere_mask_vs_batch;
-        for &(c, r, id) in &self.prim_list {
-            let mut m = sphere_mask_vs_batch(c, r, bound) & alive;
+        let pb = &self.prim_bounds;
+        for (i, &id) in self.prim_ids.iter().enumerate() {
+            let (blk, lane) = (i / 8, i % 8);
+            let c = [pb.x[blk][lane], pb.y[blk][lane], pb.z[blk][lane]];
+            let mut m = sphere_mask_vs_batch(c, pb.r[blk][lane], bound) & alive;
             if m != 0 {
                 // The link's bounding sphere against the primitive itself:
                 // long thin boxes and cylinders have loose bounding spheres.
