@@ -254,6 +254,33 @@ pub enum Error {
     },
 
     // ---------------------------------------------------------------- files of our own formats
+    /// An SRDF (or a request, scene, suite) names a group the SRDF lacks.
+    #[error("{file}: no planning group '{group}' (groups: {})", known.join(", "))]
+    UnknownGroup {
+        /// The SRDF.
+        file: String,
+        /// The group asked for.
+        group: String,
+        /// The groups the SRDF defines.
+        known: Vec<String>,
+    },
+    /// A goal or start names other joints than the planning group's.
+    #[error(
+        "{file}: {what} must name exactly the joints of group '{group}': {}",
+        describe_mismatch(missing, extra)
+    )]
+    GroupJointMismatch {
+        /// The request file.
+        file: String,
+        /// Which list (`goal joint_constraints`, `start_state`, …).
+        what: String,
+        /// The group.
+        group: String,
+        /// Group joints it lacks.
+        missing: Vec<String>,
+        /// Joints it names that are not the group's.
+        extra: Vec<String>,
+    },
     /// A TOML / JSON / YAML file of one of our formats is malformed.
     #[error("{file}: {message}")]
     Format {
@@ -332,4 +359,15 @@ impl Error {
             source,
         }
     }
+}
+
+fn describe_mismatch(missing: &[String], extra: &[String]) -> String {
+    let mut parts = Vec::new();
+    if !missing.is_empty() {
+        parts.push(format!("missing {}", missing.join(", ")));
+    }
+    if !extra.is_empty() {
+        parts.push(format!("not in the group: {}", extra.join(", ")));
+    }
+    parts.join("; ")
 }

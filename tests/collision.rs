@@ -357,14 +357,31 @@ fn bad_scene_input() {
     );
     let e = scene_error("obstacles = 3\n");
     assert!(matches!(&e, Error::Format { .. }), "{e}");
-    // MoveIt: a request naming a joint the robot lacks.
+    // MoveIt: a start state naming a joint the robot lacks is read (the
+    // name is reported in `ignored`), a goal naming one is an error.
     let robot = Robot::from_urdf_file(format!("{MBM}/panda_spherized.urdf")).unwrap();
+    let joints: Vec<String> = robot.joint_names();
+    let list = joints.join(", ");
+    let zeros = vec!["0"; joints.len()].join(", ");
+    let goal: String = joints
+        .iter()
+        .map(|j| format!("      - {{joint_name: {j}, position: 0}}\n"))
+        .collect();
     let req = tmp(
         "req.yaml",
-        "start_state:\n  joint_state:\n    name: [panda_joint1, elbow_of_doom]\n    position: [0, 0]\ngoal_constraints:\n  - joint_constraints:\n      - {joint_name: panda_joint1, position: 0}\n",
+        &format!("start_state:\n  joint_state:\n    name: [{list}, elbow_of_doom]\n    position: [{zeros}, 0]\ngoal_constraints:\n  - joint_constraints:\n{goal}"),
+    );
+    let r = moveit::load_motion_plan_request(&req, &robot).unwrap();
+    assert_eq!(r.ignored, vec!["elbow_of_doom".to_string()]);
+    let req = tmp(
+        "req2.yaml",
+        &format!("start_state:\n  joint_state:\n    name: [{list}]\n    position: [{zeros}]\ngoal_constraints:\n  - joint_constraints:\n{goal}      - {{joint_name: elbow_of_doom, position: 0}}\n"),
     );
     match moveit::load_motion_plan_request(&req, &robot) {
-        Err(Error::UnknownJoint { joint, .. }) => assert_eq!(joint, "elbow_of_doom"),
+        Err(Error::GroupJointMismatch { extra, missing, .. }) => {
+            assert_eq!(extra, vec!["elbow_of_doom".to_string()]);
+            assert!(missing.is_empty());
+        }
         other => panic!("{other:?}"),
     }
     // A MoveIt scene with a cone.

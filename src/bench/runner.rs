@@ -31,7 +31,7 @@ use crate::collision::CollisionChecker;
 use crate::error::{Error, Result};
 use crate::path::{first_invalid_segment, path_length, postprocess, DENSE_RESOLUTION};
 use crate::planners::{planner_by_name, Problem, Stop};
-use crate::scene::{moveit, Scene, Setup, SetupOptions};
+use crate::scene::{Scene, Setup, SetupOptions};
 
 /// Shortcut attempts of the simplification step.
 pub const SHORTCUT_ATTEMPTS: usize = 100;
@@ -256,8 +256,19 @@ pub fn prepare(suite: Suite, opts: &RunOptions) -> Result<Prepared> {
         for set in &e.sets {
             let dir = data.join("problems").join(format!("{set}_{}", e.suffix));
             for (scene_file, request) in moveit_pairs(&dir)? {
-                let setup = Setup::load(&scene_file, &setup_opts)?;
-                let req = moveit::load_motion_plan_request(&request, &setup.robot)?;
+                let opts = SetupOptions {
+                    request: Some(request.clone()),
+                    ..setup_opts.clone()
+                };
+                let setup = Setup::load(&scene_file, &opts)?;
+                let req = setup
+                    .request
+                    .clone()
+                    .ok_or_else(|| Error::InvalidArgument {
+                        what: "request".into(),
+                        value: request.display().to_string(),
+                        reason: "was not read".into(),
+                    })?;
                 cases.push(Case {
                     checker: setup.checker.clone(),
                     robot: setup.robot.name().to_string(),

@@ -6,8 +6,8 @@
 //! MoveIt scene's `allowed_collision_matrix`, or sampling
 //! (see [`crate::collision::CollisionChecker::sample_acm`]).
 
-use crate::error::{Error, Result};
-use crate::robot::Robot;
+use crate::error::Result;
+use crate::robot::{Robot, Srdf};
 
 /// A symmetric boolean matrix over the robot's links.
 #[derive(Debug, Clone, PartialEq)]
@@ -91,87 +91,35 @@ impl AllowedCollisionMatrix {
         v
     }
 
-    /// Adds an SRDF's `disable_collisions` pairs. Pairs naming links the robot
-    /// lacks are skipped and returned (an SRDF may describe a larger robot).
+    /// Adds the `disable_collisions` pairs of a parsed SRDF. Pairs naming
+    /// links the robot lacks are skipped and returned (an SRDF may describe
+    /// a larger robot).
+    pub fn merge_srdf(&mut self, robot: &Robot, srdf: &Srdf) -> Vec<(String, String)> {
+        let mut skipped = Vec::new();
+        for p in &srdf.disabled {
+            if !self.allow_named(robot, &p.link1, &p.link2) {
+                skipped.push((p.link1.clone(), p.link2.clone()));
+            }
+        }
+        skipped
+    }
+
+    /// [`Self::merge_srdf`] on SRDF text (parsed as XML; `file` names it in errors).
     pub fn merge_srdf_str(
         &mut self,
         robot: &Robot,
         text: &str,
         file: &str,
     ) -> Result<Vec<(String, String)>> {
-        if !text.contains("<robot") {
-            return Err(Error::Format {
-                file: file.into(),
-                message: "not an SRDF: no <robot> element".into(),
-            });
-        }
-        let mut skipped = Vec::new();
-        let mut rest = text;
-        while let Some(i) = rest.find("<disable_collisions") {
-            rest = &rest[i + "<disable_collisions".len()..];
-            let end = rest.find('>').ok_or_else(|| Error::Format {
-                file: file.into(),
-                message: "unterminated <disable_collisions> element".into(),
-            })?;
-            let tag = &rest[..end];
-            let (a, b) = match (attribute(tag, "link1"), attribute(tag, "link2")) {
-                (Some(a), Some(b)) => (a, b),
-                _ => {
-                    return Err(Error::Format {
-                        file: file.into(),
-                        message: format!("<disable_collisions{tag}> lacks link1 or link2"),
-                    })
-                }
-            };
-            if !self.allow_named(robot, a, b) {
-                skipped.push((a.to_string(), b.to_string()));
-            }
-            rest = &rest[end..];
-        }
-        Ok(skipped)
+        Ok(self.merge_srdf(robot, &Srdf::parse(text, file)?))
     }
 
-    /// [`Self::merge_srdf_str`] on a file.
+    /// [`Self::merge_srdf`] on an SRDF file.
     pub fn merge_srdf_file(
         &mut self,
         robot: &Robot,
         path: &std::path::Path,
     ) -> Result<Vec<(String, String)>> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        self.merge_srdf_str(robot, &text, &path.display().to_string())
-    }
-}
-
-/// The value of `name="…"` (or `'…'`) inside a tag's attribute text.
-fn attribute<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
-    let mut rest = tag;
-    while let Some(i) = rest.find(name) {
-        let before_ok = i == 0 || rest.as_bytes()[i - 1].is_ascii_whitespace();
-        let after = rest[i + name.len()..].trim_start();
-        if before_ok {
-            if let Some(after) = after.strip_prefix('=') {
-                let after = after.trim_start();
-                let quote = after.chars().next()?;
-                if quote == '"' || quote == '\'' {
-                    let body = &after[1..];
-                    return body.find(quote).map(|e| &body[..e]);
-                }
-            }
-        }
-        rest = &rest[i + name.len()..];
-    }
-    None
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn attributes() {
-        let t = r#" link1="a_b" link2 = 'c' reason="Never" "#;
-        assert_eq!(attribute(t, "link1"), Some("a_b"));
-        assert_eq!(attribute(t, "link2"), Some("c"));
-        assert_eq!(attribute(t, "link3"), None);
+        Ok(self.merge_srdf(robot, &Srdf::load(path)?))
     }
 }

@@ -99,7 +99,12 @@ pub struct CollisionChecker {
     world: Arc<World>,
     acm: AllowedCollisionMatrix,
     env_links: Vec<usize>,
+    /// Checked link pairs with at least one link that moves with an active joint.
     self_pairs: Vec<(usize, usize)>,
+    /// Checked link pairs of which neither link moves: tested once, at construction.
+    static_pairs: Vec<(usize, usize)>,
+    /// Set when a static pair collides: then every configuration is in collision.
+    static_blocked: bool,
     /// Link-frame sphere batches (chunks of ≤ 8 spheres per link).
     local_batches: Vec<SphereBatch>,
     /// Per link, its range of chunks in `local_batches`.
@@ -123,6 +128,8 @@ impl Clone for CollisionChecker {
             acm: self.acm.clone(),
             env_links: self.env_links.clone(),
             self_pairs: self.self_pairs.clone(),
+            static_pairs: self.static_pairs.clone(),
+            static_blocked: self.static_blocked,
             local_batches: self.local_batches.clone(),
             chunk_ranges: self.chunk_ranges.clone(),
             lower: self.lower.clone(),
@@ -158,11 +165,20 @@ impl CollisionChecker {
             });
         }
         let env_links: Vec<usize> = spheres.links_with_spheres().collect();
+        // Pairs of links that both stay put whatever q is (links of a tree
+        // robot outside the planned group, held) cannot change: they are
+        // tested once below, not in every check.
+        let moves: Vec<bool> = (0..n).map(|l| robot.link_moves(l)).collect();
         let mut self_pairs = Vec::new();
+        let mut static_pairs = Vec::new();
         for (i, &a) in env_links.iter().enumerate() {
             for &b in &env_links[i + 1..] {
                 if !acm.is_allowed(a, b) {
-                    self_pairs.push((a, b));
+                    if moves[a] || moves[b] {
+                        self_pairs.push((a, b));
+                    } else {
+                        static_pairs.push((a, b));
+                    }
                 }
             }
         }
@@ -189,7 +205,7 @@ impl CollisionChecker {
             .active_joints()
             .map(|j| j.kind != JointKind::Continuous)
             .collect();
-        Ok(CollisionChecker {
+        let mut checker = CollisionChecker {
             lower: limits.iter().map(|l| l.0).collect(),
             upper: limits.iter().map(|l| l.1).collect(),
             lower32: limits.iter().map(|l| l.0 as f32).collect(),
@@ -201,12 +217,25 @@ impl CollisionChecker {
             acm,
             env_links,
             self_pairs,
+            static_pairs,
+            static_blocked: false,
             local_batches,
             chunk_ranges,
             resolution: DEFAULT_RESOLUTION,
             validity: AtomicU64::new(0),
             motions: AtomicU64::new(0),
-        })
+        };
+        if !checker.static_pairs.is_empty() {
+            let mut s = checker.scratch();
+            let q = vec![0f32; checker.lower.len()];
+            checker.robot.fk32(&q, &mut s.frames);
+            checker.collision_free_all(&mut s);
+            checker.static_blocked = checker
+                .static_pairs
+                .iter()
+                .any(|&(a, b)| checker.link_pair_hits(&s, a, b));
+        }
+        Ok(checker)
     }
 
     /// Same checker with another edge resolution (largest joint step, rad).
@@ -242,9 +271,21 @@ impl CollisionChecker {
         &self.acm
     }
 
-    /// Link pairs checked for self-collision.
+    /// Link pairs checked for self-collision in every check (at least one
+    /// link of each moves with the planned joints).
     pub fn self_pairs(&self) -> &[(usize, usize)] {
         &self.self_pairs
+    }
+
+    /// Link pairs checked for self-collision once, at construction: neither
+    /// link moves with the planned joints.
+    pub fn static_pairs(&self) -> &[(usize, usize)] {
+        &self.static_pairs
+    }
+
+    /// All self-collision pairs checked, moving and static.
+    fn all_pairs(&self) -> impl Iterator<Item = &(usize, usize)> + '_ {
+        self.self_pairs.iter().chain(&self.static_pairs)
     }
 
     /// Edge resolution (rad).
@@ -305,6 +346,9 @@ impl CollisionChecker {
     /// Sphere positions and bounds from `s.frames`, then world and self tests.
     fn collision_free(&self, s: &mut CheckScratch) -> bool {
         use wide::f32x8;
+        if self.static_blocked {
+            return false;
+        }
         let m = &self.spheres;
         for &l in &self.env_links {
             let t = &s.frames[l];
@@ -407,7 +451,7 @@ impl CollisionChecker {
                 .to_bitmask();
             }
         }
-        if alive == 0 {
+        if alive == 0 || self.static_blocked {
             return 0;
         }
         self.fit_x8(s);
@@ -686,7 +730,7 @@ impl CollisionChecker {
                 }
             }
         }
-        for &(a, b) in &self.self_pairs {
+        for &(a, b) in self.all_pairs() {
             if self.link_pair_hits(&s, a, b) {
                 out.insert(Contact::SelfCollision {
                     a: links[a].name.clone(),
@@ -848,8 +892,7 @@ impl CollisionChecker {
         self.robot.fk32(&q32, &mut s.frames);
         self.collision_free_all(&mut s);
         Ok(self
-            .self_pairs
-            .iter()
+            .all_pairs()
             .copied()
             .filter(|&(a, b)| self.link_pair_hits(&s, a, b))
             .collect())
@@ -859,9 +902,21 @@ impl CollisionChecker {
     /// uniform configurations (the method of MoveIt's setup assistant):
     /// returns `(a, b, colliding samples)` for pairs colliding in none or all.
     pub fn sample_acm(&self, samples: usize, seed: u64) -> Vec<(usize, usize, usize)> {
+        self.pair_collision_counts(samples, seed)
+            .into_iter()
+            .filter(|&(_, _, c)| c == 0 || c == samples)
+            .collect()
+    }
+
+    /// For every checked link pair (moving and static), in how many of
+    /// `samples` seeded uniform configurations (within the limits) its
+    /// spheres touch: `(a, b, colliding samples)`. Bounding spheres first, so
+    /// pairs far apart cost one test each.
+    pub fn pair_collision_counts(&self, samples: usize, seed: u64) -> Vec<(usize, usize, usize)> {
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
-        let mut counts = vec![0usize; self.self_pairs.len()];
+        let pairs: Vec<(usize, usize)> = self.all_pairs().copied().collect();
+        let mut counts = vec![0usize; pairs.len()];
         let mut s = self.scratch();
         let mut q = vec![0f32; self.lower.len()];
         for _ in 0..samples {
@@ -870,17 +925,21 @@ impl CollisionChecker {
             }
             self.robot.fk32(&q, &mut s.frames);
             self.collision_free_all(&mut s);
-            for (k, &(a, b)) in self.self_pairs.iter().enumerate() {
-                if self.link_pair_hits(&s, a, b) {
+            for (k, &(a, b)) in pairs.iter().enumerate() {
+                let (ba, bb) = (s.bounds[a], s.bounds[b]);
+                let d = [ba[0] - bb[0], ba[1] - bb[1], ba[2] - bb[2]];
+                let rr = ba[3] + bb[3];
+                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= rr * rr
+                    && self.link_pair_hits(&s, a, b)
+                {
                     counts[k] += 1;
                 }
             }
         }
-        self.self_pairs
-            .iter()
+        pairs
+            .into_iter()
             .zip(counts)
-            .filter(|(_, c)| *c == 0 || *c == samples)
-            .map(|(&(a, b), c)| (a, b, c))
+            .map(|((a, b), c)| (a, b, c))
             .collect()
     }
 }

@@ -159,6 +159,9 @@ pub(crate) struct FkPlan {
     steps: Vec<Step>,
     n_links: usize,
     root: usize,
+    root64: Isometry3<f64>,
+    root32: Pose32,
+    root32x8: Pose32x8,
 }
 
 impl FkPlan {
@@ -205,10 +208,14 @@ impl FkPlan {
                 source,
             });
         }
+        let root32 = Pose32::from_isometry(&robot.root_pose);
         FkPlan {
             steps,
             n_links: robot.links.len(),
             root: robot.root,
+            root64: robot.root_pose,
+            root32,
+            root32x8: Pose32x8::splat(&root32),
         }
     }
 }
@@ -304,6 +311,12 @@ pub struct Pose32x8 {
     pub m: [[wide::f32x8; 3]; 4],
 }
 
+impl Default for Pose32x8 {
+    fn default() -> Self {
+        Pose32x8::IDENTITY
+    }
+}
+
 impl Pose32x8 {
     /// The identity in every lane.
     pub const IDENTITY: Pose32x8 = {
@@ -349,6 +362,17 @@ impl Pose32x8 {
             }
         }
         acc
+    }
+
+    /// The same pose in every lane.
+    pub fn splat(p: &Pose32) -> Pose32x8 {
+        let mut m = [[wide::f32x8::ZERO; 3]; 4];
+        for (j, col) in m.iter_mut().enumerate() {
+            for (i, c) in col.iter_mut().enumerate() {
+                *c = wide::f32x8::splat(p.m[j][i]);
+            }
+        }
+        Pose32x8 { m }
     }
 
     /// Lane `k` as a scalar pose.
@@ -487,7 +511,7 @@ impl Robot {
     /// `frames.len()` the number of links (a panic otherwise).
     pub fn fk_unchecked(&self, q: &[f64], frames: &mut [Isometry3<f64>]) {
         let plan = &self.fk;
-        frames[plan.root] = Isometry3::identity();
+        frames[plan.root] = plan.root64;
         for s in &plan.steps {
             let joint = &self.joints[s.joint];
             let v = value64(&s.source, q);
@@ -512,7 +536,7 @@ impl Robot {
         let plan = &self.fk;
         debug_assert_eq!(q.len(), self.dof());
         debug_assert_eq!(frames.len(), plan.n_links);
-        frames[plan.root] = Pose32::IDENTITY;
+        frames[plan.root] = plan.root32;
         for s in &plan.steps {
             let v = value32(&s.source, q);
             let joint_frame = frames[s.parent].mul(&s.origin32);
@@ -531,7 +555,7 @@ impl Robot {
         let plan = &self.fk;
         debug_assert_eq!(q.len(), self.dof());
         debug_assert_eq!(frames.len(), plan.n_links);
-        frames[plan.root] = Pose32x8::IDENTITY;
+        frames[plan.root] = plan.root32x8;
         for s in &plan.steps {
             let v = match s.source.index {
                 Some(i) => {

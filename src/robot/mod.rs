@@ -6,9 +6,11 @@ pub mod kinematics;
 pub mod model;
 pub mod spheres;
 pub mod spherize;
+pub mod srdf;
 pub mod urdf;
 
 pub use kinematics::{Pose32, Pose32x8};
 pub use model::{Chain, Geometry, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
 pub use spheres::{Sphere, SphereModel};
+pub use srdf::Srdf;
 pub use urdf::ChainSpec;

@@ -160,17 +160,26 @@ pub(crate) struct ValueSource {
     pub offset: f64,
 }
 
-/// The selected serial chain: the links from `base` to `tip` and its active joints.
+/// The joints planned for: a serial chain from `base` to `tip`, or a planning
+/// group of the link tree (several chains, overlapping chains, joint lists).
+///
+/// For a chain, `tips == [tip]`. For a group (see
+/// [`crate::robot::srdf::Srdf::group_joints`]) `joints` and `active` are in
+/// group order, `tips` lists every tip link and `tip` is the first of them.
 #[derive(Debug, Clone)]
 pub struct Chain {
     /// Index of the base link.
     pub base: usize,
-    /// Index of the tip (end-effector) link.
+    /// Index of the tip (end-effector) link: the first of `tips`.
     pub tip: usize,
     /// All joints from base to tip, in order (fixed ones included).
     pub joints: Vec<usize>,
     /// The active joints (movable, not mimic) in chain order: one configuration value each.
     pub active: Vec<usize>,
+    /// Every tip link (one for a chain).
+    pub tips: Vec<usize>,
+    /// The SRDF group name, when the joints come from one.
+    pub group: Option<String>,
 }
 
 /// A robot: its link tree, joints and selected chain. Read-only and `Sync`.
@@ -191,6 +200,8 @@ pub struct Robot {
     /// Positions of movable joints that are not active (index = joint), used
     /// for off-chain joints; 0 clamped into the limits unless set.
     pub(crate) held: Vec<f64>,
+    /// World pose of the root link (a virtual joint's pose; identity by default).
+    pub(crate) root_pose: Isometry3<f64>,
     pub(crate) fk: crate::robot::kinematics::FkPlan,
 }
 
@@ -321,6 +332,117 @@ impl Robot {
         self.sources = crate::robot::urdf::resolve_sources(&self.joints, &self.chain, &self.held);
         self.fk = crate::robot::kinematics::FkPlan::new(&self);
         Ok(self)
+    }
+
+    /// A copy of this robot with several non-active joints held at once
+    /// (`(name, value)` pairs; see [`Robot::with_held_position`]).
+    pub fn with_held_positions(mut self, values: &[(String, f64)]) -> crate::Result<Robot> {
+        for (name, value) in values {
+            let j = self
+                .joint_index(name)
+                .ok_or_else(|| crate::Error::InvalidArgument {
+                    what: "held joint".into(),
+                    value: name.clone(),
+                    reason: format!("robot '{}' has no such joint", self.name),
+                })?;
+            if !value.is_finite() {
+                return Err(crate::Error::NonFiniteJoint {
+                    joint: name.clone(),
+                    value: *value,
+                });
+            }
+            if self.chain.active.contains(&j) {
+                return Err(crate::Error::InvalidArgument {
+                    what: "held joint".into(),
+                    value: name.clone(),
+                    reason: "it is an active joint; its value comes from q".into(),
+                });
+            }
+            self.held[j] = *value;
+        }
+        self.sources = crate::robot::urdf::resolve_sources(&self.joints, &self.chain, &self.held);
+        self.fk = crate::robot::kinematics::FkPlan::new(&self);
+        Ok(self)
+    }
+
+    /// Held position of joint `j` (index into [`Robot::joints`]) when it is not active.
+    pub fn held_position(&self, j: usize) -> f64 {
+        self.held[j]
+    }
+
+    /// A copy of this robot whose root link sits at `pose` in the world
+    /// (an SRDF virtual joint's pose: a mobile base, a floating base).
+    pub fn with_root_pose(mut self, pose: Isometry3<f64>) -> crate::Result<Robot> {
+        let t = pose.translation.vector;
+        let r = pose.rotation.coords;
+        if !(t.iter().all(|v| v.is_finite()) && r.iter().all(|v| v.is_finite())) {
+            return Err(crate::Error::InvalidArgument {
+                what: "root pose".into(),
+                value: format!("{pose:?}"),
+                reason: "expected finite numbers".into(),
+            });
+        }
+        self.root_pose = pose;
+        self.fk = crate::robot::kinematics::FkPlan::new(&self);
+        Ok(self)
+    }
+
+    /// World pose of the root link.
+    pub fn root_pose(&self) -> &Isometry3<f64> {
+        &self.root_pose
+    }
+
+    /// `true` when link `a` is a proper ancestor of link `b`.
+    pub fn is_ancestor(&self, a: usize, b: usize) -> bool {
+        let mut l = b;
+        while let Some(j) = self.links[l].parent_joint {
+            l = self.joints[j].parent;
+            if l == a {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// The joints from link `base` down to link `tip`, in order (empty when
+    /// `base` is not an ancestor of `tip`).
+    pub fn joints_between(&self, base: usize, tip: usize) -> Vec<usize> {
+        let mut path = Vec::new();
+        let mut l = tip;
+        while l != base {
+            match self.links[l].parent_joint {
+                Some(j) => {
+                    path.push(j);
+                    l = self.joints[j].parent;
+                }
+                None => return Vec::new(),
+            }
+        }
+        path.reverse();
+        path
+    }
+
+    /// `true` when link `l` moves with some active joint (an active joint,
+    /// or a mimic of one, lies between the root and `l`).
+    pub fn link_moves(&self, l: usize) -> bool {
+        let mut l = l;
+        while let Some(j) = self.links[l].parent_joint {
+            if self.joints[j].kind.is_movable() && self.sources[j].index.is_some() {
+                return true;
+            }
+            l = self.joints[j].parent;
+        }
+        false
+    }
+
+    /// The tip links of the planned joints (one for a chain).
+    pub fn tips(&self) -> &[usize] {
+        &self.chain.tips
+    }
+
+    /// The SRDF group planned for, when the joints come from one.
+    pub fn group_name(&self) -> Option<&str> {
+        self.chain.group.as_deref()
     }
 
     /// Adds folders searched for `package://` and relative mesh paths.

@@ -20,6 +20,7 @@ use crate::robot::kinematics::FkPlan;
 use crate::robot::model::{
     Chain, Geometry, Joint, JointKind, Limits, Link, Mimic, Robot, Shape, ValueSource,
 };
+use crate::robot::srdf::Srdf;
 
 /// Which chain of the link tree to plan for.
 #[derive(Debug, Clone, Default)]
@@ -79,6 +80,70 @@ impl Robot {
         spec: &ChainSpec,
     ) -> Result<Robot> {
         build(text, "<string>", base_dir.as_ref().to_path_buf(), spec)
+    }
+
+    /// The same robot description planning for SRDF group `name` (any group:
+    /// a chain, several chains, overlapping chains, joint or link lists;
+    /// see [`Srdf::group_joints`]). Joints outside the group are held at their
+    /// default positions (0 clamped into the limits) until set with
+    /// [`Robot::with_held_positions`].
+    ///
+    /// ```
+    /// let panda = armplan::Robot::from_urdf_file("robots/panda/panda.urdf")?;
+    /// let srdf = armplan::robot::Srdf::load("robots/panda/panda.srdf")?;
+    /// # if srdf.groups.is_empty() { return Ok(()); }
+    /// let name = srdf.groups[0].name.clone();
+    /// let arm = panda.with_group(&srdf, &name)?;
+    /// assert_eq!(arm.group_name(), Some(name.as_str()));
+    /// # Ok::<(), armplan::Error>(())
+    /// ```
+    pub fn with_group(&self, srdf: &Srdf, name: &str) -> Result<Robot> {
+        let g = srdf.group_joints(self, name)?;
+        if g.active.is_empty() {
+            return Err(Error::Format {
+                file: srdf.file.clone(),
+                message: format!(
+                    "group '{name}' has no movable joint of robot '{}' to plan for (its joints are fixed, mimic or passive)",
+                    self.name
+                ),
+            });
+        }
+        let mut r = self.clone();
+        r.chain = Chain {
+            base: g.base,
+            tip: g.tips.first().copied().unwrap_or(g.base),
+            joints: g.joints,
+            active: g.active,
+            tips: g.tips,
+            group: Some(g.name),
+        };
+        r.held = default_held(&r.joints);
+        r.sources = resolve_sources(&r.joints, &r.chain, &r.held);
+        r.fk = FkPlan::new(&r);
+        Ok(r)
+    }
+
+    /// The same robot planning for every movable, non-mimic joint of the tree
+    /// (URDF order): what collision sampling over the whole robot uses.
+    pub fn with_all_joints(&self) -> Robot {
+        let mut r = self.clone();
+        let active: Vec<usize> = (0..r.joints.len())
+            .filter(|&j| is_active(&r.joints[j]))
+            .collect();
+        let leaves: Vec<usize> = (0..r.links.len())
+            .filter(|&l| r.links[l].child_joints.is_empty())
+            .collect();
+        r.chain = Chain {
+            base: r.root,
+            tip: leaves.first().copied().unwrap_or(r.root),
+            joints: (0..r.joints.len()).collect(),
+            active,
+            tips: leaves,
+            group: None,
+        };
+        r.sources = resolve_sources(&r.joints, &r.chain, &r.held);
+        r.fk = FkPlan::new(&r);
+        r
     }
 
     /// The same robot description with another chain selected.
@@ -469,6 +534,7 @@ fn build(text: &str, file: &str, base_dir: PathBuf, spec: &ChainSpec) -> Result<
         chain,
         sources,
         held,
+        root_pose: Isometry3::identity(),
         fk: FkPlan::default(),
     };
     robot.fk = FkPlan::new(&robot);
@@ -576,6 +642,8 @@ pub(crate) fn select_chain(
         tip,
         joints: chain_joints,
         active,
+        tips: vec![tip],
+        group: None,
     })
 }
 

@@ -8,6 +8,7 @@
 //! srdf = "…"                                       # optional
 //! base_link = "panda_link0"                        # optional chain selection
 //! tip_link = "panda_hand"
+//! group = "panda_arm"                              # optional SRDF planning group
 //! sphere_padding = 0.002                           # optional margin on every sphere (m)
 //!
 //! [[obstacles]]
@@ -20,7 +21,7 @@
 //! [[queries]]
 //! name = "reach"
 //! start = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
-//! goal  = [ … ]
+//! goal  = [ … ]          # or a named state of the SRDF: goal = "ready"
 //!
 //! allowed_collisions = [["panda_link0", "table"]]  # optional extra ACM pairs (robot links)
 //! ```
@@ -69,8 +70,22 @@ pub struct RobotSpec {
     pub base_link: Option<String>,
     /// Chain tip.
     pub tip_link: Option<String>,
+    /// SRDF planning group.
+    pub group: Option<String>,
     /// Safety margin added to every sphere radius (m).
     pub sphere_padding: Option<f64>,
+}
+
+/// A query end given as the name of an SRDF `group_state` instead of numbers:
+/// [`Setup`] fills the query in from the SRDF.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NamedEnd {
+    /// Index into [`Scene::queries`].
+    pub query: usize,
+    /// `true` for the goal, `false` for the start.
+    pub goal: bool,
+    /// The state name.
+    pub state: String,
 }
 
 /// A loaded scene: robot reference, obstacles, queries, extra allowed pairs.
@@ -86,6 +101,9 @@ pub struct Scene {
     pub queries: Vec<Query>,
     /// Robot link pairs never checked against each other.
     pub allowed: Vec<(String, String)>,
+    /// Query ends that name SRDF states (their values are empty until a
+    /// [`Setup`] resolves them).
+    pub named: Vec<NamedEnd>,
 }
 
 #[derive(Deserialize)]
@@ -108,7 +126,15 @@ struct RobotEntry {
     srdf: Option<PathBuf>,
     base_link: Option<String>,
     tip_link: Option<String>,
+    group: Option<String>,
     sphere_padding: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum QueryEnd {
+    Values(Vec<f64>),
+    Named(String),
 }
 
 #[derive(Deserialize)]
@@ -139,8 +165,8 @@ struct ObstacleEntry {
 #[serde(deny_unknown_fields)]
 struct QueryEntry {
     name: String,
-    start: Vec<f64>,
-    goal: Vec<f64>,
+    start: QueryEnd,
+    goal: QueryEnd,
 }
 
 impl Scene {
@@ -220,6 +246,7 @@ fn load_own(path: &Path, ext: &str) -> Result<Scene> {
         srdf: r.srdf.as_deref().map(rel),
         base_link: r.base_link,
         tip_link: r.tip_link,
+        group: r.group,
         sphere_padding: r.sphere_padding,
     });
     let mut obstacles = Vec::with_capacity(parsed.obstacles.len());
@@ -227,19 +254,35 @@ fn load_own(path: &Path, ext: &str) -> Result<Scene> {
         obstacles.push(obstacle(&file, &dir, o)?);
     }
     let mut queries = Vec::new();
+    let mut named = Vec::new();
     for q in parsed.queries {
-        for (what, v) in [("start", &q.start), ("goal", &q.goal)] {
-            if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-                return Err(Error::Format {
-                    file: file.clone(),
-                    message: format!("query '{}': {what} holds {x}", q.name),
-                });
+        let mut ends = [Vec::new(), Vec::new()];
+        for (k, (what, v)) in [("start", q.start), ("goal", q.goal)]
+            .into_iter()
+            .enumerate()
+        {
+            match v {
+                QueryEnd::Values(v) => {
+                    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+                        return Err(Error::Format {
+                            file: file.clone(),
+                            message: format!("query '{}': {what} holds {x}", q.name),
+                        });
+                    }
+                    ends[k] = v;
+                }
+                QueryEnd::Named(state) => named.push(NamedEnd {
+                    query: queries.len(),
+                    goal: k == 1,
+                    state,
+                }),
             }
         }
+        let [start, goal] = ends;
         queries.push(Query {
             name: q.name,
-            start: q.start,
-            goal: q.goal,
+            start,
+            goal,
         });
     }
     Ok(Scene {
@@ -248,6 +291,7 @@ fn load_own(path: &Path, ext: &str) -> Result<Scene> {
         obstacles,
         queries,
         allowed: parsed.allowed_collisions,
+        named,
     })
 }
 

@@ -308,6 +308,7 @@ pub fn load_planning_scene(path: &Path) -> Result<Scene> {
         obstacles,
         queries: Vec::new(),
         allowed,
+        named: Vec::new(),
     })
 }
 
@@ -320,8 +321,23 @@ struct JointStateY {
 }
 
 #[derive(Deserialize)]
+struct TransformY {
+    translation: V3,
+    rotation: Q4,
+}
+
+#[derive(Deserialize)]
+struct MultiDofY {
+    #[serde(default)]
+    joint_names: Vec<String>,
+    #[serde(default)]
+    transforms: Vec<TransformY>,
+}
+
+#[derive(Deserialize)]
 struct StartStateY {
     joint_state: JointStateY,
+    multi_dof_joint_state: Option<MultiDofY>,
 }
 
 #[derive(Deserialize)]
@@ -351,28 +367,41 @@ pub struct MotionPlanRequest {
     pub query: Query,
     /// The planning group named by the request.
     pub group: Option<String>,
+    /// Start-state values of the robot's other joints (outside the planned
+    /// ones): they hold still during planning ([`Robot::with_held_positions`]).
+    pub held: Vec<(String, f64)>,
+    /// Start-state joint names the robot's URDF lacks (ignored; report them).
+    pub ignored: Vec<String>,
+    /// `multi_dof_joint_state`: the pose of each named multi-DoF joint (a
+    /// virtual joint's base pose).
+    pub multi_dof: Vec<(String, Isometry3<f64>)>,
+}
+
+fn read_request(path: &Path) -> Result<RequestY> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    serde_norway::from_str(&text)
+        .map_err(|e| fmt_err(&file, format!("malformed MotionPlanRequest: {e}")))
 }
 
 /// Peeks at a request's `group_name` without a robot.
 pub fn request_group(path: &Path) -> Result<Option<String>> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let r: RequestY = serde_norway::from_str(&text)
-        .map_err(|e| fmt_err(&file, format!("malformed MotionPlanRequest: {e}")))?;
-    Ok(r.group_name)
+    Ok(read_request(path)?.group_name)
 }
 
-/// Reads a `MotionPlanRequest` YAML dump: the start state by joint name and
-/// the first goal's joint constraints, mapped onto `robot`'s active joints.
+/// Reads a `MotionPlanRequest` YAML dump for `robot` (whose planned joints
+/// are the request's group, see [`crate::scene::Setup`]).
 ///
-/// Errors: a joint name the robot lacks ([`Error::UnknownJoint`]); an active
-/// joint missing from the start state or the goal, mismatched name/position
-/// lengths, no goal constraints ([`Error::Format`]).
+/// - The start state may name every joint of the full robot, as MoveIt
+///   writes it: the planned joints give the start; the robot's other joints
+///   are returned in `held`; names the URDF lacks in `ignored`. A planned
+///   joint missing from it is an error, and so is a name given twice.
+/// - The first goal's joint constraints must name exactly the planned joints
+///   ([`Error::GroupJointMismatch`] lists the missing and the extra ones).
+/// - `multi_dof_joint_state` transforms are returned by joint name.
 pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlanRequest> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let r: RequestY = serde_norway::from_str(&text)
-        .map_err(|e| fmt_err(&file, format!("malformed MotionPlanRequest: {e}")))?;
+    let r = read_request(path)?;
     let js = &r.start_state.joint_state;
     if js.name.len() != js.position.len() {
         return Err(fmt_err(
@@ -384,26 +413,70 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
             ),
         ));
     }
-    let unknown = |j: &str| Error::UnknownJoint {
-        file: file.clone(),
-        joint: j.into(),
-        robot: robot.name().into(),
-    };
-    for n in &js.name {
-        if robot.joint_index(n).is_none() {
-            return Err(unknown(n));
+    for (i, n) in js.name.iter().enumerate() {
+        if js.name[..i].contains(n) {
+            return Err(fmt_err(
+                &file,
+                format!("start_state names joint '{n}' twice"),
+            ));
+        }
+        if !js.position[i].is_finite() {
+            return Err(fmt_err(
+                &file,
+                format!("start_state: joint '{n}' position is {}", js.position[i]),
+            ));
         }
     }
     let goal = r
         .goal_constraints
         .first()
         .ok_or_else(|| fmt_err(&file, "no goal_constraints".into()))?;
-    for c in &goal.joint_constraints {
-        if robot.joint_index(&c.joint_name).is_none() {
-            return Err(unknown(&c.joint_name));
+    for (i, c) in goal.joint_constraints.iter().enumerate() {
+        if goal.joint_constraints[..i]
+            .iter()
+            .any(|o| o.joint_name == c.joint_name)
+        {
+            return Err(fmt_err(
+                &file,
+                format!("goal joint_constraints name joint '{}' twice", c.joint_name),
+            ));
+        }
+        if !c.position.is_finite() {
+            return Err(fmt_err(
+                &file,
+                format!(
+                    "goal joint_constraints: joint '{}' position is {}",
+                    c.joint_name, c.position
+                ),
+            ));
         }
     }
     let names = robot.joint_names();
+    let group = robot
+        .group_name()
+        .map(str::to_string)
+        .or_else(|| r.group_name.clone())
+        .unwrap_or_else(|| format!("{} (default chain)", robot.name()));
+    let missing: Vec<String> = names
+        .iter()
+        .filter(|n| !goal.joint_constraints.iter().any(|c| &c.joint_name == *n))
+        .cloned()
+        .collect();
+    let extra: Vec<String> = goal
+        .joint_constraints
+        .iter()
+        .filter(|c| !names.contains(&c.joint_name))
+        .map(|c| c.joint_name.clone())
+        .collect();
+    if !missing.is_empty() || !extra.is_empty() {
+        return Err(Error::GroupJointMismatch {
+            file,
+            what: "goal joint_constraints".into(),
+            group,
+            missing,
+            extra,
+        });
+    }
     let mut start = Vec::with_capacity(names.len());
     let mut goal_q = Vec::with_capacity(names.len());
     for n in &names {
@@ -412,20 +485,58 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
             .iter()
             .position(|x| x == n)
             .map(|i| js.position[i])
-            .ok_or_else(|| fmt_err(&file, format!("start_state lacks active joint '{n}'")))?;
+            .ok_or_else(|| {
+                fmt_err(
+                    &file,
+                    format!("start_state lacks joint '{n}' of group {group}"),
+                )
+            })?;
         let g = goal
             .joint_constraints
             .iter()
             .find(|c| &c.joint_name == n)
             .map(|c| c.position)
-            .ok_or_else(|| {
-                fmt_err(
-                    &file,
-                    format!("goal joint_constraints lack active joint '{n}'"),
-                )
-            })?;
+            .unwrap_or(f64::NAN);
         start.push(s);
         goal_q.push(g);
+    }
+    let mut held = Vec::new();
+    let mut ignored = Vec::new();
+    for (n, &v) in js.name.iter().zip(&js.position) {
+        if names.contains(n) {
+            continue;
+        }
+        if robot.joint_index(n).is_some() {
+            held.push((n.clone(), v));
+        } else {
+            ignored.push(n.clone());
+        }
+    }
+    let mut multi_dof = Vec::new();
+    if let Some(m) = &r.start_state.multi_dof_joint_state {
+        if m.joint_names.len() != m.transforms.len() {
+            return Err(fmt_err(
+                &file,
+                format!(
+                    "multi_dof_joint_state has {} joint names but {} transforms",
+                    m.joint_names.len(),
+                    m.transforms.len()
+                ),
+            ));
+        }
+        for (n, t) in m.joint_names.iter().zip(&m.transforms) {
+            let (p, q) = (t.translation.arr(), t.rotation.arr());
+            let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if !(p.iter().chain(&q).all(|v| v.is_finite()) && (norm - 1.0).abs() < 1e-3) {
+                return Err(fmt_err(
+                    &file,
+                    format!(
+                        "multi_dof_joint_state '{n}': translation {p:?}, rotation {q:?} (expected finite numbers and a unit quaternion)"
+                    ),
+                ));
+            }
+            multi_dof.push((n.clone(), pose_quat(p, q)));
+        }
     }
     let stem = path
         .file_stem()
@@ -439,21 +550,8 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
             goal: goal_q,
         },
         group: r.group_name,
+        held,
+        ignored,
+        multi_dof,
     })
-}
-
-/// The `(base_link, tip_link)` of an SRDF group defined by a `<chain>`.
-pub fn srdf_group_chain(srdf: &str, group: &str) -> Option<(String, String)> {
-    let start = srdf.find(&format!("<group name=\"{group}\""))?;
-    let body = &srdf[start..];
-    let end = body.find("</group>").unwrap_or(body.len());
-    let body = &body[..end];
-    let c = body.find("<chain")?;
-    let tag = &body[c..body[c..].find('>').map(|e| c + e).unwrap_or(body.len())];
-    let attr = |name: &str| {
-        let i = tag.find(&format!("{name}=\""))? + name.len() + 2;
-        let j = tag[i..].find('"')?;
-        Some(tag[i..i + j].to_string())
-    };
-    Some((attr("base_link")?, attr("tip_link")?))
 }

@@ -24,6 +24,12 @@ pub struct Args {
     /// Query of the scene (default: the first).
     #[arg(long)]
     query: Option<String>,
+    /// Start at the SRDF named state NAME (`group_state`) instead of the query's start.
+    #[arg(long, value_name = "NAME")]
+    start: Option<String>,
+    /// Goal: the SRDF named state NAME instead of the query's goal.
+    #[arg(long, value_name = "NAME")]
+    goal: Option<String>,
     /// Planner: rrt-connect, rrt, rrt-star, prm, prm-star, lazy-prm, parallel-rrt-connect.
     #[arg(long, default_value = "rrt-connect")]
     planner: String,
@@ -63,6 +69,8 @@ impl Args {
         Args {
             scene: None,
             query: None,
+            start: None,
+            goal: None,
             planner: "rrt-connect".into(),
             time: 5.0,
             seed: 1,
@@ -104,16 +112,37 @@ pub fn run(a: Args) -> armplan::Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
     let setup = a.with.setup(&scene_path)?;
-    let query = match a.with.request_query(&setup)? {
+    let mut query = match a.with.request_query(&setup)? {
         Some(q) => q,
+        None if setup.scene.queries.is_empty() && a.start.is_some() && a.goal.is_some() => {
+            armplan::scene::Query {
+                name: "named".into(),
+                start: Vec::new(),
+                goal: Vec::new(),
+            }
+        }
         None => setup.scene.query(a.query.as_deref())?.clone(),
     };
+    if let Some(n) = &a.start {
+        query.start = setup.named_state(n)?;
+    }
+    if let Some(n) = &a.goal {
+        query.goal = setup.named_state(n)?;
+    }
     let problem = Problem::new(
         setup.checker.clone(),
         query.start.clone(),
         query.goal.clone(),
     );
-    let sol = planner.solve(&problem, &Stop::after(Duration::from_secs_f64(a.time)))?;
+    let sol = match planner.solve(&problem, &Stop::after(Duration::from_secs_f64(a.time))) {
+        Err(armplan::Error::InCollision { which, contacts }) => {
+            if let Some(h) = crate::scene_args::acm_hint(&setup, &contacts) {
+                eprintln!("hint: {h}");
+            }
+            return Err(armplan::Error::InCollision { which, contacts });
+        }
+        r => r?,
+    };
     println!("planner: {} (seed {})", planner.name(), a.seed);
     println!("scene: {}  query: {}", scene_path.display(), query.name);
     println!(
