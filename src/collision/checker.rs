@@ -900,11 +900,13 @@ impl CollisionChecker {
 
     /// Finds never- and always-colliding link pairs by sampling `samples`
     /// uniform configurations (the method of MoveIt's setup assistant):
-    /// returns `(a, b, colliding samples)` for pairs colliding in none or all.
+    /// returns `(a, b, colliding samples)` for pairs colliding in none, or in
+    /// at least [`ALWAYS_FRACTION`] of them (the assistant's "Always").
     pub fn sample_acm(&self, samples: usize, seed: u64) -> Vec<(usize, usize, usize)> {
+        let always = always_count(samples);
         self.pair_collision_counts(samples, seed)
             .into_iter()
-            .filter(|&(_, _, c)| c == 0 || c == samples)
+            .filter(|&(_, _, c)| c == 0 || c >= always)
             .collect()
     }
 
@@ -942,6 +944,15 @@ impl CollisionChecker {
             .map(|((a, b), c)| (a, b, c))
             .collect()
     }
+}
+
+/// Fraction of sampled configurations in which a link pair must touch to
+/// count as always colliding (MoveIt setup assistant: 95 %).
+pub const ALWAYS_FRACTION: f64 = 0.95;
+
+/// Colliding samples (of `samples`) that make a pair "always colliding".
+pub fn always_count(samples: usize) -> usize {
+    ((ALWAYS_FRACTION * samples as f64).ceil() as usize).max(1)
 }
 
 /// Number of segments an edge `a → b` is cut into so that no joint moves more

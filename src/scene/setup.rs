@@ -38,9 +38,7 @@ use crate::robot::{ChainSpec, Robot, SphereModel, Srdf};
 use crate::scene::moveit::{self, MotionPlanRequest};
 use crate::scene::{Query, Scene};
 
-/// Fraction of sampled configurations in which a pair must collide to count
-/// as always colliding (MoveIt setup assistant: 95 %).
-pub const ALWAYS_FRACTION: f64 = 0.95;
+pub use crate::collision::checker::ALWAYS_FRACTION;
 
 /// Default number of configurations sampled for SRDF gaps.
 pub const DEFAULT_ACM_SAMPLES: usize = 1000;
@@ -417,7 +415,7 @@ pub fn find_acm_gaps(
         acm.clone(),
     )?;
     let links = whole.links();
-    let need = (ALWAYS_FRACTION * samples as f64).ceil() as usize;
+    let need = crate::collision::checker::always_count(samples);
     let mut gaps: Vec<AcmGap> = checker
         .pair_collision_counts(samples, ACM_SEED)
         .into_iter()
