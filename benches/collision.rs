@@ -167,11 +167,16 @@ fn dof(c: &mut Criterion) {
     let mut g = c.benchmark_group("collision/dof");
     for case in &prepared.cases {
         let ch = case.checker.as_ref();
+        // Dual-arm rows are labelled 2xN (N joints per arm).
         let dof = case.start.len();
+        let label = match ch.robot().tips().len() {
+            1 => dof.to_string(),
+            n => format!("{n}x{}", dof / n),
+        };
         let mut scratch = ch.scratch();
         let qs = samples(ch, 1024);
         let mut k = 0;
-        g.bench_function(format!("is_valid_uniform/{dof}"), |b| {
+        g.bench_function(format!("is_valid_uniform/{label}"), |b| {
             b.iter(|| {
                 k = (k + 1) % 1024;
                 black_box(ch.is_valid32(&qs[k * dof..(k + 1) * dof], &mut scratch))
@@ -191,7 +196,7 @@ fn dof(c: &mut Criterion) {
             .zip(&case.goal)
             .map(|(a, b)| a + (b - a) / d)
             .collect();
-        g.bench_function(format!("edge_1rad/{dof}"), |b| {
+        g.bench_function(format!("edge_1rad/{label}"), |b| {
             b.iter(|| {
                 black_box(armplan::collision::MotionChecker::is_motion_valid(
                     ch,

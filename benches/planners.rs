@@ -118,10 +118,15 @@ fn dof(c: &mut Criterion) {
     let mut g = c.benchmark_group("planners/dof");
     g.sample_size(20);
     for case in &prepared.cases {
-        let dof = case.start.len();
+        // Dual-arm rows are labelled 2xN (N joints per arm).
+        let arms = case.checker.robot().tips().len();
+        let dof = match arms {
+            1 => case.start.len().to_string(),
+            n => format!("{n}x{}", case.start.len() / n),
+        };
         let problem = Problem::new(case.checker.clone(), case.start.clone(), case.goal.clone());
         for planner in ["rrt-connect", "lazy-prm"] {
-            bench_solve(&mut g, BenchmarkId::new(planner, dof), planner, &problem);
+            bench_solve(&mut g, BenchmarkId::new(planner, &dof), planner, &problem);
         }
     }
     g.finish();

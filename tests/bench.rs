@@ -353,7 +353,11 @@ fn shipped_suites_load() {
     let dof = Suite::load(format!("{ROOT}/scenes/bench/dof.toml")).unwrap();
     let p = prepare(dof, &RunOptions::default()).unwrap();
     let dofs: Vec<usize> = p.cases.iter().map(|c| c.start.len()).collect();
-    assert_eq!(dofs, [2, 3, 4, 6, 7, 10, 14, 20, 30]);
+    // Single arms of 2 to 30 joints, then the dual-arm rows (2x7, 2x15).
+    assert_eq!(dofs, [2, 3, 4, 6, 7, 10, 14, 20, 30, 14, 30]);
+    assert!(p.cases[9..]
+        .iter()
+        .all(|c| c.checker.robot().tips().len() == 2));
     assert_eq!(p.planners.len(), armplan::planners::PLANNERS.len());
     for c in &p.cases {
         let problem = Problem::new(c.checker.clone(), c.start.clone(), c.goal.clone());

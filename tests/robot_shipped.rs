@@ -90,7 +90,7 @@ fn generated_arms_keep_their_reach() {
             let axes: Vec<_> = r.active_joints().map(|j| j.axis.into_inner()).collect();
             match kind {
                 ArmKind::Planar => assert!(axes.iter().all(|a| a.z == 1.0)),
-                ArmKind::Spatial => {
+                ArmKind::Spatial | ArmKind::Dual => {
                     assert_eq!(axes[0].z, 1.0);
                     assert_eq!(axes[1].y, 1.0);
                 }
@@ -102,6 +102,31 @@ fn generated_arms_keep_their_reach() {
         ..Default::default()
     })
     .is_err());
+    // Dual: two arms of `dof` joints on a torso; both reach 1.2 m from their
+    // first joint, which stands DUAL_SPACING / 2 beside the torso.
+    use armplan::robot::generate::{generate_dual_srdf, DUAL_SPACING};
+    for dof in [2, 7, 15] {
+        let spec = ArmSpec {
+            dof,
+            kind: ArmKind::Dual,
+            reach: 1.2,
+        };
+        let r = armplan::Robot::from_urdf_str(&generate_arm(&spec).unwrap(), ".").unwrap();
+        let srdf = armplan::robot::Srdf::parse(&generate_dual_srdf(&spec), "d.srdf").unwrap();
+        let both = r.with_group(&srdf, "both_arms").unwrap();
+        assert_eq!(both.dof(), 2 * dof);
+        assert_eq!(both.tips().len(), 2);
+        let mut frames = both.new_frames();
+        both.fk(&vec![0.0; 2 * dof], &mut frames).unwrap();
+        for (tip, y) in [
+            ("l_flange", DUAL_SPACING / 2.0),
+            ("r_flange", -DUAL_SPACING / 2.0),
+        ] {
+            let t = frames[r.link_index(tip).unwrap()].translation.vector;
+            let first = nalgebra::Vector3::new(0.0, y, BASE_HEIGHT);
+            assert!(((t - first).norm() - 1.2).abs() < 1e-9, "{dof} {tip}");
+        }
+    }
     assert!(generate_arm(&ArmSpec {
         dof: 65,
         ..Default::default()

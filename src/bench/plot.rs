@@ -250,7 +250,11 @@ fn file_safe(s: &str) -> String {
 pub fn write_plots(records: &[Record], dir: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let mut out = Vec::new();
-    let rows = summarize(records, false);
+    // The DoF axis is the serial arms' (dual-arm rows are in the tables).
+    let rows: Vec<_> = summarize(records, false)
+        .into_iter()
+        .filter(|r| r.arms == 1)
+        .collect();
     let suites: BTreeSet<&str> = rows.iter().map(|r| r.suite.as_str()).collect();
     for suite in suites {
         let mine: Vec<_> = rows.iter().filter(|r| r.suite == suite).collect();

@@ -23,6 +23,10 @@ pub struct Record {
     pub robot: String,
     /// Active joints.
     pub dof: usize,
+    /// Arms (tips) of the planned group: 1 for a serial arm, 2 for a dual
+    /// arm (its `dof` is the sum over both). Older records lack it: 1.
+    #[serde(default = "one")]
+    pub arms: usize,
     /// Scene label (file stem; `set/sceneNNNN` for MoveIt problems).
     pub scene: String,
     /// Query name.
@@ -134,6 +138,10 @@ impl Machine {
             commit: option_env!("ARMPLAN_COMMIT").unwrap_or("unknown").into(),
         }
     }
+}
+
+fn one() -> usize {
+    1
 }
 
 impl Record {

@@ -22,6 +22,8 @@ pub struct Summary {
     pub planner: String,
     /// DoF.
     pub dof: usize,
+    /// Arms of the robot (1: a serial arm; 2: a dual arm, `dof` over both).
+    pub arms: usize,
     /// Records.
     pub runs: usize,
     /// Successful records.
@@ -37,6 +39,15 @@ pub struct Summary {
 }
 
 impl Summary {
+    /// The DoF column: `7`, or `2x7` for two arms of 7 joints.
+    pub fn dof_label(&self) -> String {
+        if self.arms > 1 {
+            format!("{}x{}", self.arms, self.dof / self.arms)
+        } else {
+            self.dof.to_string()
+        }
+    }
+
     /// Successes / runs (0 when there are no runs).
     pub fn success_rate(&self) -> f64 {
         if self.runs == 0 {
@@ -75,10 +86,11 @@ fn planner_rank(name: &str) -> usize {
         .unwrap_or(PLANNERS.len())
 }
 
-type Key = (String, Option<String>, usize, String, usize);
+type Key = (String, Option<String>, usize, String, usize, usize);
 
-/// Summaries grouped by suite × planner × DoF, or by suite × set × planner ×
-/// DoF with `by_set`; rows sorted by suite, set, planner (in [`PLANNERS`]
+/// Summaries grouped by suite × planner × arms × DoF, or by suite × set ×
+/// planner × arms × DoF with `by_set` (a dual arm of 14 joints is its own
+/// row, not merged with a 14-joint serial arm); rows sorted by suite, set, planner (in [`PLANNERS`]
 /// order), DoF.
 pub fn summarize(records: &[Record], by_set: bool) -> Vec<Summary> {
     let mut groups: BTreeMap<Key, Vec<&Record>> = BTreeMap::new();
@@ -89,13 +101,14 @@ pub fn summarize(records: &[Record], by_set: bool) -> Vec<Summary> {
             set,
             planner_rank(&r.planner),
             r.planner.clone(),
+            r.arms,
             r.dof,
         );
         groups.entry(key).or_default().push(r);
     }
     let mut rows: Vec<Summary> = groups
         .into_iter()
-        .map(|((suite, set, _, planner, dof), rs)| {
+        .map(|((suite, set, _, planner, arms, dof), rs)| {
             let ok: Vec<&&Record> = rs.iter().filter(|r| r.success).collect();
             let mut times: Vec<f64> = ok.iter().map(|r| r.time_s).collect();
             let mut lengths: Vec<f64> = ok.iter().filter_map(|r| r.path_length).collect();
@@ -109,6 +122,7 @@ pub fn summarize(records: &[Record], by_set: bool) -> Vec<Summary> {
                 set,
                 planner,
                 dof,
+                arms,
                 runs: rs.len(),
                 successes: ok.len(),
                 invalid: rs
@@ -127,6 +141,7 @@ pub fn summarize(records: &[Record], by_set: bool) -> Vec<Summary> {
             &a.set,
             planner_rank(&a.planner),
             &a.planner,
+            a.arms,
             a.dof,
         )
             .cmp(&(
@@ -134,6 +149,7 @@ pub fn summarize(records: &[Record], by_set: bool) -> Vec<Summary> {
                 &b.set,
                 planner_rank(&b.planner),
                 &b.planner,
+                b.arms,
                 b.dof,
             ))
     });
@@ -197,7 +213,7 @@ fn table(rows: &[Summary], with_set: bool) -> String {
             "| {} |{set} {} | {} | {} | {} | {} | {} | {} | {} |\n",
             s.suite,
             s.planner,
-            s.dof,
+            s.dof_label(),
             success_cell(s),
             ms(s.time_s.map(|t| t.0)),
             ms(s.time_s.map(|t| t.1)),

@@ -49,6 +49,8 @@ pub struct RunOptions {
     pub planners: Vec<String>,
     /// Data folder replacing every `[[moveit]]` entry's `data`.
     pub data: Option<PathBuf>,
+    /// Planning group replacing every entry's (`--group`).
+    pub group: Option<String>,
 }
 
 /// One robot + scene + query, ready to plan.
@@ -163,7 +165,13 @@ pub fn prepare(suite: Suite, opts: &RunOptions) -> Result<Prepared> {
     let mut cases = Vec::new();
     for e in &suite.scenes {
         let file = suite.resolve(&e.file);
-        let setup = Setup::load(&file, &SetupOptions::default())?;
+        let setup = Setup::load(
+            &file,
+            &SetupOptions {
+                group: opts.group.clone(),
+                ..Default::default()
+            },
+        )?;
         let stem = stem(&file);
         let queries: Vec<_> = if e.queries.is_empty() {
             setup.scene.queries.clone()
@@ -180,6 +188,17 @@ pub fn prepare(suite: Suite, opts: &RunOptions) -> Result<Prepared> {
             });
         }
         for q in queries {
+            // Checked here, before any run: a query of the wrong length or
+            // with NaN is an error naming the scene and the query.
+            for (which, v) in [("start", &q.start), ("goal", &q.goal)] {
+                setup
+                    .robot
+                    .check_configuration(v)
+                    .map_err(|e| Error::Format {
+                        file: file.display().to_string(),
+                        message: format!("query '{}' {which}: {e}", q.name),
+                    })?;
+            }
             cases.push(Case {
                 checker: setup.checker.clone(),
                 robot: setup.robot.name().to_string(),
@@ -201,6 +220,8 @@ pub fn prepare(suite: Suite, opts: &RunOptions) -> Result<Prepared> {
                 &SetupOptions {
                     robot: Some(suite.resolve(&r.urdf)),
                     spheres: r.spheres.as_ref().map(|s| suite.resolve(s)),
+                    srdf: r.srdf.as_ref().map(|s| suite.resolve(s)),
+                    group: opts.group.clone().or(r.group.clone()),
                     ..Default::default()
                 },
             )?;
@@ -250,7 +271,7 @@ pub fn prepare(suite: Suite, opts: &RunOptions) -> Result<Prepared> {
             robot: Some(data.join(&e.robot)),
             srdf: e.srdf.as_ref().map(|s| data.join(s)),
             spheres: e.spheres.as_ref().map(|s| data.join(s)),
-            group: e.group.clone(),
+            group: opts.group.clone().or(e.group.clone()),
             ..Default::default()
         };
         for set in &e.sets {
@@ -369,6 +390,7 @@ impl Prepared {
             suite: self.suite.name.clone(),
             robot: case.robot.clone(),
             dof: case.start.len(),
+            arms: case.checker.robot().tips().len().max(1),
             scene: case.scene.clone(),
             query: case.query.clone(),
             set: case.set.clone(),

@@ -146,6 +146,10 @@ pub struct RobotEntry {
     pub urdf: PathBuf,
     /// Sphere file, relative to the suite.
     pub spheres: Option<PathBuf>,
+    /// SRDF, relative to the suite (for `group`).
+    pub srdf: Option<PathBuf>,
+    /// Planning group of the SRDF (e.g. both arms of a dual-arm robot).
+    pub group: Option<String>,
 }
 
 /// A query of an `[[arms]]` entry.
@@ -168,6 +172,10 @@ pub enum ConfigSpec {
     Joints(Vec<f64>),
     /// The same shape for any number of joints (module docs).
     Pattern(Pattern),
+    /// One pattern per arm of a multi-arm group, in the order of the
+    /// group's tips (e.g. `[{ yaw = 1.3, bend = 2.6 }, { yaw = -1.3, bend = 2.6 }]`
+    /// for `both_arms` = left, right).
+    Arms(Vec<Pattern>),
 }
 
 /// `{ yaw, bend, twist }`: see the module docs.
@@ -329,30 +337,61 @@ impl ConfigSpec {
             ConfigSpec::Joints(q) if q.len() != robot.dof() => Err(q.len()),
             ConfigSpec::Joints(q) => Ok(q.clone()),
             ConfigSpec::Pattern(p) => Ok(p.apply(robot)),
+            ConfigSpec::Arms(ps) if ps.len() != robot.tips().len() => Err(ps.len()),
+            ConfigSpec::Arms(ps) => Ok(Pattern::apply_arms(ps, robot)),
         }
     }
 }
 
 impl Pattern {
-    /// The pattern's joint values for `robot` (module docs), within its limits.
+    /// The pattern's joint values for `robot` (module docs), within its
+    /// limits; every arm of a multi-arm group takes the same pattern.
     pub fn apply(&self, robot: &Robot) -> Vec<f64> {
+        Self::apply_arms(&vec![*self; robot.tips().len().max(1)], robot)
+    }
+
+    /// One pattern per arm: arm `k` holds the active joints that lead to
+    /// tip `k` of the group (the first tip whose path from the root passes
+    /// the joint). In each arm the first joint takes `yaw`, the joints about
+    /// their frame's y axis share `bend`, the others take `twist`.
+    pub fn apply_arms(patterns: &[Pattern], robot: &Robot) -> Vec<f64> {
+        let tips = robot.tips();
+        let arm_of = |j: &crate::robot::Joint| {
+            tips.iter()
+                .position(|&t| t == j.child || robot.is_ancestor(j.child, t))
+                .unwrap_or(0)
+        };
+        let np = patterns.len().max(1);
+        let arms: Vec<usize> = robot
+            .active_joints()
+            .map(|j| arm_of(j).min(np - 1))
+            .collect();
+        let mut first = vec![true; np];
         let is_bend: Vec<bool> = robot
             .active_joints()
-            .enumerate()
-            .map(|(i, j)| i > 0 && j.axis.y.abs() > 0.999)
+            .zip(&arms)
+            .map(|(j, &a)| {
+                let is_first = std::mem::replace(&mut first[a], false);
+                !is_first && j.axis.y.abs() > 0.999
+            })
             .collect();
-        let bends = is_bend.iter().filter(|&&b| b).count().max(1);
+        let mut bends = vec![0usize; np];
+        for (&b, &a) in is_bend.iter().zip(&arms) {
+            bends[a] += b as usize;
+        }
+        let mut first = vec![true; np];
         is_bend
             .iter()
-            .enumerate()
+            .zip(&arms)
             .zip(robot.position_limits())
-            .map(|((i, &b), (lo, hi))| {
-                let v = if i == 0 {
-                    self.yaw
+            .map(|((&b, &k), (lo, hi))| {
+                let p = &patterns[k.min(patterns.len().saturating_sub(1))];
+                let v = if std::mem::replace(&mut first[k], false) {
+                    p.yaw
                 } else if b {
-                    self.bend / bends as f64
+                    p.bend / bends[k].max(1) as f64
                 } else {
-                    self.twist
+                    p.twist
                 };
                 v.clamp(lo, hi)
             })

@@ -39,6 +39,9 @@ pub struct Args {
     /// Data folder for the suite's MoveIt problem sets (e.g. ../shared/benchmarks/mbm/panda).
     #[arg(long)]
     data: Option<PathBuf>,
+    /// Planning group of the SRDF, replacing every suite entry's.
+    #[arg(long)]
+    group: Option<String>,
     /// Also log the summary (success rate and median time per planner over DoF) to rerun.
     #[command(flatten)]
     viz: crate::viz_args::VizArgs,
@@ -91,6 +94,7 @@ pub fn run(a: Args) -> Result<()> {
         shard,
         planners: a.planner,
         data: a.data,
+        group: a.group,
     };
     let t_load = Instant::now();
     let prepared = prepare(suite, &opts)?;
@@ -167,7 +171,11 @@ fn record_summary(viz: &crate::viz_args::VizArgs, records: &[Record]) -> Result<
     let Some(rec) = viz.open()? else {
         return Ok(());
     };
-    let rows = armplan::bench::report::summarize(records, false);
+    // The `dof` timeline carries the serial arms (dual-arm rows are in the tables).
+    let rows: Vec<_> = armplan::bench::report::summarize(records, false)
+        .into_iter()
+        .filter(|r| r.arms == 1)
+        .collect();
     let summary: Vec<armplan::viz::BenchSummary<'_>> = rows
         .iter()
         .map(|r| armplan::viz::BenchSummary {

@@ -1,8 +1,11 @@
-//! `armplan gen-arm --dof N [--kind planar|spatial] [--reach METRES] -o FILE`.
+//! `armplan gen-arm --dof N [--kind planar|spatial|dual] [--reach METRES] -o FILE`.
+//!
+//! `--kind dual`: two arms of N joints on a torso; the SRDF with its groups
+//! (`left_arm`, `right_arm`, `both_arms`) is written beside FILE (`.srdf`).
 
 use std::path::PathBuf;
 
-use armplan::robot::generate::{generate_arm, ArmKind, ArmSpec};
+use armplan::robot::generate::{generate_arm, generate_dual_srdf, ArmKind, ArmSpec};
 
 /// Arguments of `armplan gen-arm`.
 #[derive(Debug, clap::Args)]
@@ -25,21 +28,37 @@ pub struct Args {
 enum Kind {
     Planar,
     Spatial,
+    Dual,
 }
 
 pub fn run(a: Args) -> armplan::Result<()> {
     let kind = match a.kind {
         Kind::Planar => ArmKind::Planar,
         Kind::Spatial => ArmKind::Spatial,
+        Kind::Dual => ArmKind::Dual,
     };
-    let text = generate_arm(&ArmSpec {
+    let spec = ArmSpec {
         dof: a.dof,
         kind,
         reach: a.reach,
-    })?;
+    };
+    let text = generate_arm(&spec)?;
     // Validate by loading before anything is written.
-    let robot = armplan::Robot::from_urdf_str(&text, ".")?;
-    std::fs::write(&a.output, &text).map_err(|e| armplan::Error::io(&a.output, e))?;
+    let mut robot = armplan::Robot::from_urdf_str(&text, ".")?;
+    let srdf = (kind == ArmKind::Dual).then(|| generate_dual_srdf(&spec));
+    if let Some(s) = &srdf {
+        let parsed = armplan::robot::Srdf::parse(s, "generated SRDF")?;
+        robot = robot.with_group(&parsed, "both_arms")?;
+    }
+    write_atomically(&a.output, &text)?;
+    if let Some(s) = &srdf {
+        let p = a.output.with_extension("srdf");
+        write_atomically(&p, s)?;
+        println!(
+            "wrote {} (groups left_arm, right_arm, both_arms)",
+            p.display()
+        );
+    }
     println!(
         "wrote {} ({} dof, {} links)",
         a.output.display(),
@@ -47,4 +66,10 @@ pub fn run(a: Args) -> armplan::Result<()> {
         robot.links().len()
     );
     Ok(())
+}
+
+fn write_atomically(path: &std::path::Path, text: &str) -> armplan::Result<()> {
+    let tmp = path.with_extension("partial");
+    std::fs::write(&tmp, text).map_err(|e| armplan::Error::io(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| armplan::Error::io(path, e))
 }
