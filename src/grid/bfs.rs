@@ -6,9 +6,7 @@
 use std::collections::VecDeque;
 
 use super::search::{no_path, GridSearch};
-use super::{
-    dir_count, move_ok, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid, DIRS,
-};
+use super::{steps, Cell, GridPath, GridSettings, OccupancyGrid};
 use crate::Result;
 
 impl GridSearch {
@@ -33,34 +31,22 @@ impl GridSearch {
     ) -> Result<GridPath> {
         let (s, t) = self.start_query(grid, start, goal)?;
         let gen = self.gen;
-        let pw = grid.pw();
-        let pass = &grid.pass[..];
-        self.node[s].stamp = gen;
-        self.node[s].parent = u32::MAX;
+        self.reach_start(s);
         let mut queue = VecDeque::from([s]);
         let mut expansions = 0;
         while let Some(u) = queue.pop_front() {
             self.node[u].stamp = gen + 1;
             if u == t {
-                let cells = self.trace(grid, t);
-                let length = polyline_length(&cells);
-                return Ok(GridPath {
-                    cells,
-                    length,
-                    expansions,
-                });
+                return Ok(self.path_by_polyline(grid, t, expansions));
             }
             expansions += 1;
-            for &(dx, dy, _) in DIRS.iter().take(dir_count(settings.connectivity)) {
-                let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
-                if self.node[v].stamp >= gen
-                    || !move_ok(pass, pw, u, dx, dy, settings.corner_cutting)
-                {
-                    continue;
+            for step in steps(grid, settings, u) {
+                let v = step.v;
+                if self.node[v].stamp < gen && step.legal() {
+                    self.node[v].stamp = gen;
+                    self.node[v].parent = u as u32;
+                    queue.push_back(v);
                 }
-                self.node[v].stamp = gen;
-                self.node[v].parent = u as u32;
-                queue.push_back(v);
             }
         }
         Err(no_path(start, goal))

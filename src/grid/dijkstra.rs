@@ -3,7 +3,7 @@
 //! goal, or from one source to every cell.
 
 use super::search::GridSearch;
-use super::{dir_count, move_ok, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
+use super::{moves, Cell, GridPath, GridSettings, OccupancyGrid};
 use crate::Result;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -48,10 +48,9 @@ pub fn dijkstra_distances(
     settings: &GridSettings,
 ) -> Result<Vec<f64>> {
     grid.check_free("source", source)?;
-    let pw = grid.pw();
-    let pass = &grid.pass[..];
-    let mut dist = vec![f64::INFINITY; pass.len()];
-    let mut done = vec![false; pass.len()];
+    let n = grid.pass.len();
+    let mut dist = vec![f64::INFINITY; n];
+    let mut done = vec![false; n];
     let s = grid.pidx(source.0, source.1);
     dist[s] = 0.0;
     let mut open = BinaryHeap::from([Reverse((0u64, s))]);
@@ -60,11 +59,7 @@ pub fn dijkstra_distances(
             continue;
         }
         done[u] = true;
-        for &(dx, dy, c) in DIRS.iter().take(dir_count(settings.connectivity)) {
-            if !move_ok(pass, pw, u, dx, dy, settings.corner_cutting) {
-                continue;
-            }
-            let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
+        for (v, c) in moves(grid, settings, u) {
             let nd = dist[u] + c;
             if nd < dist[v] {
                 dist[v] = nd;

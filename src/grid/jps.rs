@@ -14,7 +14,7 @@
 //! a jump point. Costs between jump points are octile distances, so the
 //! lengths equal A*'s.
 
-use super::search::{key, key_node, no_path, GridSearch};
+use super::search::{key, no_path, GridSearch};
 use super::{octile, Cell, Connectivity, GridPath, GridSettings, OccupancyGrid};
 use crate::{Error, Result};
 
@@ -134,18 +134,10 @@ impl GridSearch {
         };
         let (tx, ty) = ((t % pwu) as f64, (t / pwu) as f64);
         let h = |v: usize| octile((v % pwu) as f64 - tx, (v / pwu) as f64 - ty);
-        self.node[s].g = 0.0;
-        self.node[s].parent = u32::MAX;
-        self.node[s].stamp = gen;
-        self.open.push(key(h(s), 0.0, s));
+        self.seed(s, h(s));
         let mut expansions = 0;
         let mut dirs: Vec<(isize, isize)> = Vec::with_capacity(8);
-        while let Some(k) = self.open.pop() {
-            let u = key_node(k);
-            if self.node[u].stamp == gen + 1 {
-                continue;
-            }
-            self.node[u].stamp = gen + 1;
+        while let Some(u) = self.pop_unexpanded() {
             if u == t {
                 return Ok(self.fill(grid, t, expansions));
             }
@@ -194,10 +186,7 @@ impl GridSearch {
                 }
                 let (vx, vy) = ((v % pwu) as isize, (v / pwu) as isize);
                 let ng = gu + octile((vx - ux) as f64, (vy - uy) as f64);
-                if self.node[v].stamp < gen || ng < self.node[v].g {
-                    self.node[v].stamp = gen;
-                    self.node[v].g = ng;
-                    self.node[v].parent = u as u32;
+                if self.improve(v, ng, u as u32) {
                     self.open.push(key(ng + h(v), ng, v));
                 }
             }

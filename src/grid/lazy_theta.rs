@@ -14,11 +14,9 @@
 //! the paper's version exceeded on some random maps.
 
 use super::los::los_padded;
-use super::search::{key, key_node, no_path, GridSearch};
+use super::search::{key, no_path, GridSearch};
 use super::theta::euclid;
-use super::{
-    dir_count, move_ok, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid, DIRS,
-};
+use super::{steps, Cell, GridPath, GridSettings, OccupancyGrid};
 use crate::Result;
 
 impl GridSearch {
@@ -49,28 +47,18 @@ impl GridSearch {
         let gen = self.gen;
         let pw = grid.pw();
         let pass = &grid.pass[..];
-        let ndir = dir_count(settings.connectivity);
-        let cc = settings.corner_cutting;
-        self.node[s].g = 0.0;
-        self.node[s].parent = u32::MAX;
-        self.node[s].stamp = gen;
-        self.open.push(key(euclid(pw, s, t), 0.0, s));
+        self.seed(s, euclid(pw, s, t));
         let mut expansions = 0;
-        while let Some(k) = self.open.pop() {
-            let u = key_node(k);
-            if self.node[u].stamp == gen + 1 {
-                continue;
-            }
-            self.node[u].stamp = gen + 1;
+        while let Some(u) = self.pop_unexpanded() {
             // SetVertex: verify the optimistic parent.
             let pu = self.node[u].parent;
             if pu != u32::MAX && !los_padded(pass, pw, pu as usize, u) {
                 let mut best = (f64::INFINITY, u32::MAX);
-                for &(dx, dy, c) in DIRS.iter().take(ndir) {
-                    // The reverse move v → u is legal iff u → v is.
-                    let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
-                    if self.node[v].stamp == gen + 1 && move_ok(pass, pw, u, dx, dy, cc) {
-                        let cand = self.node[v].g + c;
+                // The reverse move v → u is legal iff u → v is.
+                for step in steps(grid, settings, u) {
+                    let v = step.v;
+                    if self.node[v].stamp == gen + 1 && step.legal() {
+                        let cand = self.node[v].g + step.cost;
                         if cand < best.0 {
                             best = (cand, v as u32);
                         }
@@ -85,13 +73,7 @@ impl GridSearch {
                 continue;
             }
             if u == t {
-                let cells = self.trace(grid, t);
-                let length = polyline_length(&cells);
-                return Ok(GridPath {
-                    cells,
-                    length,
-                    expansions,
-                });
+                return Ok(self.path_by_polyline(grid, t, expansions));
             }
             expansions += 1;
             let pu = self.node[u].parent;
@@ -100,16 +82,13 @@ impl GridSearch {
             } else {
                 (pu as usize, self.node[pu as usize].g)
             };
-            for &(dx, dy, _) in DIRS.iter().take(ndir) {
-                let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
-                if self.node[v].stamp == gen + 1 || !move_ok(pass, pw, u, dx, dy, cc) {
+            for step in steps(grid, settings, u) {
+                let v = step.v;
+                if self.node[v].stamp == gen + 1 || !step.legal() {
                     continue;
                 }
                 let ng = gp + euclid(pw, p, v);
-                if self.node[v].stamp < gen || ng < self.node[v].g {
-                    self.node[v].stamp = gen;
-                    self.node[v].g = ng;
-                    self.node[v].parent = p as u32;
+                if self.improve(v, ng, p as u32) {
                     self.open.push(key(ng + euclid(pw, v, t), ng, v));
                 }
             }

@@ -437,6 +437,112 @@ pub(crate) fn move_ok(
     }
 }
 
+/// One step out of a cell to a neighbour, before the move rule is applied.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Step<'a> {
+    /// Padded index of the neighbour.
+    pub v: usize,
+    /// Cost of the move (1 or √2).
+    pub cost: f64,
+    pass: &'a [u8],
+    pw: usize,
+    u: usize,
+    dx: i32,
+    dy: i32,
+    corner_cutting: bool,
+}
+
+impl Step<'_> {
+    /// Whether the move rule allows the step ([`move_ok`]). Searches that
+    /// can rule a neighbour out from their own records first ask this last.
+    #[inline]
+    pub fn legal(&self) -> bool {
+        move_ok(
+            self.pass,
+            self.pw,
+            self.u,
+            self.dx,
+            self.dy,
+            self.corner_cutting,
+        )
+    }
+}
+
+/// The steps out of padded index `u` under `settings`' connectivity, in
+/// [`DIRS`] order, legal or not.
+#[inline]
+pub(crate) fn steps<'a>(grid: &'a OccupancyGrid, settings: &GridSettings, u: usize) -> Steps<'a> {
+    Steps {
+        pass: &grid.pass,
+        pw: grid.pw(),
+        u,
+        corner_cutting: settings.corner_cutting,
+        k: 0,
+        n: dir_count(settings.connectivity),
+    }
+}
+
+/// The iterator of [`steps`]; [`moves`] keeps its legal steps.
+pub(crate) struct Steps<'a> {
+    pass: &'a [u8],
+    pw: usize,
+    u: usize,
+    corner_cutting: bool,
+    k: usize,
+    n: usize,
+}
+
+impl<'a> Iterator for Steps<'a> {
+    type Item = Step<'a>;
+
+    #[inline]
+    fn next(&mut self) -> Option<Step<'a>> {
+        if self.k >= self.n {
+            return None;
+        }
+        let (dx, dy, cost) = DIRS[self.k];
+        self.k += 1;
+        Some(Step {
+            v: (self.u as isize + dx as isize + dy as isize * self.pw as isize) as usize,
+            cost,
+            pass: self.pass,
+            pw: self.pw,
+            u: self.u,
+            dx,
+            dy,
+            corner_cutting: self.corner_cutting,
+        })
+    }
+}
+
+/// The legal moves out of padded index `u` under `settings`, in [`DIRS`]
+/// order: `(v, cost)` with `v` the padded index reached.
+#[inline]
+pub(crate) fn moves<'a>(grid: &'a OccupancyGrid, settings: &GridSettings, u: usize) -> Moves<'a> {
+    Moves(steps(grid, settings, u))
+}
+
+/// The iterator of [`moves`]: the legal [`steps`].
+pub(crate) struct Moves<'a>(Steps<'a>);
+
+impl Iterator for Moves<'_> {
+    type Item = (usize, f64);
+
+    #[inline]
+    fn next(&mut self) -> Option<(usize, f64)> {
+        let st = &mut self.0;
+        while st.k < st.n {
+            let (dx, dy, c) = DIRS[st.k];
+            st.k += 1;
+            if move_ok(st.pass, st.pw, st.u, dx, dy, st.corner_cutting) {
+                let v = st.u as isize + dx as isize + dy as isize * st.pw as isize;
+                return Some((v as usize, c));
+            }
+        }
+        None
+    }
+}
+
 /// The octile distance between two cells (8-connected, no obstacles).
 #[inline]
 pub fn octile(dx: f64, dy: f64) -> f64 {

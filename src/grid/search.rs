@@ -11,7 +11,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::{dir_count, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
+use super::{dir_count, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
 use crate::Result;
 
 /// Reusable state for [`GridSearch::astar`], [`GridSearch::dijkstra`],
@@ -132,6 +132,85 @@ impl GridSearch {
         out
     }
 
+    /// The path to the goal `t` once it is expanded: the traced cells, with
+    /// its `g` as the length.
+    pub(crate) fn path_by_cost(
+        &self,
+        grid: &OccupancyGrid,
+        t: usize,
+        expansions: usize,
+    ) -> GridPath {
+        GridPath {
+            cells: self.trace(grid, t),
+            length: self.node[t].g,
+            expansions,
+        }
+    }
+
+    /// The path to the goal `t` once it is expanded: the traced cells, with
+    /// the Euclidean length of the polyline through them (BFS, whose `g` is a
+    /// move count, and the any-angle searches).
+    pub(crate) fn path_by_polyline(
+        &self,
+        grid: &OccupancyGrid,
+        t: usize,
+        expansions: usize,
+    ) -> GridPath {
+        let cells = self.trace(grid, t);
+        GridPath {
+            length: polyline_length(&cells),
+            cells,
+            expansions,
+        }
+    }
+
+    /// Marks padded index `s` as the start of this query: cost 0, no parent,
+    /// reached.
+    pub(crate) fn reach_start(&mut self, s: usize) {
+        self.node[s] = Node {
+            g: 0.0,
+            parent: u32::MAX,
+            stamp: self.gen,
+        };
+    }
+
+    /// [`Self::reach_start`], and puts `s` on the open list with key `f`.
+    pub(crate) fn seed(&mut self, s: usize, f: f64) {
+        self.reach_start(s);
+        self.open.push(key(f, 0.0, s));
+    }
+
+    /// Pops the open list until a cell this query has not expanded yet comes
+    /// up, marks it expanded and returns it; `None` when the list runs dry.
+    pub(crate) fn pop_unexpanded(&mut self) -> Option<usize> {
+        while let Some(k) = self.open.pop() {
+            let u = key_node(k);
+            if self.node[u].stamp != self.gen + 1 {
+                self.node[u].stamp = self.gen + 1;
+                return Some(u);
+            }
+        }
+        None
+    }
+
+    /// Records `parent → v` at cost `g` when `v` is new to this query or `g`
+    /// beats its cost; returns whether it did. `v` must not be expanded.
+    #[inline]
+    pub(crate) fn improve(&mut self, v: usize, g: f64, parent: u32) -> bool {
+        let gen = self.gen;
+        let n = &mut self.node[v];
+        if n.stamp < gen || g < n.g {
+            *n = Node {
+                g,
+                parent,
+                stamp: gen,
+            };
+            true
+        } else {
+            false
+        }
+    }
+
     /// Best-first search with heuristic `h(|dx|, |dy|)` already weighted.
     /// Closed cells are never reopened. `tie_stack` may be set only when `h`
     /// is consistent (weight 1).
@@ -156,12 +235,8 @@ impl GridSearch {
         for (k, o) in off.iter_mut().enumerate() {
             *o = DIRS[k].0 as isize + DIRS[k].1 as isize * pw as isize;
         }
-        self.node[s].g = 0.0;
-        self.node[s].parent = u32::MAX;
-        self.node[s].stamp = gen;
         let (sx, sy) = ((s % pw) as f64, (s / pw) as f64);
-        self.open
-            .push(key(h((sx - tx).abs(), (sy - ty).abs()), 0.0, s));
+        self.seed(s, h((sx - tx).abs(), (sy - ty).abs()));
         let mut expansions = 0usize;
         // Cells whose f equals the f of the cell that generated them go on a
         // LIFO stack that is served before the heap: they are minimal too
@@ -188,12 +263,7 @@ impl GridSearch {
             self.node[u].stamp = gen + 1;
             if u == t {
                 self.cell_state = state;
-                let cells = self.trace(grid, t);
-                return Ok(GridPath {
-                    cells,
-                    length: self.node[t].g,
-                    expansions,
-                });
+                return Ok(self.path_by_cost(grid, t, expansions));
             }
             expansions += 1;
             let gu = self.node[u].g;
@@ -213,10 +283,7 @@ impl GridSearch {
                     }
                 }
                 let ng = gu + c;
-                if self.node[v].stamp < gen || ng < self.node[v].g {
-                    self.node[v].stamp = gen;
-                    self.node[v].g = ng;
-                    self.node[v].parent = u as u32;
+                if self.improve(v, ng, u as u32) {
                     let hv = h((ux + dx as f64 - tx).abs(), (uy + dy as f64 - ty).abs());
                     let fv = ng + hv;
                     if exact_ties && fv <= fu {

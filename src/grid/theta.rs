@@ -8,10 +8,8 @@
 //! octile optimum but not guaranteed to be the shortest any-angle path.
 
 use super::los::los_padded;
-use super::search::{key, key_node, no_path, GridSearch};
-use super::{
-    dir_count, move_ok, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid, DIRS,
-};
+use super::search::{key, no_path, GridSearch};
+use super::{steps, Cell, GridPath, GridSettings, OccupancyGrid};
 use crate::Result;
 
 #[inline]
@@ -46,44 +44,25 @@ impl GridSearch {
         let gen = self.gen;
         let pw = grid.pw();
         let pass = &grid.pass[..];
-        self.node[s].g = 0.0;
-        self.node[s].parent = u32::MAX;
-        self.node[s].stamp = gen;
-        self.open.push(key(euclid(pw, s, t), 0.0, s));
+        self.seed(s, euclid(pw, s, t));
         let mut expansions = 0;
-        while let Some(k) = self.open.pop() {
-            let u = key_node(k);
-            if self.node[u].stamp == gen + 1 {
-                continue;
-            }
-            self.node[u].stamp = gen + 1;
+        while let Some(u) = self.pop_unexpanded() {
             if u == t {
-                let cells = self.trace(grid, t);
-                let length = polyline_length(&cells);
-                return Ok(GridPath {
-                    cells,
-                    length,
-                    expansions,
-                });
+                return Ok(self.path_by_polyline(grid, t, expansions));
             }
             expansions += 1;
             let pu = self.node[u].parent;
-            for &(dx, dy, c) in DIRS.iter().take(dir_count(settings.connectivity)) {
-                let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
-                if self.node[v].stamp == gen + 1
-                    || !move_ok(pass, pw, u, dx, dy, settings.corner_cutting)
-                {
+            for step in steps(grid, settings, u) {
+                let v = step.v;
+                if self.node[v].stamp == gen + 1 || !step.legal() {
                     continue;
                 }
                 let (ng, par) = if pu != u32::MAX && los_padded(pass, pw, pu as usize, v) {
                     (self.node[pu as usize].g + euclid(pw, pu as usize, v), pu)
                 } else {
-                    (self.node[u].g + c, u as u32)
+                    (self.node[u].g + step.cost, u as u32)
                 };
-                if self.node[v].stamp < gen || ng < self.node[v].g {
-                    self.node[v].stamp = gen;
-                    self.node[v].g = ng;
-                    self.node[v].parent = par;
+                if self.improve(v, ng, par) {
                     self.open.push(key(ng + euclid(pw, v, t), ng, v));
                 }
             }

@@ -19,7 +19,7 @@
 use std::collections::VecDeque;
 
 use super::search::no_path;
-use super::{dir_count, move_ok, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
+use super::{dir_count, move_ok, moves, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
 use crate::{Error, Result};
 
 /// The cost-to-goal of every cell, from one wavefront propagation.
@@ -63,7 +63,6 @@ impl NavigationFunction {
     ) -> Result<Self> {
         grid.check_free("goal", goal)?;
         let (w, h) = (grid.width(), grid.height());
-        let pw = grid.pw();
         let extra_p = match extra {
             None => None,
             Some(e) => {
@@ -91,17 +90,12 @@ impl NavigationFunction {
         let mut wave = VecDeque::from([t]);
         queued[t] = true;
         let mut expansions = 0;
-        let ndir = dir_count(settings.connectivity);
         while let Some(u) = wave.pop_front() {
             queued[u] = false;
             expansions += 1;
             let du = dist[u];
-            for &(dx, dy, c) in DIRS.iter().take(ndir) {
-                // Moves are symmetric, so the wave may walk them backwards.
-                if !move_ok(pass, pw, u, dx, dy, settings.corner_cutting) {
-                    continue;
-                }
-                let v = (u as isize + dx as isize + dy as isize * pw as isize) as usize;
+            // Moves are symmetric, so the wave may walk them backwards.
+            for (v, c) in moves(grid, settings, u) {
                 let step = match &extra_p {
                     None => c,
                     Some(e) => c * (1.0 + 0.5 * (e[u] + e[v])),
