@@ -31,6 +31,10 @@
 //! | [`DStarLite`] | D* Lite incremental replanning |
 //! | [`simplify_path`] | ray-shooting simplification into straight segments |
 //!
+//! [`GridAlgorithm`] names the planners (`astar`, `jps`, `dstar-lite`, …) and
+//! runs one chosen at run time; [`movingai::evaluate_file`] runs one on a
+//! Moving AI scenario file.
+//!
 //! ```
 //! use armplan::grid::{GridSearch, GridSettings, OccupancyGrid};
 //!
@@ -49,6 +53,7 @@
 //! # Ok::<(), armplan::Error>(())
 //! ```
 
+mod algorithm;
 mod astar;
 mod bfs;
 mod dijkstra;
@@ -64,6 +69,7 @@ mod simplify;
 mod theta;
 mod wavefront;
 
+pub use algorithm::GridAlgorithm;
 pub use dijkstra::dijkstra_distances;
 pub use dstar_lite::DStarLite;
 pub use edt::{squared_distance_transform_1d, DistanceMap};

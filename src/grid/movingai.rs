@@ -10,10 +10,14 @@
 //! `.scen`: an optional `version` line, then one scenario per line:
 //! `bucket map width height start_x start_y goal_x goal_y optimal_length`.
 //! An optimal length of 0 between distinct cells means "no path".
+//!
+//! [`evaluate_file`] runs a [`GridAlgorithm`] on every row of a `.scen` and
+//! counts the rows that match the published optimum (`armplan grid --scen`).
 
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
-use super::{CellState, OccupancyGrid};
+use super::{CellState, GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
 use crate::{Error, Result};
 
 /// One row of a `.scen` file.
@@ -100,6 +104,100 @@ pub fn parse_scenarios(text: &str, file: &str) -> Result<Vec<Scenario>> {
         });
     }
     Ok(out)
+}
+
+/// What [`evaluate_file`] measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// The map the scenarios ran on.
+    pub map_path: PathBuf,
+    /// Its width in cells.
+    pub width: usize,
+    /// Its height in cells.
+    pub height: usize,
+    /// Rows run (every row of the file).
+    pub scenarios: usize,
+    /// Rows whose length equals the published optimum within a relative
+    /// 1e-5, or that found no path where the file marks none.
+    pub agree: usize,
+    /// Largest `|length − optimum| / max(optimum, 1)` over the rows that
+    /// found a path.
+    pub worst_relative_error: f64,
+    /// Planning time summed over the rows, in seconds (loading excluded).
+    pub total_time_s: f64,
+}
+
+/// Runs `algorithm` on every row of the `.scen` file `scen` and compares the
+/// lengths with the published optima. The map is `map`, or else the
+/// basename of the first row's map column next to the scen file
+/// ([`Scenario::map_path_in`]). A row whose map size differs from the map,
+/// an empty file, or a planner error other than [`Error::NoPath`] is an
+/// error naming the row.
+pub fn evaluate_file(
+    scen: &Path,
+    map: Option<&Path>,
+    algorithm: GridAlgorithm,
+    settings: &GridSettings,
+) -> Result<Evaluation> {
+    let rows = load_scenarios(scen)?;
+    let Some(first) = rows.first() else {
+        return Err(Error::Format {
+            file: scen.display().to_string(),
+            message: "no scenarios".into(),
+        });
+    };
+    let map_path = match map {
+        Some(m) => m.to_path_buf(),
+        None => first.map_path_in(scen.parent().unwrap_or(Path::new("."))),
+    };
+    let grid = OccupancyGrid::from_file(&map_path)?;
+    let mut ws = GridSearch::new();
+    let mut agree = 0usize;
+    let mut total_time_s = 0.0f64;
+    let mut worst = 0.0f64;
+    for (k, r) in rows.iter().enumerate() {
+        if (r.width, r.height) != (grid.width(), grid.height()) {
+            return Err(Error::Format {
+                file: scen.display().to_string(),
+                message: format!(
+                    "row {k}: map is {}x{}, {} is {}x{}",
+                    r.width,
+                    r.height,
+                    map_path.display(),
+                    grid.width(),
+                    grid.height()
+                ),
+            });
+        }
+        let t0 = Instant::now();
+        let res = algorithm.run(&mut ws, &grid, r.start, r.goal, settings, None);
+        total_time_s += t0.elapsed().as_secs_f64();
+        let ok = match &res {
+            Ok(p) => {
+                let rel = (p.length - r.optimal_length).abs() / r.optimal_length.max(1.0);
+                worst = worst.max(rel);
+                !r.expects_no_path() && rel <= 1e-5
+            }
+            Err(Error::NoPath { .. }) => r.expects_no_path(),
+            Err(e) => {
+                return Err(Error::InvalidArgument {
+                    what: format!("scenario row {k}"),
+                    value: String::new(),
+                    reason: e.to_string(),
+                })
+            }
+        };
+        agree += usize::from(ok);
+    }
+    Ok(Evaluation {
+        map_path,
+        width: grid.width(),
+        height: grid.height(),
+        scenarios: rows.len(),
+        agree,
+        worst_relative_error: worst,
+        total_time_s,
+    })
 }
 
 impl OccupancyGrid {

@@ -18,32 +18,20 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use armplan::grid::movingai::load_scenarios;
+use armplan::grid::movingai::{evaluate_file, Evaluation};
 use armplan::grid::{
-    Cell, CellState, Connectivity, DStarLite, GridPath, GridSearch, GridSettings,
-    NavigationFunction, OccupancyGrid,
+    Cell, CellState, Connectivity, DStarLite, GridAlgorithm, GridPath, GridSearch, GridSettings,
+    OccupancyGrid,
 };
 use armplan::{Error, Result};
 
-/// The planners `--algo` selects.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Algo {
-    /// A* (octile heuristic on 8-connected grids, Manhattan on 4-connected).
-    Astar,
-    /// Dijkstra.
-    Dijkstra,
-    /// Breadth-first search (fewest moves).
-    Bfs,
-    /// Jump Point Search (8-connected only).
-    Jps,
-    /// Theta* (any-angle).
-    Theta,
-    /// Lazy Theta* (any-angle).
-    LazyTheta,
-    /// Distance-transform (wavefront) navigation function + steepest descent.
-    Dt,
-    /// D* Lite (first plan of the incremental planner).
-    DstarLite,
+/// `--algo`: the names of [`GridAlgorithm`], each with its one-line help.
+fn algo_parser() -> impl clap::builder::TypedValueParser<Value = GridAlgorithm> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(
+        GridAlgorithm::ALL.map(|a| PossibleValue::new(a.name()).help(a.description())),
+    )
+    .map(|name| GridAlgorithm::from_name(&name).expect("clap accepts only listed names"))
 }
 
 /// Arguments of `armplan grid`.
@@ -58,8 +46,8 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true)]
     goal: Option<String>,
     /// Planner.
-    #[arg(long, value_enum, default_value = "astar")]
-    algo: Algo,
+    #[arg(long, value_parser = algo_parser(), default_value = "astar")]
+    algo: GridAlgorithm,
     /// 4 or 8.
     #[arg(long, default_value_t = 8)]
     connectivity: u8,
@@ -99,33 +87,29 @@ pub fn run(a: Args) -> Result<()> {
     a.viz.check_available()?;
     let settings = settings(&a)?;
     if let Some(scen) = &a.scen {
-        return run_scen(
-            scen,
-            a.map.as_deref().or(a.map_file.as_deref()),
-            a.algo,
-            &settings,
-        );
+        let map = a.map.as_deref().or(a.map_file.as_deref());
+        return print_evaluation(&evaluate_file(scen, map, a.algo, &settings)?, a.algo);
     }
     let map_file = a.map_file.as_ref().ok_or_else(|| missing("MAP"))?;
     let mut grid = OccupancyGrid::from_file(map_file)?;
     if let Some(r) = a.inflate {
         grid = grid.inflate(r)?;
     }
-    let start = parse_point(
-        a.start.as_deref().ok_or_else(|| missing("--start"))?,
-        "--start",
-        &grid,
-        a.world,
-    )?;
-    let goal = parse_point(
-        a.goal.as_deref().ok_or_else(|| missing("--goal"))?,
-        "--goal",
-        &grid,
-        a.world,
-    )?;
+    let endpoint = |arg: Option<&str>, what: &'static str| {
+        parse_point(arg.ok_or_else(|| missing(what))?, what, &grid, a.world)
+    };
+    let start = endpoint(a.start.as_deref(), "--start")?;
+    let goal = endpoint(a.goal.as_deref(), "--goal")?;
     let t0 = Instant::now();
     let mut explored = vec![false; grid.width() * grid.height()];
-    let path = plan(&grid, start, goal, a.algo, &settings, &mut explored)?;
+    let path = a.algo.run(
+        &mut GridSearch::new(),
+        &grid,
+        start,
+        goal,
+        &settings,
+        Some(&mut explored),
+    )?;
     let dt = t0.elapsed().as_secs_f64();
     println!("length: {}", fmt_len(path.length));
     println!("expansions: {}", path.expansions);
@@ -141,7 +125,7 @@ pub fn run(a: Args) -> Result<()> {
         .iter()
         .map(|b| parse_point(b, "--block", &grid, false))
         .collect::<Result<Vec<Cell>>>()?;
-    if !blocks.is_empty() && a.algo != Algo::DstarLite {
+    if !blocks.is_empty() && a.algo != GridAlgorithm::DstarLite {
         return Err(Error::InvalidArgument {
             what: "--block".into(),
             value: a.block.join(" "),
@@ -341,47 +325,18 @@ fn parse_point(s: &str, what: &'static str, grid: &OccupancyGrid, world: bool) -
     Ok((x as usize, y as usize))
 }
 
-/// Runs one planner and marks the cells it expanded.
-fn plan(
-    grid: &OccupancyGrid,
-    start: Cell,
-    goal: Cell,
-    algo: Algo,
-    s: &GridSettings,
-    explored: &mut [bool],
-) -> Result<GridPath> {
-    let mut ws = GridSearch::new();
-    let path = match algo {
-        Algo::Astar => ws.astar(grid, start, goal, s),
-        Algo::Dijkstra => ws.dijkstra(grid, start, goal, s),
-        Algo::Bfs => ws.bfs(grid, start, goal, s),
-        Algo::Jps => ws.jps(grid, start, goal, s),
-        Algo::Theta => ws.theta_star(grid, start, goal, s),
-        Algo::LazyTheta => ws.lazy_theta_star(grid, start, goal, s),
-        Algo::Dt => {
-            grid.check_free("start", start)?;
-            let nav = NavigationFunction::compute(grid, goal, s)?;
-            for (e, c) in explored.iter_mut().zip(nav.costs()) {
-                *e = c.is_finite();
-            }
-            return nav.descend(grid, start);
-        }
-        Algo::DstarLite => return DStarLite::new(grid, start, goal, s)?.plan(),
-    };
-    for y in 0..grid.height() {
-        for x in 0..grid.width() {
-            explored[y * grid.width() + x] = ws.was_expanded(grid, x, y);
-        }
-    }
-    path
-}
-
 /// Lengths: integral values without `.0`, else shortest round-trip.
 fn fmt_len(v: f64) -> String {
     format!("{v}")
 }
 
-fn write_json(out: &Path, grid: &OccupancyGrid, p: &GridPath, algo: Algo, dt: f64) -> Result<()> {
+fn write_json(
+    out: &Path,
+    grid: &OccupancyGrid,
+    p: &GridPath,
+    algo: GridAlgorithm,
+    dt: f64,
+) -> Result<()> {
     let cells: Vec<[usize; 2]> = p.cells.iter().map(|&(x, y)| [x, y]).collect();
     let world: Vec<[f64; 2]> = p.world_points(grid).iter().map(|&(x, y)| [x, y]).collect();
     let v = serde_json::json!({
@@ -468,88 +423,17 @@ fn write_png(out: &Path, grid: &OccupancyGrid, p: &GridPath, explored: &[bool]) 
     })
 }
 
-fn run_scen(scen: &Path, map: Option<&Path>, algo: Algo, s: &GridSettings) -> Result<()> {
-    let rows = load_scenarios(scen)?;
-    let Some(first) = rows.first() else {
-        return Err(Error::Format {
-            file: scen.display().to_string(),
-            message: "no scenarios".into(),
-        });
-    };
-    let map_path = match map {
-        Some(m) => m.to_path_buf(),
-        None => first.map_path_in(scen.parent().unwrap_or(Path::new("."))),
-    };
-    let grid = OccupancyGrid::from_file(&map_path)?;
-    let mut ws = GridSearch::new();
-    let mut agree = 0usize;
-    let mut total_time = 0.0f64;
-    let mut worst = 0.0f64;
-    for (k, r) in rows.iter().enumerate() {
-        if (r.width, r.height) != (grid.width(), grid.height()) {
-            return Err(Error::Format {
-                file: scen.display().to_string(),
-                message: format!(
-                    "row {k}: map is {}x{}, {} is {}x{}",
-                    r.width,
-                    r.height,
-                    map_path.display(),
-                    grid.width(),
-                    grid.height()
-                ),
-            });
-        }
-        let t0 = Instant::now();
-        let res = match algo {
-            Algo::Astar => ws.astar(&grid, r.start, r.goal, s),
-            Algo::Dijkstra => ws.dijkstra(&grid, r.start, r.goal, s),
-            Algo::Bfs => ws.bfs(&grid, r.start, r.goal, s),
-            Algo::Jps => ws.jps(&grid, r.start, r.goal, s),
-            Algo::Theta => ws.theta_star(&grid, r.start, r.goal, s),
-            Algo::LazyTheta => ws.lazy_theta_star(&grid, r.start, r.goal, s),
-            Algo::Dt => NavigationFunction::compute(&grid, r.goal, s)
-                .and_then(|n| n.descend(&grid, r.start)),
-            Algo::DstarLite => DStarLite::new(&grid, r.start, r.goal, s).and_then(|mut d| d.plan()),
-        };
-        total_time += t0.elapsed().as_secs_f64();
-        let ok = match &res {
-            Ok(p) => {
-                let rel = (p.length - r.optimal_length).abs() / r.optimal_length.max(1.0);
-                worst = worst.max(rel);
-                !r.expects_no_path() && rel <= 1e-5
-            }
-            Err(Error::NoPath { .. }) => r.expects_no_path(),
-            Err(e) => return Err(e.clone_message(k)),
-        };
-        agree += usize::from(ok);
-    }
-    println!("scenarios: {}", rows.len());
-    println!(
-        "map: {} ({}x{})",
-        map_path.display(),
-        grid.width(),
-        grid.height()
-    );
+/// The `--scen` report; its last line, `agreement: N/M within 1e-5`, is
+/// what scripts read.
+fn print_evaluation(e: &Evaluation, algo: GridAlgorithm) -> Result<()> {
+    println!("scenarios: {}", e.scenarios);
+    println!("map: {} ({}x{})", e.map_path.display(), e.width, e.height);
     println!("algo: {algo:?}");
     println!(
         "time per query: {:.3} ms",
-        total_time * 1e3 / rows.len() as f64
+        e.total_time_s * 1e3 / e.scenarios as f64
     );
-    println!("largest relative error: {worst:.3e}");
-    println!("agreement: {agree}/{} within 1e-5", rows.len());
+    println!("largest relative error: {:.3e}", e.worst_relative_error);
+    println!("agreement: {}/{} within 1e-5", e.agree, e.scenarios);
     Ok(())
-}
-
-trait RowError {
-    fn clone_message(&self, row: usize) -> Error;
-}
-
-impl RowError for Error {
-    fn clone_message(&self, row: usize) -> Error {
-        Error::InvalidArgument {
-            what: format!("scenario row {row}"),
-            value: String::new(),
-            reason: self.to_string(),
-        }
-    }
 }
