@@ -38,3 +38,11 @@ pub use robot::{ChainSpec, Robot};
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 pub struct ReadmeDoctests;
+
+/// The Rust examples of the pages in `docs/`, compiled and run as doc tests
+/// (one item per page, so a failure names the page).
+#[cfg(doctest)]
+pub mod docs {
+    #[doc = include_str!("../docs/design.md")]
+    pub struct Design;
+}

@@ -1,6 +1,6 @@
 //! Benchmark records: one JSON object per run, one run per line (JSON Lines).
 //!
-//! The fields are DESIGN.md's (suite, robot, dof, scene, query, planner,
+//! The fields are docs/design.md's (suite, robot, dof, scene, query, planner,
 //! seed, success, time_s, path_length, path_waypoints, validity_checks,
 //! motion_checks, nodes, termination) plus what a reader needs to trust and
 //! regroup them: the problem set, run index, time limit, thread counts, the

@@ -1,4 +1,4 @@
-//! The trajectory file of DESIGN.md: `{ joint_names, points: [{t, q, qd}],
+//! The trajectory file of docs/design.md: `{ joint_names, points: [{t, q, qd}],
 //! planner, seed, stats: { planning_time_s, simplify_time_s, iterations,
 //! nodes, validity_checks, motion_checks, path_length_raw, path_length } }`.
 

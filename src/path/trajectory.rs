@@ -1,4 +1,4 @@
-//! Time parameterization and the trajectory file (DESIGN.md's JSON, or CSV).
+//! Time parameterization and the trajectory file (docs/design.md's JSON, or CSV).
 //!
 //! [`time_parameterize`] moves rest to rest along each segment with a
 //! trapezoidal speed profile of the path parameter `s ∈ [0, 1]`: peak

@@ -7,7 +7,7 @@
 //! build a [`Roadmap`] once and call [`Roadmap::query`] on it.
 
 pub mod lazy_prm;
-// One planner per file in its family folder (DESIGN.md), as `rrt/rrt.rs`.
+// One planner per file in its family folder (docs/design.md), as `rrt/rrt.rs`.
 #[allow(clippy::module_inception)]
 pub mod prm;
 pub mod prm_star;

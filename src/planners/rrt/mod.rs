@@ -2,7 +2,7 @@
 //! flat node arenas.
 
 pub mod parallel_rrt_connect;
-// The layout `rrt/rrt.rs` follows DESIGN.md (one planner per file in its family folder).
+// The layout `rrt/rrt.rs` follows docs/design.md (one planner per file in its family folder).
 #[allow(clippy::module_inception)]
 pub mod rrt;
 pub mod rrt_connect;
