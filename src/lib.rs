@@ -43,6 +43,8 @@ pub struct ReadmeDoctests;
 /// (one item per page, so a failure names the page).
 #[cfg(doctest)]
 pub mod docs {
+    #[doc = include_str!("../docs/architecture.md")]
+    pub struct Architecture;
     #[doc = include_str!("../docs/design.md")]
     pub struct Design;
 }
