@@ -45,6 +45,24 @@ pub struct ReadmeDoctests;
 pub mod docs {
     #[doc = include_str!("../docs/architecture.md")]
     pub struct Architecture;
+    #[doc = include_str!("../docs/benchmarks.md")]
+    pub struct Benchmarks;
+    #[doc = include_str!("../docs/cli.md")]
+    pub struct Cli;
+    #[doc = include_str!("../docs/collision.md")]
+    pub struct Collision;
     #[doc = include_str!("../docs/design.md")]
     pub struct Design;
+    #[doc = include_str!("../docs/formats.md")]
+    pub struct Formats;
+    #[doc = include_str!("../docs/grid.md")]
+    pub struct Grid;
+    #[doc = include_str!("../docs/planners.md")]
+    pub struct Planners;
+    #[doc = include_str!("../docs/robots.md")]
+    pub struct Robots;
+    #[doc = include_str!("../docs/spherize.md")]
+    pub struct Spherize;
+    #[doc = include_str!("../docs/viz.md")]
+    pub struct Viz;
 }
