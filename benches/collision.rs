@@ -209,5 +209,53 @@ fn dof(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, mbm, points, dof);
+/// The SRDF-gap search that runs on every load with an SRDF: 1,000 seeded
+/// configurations of every movable joint, all checked link pairs each
+/// (`armplan::scene::setup::find_acm_gaps`): YuMi (18 movable joints, 129
+/// spheres), the Shadow Hand (31 joints, 154 spheres), the MBM Panda.
+fn srdf_gaps(c: &mut Criterion) {
+    use armplan::collision::AllowedCollisionMatrix;
+    use armplan::robot::{Robot, SphereModel, Srdf};
+    let root = env!("CARGO_MANIFEST_DIR");
+    let rw = format!("{root}/../shared/robots/robowflex_resources");
+    let robots = [
+        (
+            "yumi",
+            format!("{rw}/yumi/urdf/yumi.urdf"),
+            format!("{rw}/yumi/config/yumi.srdf"),
+            Some(format!("{root}/robots/yumi/yumi.spheres.toml")),
+        ),
+        (
+            "shadowhand",
+            format!("{rw}/shadowhand/urdf/shadowhand.urdf"),
+            format!("{rw}/shadowhand/config/shadowhand.srdf"),
+            Some(format!("{root}/robots/shadowhand/shadowhand.spheres.toml")),
+        ),
+        (
+            "panda_mbm",
+            format!("{MBM}/panda_spherized.urdf"),
+            format!("{MBM}/panda.srdf"),
+            None,
+        ),
+    ];
+    let mut g = c.benchmark_group("collision/srdf_gaps_1000");
+    g.sample_size(10);
+    for (name, urdf, srdf, spheres) in robots {
+        let robot = Robot::from_urdf_file(&urdf).unwrap();
+        let spheres =
+            SphereModel::load_for(&robot, spheres.as_deref().map(std::path::Path::new)).unwrap();
+        let mut acm = AllowedCollisionMatrix::adjacent(&robot, |l| !spheres.ranges[l].is_empty());
+        acm.merge_srdf(&robot, &Srdf::load(&srdf).unwrap());
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                black_box(
+                    armplan::scene::setup::find_acm_gaps(&robot, &spheres, &acm, 1000).unwrap(),
+                )
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, mbm, points, dof, srdf_gaps);
 criterion_main!(benches);

@@ -162,6 +162,9 @@ pub(crate) struct FkPlan {
     root64: Isometry3<f64>,
     root32: Pose32,
     root32x8: Pose32x8,
+    /// The root sits at the world origin (no virtual-joint pose): the
+    /// constant identity is stored, as before root poses existed.
+    root_identity: bool,
 }
 
 impl FkPlan {
@@ -216,6 +219,7 @@ impl FkPlan {
             root64: robot.root_pose,
             root32,
             root32x8: Pose32x8::splat(&root32),
+            root_identity: robot.root_pose == Isometry3::identity(),
         }
     }
 }
@@ -536,7 +540,11 @@ impl Robot {
         let plan = &self.fk;
         debug_assert_eq!(q.len(), self.dof());
         debug_assert_eq!(frames.len(), plan.n_links);
-        frames[plan.root] = plan.root32;
+        frames[plan.root] = if plan.root_identity {
+            Pose32::IDENTITY
+        } else {
+            plan.root32
+        };
         for s in &plan.steps {
             let v = value32(&s.source, q);
             let joint_frame = frames[s.parent].mul(&s.origin32);
@@ -555,7 +563,11 @@ impl Robot {
         let plan = &self.fk;
         debug_assert_eq!(q.len(), self.dof());
         debug_assert_eq!(frames.len(), plan.n_links);
-        frames[plan.root] = plan.root32x8;
+        frames[plan.root] = if plan.root_identity {
+            Pose32x8::IDENTITY
+        } else {
+            plan.root32x8
+        };
         for s in &plan.steps {
             let v = match s.source.index {
                 Some(i) => {
