@@ -646,3 +646,53 @@ fn srdf_comments_do_not_disable_collisions() {
         ));
     }
 }
+
+#[test]
+fn a_sphere_model_must_cover_every_moving_link() {
+    // Only the base has spheres: every configuration would be "valid".
+    let spheres = tmp("base_only.spheres.toml");
+    std::fs::write(
+        &spheres,
+        "[collision_spheres]\npanda_link0 = [{ center = [0.0, 0.0, 0.05], radius = 0.1 }]\n",
+    )
+    .unwrap();
+    let e = Setup::load(
+        format!("{ROOT}/scenes/panda_table.toml"),
+        &SetupOptions {
+            spheres: Some(spheres.clone()),
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("no spheres for links"), "{e}");
+    assert!(e.contains("panda_link1") && e.contains("panda_hand"), "{e}");
+    assert!(e.contains(spheres.to_str().unwrap()), "{e}");
+}
+
+#[test]
+fn empty_files_and_requests_are_not_scenes() {
+    let empty_toml = tmp("empty.toml");
+    std::fs::write(&empty_toml, "\n  \n").unwrap();
+    let empty_yaml = tmp("empty.yaml");
+    std::fs::write(&empty_yaml, "").unwrap();
+    let request = tmp("request_as_scene.yaml");
+    std::fs::copy(
+        format!("{ROOT}/scenes/moveit/yumi_shelf_request.yaml"),
+        &request,
+    )
+    .unwrap();
+    for (p, needle) in [
+        (&empty_toml, "empty file"),
+        (&empty_yaml, "empty file"),
+        (&request, "MotionPlanRequest"),
+    ] {
+        match armplan::scene::Scene::load(p) {
+            Err(Error::Format { file, message }) => {
+                assert_eq!(file, p.display().to_string());
+                assert!(message.contains(needle), "{message}");
+            }
+            other => panic!("{}: {other:?}", p.display()),
+        }
+    }
+}

@@ -232,6 +232,19 @@ impl SphereModel {
         self.x.is_empty()
     }
 
+    /// Links of `robot` that have collision geometry and move with its
+    /// active joints but have no sphere here: a model that leaves them out
+    /// would call every configuration of those links collision-free.
+    pub fn uncovered_moving_links(&self, robot: &Robot) -> Vec<usize> {
+        (0..robot.links().len())
+            .filter(|&l| {
+                !robot.links()[l].collision.is_empty()
+                    && robot.link_moves(l)
+                    && self.ranges.get(l).is_none_or(|r| r.is_empty())
+            })
+            .collect()
+    }
+
     /// Links (by index) that carry spheres.
     pub fn links_with_spheres(&self) -> impl Iterator<Item = usize> + '_ {
         self.ranges

@@ -221,6 +221,12 @@ impl Scene {
 fn load_own(path: &Path, ext: &str) -> Result<Scene> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    if text.trim().is_empty() {
+        return Err(Error::Format {
+            file,
+            message: "empty file: a scene needs a [robot], obstacles or queries".into(),
+        });
+    }
     let parsed: SceneFile = if ext == "toml" {
         toml::from_str(&text).map_err(|e| Error::Format {
             file: file.clone(),

@@ -124,9 +124,13 @@ struct AcmY {
 
 #[derive(Deserialize)]
 struct SceneY {
-    #[serde(default)]
-    world: WorldY,
+    world: Option<WorldY>,
     allowed_collision_matrix: Option<AcmY>,
+    robot_state: Option<serde_norway::Value>,
+    name: Option<serde_norway::Value>,
+    // Keys of a MotionPlanRequest: a request given as the scene is refused.
+    start_state: Option<serde_norway::Value>,
+    goal_constraints: Option<serde_norway::Value>,
 }
 
 fn fmt_err(file: &str, m: String) -> Error {
@@ -154,10 +158,31 @@ fn pose_of(file: &str, id: &str, p: &PoseY) -> Result<Isometry3<f64>> {
 pub fn load_planning_scene(path: &Path) -> Result<Scene> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    if text.trim().is_empty() {
+        return Err(fmt_err(&file, "empty file: not a PlanningScene".into()));
+    }
     let s: SceneY = serde_norway::from_str(&text)
         .map_err(|e| fmt_err(&file, format!("malformed PlanningScene: {e}")))?;
+    if s.start_state.is_some() || s.goal_constraints.is_some() {
+        return Err(fmt_err(
+            &file,
+            "this is a MotionPlanRequest (start_state, goal_constraints), not a PlanningScene: give it with --request".into(),
+        ));
+    }
+    if s.world.is_none()
+        && s.allowed_collision_matrix.is_none()
+        && s.robot_state.is_none()
+        && s.name.is_none()
+    {
+        return Err(fmt_err(
+            &file,
+            "not a PlanningScene: none of world, robot_state, allowed_collision_matrix, name"
+                .into(),
+        ));
+    }
+    let world = s.world.unwrap_or_default();
     let mut obstacles = Vec::new();
-    for o in &s.world.collision_objects {
+    for o in &world.collision_objects {
         let object_pose = match &o.pose {
             Some(p) => pose_of(&file, &o.id, p)?,
             None => Isometry3::identity(),

@@ -218,6 +218,26 @@ impl Setup {
         let robot = Arc::new(robot);
         let mut spheres =
             SphereModel::load_for(&robot, opts.spheres.as_deref().or(spec.spheres.as_deref()))?;
+        let uncovered = spheres.uncovered_moving_links(&robot);
+        if !uncovered.is_empty() {
+            let names: Vec<&str> = uncovered
+                .iter()
+                .map(|&l| robot.links()[l].name.as_str())
+                .collect();
+            return Err(Error::InvalidArgument {
+                what: "sphere model".into(),
+                value: opts
+                    .spheres
+                    .as_deref()
+                    .or(spec.spheres.as_deref())
+                    .map(|p| p.display().to_string())
+                    .unwrap_or_else(|| robot.source().to_string()),
+                reason: format!(
+                    "no spheres for links that have collision geometry and move when planning: {} (`armplan spherize` covers every link)",
+                    names.join(", ")
+                ),
+            });
+        }
         if let Some(pad) = spec.sphere_padding {
             if !(pad.is_finite() && (0.0..=0.1).contains(&pad)) {
                 return Err(Error::Format {
