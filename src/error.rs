@@ -254,6 +254,23 @@ pub enum Error {
     },
 
     // ---------------------------------------------------------------- files of our own formats
+    /// A number outside the physical range armplan accepts (lengths and
+    /// positions within ±1e4 m, joint limits within ±1e4 rad or m).
+    #[error(
+        "{file}: {element}: {field} is {value}, outside the accepted range (|value| ≤ {limit})"
+    )]
+    OutOfRange {
+        /// File.
+        file: String,
+        /// Element (`joint 'j1'`, `obstacle 'box'`, …).
+        element: String,
+        /// Field (`origin xyz`, `limit upper`, …).
+        field: String,
+        /// The value.
+        value: f64,
+        /// The largest magnitude accepted.
+        limit: f64,
+    },
     /// An SRDF (or a request, scene, suite) names a group the SRDF lacks.
     #[error("{file}: no planning group '{group}' (groups: {})", known.join(", "))]
     UnknownGroup {

@@ -18,6 +18,7 @@
 pub mod bench;
 pub mod collision;
 pub mod error;
+pub mod fileio;
 pub mod graph;
 pub mod grid;
 pub mod math;

@@ -49,7 +49,7 @@ pub fn load_mesh(path: &Path, scale: [f64; 3]) -> Result<TriangleMesh> {
             message: format!("unknown mesh extension '{ext}' (expected stl, obj or dae)"),
         });
     }
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = crate::fileio::read_bytes(path)?;
     let loader = mesh_loader::Loader::default();
     let scene = loader
         .load_from_slice(&bytes, path)

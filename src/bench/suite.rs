@@ -222,7 +222,7 @@ impl Suite {
     /// Reads and checks a suite file.
     pub fn load(path: impl AsRef<Path>) -> Result<Suite> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::fileio::read_text(path)?;
         let mut suite = Suite::from_toml(&text, &path.display().to_string())?;
         suite.dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         suite.file = path.to_path_buf();

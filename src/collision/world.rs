@@ -136,13 +136,28 @@ impl std::fmt::Debug for World {
 pub const POINT_GRID_PAD: f32 = 0.3;
 
 fn check_len(file: &str, o: &Obstacle, what: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v >= 0.0 {
+    use crate::fileio::MAX_MAGNITUDE;
+    if v.is_finite() && (0.0..=MAX_MAGNITUDE).contains(&v) {
         Ok(())
     } else {
         Err(Error::InvalidObstacle {
             file: file.into(),
             obstacle: o.name.clone(),
-            message: format!("{what} is {v}, expected a finite number ≥ 0"),
+            message: format!("{what} is {v}, expected a finite number from 0 to {MAX_MAGNITUDE} m"),
+        })
+    }
+}
+
+/// Every coordinate finite and within ±[`crate::fileio::MAX_MAGNITUDE`] m.
+fn check_point(file: &str, o: &Obstacle, what: &str, p: [f64; 3]) -> Result<()> {
+    use crate::fileio::MAX_MAGNITUDE;
+    if p.iter().all(|v| v.is_finite() && v.abs() <= MAX_MAGNITUDE) {
+        Ok(())
+    } else {
+        Err(Error::InvalidObstacle {
+            file: file.into(),
+            obstacle: o.name.clone(),
+            message: format!("{what} {p:?}: expected finite coordinates within ±{MAX_MAGNITUDE} m"),
         })
     }
 }
@@ -173,6 +188,7 @@ impl World {
                     message: format!("pose {:?} is not finite", o.pose),
                 });
             }
+            check_point(file, o, "position", [t.x, t.y, t.z])?;
             let c = [t.x as f32, t.y as f32, t.z as f32];
             let rot = o.pose.rotation.to_rotation_matrix();
             let axes: [[f32; 3]; 3] =
@@ -232,6 +248,29 @@ impl World {
                             message: "mesh has no triangles".into(),
                         });
                     }
+                    for (k, v) in mesh.vertices.iter().enumerate() {
+                        let p = v.map(|x| x as f64);
+                        check_point(file, o, &format!("mesh vertex {k}"), p)?;
+                        let wp = o.pose * Point3::from(p);
+                        check_point(
+                            file,
+                            o,
+                            &format!("mesh vertex {k} in the world"),
+                            [wp.x, wp.y, wp.z],
+                        )?;
+                    }
+                    let n = mesh.vertices.len();
+                    if let Some(t) = mesh
+                        .triangles
+                        .iter()
+                        .find(|t| t.iter().any(|&i| i as usize >= n))
+                    {
+                        return Err(Error::InvalidObstacle {
+                            file: file.into(),
+                            obstacle: o.name.clone(),
+                            message: format!("triangle {t:?} indexes past the {n} vertices"),
+                        });
+                    }
                     w.mesh_ids.push(id);
                     w.prims.push(Prim::Mesh);
                 }
@@ -253,7 +292,10 @@ impl World {
                                 message: format!("point {p:?} is not finite"),
                             });
                         }
-                        let wp = o.pose * Point3::new(p[0] as f64, p[1] as f64, p[2] as f64);
+                        let pp = [p[0] as f64, p[1] as f64, p[2] as f64];
+                        check_point(file, o, "point", pp)?;
+                        let wp = o.pose * Point3::from(pp);
+                        check_point(file, o, "point in the world", [wp.x, wp.y, wp.z])?;
                         world_pts.push([wp.x as f32, wp.y as f32, wp.z as f32]);
                     }
                     w.prims.push(Prim::Cloud(w.clouds.len()));

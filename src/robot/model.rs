@@ -486,6 +486,16 @@ impl Robot {
             if c.is_file() {
                 return Ok(c.clone());
             }
+            if c.exists() {
+                // A directory or a device by that name: say so, not "not found".
+                crate::fileio::check_input_file(c).map_err(|e| match e {
+                    crate::Error::Format { file, message } => crate::Error::Format {
+                        file,
+                        message: format!("mesh '{uri}' of link '{link}' {message}"),
+                    },
+                    other => other,
+                })?;
+            }
         }
         Err(crate::Error::MeshNotFound {
             link: link.to_string(),

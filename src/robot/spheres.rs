@@ -86,14 +86,15 @@ impl SphereModel {
                 link: name.clone(),
             })?;
             for (i, s) in spheres.iter().enumerate() {
-                let ok = s.center.iter().all(|v| v.is_finite())
+                let m = crate::fileio::MAX_MAGNITUDE;
+                let ok = s.center.iter().all(|v| v.is_finite() && v.abs() <= m)
                     && s.radius.is_finite()
-                    && s.radius >= 0.0;
+                    && (0.0..=m).contains(&s.radius);
                 if !ok {
                     return Err(Error::Format {
                         file: file.into(),
                         message: format!(
-                            "link '{name}' sphere {i}: center {:?} radius {} (need finite numbers, radius ≥ 0)",
+                            "link '{name}' sphere {i}: center {:?} radius {} (need finite numbers within ±1e4 m, radius from 0 to 1e4 m)",
                             s.center, s.radius
                         ),
                     });
@@ -297,7 +298,7 @@ pub fn bounding_sphere(spheres: &[Sphere]) -> Sphere {
 /// Reads a `collision_spheres` map from TOML, JSON or YAML.
 pub fn read_sphere_file(path: &Path) -> Result<SphereMap> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::fileio::read_text(path)?;
     let ext = path
         .extension()
         .and_then(|e| e.to_str())

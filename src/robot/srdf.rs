@@ -169,24 +169,16 @@ impl Srdf {
     /// Reads and parses an SRDF file (regular files only, at most [`MAX_SRDF_BYTES`]).
     pub fn load(path: impl AsRef<Path>) -> Result<Srdf> {
         let path = path.as_ref();
-        let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
-        if !meta.is_file() {
-            return Err(Error::Format {
-                file: path.display().to_string(),
-                message: "not a regular file".into(),
-            });
-        }
-        if meta.len() > MAX_SRDF_BYTES {
+        let len = crate::fileio::check_input_file(path)?;
+        if len > MAX_SRDF_BYTES {
             return Err(Error::Format {
                 file: path.display().to_string(),
                 message: format!(
-                    "{} bytes, more than the {} accepted for an SRDF",
-                    meta.len(),
-                    MAX_SRDF_BYTES
+                    "{len} bytes, more than the {MAX_SRDF_BYTES} accepted for an SRDF"
                 ),
             });
         }
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::fileio::read_text(path)?;
         Srdf::parse(&text, &path.display().to_string())
     }
 

@@ -63,7 +63,7 @@ impl Robot {
     /// Loads a URDF file and selects the chain `spec`.
     pub fn from_urdf_file_with(path: impl AsRef<Path>, spec: &ChainSpec) -> Result<Robot> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::fileio::read_text(path)?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
         build(&text, &path.display().to_string(), base, spec)
     }
@@ -159,7 +159,69 @@ impl Robot {
 
 fn finite3(file: &str, element: &str, field: &str, v: [f64; 3]) -> Result<()> {
     for x in v {
-        finite(file, element, field, x)?;
+        crate::fileio::check_magnitude(file, element, field, x)?;
+    }
+    Ok(())
+}
+
+/// Most joints a URDF may have (the largest robots we know have ~100).
+pub const MAX_JOINTS: usize = 1024;
+
+/// Deepest XML nesting accepted in a URDF (URDF itself needs about 6).
+pub const MAX_XML_DEPTH: usize = 64;
+
+/// Checks done on the XML before `urdf-rs` reads it: nesting depth (its
+/// recursive reader would overflow the stack on deeply nested input), the
+/// joint count, and a `<limit>` on every revolute and prismatic joint (the
+/// URDF spec requires one; `urdf-rs` would silently lock the joint at 0).
+fn prevalidate(text: &str, file: &str) -> Result<()> {
+    let bad = |message: String| Error::UrdfParse {
+        file: file.into(),
+        message,
+    };
+    let opts = roxmltree::ParsingOptions {
+        allow_dtd: false,
+        nodes_limit: 4_000_000,
+        ..Default::default()
+    };
+    let doc =
+        roxmltree::Document::parse_with_options(text, opts).map_err(|e| bad(e.to_string()))?;
+    // Depth of every node from its parent's (document order visits parents
+    // first), without recursion.
+    let n = doc.descendants().count();
+    let mut depth = vec![0u32; n + 1];
+    for node in doc.descendants() {
+        let d = node.parent().map_or(0, |p| depth[p.id().get_usize()] + 1);
+        depth[node.id().get_usize()] = d;
+        if node.is_element() && d as usize > MAX_XML_DEPTH {
+            let row = doc.text_pos_at(node.range().start).row;
+            return Err(bad(format!(
+                "line {row}: XML nested more than {MAX_XML_DEPTH} elements deep"
+            )));
+        }
+    }
+    let root = doc.root_element();
+    let joints: Vec<_> = root
+        .children()
+        .filter(|n| n.has_tag_name("joint"))
+        .collect();
+    if joints.len() > MAX_JOINTS {
+        return Err(bad(format!(
+            "{} joints, more than the {MAX_JOINTS} accepted",
+            joints.len()
+        )));
+    }
+    for j in joints {
+        let kind = j.attribute("type").unwrap_or("");
+        if matches!(kind, "revolute" | "prismatic")
+            && !j.children().any(|c| c.has_tag_name("limit"))
+        {
+            let row = doc.text_pos_at(j.range().start).row;
+            return Err(bad(format!(
+                "line {row}: {kind} joint '{}' has no <limit> (the URDF spec requires lower, upper, effort and velocity for it)",
+                j.attribute("name").unwrap_or("?")
+            )));
+        }
     }
     Ok(())
 }
@@ -199,7 +261,7 @@ fn geometry(
 ) -> Result<Geometry> {
     let origin = pose(file, element, origin)?;
     let positive = |field: &str, v: f64| -> Result<()> {
-        finite(file, element, field, v)?;
+        crate::fileio::check_magnitude(file, element, field, v)?;
         if v < 0.0 {
             return Err(Error::Format {
                 file: file.into(),
@@ -248,6 +310,7 @@ fn geometry(
 }
 
 fn build(text: &str, file: &str, base_dir: PathBuf, spec: &ChainSpec) -> Result<Robot> {
+    prevalidate(text, file)?;
     let urdf = urdf_rs::read_from_string(text).map_err(|e| Error::UrdfParse {
         file: file.into(),
         message: e.to_string(),
@@ -329,10 +392,20 @@ fn build(text: &str, file: &str, base_dir: PathBuf, spec: &ChainSpec) -> Result<
         let parent = lookup(&j.parent.link, "parent")?;
         let child = lookup(&j.child.link, "child")?;
         let origin = pose(file, &el, &j.origin)?;
-        finite3(file, &el, "axis xyz", j.axis.xyz.0)?;
-        let a = Vector3::from(j.axis.xyz.0);
+        let raw = j.axis.xyz.0;
+        for x in raw {
+            finite(file, &el, "axis xyz", x)?;
+        }
+        // Scale by the largest component first: `0 1e308 1e308` has a norm
+        // that overflows, but its direction is (0, 1, 1)/√2.
+        let big = raw.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let a = if big > 0.0 {
+            Vector3::from(raw) / big
+        } else {
+            Vector3::zeros()
+        };
         let axis = if kind.is_movable() {
-            if a.norm() < 1e-12 {
+            if big == 0.0 || a.norm() < 1e-12 {
                 return Err(Error::ZeroAxis {
                     file: file.into(),
                     joint: j.name.clone(),
@@ -346,8 +419,8 @@ fn build(text: &str, file: &str, base_dir: PathBuf, spec: &ChainSpec) -> Result<
         let lim = &j.limit;
         let limits = match kind {
             JointKind::Revolute | JointKind::Prismatic => {
-                finite(file, &el, "limit lower", lim.lower)?;
-                finite(file, &el, "limit upper", lim.upper)?;
+                crate::fileio::check_magnitude(file, &el, "limit lower", lim.lower)?;
+                crate::fileio::check_magnitude(file, &el, "limit upper", lim.upper)?;
                 if lim.lower > lim.upper {
                     return Err(Error::InvalidLimits {
                         file: file.into(),
@@ -443,8 +516,8 @@ fn build(text: &str, file: &str, base_dir: PathBuf, spec: &ChainSpec) -> Result<
             let multiplier = m.multiplier.unwrap_or(1.0);
             let offset = m.offset.unwrap_or(0.0);
             let el = format!("joint '{}'", j.name);
-            finite(file, &el, "mimic multiplier", multiplier)?;
-            finite(file, &el, "mimic offset", offset)?;
+            crate::fileio::check_magnitude(file, &el, "mimic multiplier", multiplier)?;
+            crate::fileio::check_magnitude(file, &el, "mimic offset", offset)?;
             joints[i].mimic = Some(Mimic {
                 joint: target,
                 multiplier,

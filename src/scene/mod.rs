@@ -220,7 +220,7 @@ impl Scene {
 
 fn load_own(path: &Path, ext: &str) -> Result<Scene> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::fileio::read_text(path)?;
     if text.trim().is_empty() {
         return Err(Error::Format {
             file,
@@ -319,12 +319,21 @@ fn obstacle(file: &str, dir: &Path, o: ObstacleEntry) -> Result<Obstacle> {
             })
         }
         (_, Some(q)) => {
-            let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
-            if !(n.is_finite() && n > 1e-9) {
+            // Normalised when within 1e-3 of unit length (rounding in files);
+            // refused when farther: it is not a rotation, whatever was meant.
+            let big = q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let n = if big.is_finite() && big > 0.0 {
+                big * q.iter().map(|v| (v / big) * (v / big)).sum::<f64>().sqrt()
+            } else {
+                f64::NAN
+            };
+            if !(n.is_finite() && (n - 1.0).abs() <= 1e-3) {
                 return Err(Error::InvalidObstacle {
                     file: file.into(),
                     obstacle: o.name,
-                    message: format!("quat_xyzw {q:?} is not a rotation"),
+                    message: format!(
+                        "quat_xyzw {q:?} has length {n}, expected a unit quaternion (within 1e-3)"
+                    ),
                 });
             }
             pose_quat(o.position, q)
@@ -413,7 +422,7 @@ fn obstacle(file: &str, dir: &Path, o: ObstacleEntry) -> Result<Obstacle> {
 /// Reads a point file: one point per line, `x y z` separated by spaces or
 /// commas; blank lines and `#` comments skipped.
 pub fn read_points(path: &Path) -> Result<Vec<[f32; 3]>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::fileio::read_text(path)?;
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("").trim();

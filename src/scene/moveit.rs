@@ -114,6 +114,15 @@ enum AcmRow {
     Msg { enabled: Vec<bool> },
 }
 
+/// Entry `k` of an ACM row (`false` past its end: the length check reports that).
+fn acm_value(row: &AcmRow, k: usize) -> bool {
+    let v = match row {
+        AcmRow::Plain(v) => v,
+        AcmRow::Msg { enabled } => enabled,
+    };
+    v.get(k).copied().unwrap_or(false)
+}
+
 #[derive(Deserialize)]
 struct AcmY {
     #[serde(default)]
@@ -144,11 +153,13 @@ fn pose_of(file: &str, id: &str, p: &PoseY) -> Result<Isometry3<f64>> {
     let t = p.position.arr();
     let q = p.orientation.arr();
     let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
-    if !(t.iter().all(|v| v.is_finite()) && n.is_finite() && n > 1e-9) {
+    if !(t.iter().all(|v| v.is_finite()) && n.is_finite() && (n - 1.0).abs() <= 1e-3) {
         return Err(Error::InvalidObstacle {
             file: file.into(),
             obstacle: id.into(),
-            message: format!("pose position {t:?} orientation {q:?} is not a valid pose"),
+            message: format!(
+                "pose position {t:?} orientation {q:?} (length {n}) is not a valid pose: expected finite numbers and a unit quaternion (within 1e-3)"
+            ),
         });
     }
     Ok(pose_quat(t, q))
@@ -157,7 +168,7 @@ fn pose_of(file: &str, id: &str, p: &PoseY) -> Result<Isometry3<f64>> {
 /// Reads a `moveit_msgs/PlanningScene` YAML dump (no robot, no queries).
 pub fn load_planning_scene(path: &Path) -> Result<Scene> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::fileio::read_text(path)?;
     if text.trim().is_empty() {
         return Err(fmt_err(&file, "empty file: not a PlanningScene".into()));
     }
@@ -307,11 +318,40 @@ pub fn load_planning_scene(path: &Path) -> Result<Scene> {
     }
     let mut allowed = Vec::new();
     if let Some(acm) = &s.allowed_collision_matrix {
+        let n = acm.entry_names.len();
+        if acm.entry_values.len() != n {
+            return Err(fmt_err(
+                &file,
+                format!(
+                    "allowed_collision_matrix has {n} entry_names but {} rows of entry_values",
+                    acm.entry_values.len()
+                ),
+            ));
+        }
         for (i, row) in acm.entry_values.iter().enumerate() {
             let row = match row {
                 AcmRow::Plain(v) => v,
                 AcmRow::Msg { enabled } => enabled,
             };
+            if row.len() != n {
+                return Err(fmt_err(
+                    &file,
+                    format!(
+                        "allowed_collision_matrix row {i} ('{}') has {} values, expected {n} (one per entry name)",
+                        acm.entry_names[i],
+                        row.len()
+                    ),
+                ));
+            }
+            if let Some(j) = (0..n).find(|&j| row[j] != acm_value(&acm.entry_values[j], i)) {
+                return Err(fmt_err(
+                    &file,
+                    format!(
+                        "allowed_collision_matrix is not symmetric: ('{}', '{}') differs from ('{}', '{}')",
+                        acm.entry_names[i], acm.entry_names[j], acm.entry_names[j], acm.entry_names[i]
+                    ),
+                ));
+            }
             for (j, &on) in row.iter().enumerate() {
                 if on && j > i {
                     match (acm.entry_names.get(i), acm.entry_names.get(j)) {
@@ -404,7 +444,7 @@ pub struct MotionPlanRequest {
 
 fn read_request(path: &Path) -> Result<RequestY> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::fileio::read_text(path)?;
     serde_norway::from_str(&text)
         .map_err(|e| fmt_err(&file, format!("malformed MotionPlanRequest: {e}")))
 }

@@ -291,8 +291,30 @@ impl Setup {
                 }
             }
         }
+        // Our own scene files name robot links or obstacles in their
+        // allowed pairs; any other name is a typo, and an error. (A MoveIt
+        // scene's matrix may name links of a larger robot: those are skipped.)
+        let own = matches!(
+            scene.file.extension().and_then(|e| e.to_str()),
+            Some("toml" | "json")
+        );
         for (a, b) in &scene.allowed {
-            // Pairs naming obstacles or unknown links do not concern the robot.
+            if own {
+                for n in [a, b] {
+                    let known = robot.link_index(n).is_some()
+                        || scene.obstacles.iter().any(|o| &o.name == n);
+                    if !known {
+                        return Err(Error::Format {
+                            file: scene.file.display().to_string(),
+                            message: format!(
+                                "allowed_collisions names '{n}', which is neither a link of robot '{}' nor an obstacle",
+                                robot.name()
+                            ),
+                        });
+                    }
+                }
+            }
+            // Pairs naming obstacles do not concern the robot's matrix.
             acm.allow_named(&robot, a, b);
         }
         let world = Arc::new(World::new(
@@ -321,6 +343,16 @@ impl Setup {
                 query.goal = q;
             } else {
                 query.start = q;
+            }
+        }
+        // Every query fits the planned joints: checked here, naming the file
+        // and the query, not later by a planner that knows neither.
+        for q in &scene.queries {
+            for (which, v) in [("start", &q.start), ("goal", &q.goal)] {
+                robot.check_configuration(v).map_err(|e| Error::Format {
+                    file: scene.file.display().to_string(),
+                    message: format!("query '{}' {which}: {e}", q.name),
+                })?;
             }
         }
         Ok(Setup {

@@ -129,6 +129,22 @@ pub fn run(a: Args) -> armplan::Result<()> {
     if let Some(n) = &a.goal {
         query.goal = setup.named_state(n)?;
     }
+    // The trajectory needs a speed limit for every joint: check before planning.
+    if let Some(j) = setup
+        .robot
+        .active_joints()
+        .find(|j| !(j.limits.velocity.is_finite() && j.limits.velocity > 0.0))
+    {
+        return Err(armplan::Error::InvalidArgument {
+            what: "velocity limit".into(),
+            value: format!("joint '{}' = {}", j.name, j.limits.velocity),
+            reason: format!(
+                "{}: the URDF gives joint '{}' no positive velocity limit (velocity=\"0\" or none), which timing the trajectory needs",
+                setup.robot.source(),
+                j.name
+            ),
+        });
+    }
     let problem = Problem::new(
         setup.checker.clone(),
         query.start.clone(),

@@ -920,7 +920,7 @@ impl Roadmap {
     /// Reads a roadmap written by [`Roadmap::save`].
     pub fn load(path: impl AsRef<Path>) -> Result<Roadmap> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::fileio::read_text(path)?;
         Roadmap::from_json_str(&text, &path.display().to_string())
     }
 
