@@ -593,13 +593,22 @@ fn malformed_mesh_is_format_error() {
 
 #[test]
 fn absurd_primitive_sizes_are_invalid_arguments() {
-    let (_, robot) = one_link_urdf(
-        "huge",
-        r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="1e7 1 1"/></geometry></collision>"#,
-    );
-    match spherize(&robot, &SpherizeSettings::default()) {
-        Err(e @ Error::InvalidArgument { .. }) => assert!(e.to_string().contains("body"), "{e}"),
-        other => panic!("expected InvalidArgument, got {other:?}"),
+    // A 10-km box is refused when the URDF is read (lengths are within ±1e4 m),
+    // naming the link and the field, before spherize sees it.
+    let dir = std::env::temp_dir().join(format!("armplan-spherize-huge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("robot.urdf");
+    std::fs::write(
+        &path,
+        r#"<robot name="huge"><link name="body"><collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="1e7 1 1"/></geometry></collision></link></robot>"#,
+    )
+    .unwrap();
+    match Robot::from_urdf_file(&path) {
+        Err(Error::OutOfRange { element, field, .. }) => {
+            assert!(element.contains("body"), "{element}");
+            assert_eq!(field, "box size");
+        }
+        other => panic!("expected OutOfRange, got {other:?}"),
     }
 }
 
