@@ -29,6 +29,7 @@ pub mod planners;
 pub mod robot;
 pub mod scene;
 pub mod space;
+pub mod util;
 #[cfg(feature = "rerun")]
 pub mod viz;
 
