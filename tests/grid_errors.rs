@@ -268,3 +268,107 @@ fn unreachable_goal_is_no_path() {
         1.0 + std::f64::consts::SQRT_2
     );
 }
+
+/// CRC-32 (IEEE) of `bytes`, for hand-made PNG chunks.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut c = 0xFFFF_FFFFu32;
+    for &b in bytes {
+        c ^= u32::from(b);
+        for _ in 0..8 {
+            c = if c & 1 != 0 {
+                (c >> 1) ^ 0xEDB8_8320
+            } else {
+                c >> 1
+            };
+        }
+    }
+    !c
+}
+
+/// A small PNG whose IHDR declares `w` x `h` grey pixels, followed by a
+/// few bytes of (far too little) image data.
+fn png_header(w: u32, h: u32) -> Vec<u8> {
+    let mut ihdr = Vec::new();
+    ihdr.extend_from_slice(&w.to_be_bytes());
+    ihdr.extend_from_slice(&h.to_be_bytes());
+    ihdr.extend_from_slice(&[8, 0, 0, 0, 0]); // 8-bit grey, no interlace
+    let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+    for (kind, data) in [
+        (&b"IHDR"[..], ihdr),
+        (&b"IDAT"[..], vec![0x78, 0x9c, 0x63, 0, 0, 0, 1, 0, 1]),
+        (&b"IEND"[..], Vec::new()),
+    ] {
+        let mut chunk = kind.to_vec();
+        chunk.extend_from_slice(&data);
+        png.extend_from_slice(&(data.len() as u32).to_be_bytes());
+        png.extend_from_slice(&chunk);
+        png.extend_from_slice(&crc32(&chunk).to_be_bytes());
+    }
+    png
+}
+
+#[test]
+fn declared_image_dimensions_are_capped_before_decoding() {
+    // Small files declaring 20000 x 20000 pixels (4e8 > 2^28 cells): refused
+    // from the header, naming the file and the dimensions, without the
+    // multi-GB allocation that decoding would make.
+    let pgm = tmp("huge.pgm", b"P5\n20000 20000\n255\n\x00\x00\x00\x00");
+    let png = tmp("huge.png", &png_header(20000, 20000));
+    for p in [&pgm, &png] {
+        let e = OccupancyGrid::from_file(p).unwrap_err().to_string();
+        assert!(e.contains(&p.display().to_string()), "{e}");
+        assert!(e.contains("20000x20000"), "{e}");
+        assert!(e.contains("268435456"), "{e}");
+    }
+    // The same through a ROS map YAML.
+    let yaml = tmp(
+        "huge.yaml",
+        b"image: huge.png\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\n",
+    );
+    let e = OccupancyGrid::from_file(&yaml).unwrap_err().to_string();
+    assert!(e.contains("20000x20000"), "{e}");
+    // Moving AI header and the API constructor.
+    let e =
+        OccupancyGrid::from_movingai_str("type octile\nheight 20000\nwidth 20000\nmap\n", "m.map")
+            .unwrap_err()
+            .to_string();
+    assert!(
+        e.contains("m.map") && e.contains("20000x20000") && e.contains("268435456"),
+        "{e}"
+    );
+    assert!(OccupancyGrid::new(1 << 20, 1 << 20).is_err());
+    assert!(OccupancyGrid::new(usize::MAX, 2).is_err());
+}
+
+#[test]
+fn map_files_must_be_regular_files() {
+    // Directories (whatever their extension) and devices are refused by
+    // what they are, naming the path, and never read.
+    let scratch = tmp("dummy", b"").parent().unwrap().to_path_buf();
+    let mut dirs = vec![maps_dir()];
+    for name in ["d.map", "d.pgm", "d.png", "d.yaml", "d.txt"] {
+        let d = scratch.join(name);
+        std::fs::create_dir_all(&d).unwrap();
+        dirs.push(d);
+    }
+    for d in &dirs {
+        let e = OccupancyGrid::from_file(d).unwrap_err().to_string();
+        assert!(e.contains(&d.display().to_string()), "{e}");
+        assert!(e.contains("a directory"), "{e}");
+    }
+    let zero = "/dev/zero";
+    for e in [
+        OccupancyGrid::from_file(zero).unwrap_err(),
+        OccupancyGrid::from_image(zero).unwrap_err(),
+        OccupancyGrid::from_ros_yaml(zero).unwrap_err(),
+        load_scenarios(zero).unwrap_err(),
+        armplan::graph::NamedGraph::from_file(zero).unwrap_err(),
+    ] {
+        let e = e.to_string();
+        assert!(e.contains(zero) && e.contains("not a regular file"), "{e}");
+    }
+    let e = armplan::graph::NamedGraph::from_file(maps_dir())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("a directory"), "{e}");
+}

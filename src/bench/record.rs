@@ -196,7 +196,7 @@ pub fn read_records_dir(dir: &Path) -> Result<Vec<Record>> {
     }
     let mut all = Vec::new();
     for f in files {
-        let text = std::fs::read_to_string(&f).map_err(|e| Error::io(&f, e))?;
+        let text = crate::fileio::read_text(&f)?;
         all.extend(parse_records(&text, &f.display().to_string())?);
     }
     Ok(all)

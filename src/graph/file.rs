@@ -79,7 +79,7 @@ impl NamedGraph {
     /// Reads a graph file; `.json` is JSON, anything else TOML.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::fileio::read_text(path)?;
         let name = path.display().to_string();
         if path
             .extension()

@@ -24,12 +24,18 @@
 //! # ASCII
 //! One text line per row, all the same length: `.` (or space, `G`, `S`)
 //! free; `#` `@` `O` `T` `W` `X` occupied; `?` unknown.
+//!
+//! # Limits
+//! Files are read with [`crate::fileio::read_bytes`]: regular files only,
+//! at most `ARMPLAN_MAX_FILE` bytes (default 1 GiB). A grid holds at most
+//! [`MAX_CELLS`] (2^28) cells; an image's or map's declared dimensions are
+//! checked against that before it is decoded.
 
 use std::path::Path;
 
 use serde::Deserialize;
 
-use super::{CellState, OccupancyGrid};
+use super::{CellState, OccupancyGrid, MAX_CELLS};
 use crate::{Error, Result};
 
 #[derive(Debug, Deserialize)]
@@ -75,7 +81,7 @@ impl OccupancyGrid {
             "yaml" | "yml" => Self::from_ros_yaml(path),
             "pgm" | "png" | "pnm" => Self::from_image(path),
             _ => {
-                let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+                let text = crate::fileio::read_text(path)?;
                 let name = path.display().to_string();
                 if ext == "map" {
                     Self::from_movingai_str(&text, &name)
@@ -116,6 +122,12 @@ impl OccupancyGrid {
             return Err(bad("no grid rows".into()));
         }
         let w = rows[0].chars().count();
+        if w.saturating_mul(rows.len()) > MAX_CELLS {
+            return Err(bad(format!(
+                "{w}x{} cells, more than the cap of {MAX_CELLS} (2^28)",
+                rows.len()
+            )));
+        }
         let mut cells = Vec::with_capacity(w * rows.len());
         for (y, row) in rows.iter().enumerate() {
             if row.chars().count() != w {
@@ -143,7 +155,7 @@ impl OccupancyGrid {
     /// Loads a ROS `map_server` pair from its YAML file.
     pub fn from_ros_yaml(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::fileio::read_text(path)?;
         let file = path.display().to_string();
         let base = path.parent().unwrap_or(Path::new("."));
         Self::from_ros_yaml_str(&text, &file, base)
@@ -201,11 +213,29 @@ impl OccupancyGrid {
     }
 
     fn decode_image(path: &Path, occ: f64, free: f64, negate: bool, mode: Mode) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-        let img = image::load_from_memory(&bytes).map_err(|e| Error::Format {
+        let bytes = crate::fileio::read_bytes(path)?;
+        let cannot = |e: &dyn std::fmt::Display| Error::Format {
             file: path.display().to_string(),
             message: format!("cannot decode the image: {e}"),
-        })?;
+        };
+        let reader = || {
+            image::ImageReader::new(std::io::Cursor::new(&bytes[..]))
+                .with_guessed_format()
+                .map_err(|e| cannot(&e))
+        };
+        // The header's dimensions first: a small file may declare a huge image.
+        let (dw, dh) = reader()?.into_dimensions().map_err(|e| cannot(&e))?;
+        let declared = u64::from(dw) * u64::from(dh);
+        if dw == 0 || dh == 0 || declared > MAX_CELLS as u64 {
+            return Err(Error::Format {
+                file: path.display().to_string(),
+                message: format!(
+                    "the image declares {dw}x{dh} = {declared} pixels; a grid holds \
+                     1 to {MAX_CELLS} (2^28) cells"
+                ),
+            });
+        }
+        let img = reader()?.decode().map_err(|e| cannot(&e))?;
         let luma = img.to_luma8();
         let (w, h) = (luma.width() as usize, luma.height() as usize);
         let cells = luma

@@ -205,23 +205,37 @@ pub struct OccupancyGrid {
     pub(crate) pass: Vec<u8>,
 }
 
+/// The most cells a grid may have (2^28): the cap on the dimensions that
+/// a map or image file declares, checked before anything that size is
+/// allocated.
+pub const MAX_CELLS: usize = 1 << 28;
+
+/// Fails unless `width` × `height` is at least 1 × 1 and at most
+/// [`MAX_CELLS`] cells.
+pub(crate) fn check_size(width: usize, height: usize) -> Result<()> {
+    if width == 0 || height == 0 || width.saturating_mul(height) > MAX_CELLS {
+        return Err(Error::InvalidArgument {
+            what: "grid size".into(),
+            value: format!("{width}x{height}"),
+            reason: format!(
+                "both sides must be at least 1 and the grid at most {MAX_CELLS} (2^28) cells"
+            ),
+        });
+    }
+    Ok(())
+}
+
 impl OccupancyGrid {
-    /// An all-free grid. Fails when a side is zero or the grid is too large
-    /// for 32-bit cell indices.
+    /// An all-free grid. Fails when a side is zero or the grid has more than
+    /// [`MAX_CELLS`] cells.
     pub fn new(width: usize, height: usize) -> Result<Self> {
+        check_size(width, height)?;
         Self::from_cells(width, height, vec![CellState::Free; width * height])
     }
 
     /// A grid from row-major cell states (row 0 first).
     pub fn from_cells(width: usize, height: usize, cells: Vec<CellState>) -> Result<Self> {
-        if width == 0 || height == 0 || (width + 2).saturating_mul(height + 2) >= u32::MAX as usize
-        {
-            return Err(Error::InvalidArgument {
-                what: "grid size".into(),
-                value: format!("{width}x{height}"),
-                reason: "both sides must be at least 1 and the grid below 2^32 cells".into(),
-            });
-        }
+        check_size(width, height)?;
         if cells.len() != width * height {
             return Err(Error::InvalidArgument {
                 what: "grid cells".into(),

@@ -17,7 +17,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::{CellState, GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
+use super::{CellState, GridAlgorithm, GridSearch, GridSettings, OccupancyGrid, MAX_CELLS};
 use crate::{Error, Result};
 
 /// One row of a `.scen` file.
@@ -55,7 +55,7 @@ impl Scenario {
 /// Reads a `.scen` file.
 pub fn load_scenarios(path: impl AsRef<Path>) -> Result<Vec<Scenario>> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::fileio::read_text(path)?;
     parse_scenarios(&text, &path.display().to_string())
 }
 
@@ -251,8 +251,10 @@ impl OccupancyGrid {
         }
         let w = w.ok_or_else(|| bad("header has no width".into()))?;
         let h = h.ok_or_else(|| bad("header has no height".into()))?;
-        if w.saturating_mul(h) > 1 << 28 {
-            return Err(bad(format!("{w}x{h} is too large")));
+        if w.saturating_mul(h) > MAX_CELLS {
+            return Err(bad(format!(
+                "the header declares {w}x{h} cells, more than the cap of {MAX_CELLS} (2^28)"
+            )));
         }
         let mut cells = Vec::with_capacity(w * h);
         let mut rows = 0;
