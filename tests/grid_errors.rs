@@ -372,3 +372,44 @@ fn map_files_must_be_regular_files() {
         .to_string();
     assert!(e.contains("a directory"), "{e}");
 }
+
+#[test]
+fn scen_row_errors_name_the_line_and_the_row() {
+    // Line 1 is the version, line 2 blank, line 3 fine, line 4 bad.
+    let dir = tmp("dummy", b"").parent().unwrap().to_path_buf();
+    let map = maps_dir().join("office.txt");
+    let scen = tmp(
+        "rows.scen",
+        b"version 1\n\n0\toffice.txt\t40\t18\t2\t2\t3\t2\t1\n0\toffice.txt\t40\t18\t0\t0\t3\t2\t1\n",
+    );
+    let e = armplan::grid::movingai::evaluate_file(
+        &scen,
+        Some(&map),
+        armplan::grid::GridAlgorithm::Astar,
+        &GridSettings::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains(&scen.display().to_string()), "{e}");
+    assert!(e.contains("line 4"), "{e}");
+    assert!(e.contains("0\toffice.txt\t40\t18\t0\t0\t3\t2\t1"), "{e}");
+    assert!(e.contains("not free"), "{e}");
+    // A row for another map size.
+    let scen = tmp(
+        "size.scen",
+        b"version 1\n0\toffice.txt\t40\t18\t2\t2\t3\t2\t1\n0\toffice.txt\t41\t18\t2\t2\t3\t2\t1\n",
+    );
+    let e = armplan::grid::movingai::evaluate_file(
+        &scen,
+        Some(&map),
+        armplan::grid::GridAlgorithm::Astar,
+        &GridSettings::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("line 3") && e.contains("41\t18") && e.contains("41x18"),
+        "{e}"
+    );
+    let _ = dir;
+}

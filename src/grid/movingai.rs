@@ -70,6 +70,22 @@ pub fn load_scenarios(path: impl AsRef<Path>) -> Result<Vec<Scenario>> {
 /// # Ok::<(), armplan::Error>(())
 /// ```
 pub fn parse_scenarios(text: &str, file: &str) -> Result<Vec<Scenario>> {
+    Ok(parse_rows(text, file)?
+        .into_iter()
+        .map(|r| r.scenario)
+        .collect())
+}
+
+/// A parsed `.scen` row with where it came from, for messages.
+struct Row<'t> {
+    /// 1-based line number in the file.
+    line: usize,
+    /// The line as written (trimmed).
+    text: &'t str,
+    scenario: Scenario,
+}
+
+fn parse_rows<'t>(text: &'t str, file: &str) -> Result<Vec<Row<'t>>> {
     let mut out = Vec::new();
     for (k, line) in text.lines().enumerate() {
         let line = line.trim();
@@ -93,14 +109,21 @@ pub fn parse_scenarios(text: &str, file: &str) -> Result<Vec<Scenario>> {
             .ok()
             .filter(|v: &f64| v.is_finite() && *v >= 0.0)
             .ok_or_else(|| bad(&format!("optimal length '{}' is not a number >= 0", f[8])))?;
-        out.push(Scenario {
-            bucket: f[0].parse().map_err(|_| bad("bucket is not an integer"))?,
+        let scenario = Scenario {
+            bucket: f[0]
+                .parse()
+                .map_err(|_| bad(&format!("bucket '{}' is not an integer", f[0])))?,
             map: f[1].to_string(),
             width: int(2, "width")?,
             height: int(3, "height")?,
             start: (int(4, "start x")?, int(5, "start y")?),
             goal: (int(6, "goal x")?, int(7, "goal y")?),
             optimal_length,
+        };
+        out.push(Row {
+            line: k + 1,
+            text: line,
+            scenario,
         });
     }
     Ok(out)
@@ -139,8 +162,9 @@ pub fn evaluate_file(
     algorithm: GridAlgorithm,
     settings: &GridSettings,
 ) -> Result<Evaluation> {
-    let rows = load_scenarios(scen)?;
-    let Some(first) = rows.first() else {
+    let text = crate::fileio::read_text(scen)?;
+    let rows = parse_rows(&text, &scen.display().to_string())?;
+    let Some(first) = rows.first().map(|r| &r.scenario) else {
         return Err(Error::Format {
             file: scen.display().to_string(),
             message: "no scenarios".into(),
@@ -155,19 +179,25 @@ pub fn evaluate_file(
     let mut agree = 0usize;
     let mut total_time_s = 0.0f64;
     let mut worst = 0.0f64;
-    for (k, r) in rows.iter().enumerate() {
+    // Errors name the row by its 1-based line number and its text.
+    let row_error = |row: &Row<'_>, message: String| Error::Format {
+        file: scen.display().to_string(),
+        message: format!("line {}: scenario '{}': {message}", row.line, row.text),
+    };
+    for row in &rows {
+        let r = &row.scenario;
         if (r.width, r.height) != (grid.width(), grid.height()) {
-            return Err(Error::Format {
-                file: scen.display().to_string(),
-                message: format!(
-                    "row {k}: map is {}x{}, {} is {}x{}",
+            return Err(row_error(
+                row,
+                format!(
+                    "map is {}x{}, {} is {}x{}",
                     r.width,
                     r.height,
                     map_path.display(),
                     grid.width(),
                     grid.height()
                 ),
-            });
+            ));
         }
         let t0 = Instant::now();
         let res = algorithm.run(&mut ws, &grid, r.start, r.goal, settings, None);
@@ -179,13 +209,7 @@ pub fn evaluate_file(
                 !r.expects_no_path() && rel <= 1e-5
             }
             Err(Error::NoPath { .. }) => r.expects_no_path(),
-            Err(e) => {
-                return Err(Error::InvalidArgument {
-                    what: format!("scenario row {k}"),
-                    value: String::new(),
-                    reason: e.to_string(),
-                })
-            }
+            Err(e) => return Err(row_error(row, e.to_string())),
         };
         agree += usize::from(ok);
     }
