@@ -348,3 +348,89 @@ fn clearance_aware_wavefront_keeps_away_from_walls() {
         Err(Error::InvalidArgument { .. })
     ));
 }
+
+/// Whether consecutive turning points see each other, or are neighbours by
+/// a legal move (with corner cutting, a diagonal past one blocked cell has
+/// no line of sight but is a move the settings allow).
+fn segments_ok(grid: &OccupancyGrid, st: &GridSettings, cells: &[(usize, usize)]) -> bool {
+    cells.windows(2).all(|w| {
+        let (a, b) = (w[0], w[1]);
+        if line_of_sight(grid, a, b) {
+            return true;
+        }
+        let (dx, dy) = (a.0.abs_diff(b.0), a.1.abs_diff(b.1));
+        st.corner_cutting
+            && dx == 1
+            && dy == 1
+            && (grid.is_free(a.0, b.1) || grid.is_free(b.0, a.1))
+    })
+}
+
+#[test]
+fn lazy_theta_terminates_with_corner_cutting() {
+    // Regression: the fallback parent of a cell whose line of sight failed
+    // could be a corner-cutting diagonal neighbour, whose line of sight
+    // fails again, and the cell went back on the open list for ever
+    // (`armplan grid office.txt --start 2,2 --goal 37,15 --algo lazy-theta
+    // --corner-cutting` never finished).
+    let grid = OccupancyGrid::from_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/maps/office.txt"
+    ))
+    .unwrap();
+    let st = GridSettings {
+        corner_cutting: true,
+        ..GridSettings::default()
+    };
+    let mut ws = GridSearch::new();
+    let (s, t) = ((2, 2), (37, 15));
+    let lazy = ws.lazy_theta_star(&grid, s, t, &st).unwrap();
+    let theta = ws.theta_star(&grid, s, t, &st).unwrap();
+    let astar = ws.astar(&grid, s, t, &st).unwrap();
+    assert_eq!((lazy.cells[0], *lazy.cells.last().unwrap()), (s, t));
+    assert!(segments_ok(&grid, &st, &lazy.cells), "{:?}", lazy.cells);
+    // The usual bounds: never longer than the 8-connected optimum, and
+    // within 2 % of Theta*.
+    assert!(
+        lazy.length <= astar.length + 1e-6,
+        "{} > {}",
+        lazy.length,
+        astar.length
+    );
+    assert!(
+        (lazy.length - theta.length).abs() <= 0.02 * theta.length,
+        "lazy {} vs theta {}",
+        lazy.length,
+        theta.length
+    );
+    // And on random maps with corner cutting: every search ends.
+    let mut rng = SplitMix(11);
+    for trial in 0..300 {
+        let (w, h, pct) = (2 + rng.below(30), 2 + rng.below(30), rng.below(40));
+        let grid = random_grid(&mut rng, w, h, pct);
+        if grid.cells().iter().all(|&c| c != CellState::Free) {
+            continue;
+        }
+        let (s, t) = (random_free(&mut rng, &grid), random_free(&mut rng, &grid));
+        match (
+            ws.astar(&grid, s, t, &st),
+            ws.lazy_theta_star(&grid, s, t, &st),
+        ) {
+            (Ok(a), Ok(l)) => {
+                assert!(
+                    segments_ok(&grid, &st, &l.cells),
+                    "trial {trial}: {:?}",
+                    l.cells
+                );
+                assert!(
+                    l.length <= a.length + 1e-6,
+                    "trial {trial}: {} > {}",
+                    l.length,
+                    a.length
+                );
+            }
+            (Err(Error::NoPath { .. }), Err(Error::NoPath { .. })) => {}
+            (a, l) => panic!("trial {trial}: A* {a:?}, Lazy Theta* {l:?}"),
+        }
+    }
+}

@@ -7,6 +7,12 @@
 //! to the best already-expanded neighbour. One line-of-sight check per
 //! expansion instead of one per generated neighbour.
 //!
+//! The fallback parent is a neighbour reached by a legal move, so it is
+//! accepted without a line-of-sight check when the cell comes up again
+//! (with `corner_cutting`, a diagonal move past one blocked cell is legal
+//! but has no line of sight; checking it again would send the cell back to
+//! the open list for ever).
+//!
 //! One deviation from the paper: when the check fails and the cell's `g`
 //! rises, the cell goes back on the open list with its corrected key instead
 //! of being expanded at once. Expansions then stay in true `f` order; in
@@ -50,9 +56,15 @@ impl GridSearch {
         self.seed(s, euclid(pw, s, t));
         let mut expansions = 0;
         while let Some(u) = self.pop_unexpanded() {
-            // SetVertex: verify the optimistic parent.
+            // SetVertex: verify the optimistic parent. A parent next to `u`
+            // by a legal move needs no line of sight: that is the edge the
+            // move rule allows (with corner cutting, a diagonal past a
+            // blocked corner, which the line-of-sight rule refuses).
             let pu = self.node[u].parent;
-            if pu != u32::MAX && !los_padded(pass, pw, pu as usize, u) {
+            if pu != u32::MAX
+                && !los_padded(pass, pw, pu as usize, u)
+                && !steps(grid, settings, u).any(|st| st.v == pu as usize && st.legal())
+            {
                 let mut best = (f64::INFINITY, u32::MAX);
                 // The reverse move v → u is legal iff u → v is.
                 for step in steps(grid, settings, u) {
