@@ -5,7 +5,7 @@
 
 mod common;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
@@ -19,6 +19,16 @@ fn scratch(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
+}
+
+/// The names in `dir`, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
 }
 
 #[test]
@@ -94,5 +104,121 @@ fn map_and_graph_files_are_checked_before_reading() {
         "{stderr}"
     );
     assert!(t.elapsed() < Duration::from_secs(10));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A one-case suite: the 2-joint arm in the DoF scene, one planner.
+fn tiny_suite(dir: &Path) -> PathBuf {
+    let text = format!(
+        r#"
+name = "tiny"
+planners = ["rrt-connect"]
+runs = 1
+time_limit = 2.0
+[[arms]]
+scene = "{ROOT}/scenes/bench/dof_scene.toml"
+robots = [{{ urdf = "{ROOT}/robots/gen/arm_2dof.urdf", spheres = "{ROOT}/robots/gen/arm_2dof.spheres.toml" }}]
+[[arms.queries]]
+name = "explicit"
+start = [-1.3, 2.0]
+goal = [-0.4, 1.2]
+"#
+    );
+    let p = dir.join("suite.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Runs `armplan bench SUITE --out OUT EXTRA…`, timed.
+fn bench(suite: &Path, out: &Path, extra: &[&str]) -> (bool, String, String, Duration) {
+    let mut args = vec![
+        "bench",
+        suite.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let t = Instant::now();
+    let (ok, stdout, stderr) = armplan(&args);
+    (ok, stdout, stderr, t.elapsed())
+}
+
+#[test]
+fn bench_caps_runs_and_threads_before_any_work() {
+    let dir = scratch("bench-caps");
+    let suite = tiny_suite(&dir);
+    let out = dir.join("out");
+    let cores = std::thread::available_parallelism().unwrap().get();
+    let too_many = (100_000usize).max(4 * cores + 1).to_string();
+    let cases: [(&[&str], &[&str]); 4] = [
+        // 5e8 runs: the job list alone would be 16 GB.
+        (&["--runs", "500000000"], &["500000000", "1000000"]),
+        // u64::MAX runs and shards: hung walking the job numbers.
+        (
+            &[
+                "--runs",
+                "18446744073709551615",
+                "--shard",
+                "1/18446744073709551615",
+            ],
+            &["18446744073709551615", "1000000"],
+        ),
+        // 1e6 runs of 1 case x 1 planner is the cap itself; one more is over.
+        (&["--runs", "1000001"], &["1000001", "cap of 1000000"]),
+        (&["--threads", &too_many], &["--threads", &too_many]),
+    ];
+    for (args, expect) in cases {
+        let (ok, stdout, stderr, took) = bench(&suite, &out, args);
+        assert!(!ok, "{args:?} accepted: {stdout}");
+        for e in expect {
+            assert!(stderr.contains(e), "{args:?}: expected '{e}' in: {stderr}");
+        }
+        assert!(took < Duration::from_secs(20), "{args:?} took {took:?}");
+        assert!(!out.exists(), "{args:?} left {:?}", listing(&out));
+    }
+    // The threads cap names the limit: 4 x cores.
+    let (_, _, stderr, _) = bench(&suite, &out, &["--threads", &too_many]);
+    assert!(stderr.contains(&format!("1 to {}", 4 * cores)), "{stderr}");
+    // A shard with no runs is refused too, rather than writing an empty file.
+    let (ok, _, stderr, _) = bench(&suite, &out, &["--shard", "2/5"]);
+    assert!(
+        !ok && stderr.contains("--shard") && stderr.contains("only 1 runs"),
+        "{stderr}"
+    );
+    assert!(!out.exists());
+    // At the cap of threads, the suite runs and leaves exactly its records.
+    let (ok, stdout, stderr, _) = bench(&suite, &out, &["--threads", &(4 * cores).to_string()]);
+    assert!(ok, "{stdout}\n{stderr}");
+    assert_eq!(listing(&out), vec!["records.jsonl"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bench_refuses_bad_output_targets_and_leaves_nothing() {
+    let dir = scratch("bench-out");
+    let suite = tiny_suite(&dir);
+    // --out is a file.
+    let file = dir.join("not-a-dir");
+    std::fs::write(&file, "x").unwrap();
+    let (ok, _, stderr, _) = bench(&suite, &file, &[]);
+    assert!(!ok);
+    assert!(
+        stderr.contains("not-a-dir") && stderr.contains("not a directory"),
+        "{stderr}"
+    );
+    // The records file would replace a directory.
+    let out = dir.join("out");
+    std::fs::create_dir_all(out.join("records.jsonl")).unwrap();
+    let (ok, stdout, stderr, _) = bench(&suite, &out, &[]);
+    assert!(!ok);
+    assert!(
+        stderr.contains("records.jsonl") && stderr.contains("is a directory"),
+        "{stderr}"
+    );
+    assert!(
+        !stdout.contains("loaded in"),
+        "checked before loading: {stdout}"
+    );
+    assert_eq!(listing(&out), vec!["records.jsonl"]);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -226,8 +226,8 @@ fn write(dir: &Path, name: &str, svg: &str, out: &mut Vec<PathBuf>) -> Result<()
     let svg_path = dir.join(format!("{name}.svg"));
     let png_path = dir.join(format!("{name}.png"));
     let png = svg_to_png(svg, &png_path.display().to_string())?;
-    std::fs::write(&svg_path, svg).map_err(|e| Error::io(&svg_path, e))?;
-    std::fs::write(&png_path, png).map_err(|e| Error::io(&png_path, e))?;
+    crate::util::write_file(&svg_path, svg)?;
+    crate::util::write_file(&png_path, png)?;
     out.push(svg_path);
     out.push(png_path);
     Ok(())
@@ -248,6 +248,7 @@ fn file_safe(s: &str) -> String {
 /// Writes the module's plots for `records` into `dir` (created if missing);
 /// returns the files written.
 pub fn write_plots(records: &[Record], dir: &Path) -> Result<Vec<PathBuf>> {
+    crate::util::check_output_dir(dir)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let mut out = Vec::new();
     // The DoF axis is the serial arms' (dual-arm rows are in the tables).

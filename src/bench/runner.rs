@@ -127,31 +127,67 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
     Ok((i, n))
 }
 
-/// Loads every robot, scene and query of `suite` and lists the jobs: every
-/// bad file, planner or option is reported here, before anything runs.
-pub fn prepare(suite: Suite, opts: &RunOptions) -> Result<Prepared> {
-    let planners = if opts.planners.is_empty() {
-        suite.planners.clone()
+/// The most runs (cases × planners × runs, all shards together) a suite
+/// may ask for: the job list is built in memory, and a run of this many
+/// jobs would take weeks anyway.
+pub const MAX_JOBS: usize = 1_000_000;
+
+/// The most threads per core `--threads` may ask for ([`max_threads`]).
+pub const THREADS_PER_CORE: usize = 4;
+
+/// The most threads `--threads` may ask for: [`THREADS_PER_CORE`] × the
+/// hardware threads of this machine.
+pub fn max_threads() -> usize {
+    THREADS_PER_CORE
+        * std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+}
+
+/// Where `runs` comes from, for messages: `--runs`, or the suite's `runs`.
+fn runs_error(suite: &Suite, opts: &RunOptions, runs: usize, reason: String) -> Error {
+    if opts.runs.is_some() {
+        Error::InvalidArgument {
+            what: "--runs".into(),
+            value: runs.to_string(),
+            reason,
+        }
     } else {
-        opts.planners.clone()
+        Error::Format {
+            file: suite.file.display().to_string(),
+            message: format!("runs = {runs}: {reason}"),
+        }
+    }
+}
+
+/// The checks of [`prepare`] that need no file: planners known, runs and
+/// threads in range, the shard well-formed, and runs × planners within
+/// [`MAX_JOBS`]. The command line calls it before anything else.
+pub fn check_options(suite: &Suite, opts: &RunOptions) -> Result<()> {
+    let planners = if opts.planners.is_empty() {
+        &suite.planners
+    } else {
+        &opts.planners
     };
-    for p in &planners {
+    for p in planners {
         check_planner(p)?;
     }
     let runs = opts.runs.unwrap_or(suite.runs);
     if runs == 0 {
-        return Err(Error::InvalidArgument {
-            what: "--runs".into(),
-            value: "0".into(),
-            reason: "must be at least 1".into(),
-        });
+        return Err(runs_error(suite, opts, runs, "must be at least 1".into()));
     }
-    if opts.threads == Some(0) {
-        return Err(Error::InvalidArgument {
-            what: "--threads".into(),
-            value: "0".into(),
-            reason: "must be at least 1".into(),
-        });
+    if let Some(t) = opts.threads {
+        let cap = max_threads();
+        if t == 0 || t > cap {
+            return Err(Error::InvalidArgument {
+                what: "--threads".into(),
+                value: t.to_string(),
+                reason: format!(
+                    "must be 1 to {cap}: {THREADS_PER_CORE} per hardware thread, {} here",
+                    cap / THREADS_PER_CORE
+                ),
+            });
+        }
     }
     if let Some((i, n)) = opts.shard {
         if i == 0 || i > n {
@@ -162,6 +198,31 @@ pub fn prepare(suite: Suite, opts: &RunOptions) -> Result<Prepared> {
             });
         }
     }
+    // Every suite has at least one case: checked again with the real count.
+    if runs.saturating_mul(planners.len()) > MAX_JOBS {
+        return Err(runs_error(
+            suite,
+            opts,
+            runs,
+            format!(
+                "{runs} runs x {} planners is more than the cap of {MAX_JOBS} runs in all",
+                planners.len()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Loads every robot, scene and query of `suite` and lists the jobs: every
+/// bad file, planner or option is reported here, before anything runs.
+pub fn prepare(suite: Suite, opts: &RunOptions) -> Result<Prepared> {
+    check_options(&suite, opts)?;
+    let planners = if opts.planners.is_empty() {
+        suite.planners.clone()
+    } else {
+        opts.planners.clone()
+    };
+    let runs = opts.runs.unwrap_or(suite.runs);
     let mut cases = Vec::new();
     for e in &suite.scenes {
         let file = suite.resolve(&e.file);
@@ -302,31 +363,52 @@ pub fn prepare(suite: Suite, opts: &RunOptions) -> Result<Prepared> {
             }
         }
     }
-    let mut jobs = Vec::new();
-    let mut index = 0;
-    for case in 0..cases.len() {
-        for planner in 0..planners.len() {
-            for run in 0..runs {
-                let keep = opts.shard.is_none_or(|(i, n)| index % n == i - 1);
-                if keep {
-                    jobs.push(Job {
-                        index,
-                        case,
-                        planner,
-                        run,
-                    });
-                }
-                index += 1;
-            }
-        }
+    // Jobs are numbered (case × planners + planner) × runs + run; a shard
+    // I/N keeps the numbers ≡ I − 1 (mod N), listed without walking the rest.
+    let total_jobs = cases
+        .len()
+        .checked_mul(planners.len())
+        .and_then(|n| n.checked_mul(runs))
+        .filter(|&n| n <= MAX_JOBS)
+        .ok_or_else(|| {
+            runs_error(
+                &suite,
+                opts,
+                runs,
+                format!(
+                    "{} cases x {} planners x {runs} runs is more than the cap of {MAX_JOBS} runs",
+                    cases.len(),
+                    planners.len()
+                ),
+            )
+        })?;
+    let (first, step) = opts.shard.map_or((0, 1), |(i, n)| (i - 1, n));
+    if first >= total_jobs && total_jobs > 0 {
+        return Err(Error::InvalidArgument {
+            what: "--shard".into(),
+            value: opts
+                .shard
+                .map(|(i, n)| format!("{i}/{n}"))
+                .unwrap_or_default(),
+            reason: format!("the suite has only {total_jobs} runs, so this shard has none"),
+        });
     }
+    let jobs: Vec<Job> = (first..total_jobs)
+        .step_by(step)
+        .map(|index| Job {
+            index,
+            case: index / (planners.len() * runs),
+            planner: (index / runs) % planners.len(),
+            run: index % runs,
+        })
+        .collect();
     Ok(Prepared {
         suite,
         cases,
         planners,
         runs,
         jobs,
-        total_jobs: index,
+        total_jobs,
         machine: Machine::current(),
     })
 }

@@ -3,14 +3,15 @@
 //! JSON record per run; `armplan bench report DIR [--plots OUT_DIR]`
 //! summarizes the records of a folder as a Markdown table and plots.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use armplan::bench::record::{read_records_dir, Record};
 use armplan::bench::report::markdown;
-use armplan::bench::runner::{parse_shard, prepare, RunOptions};
+use armplan::bench::runner::{check_options, parse_shard, prepare, RunOptions};
 use armplan::bench::suite::Suite;
+use armplan::util::AtomicFile;
 use armplan::{Error, Result};
 
 /// Arguments of `armplan bench`.
@@ -96,18 +97,20 @@ pub fn run(a: Args) -> Result<()> {
         data: a.data,
         group: a.group,
     };
-    let t_load = Instant::now();
-    let prepared = prepare(suite, &opts)?;
+    // Every argument is checked before the suite's files are read.
+    check_options(&suite, &opts)?;
     let out_dir = a
         .out
-        .unwrap_or_else(|| PathBuf::from("out/bench").join(&prepared.suite.name));
-    std::fs::create_dir_all(&out_dir).map_err(|e| Error::io(&out_dir, e))?;
+        .unwrap_or_else(|| PathBuf::from("out/bench").join(&suite.name));
+    armplan::util::check_output_dir(&out_dir)?;
     let file_name = match shard {
         Some((i, n)) => format!("records-{i}of{n}.jsonl"),
         None => "records.jsonl".to_string(),
     };
     let records_path = out_dir.join(&file_name);
-    let partial = out_dir.join(format!("{file_name}.partial"));
+    armplan::util::check_output_path(&records_path)?;
+    let t_load = Instant::now();
+    let prepared = prepare(suite, &opts)?;
     println!("suite: {} ({})", prepared.suite.name, suite_path.display());
     println!(
         "jobs: {} of {}{}; {} cases x {} planners x {} runs; time limit {} s; {} threads",
@@ -123,8 +126,10 @@ pub fn run(a: Args) -> Result<()> {
         threads
     );
     println!("loaded in {:.2} s", t_load.elapsed().as_secs_f64());
-    let file = std::fs::File::create(&partial).map_err(|e| Error::io(&partial, e))?;
-    let mut writer = std::io::BufWriter::new(file);
+    // Records stream into a temporary file beside records_path, renamed over
+    // it at the end; on an error it is removed (with the folder, if this
+    // run created it and it is empty), so nothing is left behind.
+    let mut file = AtomicFile::create(&records_path)?;
     let bar = indicatif::ProgressBar::new(prepared.jobs.len() as u64);
     if std::io::stderr().is_terminal() {
         if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -135,12 +140,12 @@ pub fn run(a: Args) -> Result<()> {
     } else {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
-    let mut records: Vec<Record> = Vec::with_capacity(prepared.jobs.len());
+    let mut records: Vec<Record> = Vec::new();
     let t_run = Instant::now();
     let result = prepared.run(threads, |rec| {
-        writeln!(writer, "{}", rec.to_json_line())
-            .and_then(|_| writer.flush())
-            .map_err(|e| Error::io(&partial, e))?;
+        let mut line = rec.to_json_line();
+        line.push('\n');
+        file.write_flushed(line.as_bytes())?;
         bar.inc(1);
         bar.set_message(format!("{} {} {}", rec.planner, rec.robot, rec.query));
         records.push(rec);
@@ -148,8 +153,7 @@ pub fn run(a: Args) -> Result<()> {
     });
     bar.finish_and_clear();
     result?;
-    drop(writer);
-    std::fs::rename(&partial, &records_path).map_err(|e| Error::io(&records_path, e))?;
+    file.commit()?;
     let ok = records.iter().filter(|r| r.success).count();
     println!(
         "records: {} ({} runs, {} successful) in {:.1} s",
