@@ -222,3 +222,140 @@ fn bench_refuses_bad_output_targets_and_leaves_nothing() {
     assert_eq!(listing(&out), vec!["records.jsonl"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn plan_out_directory_is_refused_and_leaves_no_tmp() {
+    let dir = scratch("plan-out");
+    let target = dir.join("traj");
+    std::fs::create_dir_all(&target).unwrap();
+    let (ok, stdout, stderr) = armplan(&["plan", "--time", "2", "--out", target.to_str().unwrap()]);
+    assert!(!ok, "{stdout}");
+    assert!(
+        stderr.contains(target.to_str().unwrap()) && stderr.contains("is a directory"),
+        "{stderr}"
+    );
+    assert_eq!(listing(&dir), vec!["traj"], "nothing beside the directory");
+    assert!(listing(&target).is_empty());
+    // The CSV target too; the JSON beside it is written (it comes first).
+    let json = dir.join("t.json");
+    let (ok, _, stderr) = armplan(&[
+        "plan",
+        "--time",
+        "2",
+        "--out",
+        json.to_str().unwrap(),
+        "--csv",
+        target.to_str().unwrap(),
+    ]);
+    assert!(!ok && stderr.contains("is a directory"), "{stderr}");
+    assert_eq!(listing(&dir), vec!["t.json", "traj"]);
+    // A missing folder is created for the output, and only the file is left.
+    let nested = dir.join("a/b/t.json");
+    let (ok, _, stderr) = armplan(&["plan", "--time", "2", "--out", nested.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    assert_eq!(listing(&dir.join("a/b")), vec!["t.json"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn grid_args<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    let mut v = vec![
+        "grid",
+        "scenes/maps/office.txt",
+        "--start",
+        "2,2",
+        "--goal",
+        "37,15",
+    ];
+    v.extend_from_slice(extra);
+    v
+}
+
+#[test]
+fn grid_checks_every_argument_before_searching() {
+    let dir = scratch("grid-args");
+    let jpg = dir.join("x.jpg");
+    let png_dir = dir.join("d.png");
+    std::fs::create_dir_all(&png_dir).unwrap();
+    let json_dir = dir.join("j");
+    std::fs::create_dir_all(&json_dir).unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--png", jpg.to_str().unwrap()], "x.jpg"),
+        (vec!["--png", png_dir.to_str().unwrap()], "is a directory"),
+        (vec!["--out", json_dir.to_str().unwrap()], "is a directory"),
+        (vec!["--block", "5,5"], "--block"),
+        (vec!["--algo", "dstar-lite", "--block", "99,99"], "outside"),
+    ];
+    for (extra, expect) in cases {
+        let (ok, stdout, stderr) = armplan(&grid_args(&extra));
+        assert!(!ok, "{extra:?} accepted");
+        assert!(
+            stderr.contains(expect),
+            "{extra:?}: expected '{expect}' in {stderr}"
+        );
+        assert!(
+            !stdout.contains("length:"),
+            "{extra:?}: searched first: {stdout}"
+        );
+    }
+    assert_eq!(listing(&dir), vec!["d.png", "j"], "nothing written");
+    assert!(listing(&png_dir).is_empty() && listing(&json_dir).is_empty());
+    // Good targets are written whole, with no temporary file left.
+    let png = dir.join("p.png");
+    let json = dir.join("p.json");
+    let (ok, _, stderr) = armplan(&grid_args(&[
+        "--png",
+        png.to_str().unwrap(),
+        "--out",
+        json.to_str().unwrap(),
+    ]));
+    assert!(ok, "{stderr}");
+    assert_eq!(listing(&dir), vec!["d.png", "j", "p.json", "p.png"]);
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn other_writers_refuse_directories_and_leave_nothing() {
+    let dir = scratch("writers");
+    let target = dir.join("out.urdf");
+    std::fs::create_dir_all(&target).unwrap();
+    let t = target.to_str().unwrap();
+    for args in [
+        vec!["gen-arm", "--dof", "3", "-o", t],
+        vec![
+            "acm",
+            "robots/gen/arm_2dof.urdf",
+            "--spheres",
+            "robots/gen/arm_2dof.spheres.toml",
+            "--samples",
+            "50",
+            "-o",
+            t,
+        ],
+    ] {
+        let (ok, _, stderr) = armplan(&args);
+        assert!(!ok, "{args:?}");
+        assert!(
+            stderr.contains(t) && stderr.contains("is a directory"),
+            "{args:?}: {stderr}"
+        );
+        assert_eq!(listing(&dir), vec!["out.urdf"], "{args:?}");
+    }
+    let spheres = dir.join("s.toml");
+    std::fs::create_dir_all(&spheres).unwrap();
+    let (ok, stdout, stderr) = armplan(&[
+        "spherize",
+        "robots/gen/arm_2dof.urdf",
+        "-o",
+        spheres.to_str().unwrap(),
+    ]);
+    assert!(!ok && stderr.contains("is a directory"), "{stderr}");
+    assert!(stdout.is_empty(), "checked before spherizing: {stdout}");
+    assert_eq!(listing(&dir), vec!["out.urdf", "s.toml"]);
+    // A good target: the file and nothing else.
+    let ok_target = dir.join("arm.urdf");
+    let (ok, _, stderr) = armplan(&["gen-arm", "--dof", "3", "-o", ok_target.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    assert_eq!(listing(&dir), vec!["arm.urdf", "out.urdf", "s.toml"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}

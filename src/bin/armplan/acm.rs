@@ -136,11 +136,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
         }
     };
     match &a.output {
-        Some(p) => {
-            let tmp = p.with_extension("srdf.tmp");
-            std::fs::write(&tmp, &out).map_err(|e| armplan::Error::io(&tmp, e))?;
-            std::fs::rename(&tmp, p).map_err(|e| armplan::Error::io(p, e))?
-        }
+        Some(p) => armplan::util::write_file(p, &out)?,
         None => print!("{out}"),
     }
     let n = |r: &str| counts.get(r).copied().unwrap_or(0);

@@ -50,10 +50,10 @@ pub fn run(a: Args) -> armplan::Result<()> {
         let parsed = armplan::robot::Srdf::parse(s, "generated SRDF")?;
         robot = robot.with_group(&parsed, "both_arms")?;
     }
-    write_atomically(&a.output, &text)?;
+    armplan::util::write_file(&a.output, &text)?;
     if let Some(s) = &srdf {
         let p = a.output.with_extension("srdf");
-        write_atomically(&p, s)?;
+        armplan::util::write_file(&p, s)?;
         println!(
             "wrote {} (groups left_arm, right_arm, both_arms)",
             p.display()
@@ -66,10 +66,4 @@ pub fn run(a: Args) -> armplan::Result<()> {
         robot.links().len()
     );
     Ok(())
-}
-
-fn write_atomically(path: &std::path::Path, text: &str) -> armplan::Result<()> {
-    let tmp = path.with_extension("partial");
-    std::fs::write(&tmp, text).map_err(|e| armplan::Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| armplan::Error::io(path, e))
 }

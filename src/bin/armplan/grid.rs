@@ -90,6 +90,21 @@ pub fn run(a: Args) -> Result<()> {
         let map = a.map.as_deref().or(a.map_file.as_deref());
         return print_evaluation(&evaluate_file(scen, map, a.algo, &settings)?, a.algo);
     }
+    // Every argument is checked before the search: the outputs, --block's
+    // planner, then (with the map) the cells.
+    if let Some(out) = &a.out {
+        armplan::util::check_output_path(out)?;
+    }
+    if let Some(png) = &a.png {
+        check_png_path(png)?;
+    }
+    if !a.block.is_empty() && a.algo != GridAlgorithm::DstarLite {
+        return Err(Error::InvalidArgument {
+            what: "--block".into(),
+            value: a.block.join(" "),
+            reason: "replanning needs --algo dstar-lite".into(),
+        });
+    }
     let map_file = a.map_file.as_ref().ok_or_else(|| missing("MAP"))?;
     let mut grid = OccupancyGrid::from_file(map_file)?;
     if let Some(r) = a.inflate {
@@ -100,6 +115,11 @@ pub fn run(a: Args) -> Result<()> {
     };
     let start = endpoint(a.start.as_deref(), "--start")?;
     let goal = endpoint(a.goal.as_deref(), "--goal")?;
+    let blocks = a
+        .block
+        .iter()
+        .map(|b| parse_point(b, "--block", &grid, false))
+        .collect::<Result<Vec<Cell>>>()?;
     let t0 = Instant::now();
     let mut explored = vec![false; grid.width() * grid.height()];
     let path = a.algo.run(
@@ -119,18 +139,6 @@ pub fn run(a: Args) -> Result<()> {
     }
     if let Some(png) = &a.png {
         write_png(png, &grid, &path, &explored)?;
-    }
-    let blocks = a
-        .block
-        .iter()
-        .map(|b| parse_point(b, "--block", &grid, false))
-        .collect::<Result<Vec<Cell>>>()?;
-    if !blocks.is_empty() && a.algo != GridAlgorithm::DstarLite {
-        return Err(Error::InvalidArgument {
-            what: "--block".into(),
-            value: a.block.join(" "),
-            reason: "replanning needs --algo dstar-lite".into(),
-        });
     }
     let walk = if blocks.is_empty() {
         None
@@ -354,7 +362,24 @@ fn write_json(
         file: out.display().to_string(),
         message: e.to_string(),
     })?;
-    std::fs::write(out, text).map_err(|e| Error::io(out, e))
+    armplan::util::write_file(out, text)
+}
+
+/// `--png` must be a writable file target ending in `.png` (the only
+/// format drawn), checked before the search.
+fn check_png_path(out: &Path) -> Result<()> {
+    armplan::util::check_output_path(out)?;
+    let png = out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !png {
+        return Err(Error::InvalidArgument {
+            what: "--png".into(),
+            value: out.display().to_string(),
+            reason: "the image is written as PNG: give a file name ending in .png".into(),
+        });
+    }
+    Ok(())
 }
 
 fn write_png(out: &Path, grid: &OccupancyGrid, p: &GridPath, explored: &[bool]) -> Result<()> {
@@ -417,10 +442,16 @@ fn write_png(out: &Path, grid: &OccupancyGrid, p: &GridPath, explored: &[bool]) 
             }
         }
     }
-    img.save(out).map_err(|e| Error::Format {
+    let mut bytes = Vec::new();
+    img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )
+    .map_err(|e| Error::Format {
         file: out.display().to_string(),
-        message: format!("cannot write the PNG: {e}"),
-    })
+        message: format!("cannot encode the PNG: {e}"),
+    })?;
+    armplan::util::write_file(out, bytes)
 }
 
 /// The `--scen` report; its last line, `agreement: N/M within 1e-5`, is

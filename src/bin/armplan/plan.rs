@@ -257,14 +257,14 @@ pub fn run(a: Args) -> armplan::Result<()> {
     };
     let names = setup.robot.joint_names();
     let file = TrajectoryFile::new(&names, &traj, planner.name(), a.seed, stats);
-    write_file(&a.out, &file.to_json())?;
+    armplan::util::write_file(&a.out, file.to_json())?;
     println!(
         "trajectory: {} ({} points)",
         a.out.display(),
         traj.points.len()
     );
     if let Some(c) = &a.csv {
-        write_file(c, &traj.to_csv(&names))?;
+        armplan::util::write_file(c, traj.to_csv(&names))?;
         println!("csv: {}", c.display());
     }
     #[cfg(feature = "rerun")]
@@ -281,16 +281,4 @@ pub fn run(a: Args) -> armplan::Result<()> {
         println!("recording: {}", a.viz.describe());
     }
     Ok(())
-}
-
-fn write_file(path: &std::path::Path, text: &str) -> armplan::Result<()> {
-    if let Some(dir) = path.parent() {
-        if !dir.as_os_str().is_empty() {
-            std::fs::create_dir_all(dir).map_err(|e| armplan::Error::io(dir, e))?;
-        }
-    }
-    // Write to a temporary file first so a failure leaves nothing half-written.
-    let tmp = path.with_extension("tmp");
-    std::fs::write(&tmp, text).map_err(|e| armplan::Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| armplan::Error::io(path, e))
 }

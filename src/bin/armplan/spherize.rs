@@ -1,7 +1,7 @@
 //! `armplan spherize ROBOT.urdf -o SPHERES.toml [--max-per-link K] [--tolerance METRES]`,
 //! or `armplan spherize ROBOT.urdf --evaluate SPHERES` to measure an existing sphere file.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use armplan::robot::spheres::{read_sphere_file, write_sphere_toml};
 use armplan::robot::spherize::{evaluate, spherize, SpherizeSettings};
@@ -45,6 +45,9 @@ pub fn run(a: Args) -> armplan::Result<()> {
         seed: a.seed,
     };
     settings.validate()?;
+    if let Some(o) = &a.output {
+        armplan::util::check_output_path(o)?;
+    }
     let robot = Robot::from_urdf_file(&a.urdf)?.with_mesh_search_path(a.mesh_dir.iter().cloned());
     if let Some(file) = &a.evaluate {
         let map = read_sphere_file(file)?;
@@ -149,7 +152,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
     } else {
         write_sphere_toml(&map, &header)
     };
-    write_atomically(&output, &text)?;
+    armplan::util::write_file(&output, &text)?;
     for r in &reports {
         println!(
             "{}: {} spheres, worst protrusion {:.4} m",
@@ -164,19 +167,4 @@ pub fn run(a: Args) -> armplan::Result<()> {
         output.display()
     );
     Ok(())
-}
-
-/// Writes `text` to a temporary file beside `path`, then renames it over
-/// `path`: readers see the old file or the whole new one, never a part.
-fn write_atomically(path: &Path, text: &str) -> armplan::Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    std::fs::write(&tmp, text).map_err(|e| armplan::Error::io(path, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        armplan::Error::io(path, e)
-    })
 }
