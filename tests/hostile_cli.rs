@@ -359,3 +359,57 @@ fn other_writers_refuse_directories_and_leave_nothing() {
     assert_eq!(listing(&dir), vec!["arm.urdf", "out.urdf", "s.toml"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn negative_numbers_reach_the_commands_own_checks() {
+    let cases: [(&[&str], &str); 6] = [
+        (&["plan", "--time", "-1"], "invalid --time: -1"),
+        (&["plan", "--time", "-0.5"], "invalid --time: -0.5"),
+        (&["plan", "--seed", "-1"], "'-1' for '--seed"),
+        (
+            &[
+                "grid",
+                "scenes/maps/office.txt",
+                "--start",
+                "2,2",
+                "--goal",
+                "3,2",
+                "--inflate",
+                "-1",
+            ],
+            "inflation radius: -1",
+        ),
+        (
+            &["bench", "scenes/bench/dof.toml", "--runs", "-3"],
+            "'-3' for '--runs",
+        ),
+        (
+            &["gen-arm", "--dof", "-2", "-o", "/tmp/never.urdf"],
+            "'-2' for '--dof",
+        ),
+    ];
+    for (args, expect) in cases {
+        let (ok, _, stderr) = armplan(args);
+        assert!(!ok, "{args:?} accepted");
+        assert!(
+            !stderr.contains("unexpected argument"),
+            "{args:?}: {stderr}"
+        );
+        assert!(
+            stderr.contains(expect),
+            "{args:?}: expected '{expect}' in {stderr}"
+        );
+    }
+    // A negative value that is valid is accepted (start/goal and tolerance
+    // already were).
+    let (ok, _, stderr) = armplan(&[
+        "grid",
+        "scenes/maps/office.yaml",
+        "--world",
+        "--start",
+        "-1.75,0.55",
+        "--goal",
+        "-1.65,0.55",
+    ]);
+    assert!(ok, "{stderr}");
+}

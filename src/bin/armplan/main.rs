@@ -5,7 +5,7 @@
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 mod acm;
 mod bench;
@@ -62,7 +62,9 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    let cli = Cli::parse();
+    let mut cmd = command();
+    let matches = cmd.get_matches_mut();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.format(&mut cmd).exit());
     let result = match cli.command {
         Some(Command::Plan(a)) => plan::run(a),
         Some(Command::Inspect(a)) => inspect::run(a),
@@ -83,6 +85,25 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The command line of [`Cli`], with every option that takes a value
+/// accepting a negative number (`--time -1`, `--seed -1`): clap would
+/// otherwise read `-1` as an unknown flag, and the command's own check,
+/// which names the option, the value and the allowed range, never ran.
+/// (Only values that look like numbers are affected; flags are letters.)
+fn command() -> clap::Command {
+    fn negatives(cmd: clap::Command) -> clap::Command {
+        cmd.mut_args(|a| {
+            if a.get_action().takes_values() {
+                a.allow_negative_numbers(true)
+            } else {
+                a
+            }
+        })
+        .mut_subcommands(negatives)
+    }
+    negatives(Cli::command())
 }
 
 /// Parses `a,b,c` into numbers (used by several subcommands).
