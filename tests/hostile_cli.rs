@@ -236,7 +236,7 @@ fn plan_out_directory_is_refused_and_leaves_no_tmp() {
     );
     assert_eq!(listing(&dir), vec!["traj"], "nothing beside the directory");
     assert!(listing(&target).is_empty());
-    // The CSV target too; the JSON beside it is written (it comes first).
+    // The CSV target too, checked before planning: nothing is written.
     let json = dir.join("t.json");
     let (ok, _, stderr) = armplan(&[
         "plan",
@@ -248,7 +248,7 @@ fn plan_out_directory_is_refused_and_leaves_no_tmp() {
         target.to_str().unwrap(),
     ]);
     assert!(!ok && stderr.contains("is a directory"), "{stderr}");
-    assert_eq!(listing(&dir), vec!["t.json", "traj"]);
+    assert_eq!(listing(&dir), vec!["traj"]);
     // A missing folder is created for the output, and only the file is left.
     let nested = dir.join("a/b/t.json");
     let (ok, _, stderr) = armplan(&["plan", "--time", "2", "--out", nested.to_str().unwrap()]);
@@ -412,4 +412,21 @@ fn negative_numbers_reach_the_commands_own_checks() {
         "-1.65,0.55",
     ]);
     assert!(ok, "{stderr}");
+}
+
+#[test]
+fn plan_refuses_a_directory_as_output_before_planning() {
+    let dir = std::env::temp_dir().join(format!("armplan-plan-outdir-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_armplan"))
+        .args(["plan", "--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(!out.contains("result:"), "it planned first: {out}");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("error: "));
+    let mut tmp = dir.clone().into_os_string();
+    tmp.push(".tmp");
+    assert!(!std::path::Path::new(&tmp).exists());
 }

@@ -41,6 +41,9 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> armplan::Result<()> {
+    if let Some(o) = &a.output {
+        armplan::util::check_output_path(o)?;
+    }
     let robot = Arc::new(Robot::from_urdf_file(&a.urdf)?.with_all_joints());
     let base = match &a.srdf {
         Some(p) => {

@@ -32,6 +32,7 @@ enum Kind {
 }
 
 pub fn run(a: Args) -> armplan::Result<()> {
+    armplan::util::check_output_path(&a.output)?;
     let kind = match a.kind {
         Kind::Planar => ArmKind::Planar,
         Kind::Spatial => ArmKind::Spatial,

@@ -106,6 +106,11 @@ pub fn run(a: Args) -> armplan::Result<()> {
         });
     }
     a.viz.check_available()?;
+    // Output targets are checked before any work (a directory is refused).
+    armplan::util::check_output_path(&a.out)?;
+    if let Some(c) = &a.csv {
+        armplan::util::check_output_path(c)?;
+    }
     let planner = planner_by_name(&a.planner, a.seed)?;
     let scene_path = a
         .scene
