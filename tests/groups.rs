@@ -5,6 +5,8 @@
 //! (`ARMPLAN_DATA` overrides `../shared`); without it these tests say so and
 //! pass.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::Arc;
@@ -53,28 +55,6 @@ fn tmp(name: &str) -> PathBuf {
 /// so it samples every 0.05 rad (≈ 50–100 states a path).
 const EXACT_RESOLUTION: f64 = 0.05;
 
-/// Every state at EXACT_RESOLUTION along `path` passes the exact checker.
-fn exact_dense_ok(s: &Setup, path: &[Vec<f64>]) -> bool {
-    let exact = s.exact().unwrap();
-    let space = armplan::space::JointSpace::of_robot(&s.robot);
-    let mut q = vec![0.0; s.robot.dof()];
-    for w in path.windows(2) {
-        let m = w[0]
-            .iter()
-            .zip(&w[1])
-            .map(|(a, b)| (b - a).abs())
-            .fold(0.0, f64::max);
-        let n = ((m / EXACT_RESOLUTION).ceil() as usize).max(1);
-        for k in 0..=n {
-            space.interpolate(&w[0], &w[1], k as f64 / n as f64, &mut q);
-            if !exact.is_collision_free(&q).unwrap() {
-                return false;
-            }
-        }
-    }
-    true
-}
-
 /// Plans, post-processes and checks a path densely (and exactly when asked).
 fn plan_and_check(s: &Setup, planner: &str, seed: u64, exact: bool) -> Vec<Vec<f64>> {
     let q = &s.scene.queries[0];
@@ -111,7 +91,10 @@ fn plan_and_check(s: &Setup, planner: &str, seed: u64, exact: bool) -> Vec<Vec<f
     assert_eq!(path.last(), Some(&q.goal));
     assert!(path.iter().all(|p| problem.space.contains(p)), "limits");
     if exact {
-        assert!(exact_dense_ok(s, &path), "{planner}: exact re-check");
+        assert!(
+            common::exact_dense_ok(s, &path, EXACT_RESOLUTION),
+            "{planner}: exact re-check"
+        );
     }
     path
 }

@@ -1,6 +1,8 @@
 //! Planners: every bundled query over many seeds, dense and exact
 //! re-validation, determinism, unsolvable problems, bad input, cancellation.
 
+mod common;
+
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -38,28 +40,6 @@ fn setup(name: &str) -> Setup {
         &SetupOptions::default(),
     )
     .unwrap()
-}
-
-/// Every state at DENSE_RESOLUTION along the path passes the exact checker.
-fn exact_dense_ok(s: &Setup, path: &[Vec<f64>]) -> bool {
-    let exact = s.exact().unwrap();
-    let space = armplan::space::JointSpace::of_robot(&s.robot);
-    let mut q = vec![0.0; s.robot.dof()];
-    for w in path.windows(2) {
-        let m = w[0]
-            .iter()
-            .zip(&w[1])
-            .map(|(a, b)| (b - a).abs())
-            .fold(0.0, f64::max);
-        let n = ((m / DENSE_RESOLUTION).ceil() as usize).max(1);
-        for k in 0..=n {
-            space.interpolate(&w[0], &w[1], k as f64 / n as f64, &mut q);
-            if !exact.is_collision_free(&q).unwrap() {
-                return false;
-            }
-        }
-    }
-    true
 }
 
 #[test]
@@ -117,7 +97,7 @@ fn every_planner_solves_every_bundled_query() {
                     // …and, for a few seeds, the exact checker on the link geometry.
                     if seed < 3 {
                         assert!(
-                            exact_dense_ok(&s, &path),
+                            common::exact_dense_ok(&s, &path, DENSE_RESOLUTION),
                             "{name} {planner} seed {seed}: exact re-check"
                         );
                     }

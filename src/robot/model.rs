@@ -307,31 +307,8 @@ impl Robot {
 
     /// A copy of this robot in which the movable, non-active joint `name`
     /// (e.g. a gripper finger off the arm chain) is held at `value`.
-    pub fn with_held_position(mut self, name: &str, value: f64) -> crate::Result<Robot> {
-        let j = self
-            .joint_index(name)
-            .ok_or_else(|| crate::Error::InvalidArgument {
-                what: "held joint".into(),
-                value: name.into(),
-                reason: format!("robot '{}' has no such joint", self.name),
-            })?;
-        if !value.is_finite() {
-            return Err(crate::Error::NonFiniteJoint {
-                joint: name.into(),
-                value,
-            });
-        }
-        if self.chain.active.contains(&j) {
-            return Err(crate::Error::InvalidArgument {
-                what: "held joint".into(),
-                value: name.into(),
-                reason: "it is an active joint; its value comes from q".into(),
-            });
-        }
-        self.held[j] = value;
-        self.sources = crate::robot::urdf::resolve_sources(&self.joints, &self.chain, &self.held);
-        self.fk = crate::robot::kinematics::FkPlan::new(&self);
-        Ok(self)
+    pub fn with_held_position(self, name: &str, value: f64) -> crate::Result<Robot> {
+        self.with_held_positions(&[(name.to_string(), value)])
     }
 
     /// A copy of this robot with several non-active joints held at once
