@@ -31,7 +31,7 @@ fn algo_parser() -> impl clap::builder::TypedValueParser<Value = GridAlgorithm> 
     PossibleValuesParser::new(
         GridAlgorithm::ALL.map(|a| PossibleValue::new(a.name()).help(a.description())),
     )
-    .map(|name| GridAlgorithm::from_name(&name).expect("clap accepts only listed names"))
+    .try_map(|name| GridAlgorithm::from_name(&name))
 }
 
 /// Arguments of `armplan grid`.
