@@ -56,26 +56,84 @@ impl<C: StateChecker, S: ConfigSpace> MotionChecker for DiscreteMotionChecker<C,
         }
         let n = self.segments(a, b);
         let mut q = vec![0.0; a.len()];
-        let mut step = if n > 1 {
-            1usize << (usize::BITS - 1 - (n - 1).leading_zeros())
-        } else {
-            1
-        };
-        while step >= 1 {
-            let mut k = step;
-            while k < n {
-                self.space.interpolate(a, b, k as f64 / n as f64, &mut q);
-                if !self.checker.is_valid(&q) {
-                    return false;
-                }
-                k += 2 * step;
+        for k in BisectionOrder::new(n) {
+            self.space.interpolate(a, b, k as f64 / n as f64, &mut q);
+            if !self.checker.is_valid(&q) {
+                return false;
             }
-            step /= 2;
         }
         true
     }
 
     fn motion_checks(&self) -> u64 {
         self.calls.load(Ordering::Relaxed)
+    }
+}
+
+/// The interior indices `1 … n−1` of an edge cut into `n` segments, coarse
+/// to fine: the indices with the most factors of two first (`n/2`-ish,
+/// then the quarters, …), so a collision in the middle of an edge is found
+/// after few tests — a bisection order without a queue. Each index once.
+///
+/// ```
+/// use armplan::collision::motion::BisectionOrder;
+/// let order: Vec<usize> = BisectionOrder::new(8).collect();
+/// assert_eq!(order, [4, 2, 6, 1, 3, 5, 7]);
+/// ```
+#[derive(Debug, Clone)]
+pub struct BisectionOrder {
+    n: usize,
+    step: usize,
+    k: usize,
+}
+
+impl BisectionOrder {
+    /// The order for `n` segments (nothing for `n ≤ 1`).
+    pub fn new(n: usize) -> BisectionOrder {
+        let step = if n > 1 {
+            1usize << (usize::BITS - 1 - (n - 1).leading_zeros())
+        } else {
+            0
+        };
+        BisectionOrder { n, step, k: step }
+    }
+}
+
+impl Iterator for BisectionOrder {
+    type Item = usize;
+
+    fn next(&mut self) -> Option<usize> {
+        while self.step >= 1 {
+            if self.k < self.n {
+                let k = self.k;
+                self.k += 2 * self.step;
+                return Some(k);
+            }
+            self.step /= 2;
+            self.k = self.step;
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::BisectionOrder;
+
+    #[test]
+    fn bisection_order_visits_each_interior_index_once_coarse_first() {
+        for n in 0..200 {
+            let v: Vec<usize> = BisectionOrder::new(n).collect();
+            let mut sorted = v.clone();
+            sorted.sort();
+            assert_eq!(sorted, (1..n.max(1)).collect::<Vec<_>>(), "n = {n}");
+            // Trailing zeros never increase along the order.
+            for w in v.windows(2) {
+                assert!(
+                    w[0].trailing_zeros() >= w[1].trailing_zeros(),
+                    "n = {n}: {v:?}"
+                );
+            }
+        }
     }
 }

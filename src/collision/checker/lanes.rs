@@ -1,0 +1,229 @@
+//! The 8-configuration check (one configuration per SIMD lane).
+
+use std::sync::atomic::Ordering;
+
+use super::{CheckScratchX8, CollisionChecker};
+use crate::collision::kernels::SphereBatch;
+use crate::robot::kinematics::Pose32x8;
+
+impl CollisionChecker {
+    /// Buffers for [`Self::valid_lanes_x8`].
+    pub fn scratch_x8(&self) -> CheckScratchX8 {
+        let mut s = CheckScratchX8::default();
+        self.fit_x8(&mut s);
+        s
+    }
+
+    pub(super) fn fit_x8(&self, s: &mut CheckScratchX8) {
+        let nl = self.robot.links().len();
+        let far = SphereBatch {
+            x: wide::f32x8::splat(1.0e6),
+            y: wide::f32x8::splat(1.0e6),
+            z: wide::f32x8::splat(1.0e6),
+            r: wide::f32x8::splat(-1.0),
+        };
+        if s.frames.len() != nl {
+            s.frames = vec![Pose32x8::IDENTITY; nl];
+            s.bounds = vec![far; nl];
+            s.placed = vec![false; nl];
+        }
+        if s.spheres.len() != self.spheres.len() {
+            s.spheres = vec![far; self.spheres.len()];
+        }
+        let d = self.robot.dof();
+        if s.q1.len() != d {
+            s.q1 = vec![0.0; d];
+            s.lanes = vec![wide::f32x8::ZERO; d];
+        }
+        self.fit(&mut s.one);
+    }
+
+    /// Validity of 8 configurations at once: `q[i]` holds joint `i` of
+    /// configuration `k` in lane `k`; bit `k` of the result is set when
+    /// configuration `k` is within the limits and collision-free. Each lane's
+    /// verdict equals [`Self::is_valid32`]'s for that configuration (FK,
+    /// sphere placement and kernels do the same arithmetic lane by lane).
+    ///
+    /// The layout of vectorized planners (Thomason et al., "Motions in
+    /// Microseconds via Vectorized Sampling-Based Planning", ICRA 2024): FK
+    /// and every sphere test run once for 8 configurations, so their cost is
+    /// shared; lanes found in collision drop out, and the call returns as
+    /// soon as none is left. Worlds with point clouds or meshes are checked
+    /// lane by lane. Counts 8 validity checks.
+    pub fn valid_lanes_x8(&self, q: &[wide::f32x8], s: &mut CheckScratchX8) -> u32 {
+        self.validity.fetch_add(8, Ordering::Relaxed);
+        self.lanes_valid(q, s)
+    }
+
+    /// [`Self::valid_lanes_x8`] without counting.
+    pub(super) fn lanes_valid(&self, q: &[wide::f32x8], s: &mut CheckScratchX8) -> u32 {
+        use wide::f32x8;
+        if q.len() != self.lower32.len() {
+            return 0;
+        }
+        let mut alive = 0xffu32;
+        for (i, &v) in q.iter().enumerate() {
+            // NaN fails every comparison, so it is invalid too.
+            alive &= v.abs().simd_lt(f32x8::splat(f32::INFINITY)).to_bitmask();
+            if self.bounded[i] {
+                alive &= (v.simd_ge(f32x8::splat(self.lower32[i]))
+                    & v.simd_le(f32x8::splat(self.upper32[i])))
+                .to_bitmask();
+            }
+        }
+        if alive == 0 || self.static_blocked {
+            return 0;
+        }
+        self.fit_x8(s);
+        if self.world.has_clouds_or_meshes() {
+            let mut valid = 0;
+            for k in 0..8 {
+                if alive & (1 << k) == 0 {
+                    continue;
+                }
+                for (j, v) in q.iter().enumerate() {
+                    s.q1[j] = v.to_array()[k];
+                }
+                self.robot.fk32(&s.q1, &mut s.one.frames);
+                if self.collision_free(&mut s.one) {
+                    valid |= 1 << k;
+                }
+            }
+            return valid;
+        }
+        self.robot.fk32x8(q, &mut s.frames);
+        s.placed.fill(false);
+        let m = &self.spheres;
+        for &l in &self.env_links {
+            let b = &m.bounds[l];
+            let c = s.frames[l].transform_point([
+                b.center[0] as f32,
+                b.center[1] as f32,
+                b.center[2] as f32,
+            ]);
+            let bound = SphereBatch {
+                x: c[0],
+                y: c[1],
+                z: c[2],
+                r: f32x8::splat(b.radius as f32),
+            };
+            s.bounds[l] = bound;
+            s.cands.clear();
+            self.world.prim_candidates_x8(&bound, alive, &mut s.cands);
+            if s.cands.is_empty() {
+                continue;
+            }
+            self.place_x8(s, l);
+            let mut hit = 0u32;
+            for &(id, lanes) in &s.cands {
+                let mut need = lanes & !hit;
+                for k in m.ranges[l].clone() {
+                    if need == 0 {
+                        break;
+                    }
+                    let h = self.world.prim_mask_x8(id, &s.spheres[k]) & need;
+                    hit |= h;
+                    need &= !h;
+                }
+            }
+            alive &= !hit;
+            if alive == 0 {
+                return 0;
+            }
+        }
+        for &(a, b) in &self.self_pairs {
+            let (ba, bb) = (s.bounds[a], s.bounds[b]);
+            let (dx, dy, dz) = (ba.x - bb.x, ba.y - bb.y, ba.z - bb.z);
+            let rr = ba.r + bb.r;
+            let mut near = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & alive;
+            if near == 0 {
+                continue;
+            }
+            self.place_x8(s, a);
+            self.place_x8(s, b);
+            let mut hit = 0u32;
+            'pair: for i in m.ranges[a].clone() {
+                let sa = s.spheres[i];
+                // Sphere i of a against b's bounding sphere first.
+                let (dx, dy, dz) = (bb.x - sa.x, bb.y - sa.y, bb.z - sa.z);
+                let rr = bb.r + sa.r;
+                let mut want = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & near;
+                for j in m.ranges[b].clone() {
+                    if want == 0 {
+                        break;
+                    }
+                    let sb = &s.spheres[j];
+                    let (dx, dy, dz) = (sb.x - sa.x, sb.y - sa.y, sb.z - sa.z);
+                    let rr = sb.r + sa.r;
+                    let h = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & want;
+                    hit |= h;
+                    near &= !h;
+                    want &= !h;
+                }
+                if near == 0 {
+                    break 'pair;
+                }
+            }
+            alive &= !hit;
+            if alive == 0 {
+                return 0;
+            }
+        }
+        alive
+    }
+
+    /// World positions of link `l`'s spheres in the 8 configurations (once per call).
+    #[inline]
+    pub(super) fn place_x8(&self, s: &mut CheckScratchX8, l: usize) {
+        use wide::f32x8;
+        if s.placed[l] {
+            return;
+        }
+        s.placed[l] = true;
+        let t = &s.frames[l].m;
+        let m = &self.spheres;
+        for k in m.ranges[l].clone() {
+            let (lx, ly, lz) = (
+                f32x8::splat(m.x[k]),
+                f32x8::splat(m.y[k]),
+                f32x8::splat(m.z[k]),
+            );
+            // The scalar batch formula, term for term.
+            s.spheres[k] = SphereBatch {
+                x: t[0][0] * lx + t[1][0] * ly + t[2][0] * lz + t[3][0],
+                y: t[0][1] * lx + t[1][1] * ly + t[2][1] * lz + t[3][1],
+                z: t[0][2] * lx + t[1][2] * ly + t[2][2] * lz + t[3][2],
+                r: f32x8::splat(m.r[k]),
+            };
+        }
+    }
+
+    /// Validity of many configurations (`qs`: `n × dof` values, f32), 8 at a
+    /// time through [`Self::valid_lanes_x8`]; `out[i]` for configuration `i`.
+    /// Counts `n` validity checks.
+    pub fn valid_batch32(&self, qs: &[f32], out: &mut [bool], s: &mut CheckScratchX8) {
+        let d = self.lower32.len().max(1);
+        let n = (qs.len() / d).min(out.len());
+        self.fit_x8(s);
+        let mut start = 0;
+        while start < n {
+            let take = (n - start).min(8);
+            for j in 0..d {
+                let mut lane = [0.0f32; 8];
+                for (k, v) in lane.iter_mut().enumerate() {
+                    // Short groups repeat their last configuration.
+                    *v = qs[(start + k.min(take - 1)) * d + j];
+                }
+                s.lanes[j] = lane.into();
+            }
+            let lanes = std::mem::take(&mut s.lanes);
+            self.validity.fetch_add(take as u64, Ordering::Relaxed);
+            let valid = self.lanes_valid(&lanes, s);
+            s.lanes = lanes;
+            for k in 0..take {
+                out[start + k] = valid & (1 << k) != 0;
+            }
+            start += take;
+        }
+    }
+}

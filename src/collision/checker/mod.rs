@@ -1,0 +1,374 @@
+//! The sphere-model collision checker: robot vs world and robot vs itself.
+//!
+//! `is_valid(q)` runs FK (f32), moves each link's spheres into the world, and
+//! tests each link coarse-to-fine: the link's bounding sphere against the
+//! world first, its spheres only when that hits. Self-collision tests the link
+//! pairs the allowed-collision matrix does not exclude, bounding spheres
+//! first. Every stage exits at the first contact. Scratch buffers are owned
+//! by the caller ([`CheckScratch`]) or kept per thread, so a check allocates
+//! nothing.
+
+use std::cell::RefCell;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+use crate::collision::acm::AllowedCollisionMatrix;
+use crate::collision::kernels::SphereBatch;
+use crate::collision::world::World;
+
+mod edges;
+mod lanes;
+mod report;
+mod scalar;
+
+use crate::collision::{MotionChecker, StateChecker};
+use crate::error::{Error, Result};
+use crate::robot::kinematics::{Pose32, Pose32x8};
+use crate::robot::{JointKind, Robot, SphereModel};
+
+/// One contact found by [`CollisionChecker::contacts`].
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Contact {
+    /// A robot link touches an obstacle.
+    World {
+        /// The link.
+        link: String,
+        /// The obstacle.
+        obstacle: String,
+    },
+    /// Two robot links touch.
+    SelfCollision {
+        /// First link (earlier in the link order).
+        a: String,
+        /// Second link.
+        b: String,
+    },
+}
+
+impl std::fmt::Display for Contact {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Contact::World { link, obstacle } => write!(f, "{link} <-> {obstacle}"),
+            Contact::SelfCollision { a, b } => write!(f, "{a} <-> {b}"),
+        }
+    }
+}
+
+/// Buffers one thread needs for checks: link frames, world sphere centres,
+/// link bounding spheres, the configuration in f32.
+#[derive(Debug, Clone, Default)]
+pub struct CheckScratch {
+    frames: Vec<Pose32>,
+    wx: Vec<f32>,
+    wy: Vec<f32>,
+    wz: Vec<f32>,
+    bounds: Vec<[f32; 4]>,
+    /// World-frame sphere batches, one per chunk of ≤ 8 spheres of a link.
+    batches: Vec<SphereBatch>,
+    q32: Vec<f32>,
+    q64: Vec<f64>,
+    /// The 8-lane buffers of edge checks (made on the first edge).
+    x8: Option<Box<CheckScratchX8>>,
+}
+
+/// Caller-owned buffers of the 8-configuration check
+/// ([`CollisionChecker::valid_lanes_x8`]); reused, so a check allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct CheckScratchX8 {
+    frames: Vec<Pose32x8>,
+    /// Per link: its bounding sphere in the 8 configurations.
+    bounds: Vec<SphereBatch>,
+    /// Per sphere: its world position in the 8 configurations.
+    spheres: Vec<SphereBatch>,
+    /// Per link: spheres placed in this call.
+    placed: Vec<bool>,
+    /// Coarse-pass candidates `(primitive, lanes)`.
+    cands: Vec<(u32, u32)>,
+    /// One lane's configuration (fallback for clouds and meshes).
+    q1: Vec<f32>,
+    /// Lanes of an edge check.
+    lanes: Vec<wide::f32x8>,
+    /// The scalar scratch of the fallback.
+    one: CheckScratch,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<CheckScratch> = RefCell::new(CheckScratch::default());
+}
+
+/// Robot (sphere model) vs world and self. `Send + Sync`; counts its checks.
+#[derive(Debug)]
+pub struct CollisionChecker {
+    robot: Arc<Robot>,
+    spheres: SphereModel,
+    world: Arc<World>,
+    acm: AllowedCollisionMatrix,
+    env_links: Vec<usize>,
+    /// Checked link pairs with at least one link that moves with an active joint.
+    self_pairs: Vec<(usize, usize)>,
+    /// Checked link pairs of which neither link moves: tested once, at construction.
+    static_pairs: Vec<(usize, usize)>,
+    /// Set when a static pair collides: then every configuration is in collision.
+    static_blocked: bool,
+    /// Link-frame sphere batches (chunks of ≤ 8 spheres per link).
+    local_batches: Vec<SphereBatch>,
+    /// Per link, its range of chunks in `local_batches`.
+    chunk_ranges: Vec<std::ops::Range<usize>>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    lower32: Vec<f32>,
+    upper32: Vec<f32>,
+    bounded: Vec<bool>,
+    resolution: f64,
+    validity: AtomicU64,
+    motions: AtomicU64,
+}
+
+impl Clone for CollisionChecker {
+    fn clone(&self) -> Self {
+        CollisionChecker {
+            robot: self.robot.clone(),
+            spheres: self.spheres.clone(),
+            world: self.world.clone(),
+            acm: self.acm.clone(),
+            env_links: self.env_links.clone(),
+            self_pairs: self.self_pairs.clone(),
+            static_pairs: self.static_pairs.clone(),
+            static_blocked: self.static_blocked,
+            local_batches: self.local_batches.clone(),
+            chunk_ranges: self.chunk_ranges.clone(),
+            lower: self.lower.clone(),
+            upper: self.upper.clone(),
+            lower32: self.lower32.clone(),
+            upper32: self.upper32.clone(),
+            bounded: self.bounded.clone(),
+            resolution: self.resolution,
+            validity: AtomicU64::new(0),
+            motions: AtomicU64::new(0),
+        }
+    }
+}
+
+/// Default edge resolution: largest joint change between checked states (rad).
+pub const DEFAULT_RESOLUTION: f64 = 0.02;
+
+impl CollisionChecker {
+    /// A checker for `robot` with `spheres` in `world`; `acm` pairs are never
+    /// checked (start from [`AllowedCollisionMatrix::adjacent`]).
+    pub fn new(
+        robot: Arc<Robot>,
+        spheres: SphereModel,
+        world: Arc<World>,
+        acm: AllowedCollisionMatrix,
+    ) -> Result<CollisionChecker> {
+        let n = robot.links().len();
+        if spheres.ranges.len() != n || acm.len() != n {
+            return Err(Error::InvalidArgument {
+                what: "sphere model / allowed-collision matrix".into(),
+                value: format!("{} / {} links", spheres.ranges.len(), acm.len()),
+                reason: format!("robot '{}' has {n} links", robot.name()),
+            });
+        }
+        let env_links: Vec<usize> = spheres.links_with_spheres().collect();
+        // Pairs of links that both stay put whatever q is (links of a tree
+        // robot outside the planned group, held) cannot change: they are
+        // tested once below, not in every check.
+        let moves: Vec<bool> = (0..n).map(|l| robot.link_moves(l)).collect();
+        let mut self_pairs = Vec::new();
+        let mut static_pairs = Vec::new();
+        for (i, &a) in env_links.iter().enumerate() {
+            for &b in &env_links[i + 1..] {
+                if !acm.is_allowed(a, b) {
+                    if moves[a] || moves[b] {
+                        self_pairs.push((a, b));
+                    } else {
+                        static_pairs.push((a, b));
+                    }
+                }
+            }
+        }
+        let mut local_batches = Vec::new();
+        let mut chunk_ranges = Vec::with_capacity(n);
+        for l in 0..n {
+            let r = spheres.ranges[l].clone();
+            let first = local_batches.len();
+            let (x, y, z, rr) = (
+                &spheres.x[r.clone()],
+                &spheres.y[r.clone()],
+                &spheres.z[r.clone()],
+                &spheres.r[r],
+            );
+            let mut start = 0;
+            while start < x.len() {
+                local_batches.push(SphereBatch::load(x, y, z, rr, start));
+                start += 8;
+            }
+            chunk_ranges.push(first..local_batches.len());
+        }
+        let limits = robot.position_limits();
+        let bounded: Vec<bool> = robot
+            .active_joints()
+            .map(|j| j.kind != JointKind::Continuous)
+            .collect();
+        let mut checker = CollisionChecker {
+            lower: limits.iter().map(|l| l.0).collect(),
+            upper: limits.iter().map(|l| l.1).collect(),
+            lower32: limits.iter().map(|l| l.0 as f32).collect(),
+            upper32: limits.iter().map(|l| l.1 as f32).collect(),
+            bounded,
+            robot,
+            spheres,
+            world,
+            acm,
+            env_links,
+            self_pairs,
+            static_pairs,
+            static_blocked: false,
+            local_batches,
+            chunk_ranges,
+            resolution: DEFAULT_RESOLUTION,
+            validity: AtomicU64::new(0),
+            motions: AtomicU64::new(0),
+        };
+        if !checker.static_pairs.is_empty() {
+            let mut s = checker.scratch();
+            let q = vec![0f32; checker.lower.len()];
+            checker.robot.fk32(&q, &mut s.frames);
+            checker.place_all_spheres(&mut s);
+            checker.static_blocked = checker
+                .static_pairs
+                .iter()
+                .any(|&(a, b)| checker.link_pair_hits(&s, a, b));
+        }
+        Ok(checker)
+    }
+
+    /// Same checker with another edge resolution (largest joint step, rad).
+    pub fn with_resolution(mut self, resolution: f64) -> Result<Self> {
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(Error::InvalidArgument {
+                what: "resolution".into(),
+                value: resolution.to_string(),
+                reason: "must be a positive number of radians".into(),
+            });
+        }
+        self.resolution = resolution;
+        Ok(self)
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Arc<Robot> {
+        &self.robot
+    }
+
+    /// The world.
+    pub fn world(&self) -> &Arc<World> {
+        &self.world
+    }
+
+    /// The sphere model.
+    pub fn spheres(&self) -> &SphereModel {
+        &self.spheres
+    }
+
+    /// The allowed-collision matrix.
+    pub fn acm(&self) -> &AllowedCollisionMatrix {
+        &self.acm
+    }
+
+    /// Link pairs checked for self-collision in every check (at least one
+    /// link of each moves with the planned joints).
+    pub fn self_pairs(&self) -> &[(usize, usize)] {
+        &self.self_pairs
+    }
+
+    /// Link pairs checked for self-collision once, at construction: neither
+    /// link moves with the planned joints.
+    pub fn static_pairs(&self) -> &[(usize, usize)] {
+        &self.static_pairs
+    }
+
+    /// All self-collision pairs checked, moving and static.
+    fn all_pairs(&self) -> impl Iterator<Item = &(usize, usize)> + '_ {
+        self.self_pairs.iter().chain(&self.static_pairs)
+    }
+
+    /// Edge resolution (rad).
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+
+    /// A scratch sized for this checker.
+    pub fn scratch(&self) -> CheckScratch {
+        let mut s = CheckScratch::default();
+        self.fit(&mut s);
+        s
+    }
+
+    /// Link `l`'s bounding sphere `[x, y, z, r]` in the world, its frame being `t`.
+    #[inline]
+    fn link_bound(&self, t: &Pose32, l: usize) -> [f32; 4] {
+        let b = &self.spheres.bounds[l];
+        let c = t.transform_point([b.center[0] as f32, b.center[1] as f32, b.center[2] as f32]);
+        [c[0], c[1], c[2], b.radius as f32]
+    }
+
+    fn fit(&self, s: &mut CheckScratch) {
+        let nl = self.robot.links().len();
+        let ns = self.spheres.len();
+        if s.frames.len() != nl {
+            s.frames = vec![Pose32::IDENTITY; nl];
+            s.bounds = vec![[0.0; 4]; nl];
+        }
+        if s.batches.len() != self.local_batches.len() {
+            s.batches = self.local_batches.clone();
+        }
+        if s.wx.len() != ns {
+            s.wx = vec![0.0; ns];
+            s.wy = vec![0.0; ns];
+            s.wz = vec![0.0; ns];
+        }
+        let d = self.robot.dof();
+        if s.q32.len() != d {
+            s.q32 = vec![0.0; d];
+            s.q64 = vec![0.0; d];
+        }
+    }
+}
+
+/// Fraction of sampled configurations in which a link pair must touch to
+/// count as always colliding (MoveIt setup assistant: 95 %).
+pub const ALWAYS_FRACTION: f64 = 0.95;
+
+/// Colliding samples (of `samples`) that make a pair "always colliding".
+pub fn always_count(samples: usize) -> usize {
+    ((ALWAYS_FRACTION * samples as f64).ceil() as usize).max(1)
+}
+
+/// Number of segments an edge `a → b` is cut into so that no joint moves more
+/// than `resolution` per segment (at least 1).
+pub fn motion_steps(a: &[f32], b: &[f32], resolution: f64) -> usize {
+    let mut m = 0.0f32;
+    for (x, y) in a.iter().zip(b) {
+        m = m.max((y - x).abs());
+    }
+    ((m as f64 / resolution).ceil() as usize).max(1)
+}
+
+impl StateChecker for CollisionChecker {
+    fn is_valid(&self, q: &[f64]) -> bool {
+        self.is_valid_f64(q)
+    }
+    fn validity_checks(&self) -> u64 {
+        self.validity.load(Ordering::Relaxed)
+    }
+}
+
+impl MotionChecker for CollisionChecker {
+    fn is_motion_valid(&self, a: &[f64], b: &[f64]) -> bool {
+        self.is_motion_valid_f64(a, b)
+    }
+    fn motion_checks(&self) -> u64 {
+        self.motions.load(Ordering::Relaxed)
+    }
+}

@@ -1,0 +1,131 @@
+//! The single-configuration check: limits, FK, sphere placement, then the
+//! world and self tests with early exit.
+
+use std::sync::atomic::Ordering;
+
+use super::{CheckScratch, CollisionChecker, SCRATCH};
+use crate::collision::kernels::sphere_sphere::sphere_vs_batch;
+use crate::collision::kernels::SphereBatch;
+use crate::error::Result;
+
+impl CollisionChecker {
+    /// `true` when `q` (f32, one value per active joint) is inside the limits
+    /// (continuous joints unbounded) and collision-free. The fast path: no
+    /// allocation, early exit. `q.len()` must equal the dof (else `false`).
+    pub fn is_valid32(&self, q: &[f32], s: &mut CheckScratch) -> bool {
+        self.validity.fetch_add(1, Ordering::Relaxed);
+        if q.len() != self.lower32.len() {
+            return false;
+        }
+        if !self.within_limits32(q) {
+            return false;
+        }
+        self.fit(s);
+        self.robot.fk32(q, &mut s.frames);
+        self.collision_free(s)
+    }
+
+    /// Sphere positions and bounds from `s.frames`, then world and self tests.
+    pub(super) fn collision_free(&self, s: &mut CheckScratch) -> bool {
+        use wide::f32x8;
+        if self.static_blocked {
+            return false;
+        }
+        for &l in &self.env_links {
+            let t = &s.frames[l];
+            let bound = self.link_bound(t, l);
+            s.bounds[l] = bound;
+            let c = &t.m;
+            let col = |j: usize, k: usize| f32x8::splat(c[j][k]);
+            let range = self.chunk_ranges[l].clone();
+            for k in range.clone() {
+                let lb = &self.local_batches[k];
+                s.batches[k] = SphereBatch {
+                    x: col(0, 0) * lb.x + col(1, 0) * lb.y + col(2, 0) * lb.z + col(3, 0),
+                    y: col(0, 1) * lb.x + col(1, 1) * lb.y + col(2, 1) * lb.z + col(3, 1),
+                    z: col(0, 2) * lb.x + col(1, 2) * lb.y + col(2, 2) * lb.z + col(3, 2),
+                    r: lb.r,
+                };
+            }
+            if self.world.link_hits_batches(bound, &s.batches[range]) {
+                return false;
+            }
+        }
+        for &(a, b) in &self.self_pairs {
+            let (ba, bb) = (s.bounds[a], s.bounds[b]);
+            let d = [ba[0] - bb[0], ba[1] - bb[1], ba[2] - bb[2]];
+            let rr = ba[3] + bb[3];
+            if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > rr * rr {
+                continue;
+            }
+            if self.batch_pair_hits(s, a, b) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Self-collision of links `a` and `b` from the world batches: `a`'s
+    /// spheres against `b`'s bounding sphere first (one 8-lane test), then
+    /// only the spheres of `a` near `b` against `b`'s batches.
+    pub(super) fn batch_pair_hits(&self, s: &CheckScratch, a: usize, b: usize) -> bool {
+        use crate::collision::kernels::sphere_sphere::sphere_mask_vs_batch;
+        let bb = s.bounds[b];
+        for ka in self.chunk_ranges[a].clone() {
+            let ba = &s.batches[ka];
+            let mut near = sphere_mask_vs_batch([bb[0], bb[1], bb[2]], bb[3], ba);
+            if near == 0 {
+                continue;
+            }
+            let (x, y, z, r) = (
+                ba.x.to_array(),
+                ba.y.to_array(),
+                ba.z.to_array(),
+                ba.r.to_array(),
+            );
+            while near != 0 {
+                let i = near.trailing_zeros() as usize;
+                near &= near - 1;
+                for kb in self.chunk_ranges[b].clone() {
+                    if sphere_vs_batch([x[i], y[i], z[i]], r[i], &s.batches[kb]) {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// [`Self::is_valid32`] from an f64 configuration, with a per-thread scratch.
+    pub fn is_valid_f64(&self, q: &[f64]) -> bool {
+        if q.len() != self.lower.len() {
+            self.validity.fetch_add(1, Ordering::Relaxed);
+            return false;
+        }
+        let mut stack = [0f32; 64];
+        let mut heap = Vec::new();
+        let q32: &mut [f32] = if q.len() <= stack.len() {
+            &mut stack[..q.len()]
+        } else {
+            heap.resize(q.len(), 0.0);
+            &mut heap
+        };
+        for (d, v) in q32.iter_mut().zip(q) {
+            *d = *v as f32;
+        }
+        SCRATCH.with(|cell| self.is_valid32(q32, &mut cell.borrow_mut()))
+    }
+
+    /// Checked validity: wrong length or NaN is an error, not `false`.
+    pub fn check(&self, q: &[f64]) -> Result<bool> {
+        self.robot.check_configuration(q)?;
+        Ok(self.is_valid_f64(q))
+    }
+
+    /// Limits (and finiteness) of an f32 configuration, as [`Self::is_valid32`] tests them.
+    pub(super) fn within_limits32(&self, q: &[f32]) -> bool {
+        q.iter().enumerate().all(|(i, &v)| {
+            v.is_finite() && (!self.bounded[i] || (v >= self.lower32[i] && v <= self.upper32[i]))
+        })
+    }
+}
