@@ -9,9 +9,11 @@
 use std::sync::Arc;
 
 use crate::collision::acm::AllowedCollisionMatrix;
+use crate::collision::bound::DisplacementBound;
 use crate::collision::checker::Contact;
-use crate::collision::mesh::{compose, intersects, parry_trimesh, ParryShapeKind};
+use crate::collision::mesh::{compose, distance, intersects, parry_trimesh, ParryShapeKind};
 use crate::collision::world::{PlacedShape, World};
+use crate::collision::{Certification, CERTIFY_FLOOR};
 use crate::error::Result;
 use crate::mesh::load_mesh;
 use crate::robot::{Robot, Shape};
@@ -26,7 +28,15 @@ pub struct ExactChecker {
     acm: AllowedCollisionMatrix,
     shapes: LinkShapes,
     pairs: Vec<(usize, usize)>,
+    /// Displacement bounds of the links' collision geometry.
+    bound: DisplacementBound,
+    /// Slack added to every clearance test: parry's f32 rounding (m).
+    eps: f64,
 }
+
+/// Most pieces an exact certified check of one edge tests before it
+/// answers [`Certification::Uncertified`].
+pub const EXACT_CERTIFY_MAX_PIECES: usize = 1 << 16;
 
 impl std::fmt::Debug for ExactChecker {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -81,12 +91,29 @@ impl ExactChecker {
                 }
             }
         }
+        // Reach of each link's geometry from its frame origin: the far side
+        // of each shape's bounding sphere.
+        let reach: Vec<f64> = shapes
+            .iter()
+            .map(|v| {
+                v.iter()
+                    .map(|(shape, local)| {
+                        let bs = shape.compute_bounding_sphere(local);
+                        (bs.center.length() + bs.radius) as f64
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        let bound = DisplacementBound::new(&robot, &reach);
+        let eps = 4e-6 * (1.0 + robot.root_pose().translation.vector.norm() + bound.extent());
         Ok(ExactChecker {
             robot,
             world,
             acm,
             shapes,
             pairs,
+            bound,
+            eps,
         })
     }
 
@@ -156,6 +183,110 @@ impl ExactChecker {
             }
         }
         Ok(true)
+    }
+
+    /// The displacement bound of the links' collision geometry.
+    pub fn displacement_bound(&self) -> &DisplacementBound {
+        &self.bound
+    }
+
+    /// `true` when every shape of link `l` (placed) is farther than `gap`
+    /// from every obstacle.
+    fn clear_of_world(&self, shapes: &[PlacedShape], gap: f32) -> bool {
+        for shape in shapes {
+            let bs = shape.0.compute_bounding_sphere(&shape.1);
+            for i in 0..self.world.len() {
+                let Some(o) = self.world.exact_shape(i) else {
+                    continue;
+                };
+                let obs = o.0.compute_bounding_sphere(&o.1);
+                if (bs.center - obs.center).length() > bs.radius + obs.radius + gap {
+                    continue;
+                }
+                if distance(shape, o) <= gap {
+                    return false;
+                }
+            }
+            for (_, pc) in self.world.point_clouds() {
+                let c = [bs.center.x, bs.center.y, bs.center.z];
+                let reach = pc.radius + gap;
+                let mut clear = true;
+                pc.for_each_within(c, bs.radius + reach, &mut |p| {
+                    if clear {
+                        let pt = parry3d::math::Vector::new(p[0], p[1], p[2]);
+                        clear = shape.0.distance_to_point(&shape.1, pt, true) > reach;
+                    }
+                });
+                if !clear {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// Certifies the straight segment `a → b` against the exact geometry:
+    /// pieces of the segment are free when, at their midpoint, every link is
+    /// farther from each obstacle than the distance it can travel over half
+    /// the piece (and two checked links farther apart than the sum of theirs)
+    /// — conservative advancement with the bound of
+    /// [`DisplacementBound`]; failing pieces are bisected (see
+    /// [`crate::collision::checker`]'s certified edges for the verdicts).
+    /// Joint limits are not checked here.
+    pub fn certify_motion(&self, a: &[f64], b: &[f64]) -> Result<Certification> {
+        self.robot.check_configuration(a)?;
+        self.robot.check_configuration(b)?;
+        if !self.is_collision_free(a)? || !self.is_collision_free(b)? {
+            return Ok(Certification::Colliding);
+        }
+        let span = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| (y - x).abs())
+            .fold(0.0f64, f64::max);
+        if span == 0.0 {
+            return Ok(Certification::Free);
+        }
+        let travel: Vec<f64> = (0..self.shapes.len())
+            .map(|l| self.bound.link_travel(l, a, b))
+            .collect();
+        let mut pieces = std::collections::VecDeque::from([(0.0f64, 1.0f64)]);
+        let mut q = vec![0.0; a.len()];
+        let mut tested = 0usize;
+        while let Some((t0, t1)) = pieces.pop_front() {
+            tested += 1;
+            if tested > EXACT_CERTIFY_MAX_PIECES {
+                return Ok(Certification::Uncertified);
+            }
+            let (mid, half) = (0.5 * (t0 + t1), 0.5 * (t1 - t0));
+            for (j, v) in q.iter_mut().enumerate() {
+                *v = a[j] + mid * (b[j] - a[j]);
+            }
+            let placed = self.placed(&q)?;
+            let gap = |l: usize| half * travel[l] + self.eps;
+            let free = placed
+                .iter()
+                .enumerate()
+                .all(|(l, v)| v.is_empty() || self.clear_of_world(v, gap(l) as f32))
+                && self.pairs.iter().all(|&(la, lb)| {
+                    let g = (gap(la) + gap(lb)) as f32;
+                    placed[la]
+                        .iter()
+                        .all(|sa| placed[lb].iter().all(|sb| distance(sa, sb) > g))
+                });
+            if free {
+                continue;
+            }
+            if !self.is_collision_free(&q)? {
+                return Ok(Certification::Colliding);
+            }
+            if (t1 - t0) * span < CERTIFY_FLOOR {
+                return Ok(Certification::Uncertified);
+            }
+            pieces.push_back((t0, mid));
+            pieces.push_back((mid, t1));
+        }
+        Ok(Certification::Free)
     }
 
     /// Every contact at `q`, sorted.

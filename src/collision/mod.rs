@@ -3,6 +3,7 @@
 //! and edge (motion) validation.
 
 pub mod acm;
+pub mod bound;
 pub mod checker;
 pub mod exact;
 pub mod kernels;
@@ -11,7 +12,8 @@ pub mod motion;
 pub mod world;
 
 pub use acm::AllowedCollisionMatrix;
-pub use checker::{CheckScratch, CollisionChecker, Contact};
+pub use bound::DisplacementBound;
+pub use checker::{CheckScratch, CollisionChecker, Contact, EdgeCheck};
 pub use exact::ExactChecker;
 pub use motion::DiscreteMotionChecker;
 pub use world::{Obstacle, ObstacleShape, World};
@@ -32,3 +34,33 @@ pub trait MotionChecker: Send + Sync {
     /// Number of [`MotionChecker::is_motion_valid`] calls so far.
     fn motion_checks(&self) -> u64;
 }
+
+/// The verdict of a continuous (certified) edge check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Certification {
+    /// Every configuration on the segment is collision-free (and within the
+    /// limits): proved, not sampled.
+    Free,
+    /// A configuration on the segment (an end, or a tested interior state)
+    /// is in collision or outside the limits.
+    Colliding,
+    /// Neither could be shown: the pieces shrank below the floor
+    /// ([`CERTIFY_FLOOR`]) or their number passed the budget — a touching
+    /// or grazing contact. Treated as not free.
+    Uncertified,
+}
+
+impl Certification {
+    /// `true` for [`Certification::Free`].
+    pub fn is_free(self) -> bool {
+        self == Certification::Free
+    }
+}
+
+/// Smallest piece of an edge (largest joint change, rad or m) a certified
+/// check bisects to before it answers [`Certification::Uncertified`].
+pub const CERTIFY_FLOOR: f64 = 1e-6;
+
+/// Most pieces a certified check of one edge tests before it answers
+/// [`Certification::Uncertified`].
+pub const CERTIFY_MAX_PIECES: usize = 1 << 20;

@@ -5,10 +5,12 @@ use std::sync::atomic::Ordering;
 
 use crate::collision::motion::BisectionOrder;
 
-use super::{motion_steps, CheckScratch, CheckScratchX8, CollisionChecker, SCRATCH};
+use super::{motion_steps, CheckScratch, CheckScratchX8, CollisionChecker, EdgeCheck, SCRATCH};
 
 impl CollisionChecker {
-    /// Edge check in f32: `b` first, then the interior states at the
+    /// Edge check in f32. With [`EdgeCheck::Certified`] it is
+    /// [`Self::certify_motion32`] (free at every configuration). Otherwise
+    /// (discrete): `b` first, then the interior states at the
     /// resolution, coarse to fine (states whose index has the most factors of
     /// two first, a bisection order without a queue), 8 states at a time
     /// through the 8-lane checker (the "rake" of vectorized planners): the
@@ -23,6 +25,9 @@ impl CollisionChecker {
         q: &mut [f32],
     ) -> bool {
         self.motions.fetch_add(1, Ordering::Relaxed);
+        if self.edges == EdgeCheck::Certified {
+            return self.certify_motion32(a, b, s).is_free();
+        }
         if !self.is_valid32(b, s) {
             return false;
         }

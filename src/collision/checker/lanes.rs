@@ -35,6 +35,10 @@ impl CollisionChecker {
             s.q1 = vec![0.0; d];
             s.lanes = vec![wide::f32x8::ZERO; d];
         }
+        if s.infl.len() != nl {
+            s.infl = vec![wide::f32x8::ZERO; nl];
+            s.travel = vec![0.0; nl];
+        }
         self.fit(&mut s.one);
     }
 
@@ -56,7 +60,18 @@ impl CollisionChecker {
     }
 
     /// [`Self::valid_lanes_x8`] without counting.
+    #[inline]
     pub(super) fn lanes_valid(&self, q: &[wide::f32x8], s: &mut CheckScratchX8) -> u32 {
+        self.lanes_valid_by::<false>(q, s)
+    }
+
+    /// [`Self::lanes_valid`] with, when `INFLATE`, every sphere of link `l`
+    /// (and its bound) grown by `s.infl[l]` (one amount per lane).
+    pub(super) fn lanes_valid_by<const INFLATE: bool>(
+        &self,
+        q: &[wide::f32x8],
+        s: &mut CheckScratchX8,
+    ) -> u32 {
         use wide::f32x8;
         if q.len() != self.lower32.len() {
             return 0;
@@ -84,8 +99,13 @@ impl CollisionChecker {
                 for (j, v) in q.iter().enumerate() {
                     s.q1[j] = v.to_array()[k];
                 }
+                if INFLATE {
+                    for (o, g) in s.one.infl.iter_mut().zip(&s.infl) {
+                        *o = g.to_array()[k];
+                    }
+                }
                 self.robot.fk32(&s.q1, &mut s.one.frames);
-                if self.collision_free(&mut s.one) {
+                if self.collision_free_by::<INFLATE>(&mut s.one) {
                     valid |= 1 << k;
                 }
             }
@@ -105,7 +125,11 @@ impl CollisionChecker {
                 x: c[0],
                 y: c[1],
                 z: c[2],
-                r: f32x8::splat(b.radius as f32),
+                r: if INFLATE {
+                    f32x8::splat(b.radius as f32) + s.infl[l]
+                } else {
+                    f32x8::splat(b.radius as f32)
+                },
             };
             s.bounds[l] = bound;
             s.cands.clear();
@@ -113,7 +137,7 @@ impl CollisionChecker {
             if s.cands.is_empty() {
                 continue;
             }
-            self.place_x8(s, l);
+            self.place_x8::<INFLATE>(s, l);
             let mut hit = 0u32;
             for &(id, lanes) in &s.cands {
                 let mut need = lanes & !hit;
@@ -139,8 +163,8 @@ impl CollisionChecker {
             if near == 0 {
                 continue;
             }
-            self.place_x8(s, a);
-            self.place_x8(s, b);
+            self.place_x8::<INFLATE>(s, a);
+            self.place_x8::<INFLATE>(s, b);
             let mut hit = 0u32;
             'pair: for i in m.ranges[a].clone() {
                 let sa = s.spheres[i];
@@ -174,7 +198,7 @@ impl CollisionChecker {
 
     /// World positions of link `l`'s spheres in the 8 configurations (once per call).
     #[inline]
-    pub(super) fn place_x8(&self, s: &mut CheckScratchX8, l: usize) {
+    pub(super) fn place_x8<const INFLATE: bool>(&self, s: &mut CheckScratchX8, l: usize) {
         use wide::f32x8;
         if s.placed[l] {
             return;
@@ -193,7 +217,11 @@ impl CollisionChecker {
                 x: t[0][0] * lx + t[1][0] * ly + t[2][0] * lz + t[3][0],
                 y: t[0][1] * lx + t[1][1] * ly + t[2][1] * lz + t[3][1],
                 z: t[0][2] * lx + t[1][2] * ly + t[2][2] * lz + t[3][2],
-                r: f32x8::splat(m.r[k]),
+                r: if INFLATE {
+                    f32x8::splat(m.r[k]) + s.infl[l]
+                } else {
+                    f32x8::splat(m.r[k])
+                },
             };
         }
     }

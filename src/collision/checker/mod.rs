@@ -13,9 +13,11 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use crate::collision::acm::AllowedCollisionMatrix;
+use crate::collision::bound::DisplacementBound;
 use crate::collision::kernels::SphereBatch;
 use crate::collision::world::World;
 
+mod certify;
 mod edges;
 mod lanes;
 mod report;
@@ -67,6 +69,8 @@ pub struct CheckScratch {
     batches: Vec<SphereBatch>,
     q32: Vec<f32>,
     q64: Vec<f64>,
+    /// Per link: the amount its spheres grow by in an inflated check (m).
+    infl: Vec<f32>,
     /// The 8-lane buffers of edge checks (made on the first edge).
     x8: Option<Box<CheckScratchX8>>,
 }
@@ -90,6 +94,12 @@ pub struct CheckScratchX8 {
     lanes: Vec<wide::f32x8>,
     /// The scalar scratch of the fallback.
     one: CheckScratch,
+    /// Per link: the amount its spheres grow by, per lane, in an inflated check (m).
+    infl: Vec<wide::f32x8>,
+    /// Per link: its displacement bound over the edge being certified (m).
+    travel: Vec<f32>,
+    /// Pieces `(t₀, t₁)` of the edge being certified still to test.
+    pieces: std::collections::VecDeque<(f32, f32)>,
 }
 
 thread_local! {
@@ -120,8 +130,25 @@ pub struct CollisionChecker {
     upper32: Vec<f32>,
     bounded: Vec<bool>,
     resolution: f64,
+    /// How edges are checked: sampled, or certified.
+    edges: EdgeCheck,
+    /// Displacement bounds of the links' sphere centres (certified edges).
+    bound: Arc<DisplacementBound>,
+    /// Slack added to every inflation: the f32 rounding of FK and kernels (m).
+    certify_eps: f32,
     validity: AtomicU64,
     motions: AtomicU64,
+}
+
+/// How [`CollisionChecker`]'s edge checks ([`crate::collision::MotionChecker`],
+/// [`CollisionChecker::is_motion_valid32`]) decide.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EdgeCheck {
+    /// The far end, then interior states at the resolution (sampled).
+    Discrete,
+    /// Certified free for every configuration along the edge
+    /// ([`CollisionChecker::certify_motion32`]).
+    Certified,
 }
 
 impl Clone for CollisionChecker {
@@ -143,6 +170,9 @@ impl Clone for CollisionChecker {
             upper32: self.upper32.clone(),
             bounded: self.bounded.clone(),
             resolution: self.resolution,
+            edges: self.edges,
+            bound: self.bound.clone(),
+            certify_eps: self.certify_eps,
             validity: AtomicU64::new(0),
             motions: AtomicU64::new(0),
         }
@@ -206,6 +236,30 @@ impl CollisionChecker {
             chunk_ranges.push(first..local_batches.len());
         }
         let limits = robot.position_limits();
+        // Reach of each link's sphere centres from its frame origin, for the
+        // displacement bound of certified edges.
+        let reach: Vec<f64> = (0..n)
+            .map(|l| {
+                spheres.ranges[l]
+                    .clone()
+                    .map(|i| {
+                        let (x, y, z) = (
+                            spheres.x[i] as f64,
+                            spheres.y[i] as f64,
+                            spheres.z[i] as f64,
+                        );
+                        (x * x + y * y + z * z).sqrt()
+                    })
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        let bound = Arc::new(DisplacementBound::new(&robot, &reach));
+        // f32 FK and kernels round by a few ulps of the largest coordinate
+        // (the root's offset plus the farthest any sphere can be from it) at
+        // each of up to a few dozen operations: 4e-6 relative covers twice
+        // that (the midpoint's error and a sampled state's).
+        let extent = robot.root_pose().translation.vector.norm() + bound.extent();
+        let certify_eps = (4e-6 * (1.0 + extent)) as f32;
         let bounded: Vec<bool> = robot
             .active_joints()
             .map(|j| j.kind != JointKind::Continuous)
@@ -227,6 +281,9 @@ impl CollisionChecker {
             local_batches,
             chunk_ranges,
             resolution: DEFAULT_RESOLUTION,
+            edges: EdgeCheck::Discrete,
+            bound,
+            certify_eps,
             validity: AtomicU64::new(0),
             motions: AtomicU64::new(0),
         };
@@ -254,6 +311,24 @@ impl CollisionChecker {
         }
         self.resolution = resolution;
         Ok(self)
+    }
+
+    /// Same checker whose edge checks are certified
+    /// ([`EdgeCheck::Certified`]): every simplifier, repair and planner given
+    /// it then keeps only edges proved free at every configuration.
+    pub fn with_certified_edges(mut self) -> Self {
+        self.edges = EdgeCheck::Certified;
+        self
+    }
+
+    /// How edges are checked.
+    pub fn edge_check(&self) -> EdgeCheck {
+        self.edges
+    }
+
+    /// The displacement bound of the links' sphere centres.
+    pub fn displacement_bound(&self) -> &DisplacementBound {
+        &self.bound
     }
 
     /// The robot.
@@ -319,6 +394,7 @@ impl CollisionChecker {
         if s.frames.len() != nl {
             s.frames = vec![Pose32::IDENTITY; nl];
             s.bounds = vec![[0.0; 4]; nl];
+            s.infl = vec![0.0; nl];
         }
         if s.batches.len() != self.local_batches.len() {
             s.batches = self.local_batches.clone();

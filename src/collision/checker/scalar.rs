@@ -26,14 +26,23 @@ impl CollisionChecker {
     }
 
     /// Sphere positions and bounds from `s.frames`, then world and self tests.
+    #[inline]
     pub(super) fn collision_free(&self, s: &mut CheckScratch) -> bool {
+        self.collision_free_by::<false>(s)
+    }
+
+    /// [`Self::collision_free`] with, when `INFLATE`, every sphere of link
+    /// `l` (and its bound) grown by `s.infl[l]` metres.
+    pub(super) fn collision_free_by<const INFLATE: bool>(&self, s: &mut CheckScratch) -> bool {
         use wide::f32x8;
         if self.static_blocked {
             return false;
         }
         for &l in &self.env_links {
             let t = &s.frames[l];
-            let bound = self.link_bound(t, l);
+            let mut bound = self.link_bound(t, l);
+            let grow = if INFLATE { s.infl[l] } else { 0.0 };
+            bound[3] += grow;
             s.bounds[l] = bound;
             let c = &t.m;
             let col = |j: usize, k: usize| f32x8::splat(c[j][k]);
@@ -44,7 +53,13 @@ impl CollisionChecker {
                     x: col(0, 0) * lb.x + col(1, 0) * lb.y + col(2, 0) * lb.z + col(3, 0),
                     y: col(0, 1) * lb.x + col(1, 1) * lb.y + col(2, 1) * lb.z + col(3, 1),
                     z: col(0, 2) * lb.x + col(1, 2) * lb.y + col(2, 2) * lb.z + col(3, 2),
-                    r: lb.r,
+                    // Padding lanes (radius −1) stay padding when inflated.
+                    r: if INFLATE {
+                        lb.r.simd_lt(f32x8::ZERO)
+                            .select(lb.r, lb.r + f32x8::splat(grow))
+                    } else {
+                        lb.r
+                    },
                 };
             }
             if self.world.link_hits_batches(bound, &s.batches[range]) {

@@ -1,0 +1,139 @@
+//! Displacement bounds of straight-line joint motions: how far any point of
+//! a link can travel while the configuration moves from `a` to `b`.
+//!
+//! For a straight-line motion `q(t) = a + t (b − a)`, `t ∈ [0, 1]`, a point
+//! `p` fixed in link `l` moves with velocity
+//!
+//! ```text
+//! ṗ = Σ_j  s_j Δq_i(j) · ω_j × (p − o_j)      (revolute and continuous joints j)
+//!   + Σ_j  s_j Δq_i(j) · u_j                  (prismatic joints j)
+//! ```
+//!
+//! over the movable joints `j` between the root and `l` (`o_j` a point of
+//! joint `j`'s axis — its frame origin —, `ω_j` and `u_j` unit axes, `s_j`
+//! the joint's scale on configuration value `i(j)`: 1 for an active joint,
+//! the multiplier for a mimic joint). So `|ṗ| ≤ Σ_j |s_j| |Δq_i(j)| R_j`,
+//! with `R_j ≥ |p − o_j|` for every configuration (1 for a prismatic joint),
+//! and integrating over `t`
+//!
+//! ```text
+//! |p(t₁) − p(t₀)| ≤ |t₁ − t₀| · Σ_i c_{l,i} |b_i − a_i|,     c_{l,i} = Σ_{j: i(j) = i} |s_j| R_j.
+//! ```
+//!
+//! `R_j` is bounded without FK by the triangle inequality along the chain:
+//! the lengths of the fixed joint offsets from `o_j` down to `l`, the
+//! largest travel of the prismatic joints among them, and the reach of the
+//! link's model from its own frame (sphere centres for the sphere model, the
+//! farthest point of the collision geometry for the exact one). The
+//! coefficients `c_{l,i}` are computed once, at load.
+//!
+//! This is the bound of conservative advancement (Mirtich, "Impulse-based
+//! dynamic simulation of rigid body systems", PhD thesis, 1996) in the form
+//! Schwarzer, Saha and Latombe use for certified edges of articulated robots
+//! ("Adaptive dynamic collision checking for single and multiple
+//! articulated robots in complex environments", IEEE T-RO 21(3), 2005): a
+//! piece of an edge is free when, at its midpoint, every link's model is
+//! farther from everything it must not touch than the distance that link can
+//! travel over half the piece.
+
+use crate::robot::{JointKind, Robot};
+
+/// Per link and per configuration value, the coefficient `c_{l,i}` of the
+/// displacement bound (metres per radian, or per metre for prismatic joints).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DisplacementBound {
+    dof: usize,
+    /// Largest distance from the root frame's origin to a point of any model.
+    extent: f64,
+    /// Link-major: `coeff[l * dof + i]`.
+    coeff: Vec<f64>,
+}
+
+impl DisplacementBound {
+    /// The bound for `robot`'s planned joints, `reach[l]` being the largest
+    /// distance from link `l`'s frame origin to a point of its model (0 for a
+    /// link without one). Links that no planned joint moves get zeros.
+    pub fn new(robot: &Robot, reach: &[f64]) -> DisplacementBound {
+        let dof = robot.dof();
+        let links = robot.links();
+        let joints = robot.joints();
+        let mut coeff = vec![0.0; links.len() * dof];
+        let mut extent = 0.0f64;
+        for l in 0..links.len() {
+            // d bounds |p − origin of the current frame| for every point p of
+            // link l's model, climbing from l towards the root.
+            let mut d = reach.get(l).copied().unwrap_or(0.0).max(0.0);
+            let mut cur = l;
+            while let Some(j) = links[cur].parent_joint {
+                let joint = &joints[j];
+                let src = robot.sources[j];
+                let offset = joint.origin.translation.vector.norm();
+                match (joint.kind, src.index) {
+                    (JointKind::Revolute | JointKind::Continuous, Some(i)) => {
+                        coeff[l * dof + i] += src.scale.abs() * d;
+                    }
+                    (JointKind::Prismatic, Some(i)) => {
+                        coeff[l * dof + i] += src.scale.abs();
+                    }
+                    _ => {}
+                }
+                if joint.kind == JointKind::Prismatic {
+                    // The child frame sits `value` along the axis from the joint origin.
+                    let travel = match src.index {
+                        Some(_) => {
+                            let lo = src.scale * joint.limits.lower + src.offset;
+                            let hi = src.scale * joint.limits.upper + src.offset;
+                            lo.abs().max(hi.abs())
+                        }
+                        None => src.offset.abs(),
+                    };
+                    d += travel;
+                }
+                d += offset;
+                cur = joint.parent;
+            }
+            extent = extent.max(d);
+        }
+        DisplacementBound { dof, extent, coeff }
+    }
+
+    /// Number of configuration values.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+
+    /// Largest distance from the root frame's origin to a point of any
+    /// link's model, over all configurations (a bound).
+    pub fn extent(&self) -> f64 {
+        self.extent
+    }
+
+    /// The coefficients `c_{l,i}` of link `l`, one per configuration value.
+    pub fn coefficients(&self, l: usize) -> &[f64] {
+        &self.coeff[l * self.dof..(l + 1) * self.dof]
+    }
+
+    /// Largest distance any point of link `l`'s model travels along the
+    /// straight motion `a → b` (`Σ_i c_{l,i} |b_i − a_i|`).
+    pub fn link_travel(&self, l: usize, a: &[f64], b: &[f64]) -> f64 {
+        self.coefficients(l)
+            .iter()
+            .zip(a.iter().zip(b))
+            .map(|(c, (x, y))| c * (y - x).abs())
+            .sum()
+    }
+
+    /// [`Self::link_travel`] for every link, in f32, into `out` (one per link).
+    pub fn travels32(&self, a: &[f32], b: &[f32], out: &mut [f32]) {
+        for (l, o) in out.iter_mut().enumerate() {
+            let c = &self.coeff[l * self.dof..(l + 1) * self.dof];
+            let mut t = 0.0f64;
+            for (i, ci) in c.iter().enumerate() {
+                if *ci != 0.0 {
+                    t += ci * (b[i] as f64 - a[i] as f64).abs();
+                }
+            }
+            *o = t as f32;
+        }
+    }
+}

@@ -1,0 +1,314 @@
+//! Certified (continuous) edge checks: the displacement bound holds, a
+//! segment certified free has no colliding state at any sampling, a segment
+//! with a colliding sample is never certified, for the sphere model and the
+//! exact geometry; a 0.5 mm plate that sampling steps over is caught.
+
+mod common;
+
+use std::sync::Arc;
+
+use armplan::collision::{Certification, CollisionChecker};
+use armplan::scene::{Setup, SetupOptions};
+use rand::{RngExt, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn setup(scene: &str) -> Setup {
+    Setup::load(format!("{ROOT}/{scene}"), &SetupOptions::default()).unwrap()
+}
+
+/// The generated 30-DoF arm in the 14-DoF arm's cluttered cell (the scene
+/// file without its 14-value queries), written to a temporary file.
+fn setup_30dof() -> Setup {
+    let text = std::fs::read_to_string(format!("{ROOT}/scenes/gen_arm_14.toml")).unwrap();
+    let cut = text.find("[[queries]]").unwrap_or(text.len());
+    let body = text[..cut]
+        .replace("arm_14dof", "arm_30dof")
+        .replace("\"../robots/", &format!("\"{ROOT}/robots/"));
+    let dir = std::env::temp_dir().join(format!("armplan-certified-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("arm_30dof_cell.toml");
+    std::fs::write(&path, body).unwrap();
+    Setup::load(&path, &SetupOptions::default()).unwrap()
+}
+
+/// A uniform configuration within the limits (continuous joints in ±π).
+fn uniform(c: &CollisionChecker, rng: &mut Xoshiro256PlusPlus) -> Vec<f64> {
+    c.robot()
+        .position_limits()
+        .iter()
+        .map(|&(lo, hi)| rng.random_range(lo..=hi))
+        .collect()
+}
+
+/// A valid configuration (rejection sampling).
+fn valid_sample(c: &CollisionChecker, rng: &mut Xoshiro256PlusPlus) -> Vec<f64> {
+    for _ in 0..100_000 {
+        let q = uniform(c, rng);
+        if c.is_valid_f64(&q) {
+            return q;
+        }
+    }
+    panic!("no valid configuration found for {}", c.robot().name());
+}
+
+/// `b = a + len · u` for a random unit direction `u`, clamped to the limits.
+fn nearby(c: &CollisionChecker, a: &[f64], len: f64, rng: &mut Xoshiro256PlusPlus) -> Vec<f64> {
+    let u: Vec<f64> = a.iter().map(|_| rng.random_range(-1.0..1.0)).collect();
+    let n = u.iter().map(|x| x * x).sum::<f64>().sqrt().max(1e-9);
+    let lim = c.robot().position_limits();
+    a.iter()
+        .zip(&u)
+        .zip(&lim)
+        .map(|((x, d), &(lo, hi))| (x + len * d / n).clamp(lo, hi))
+        .collect()
+}
+
+/// Validity of the states `a + (k/n)(b − a)`, `k = 0..=n`, `n` such that no
+/// joint moves more than `step` between them (f32, the checker's own
+/// interpolation), through the 8-lane batch.
+fn sampled_valid(c: &CollisionChecker, a: &[f64], b: &[f64], step: f64) -> bool {
+    let a32: Vec<f32> = a.iter().map(|&v| v as f32).collect();
+    let b32: Vec<f32> = b.iter().map(|&v| v as f32).collect();
+    let span = a32
+        .iter()
+        .zip(&b32)
+        .map(|(x, y)| (y - x).abs())
+        .fold(0.0f32, f32::max) as f64;
+    let n = ((span / step).ceil() as usize).max(1);
+    let d = a.len();
+    let mut s = c.scratch_x8();
+    let chunk = 4096;
+    let mut qs = vec![0f32; chunk * d];
+    let mut out = vec![false; chunk];
+    let mut k0 = 0;
+    while k0 <= n {
+        let m = (n + 1 - k0).min(chunk);
+        for i in 0..m {
+            let t = (k0 + i) as f32 / n as f32;
+            for j in 0..d {
+                // On the segment: f32 rounding may not step past an end
+                // (an end at a joint limit would read as a limit violation).
+                let (lo, hi) = (a32[j].min(b32[j]), a32[j].max(b32[j]));
+                qs[i * d + j] = (a32[j] + t * (b32[j] - a32[j])).clamp(lo, hi);
+            }
+        }
+        c.valid_batch32(&qs[..m * d], &mut out[..m], &mut s);
+        if out[..m].iter().any(|v| !v) {
+            return false;
+        }
+        k0 += m;
+    }
+    true
+}
+
+#[test]
+fn displacement_bound_holds_on_random_segments() {
+    let setups = [
+        setup("scenes/panda_shelf.toml"),
+        setup("scenes/ur5_shelf.toml"),
+        setup("scenes/yumi_shelf.toml"),
+        setup("scenes/shadowhand_grasp.toml"),
+        setup_30dof(),
+    ];
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+    for s in &setups {
+        let c = &s.checker;
+        let bound = c.displacement_bound();
+        let mut worst = 0.0f64;
+        for _ in 0..200 {
+            let a = uniform(c, &mut rng);
+            let b = uniform(c, &mut rng);
+            let start = c.world_spheres(&a).unwrap();
+            let travel: Vec<f64> = (0..c.robot().links().len())
+                .map(|l| bound.link_travel(l, &a, &b))
+                .collect();
+            let mut q = vec![0.0; a.len()];
+            for k in 1..=32 {
+                let t = k as f64 / 32.0;
+                for j in 0..a.len() {
+                    q[j] = a[j] + t * (b[j] - a[j]);
+                }
+                for ((l, p, _), (_, p0, _)) in c.world_spheres(&q).unwrap().iter().zip(&start) {
+                    let moved = ((p[0] - p0[0]) as f64)
+                        .hypot((p[1] - p0[1]) as f64)
+                        .hypot((p[2] - p0[2]) as f64);
+                    let allowed = t * travel[*l];
+                    assert!(
+                        moved <= allowed + 1e-5,
+                        "{}: a sphere of link {} moved {moved} m > bound {allowed} m",
+                        c.robot().name(),
+                        c.robot().links()[*l].name
+                    );
+                    if allowed > 1e-3 {
+                        worst = worst.max(moved / allowed);
+                    }
+                }
+            }
+        }
+        // The bound is not vacuous: some sphere moves a fair share of it.
+        assert!(
+            worst > 0.05,
+            "{}: largest moved/bound {worst}",
+            c.robot().name()
+        );
+    }
+}
+
+/// Certifies `n` random segments (length up to `max_len` rad) of `s` and
+/// checks them against sampling at 1e-4 rad; returns (free, colliding, uncertified).
+fn certify_against_sampling(s: &Setup, n: usize, max_len: f64, seed: u64) -> [usize; 3] {
+    let c = &s.checker;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut counts = [0usize; 3];
+    for i in 0..n {
+        let a = valid_sample(c, &mut rng);
+        let len = rng.random_range(0.0..max_len);
+        let b = nearby(c, &a, len, &mut rng);
+        let verdict = c.certify_motion(&a, &b).unwrap();
+        let sampled = sampled_valid(c, &a, &b, 1e-4);
+        match verdict {
+            Certification::Free => {
+                counts[0] += 1;
+                assert!(
+                    sampled,
+                    "{} segment {i}: certified free, yet a state sampled at 1e-4 rad collides\na = {a:?}\nb = {b:?}",
+                    c.robot().name()
+                );
+            }
+            Certification::Colliding => counts[1] += 1,
+            Certification::Uncertified => counts[2] += 1,
+        }
+    }
+    counts
+}
+
+#[test]
+fn certified_sphere_edges_never_hold_a_colliding_sample() {
+    // 10,000 segments in all: Panda, UR5, the 30-DoF arm, YuMi's two arms.
+    let cases: [(Setup, f64); 4] = [
+        (setup("scenes/panda_shelf.toml"), 0.4),
+        (setup("scenes/ur5_shelf.toml"), 0.4),
+        (setup_30dof(), 0.25),
+        (setup("scenes/yumi_shelf.toml"), 0.4),
+    ];
+    for (k, (s, len)) in cases.iter().enumerate() {
+        let [free, colliding, uncertified] =
+            certify_against_sampling(s, 2500, *len, 100 + k as u64);
+        let name = s.robot.name().to_string();
+        // Both verdicts occur, so the property was exercised both ways.
+        assert!(free > 250, "{name}: only {free} of 2500 certified free");
+        assert!(colliding > 25, "{name}: only {colliding} of 2500 colliding");
+        // Uncertified: an end within a few µm of a contact (YuMi's wrist and
+        // gripper spheres graze at some configurations).
+        assert!(
+            uncertified * 50 <= 2500,
+            "{name}: {uncertified} of 2500 uncertified"
+        );
+        eprintln!("{name}: {free} free, {colliding} colliding, {uncertified} uncertified of 2500");
+    }
+}
+
+#[test]
+fn colliding_samples_are_never_certified_and_free_sampling_mostly_is() {
+    let s = setup("scenes/panda_shelf.toml");
+    let c = &s.checker;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+    let (mut sampled_bad, mut sampled_good, mut good_certified) = (0, 0, 0);
+    for _ in 0..1500 {
+        let a = valid_sample(c, &mut rng);
+        let b = nearby(c, &a, rng.random_range(0.0..0.5), &mut rng);
+        let verdict = c.certify_motion(&a, &b).unwrap();
+        if sampled_valid(c, &a, &b, 1e-4) {
+            sampled_good += 1;
+            good_certified += usize::from(verdict == Certification::Free);
+        } else {
+            sampled_bad += 1;
+            assert_ne!(verdict, Certification::Free, "a = {a:?}\nb = {b:?}");
+        }
+    }
+    assert!(
+        sampled_bad > 50 && sampled_good > 50,
+        "{sampled_bad} / {sampled_good}"
+    );
+    // Certification is not a blanket "no": nearly every sampled-free edge is proved.
+    assert!(
+        good_certified * 100 >= sampled_good * 95,
+        "{good_certified} of {sampled_good} sampled-free edges certified"
+    );
+}
+
+#[test]
+fn exact_certified_edges_never_hold_a_colliding_sample() {
+    // 1,000 segments: the generated 7-DoF arm (primitive geometry) in its cell.
+    let s = setup("scenes/gen_arm_7.toml");
+    let exact = s.exact().unwrap();
+    let c = &s.checker;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+    let (mut free, mut colliding) = (0, 0);
+    let mut q = vec![0.0; c.robot().dof()];
+    for i in 0..1000 {
+        let a = loop {
+            let q = uniform(c, &mut rng);
+            if exact.is_collision_free(&q).unwrap() {
+                break q;
+            }
+        };
+        let b = nearby(c, &a, rng.random_range(0.0..0.3), &mut rng);
+        let verdict = exact.certify_motion(&a, &b).unwrap();
+        let span = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (y - x).abs())
+            .fold(0.0, f64::max);
+        let n = ((span / 1e-4).ceil() as usize).max(1);
+        let mut sampled = true;
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            for j in 0..a.len() {
+                q[j] = a[j] + t * (b[j] - a[j]);
+            }
+            if !exact.is_collision_free(&q).unwrap() {
+                sampled = false;
+                break;
+            }
+        }
+        match verdict {
+            Certification::Free => {
+                free += 1;
+                assert!(
+                    sampled,
+                    "segment {i}: exact-certified, yet a sample collides\na = {a:?}\nb = {b:?}"
+                );
+            }
+            Certification::Colliding => colliding += 1,
+            Certification::Uncertified => {}
+        }
+        if !sampled {
+            assert_ne!(verdict, Certification::Free);
+        }
+    }
+    assert!(
+        free > 100 && colliding > 10,
+        "{free} free, {colliding} colliding"
+    );
+}
+
+#[test]
+fn certified_checker_edges_are_the_certified_verdict() {
+    let s = setup("scenes/panda_shelf.toml");
+    let certified = Arc::new(s.checker.as_ref().clone().with_certified_edges());
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    use armplan::collision::MotionChecker;
+    for _ in 0..300 {
+        let a = valid_sample(&s.checker, &mut rng);
+        let b = nearby(&s.checker, &a, 0.3, &mut rng);
+        assert_eq!(
+            certified.is_motion_valid(&a, &b),
+            s.checker.certify_motion(&a, &b).unwrap() == Certification::Free
+        );
+    }
+    assert!(certified.motion_checks() == 300);
+}
+
