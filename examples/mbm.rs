@@ -2,13 +2,21 @@
 //! solved counts and planning / simplification times per set, in the terms
 //! of VAMP's reference table (`../shared/benchmarks/mbm/README.md`).
 //!
-//! `cargo run --release --example mbm [-- SEED]`
+//! Post-processing shortcuts the path with the planning checker, then
+//! repairs it until every edge is certified free at every configuration
+//! (the library's output pipeline); `ARMPLAN_MBM_EDGES=dense` uses the
+//! discrete 0.005-rad re-check instead, for before/after figures. Either
+//! way a problem counts as solved only when the final path is certified.
+//!
+//! `cargo run --release --example mbm [-- SEED [RANGE]]`
 
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use armplan::path::{first_invalid_segment, postprocess, DENSE_RESOLUTION};
+use armplan::path::{
+    certified_checker, first_invalid_segment, path_certified, postprocess, DENSE_RESOLUTION,
+};
 use armplan::planners::{Planner, Problem, RrtConnect, RrtConnectSettings, Stop};
 use armplan::scene::{moveit, Setup, SetupOptions};
 
@@ -43,6 +51,15 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1);
     let range: Option<f64> = std::env::args().nth(2).and_then(|s| s.parse().ok());
+    let discrete = std::env::var("ARMPLAN_MBM_EDGES").is_ok_and(|v| v == "dense");
+    println!(
+        "post-processing: {}",
+        if discrete {
+            "dense re-check (0.005 rad)"
+        } else {
+            "certified"
+        }
+    );
     let opts = SetupOptions {
         robot: Some(PathBuf::from(format!("{MBM}/panda_spherized.urdf"))),
         srdf: Some(PathBuf::from(format!("{MBM}/panda.srdf"))),
@@ -80,13 +97,15 @@ fn main() {
                 .expect("valid problem");
             let plan_s = t.elapsed().as_secs_f64();
             let Some(raw) = sol.path else { continue };
-            let dense = Arc::new(
+            let dense = Arc::new(if discrete {
                 s.checker
                     .as_ref()
                     .clone()
                     .with_resolution(DENSE_RESOLUTION)
-                    .expect("resolution"),
-            );
+                    .expect("resolution")
+            } else {
+                certified_checker(&s.checker)
+            });
             let t = Instant::now();
             let path = postprocess(
                 &s.checker,
@@ -99,7 +118,7 @@ fn main() {
             );
             let simp_s = t.elapsed().as_secs_f64();
             if let Ok(p) = path {
-                if first_invalid_segment(&dense, &p).is_none() {
+                if first_invalid_segment(&dense, &p).is_none() && path_certified(&s.checker, &p) {
                     solved += 1;
                     plan_t.push(plan_s * 1e6);
                     simp_t.push(simp_s * 1e6);

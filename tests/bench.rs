@@ -124,11 +124,13 @@ fn every_job_gives_one_record_and_reruns_repeat_them() {
         assert_eq!(r.machine.armplan, env!("CARGO_PKG_VERSION"));
         if r.success {
             assert!(r.failure.is_none());
+            assert_eq!(r.certified, "spheres", "successful paths are certified");
             assert!(r.path_length.unwrap() > 0.0);
             assert!(r.path_waypoints.unwrap() >= 2);
             assert!(r.validity_checks > 0);
         } else {
             assert!(r.failure.is_some(), "a failed run says why: {r:?}");
+            assert_eq!(r.certified, "none");
             assert!(r.path_length.is_none());
         }
     }
@@ -261,15 +263,10 @@ fn revalidation_rejects_paths_that_clip_or_leave_the_limits() {
     let (start, goal) = (vec![-1.3, 2.0], vec![1.3, 2.0]);
     let problem = Problem::new(setup.checker.clone(), start.clone(), goal.clone());
     problem.validate().unwrap();
-    let dense = setup
-        .checker
-        .as_ref()
-        .clone()
-        .with_resolution(0.005)
-        .unwrap();
+    let dense = armplan::path::certified_checker(&setup.checker);
     // Straight through the lower wall.
     let why = revalidate(&problem, &dense, &[start.clone(), goal.clone()]).unwrap();
-    assert!(why.contains("dense re-check"), "{why}");
+    assert!(why.contains("not certified collision-free"), "{why}");
     // Over the limits (joint 2 allows ±2 rad).
     let why = revalidate(
         &problem,

@@ -312,3 +312,92 @@ fn certified_checker_edges_are_the_certified_verdict() {
     assert!(certified.motion_checks() == 300);
 }
 
+#[test]
+fn a_thin_plate_that_sampling_steps_over_is_caught() {
+    use armplan::collision::MotionChecker;
+    use armplan::path::DENSE_RESOLUTION;
+    let s = setup("scenes/panda_thin_plate.toml");
+    let q = &s.scene.queries[0];
+    let (a, b) = (&q.start, &q.goal);
+    // The sampled re-check of old (0.005 rad) and the planners' (0.02 rad) pass it…
+    let dense = s
+        .checker
+        .as_ref()
+        .clone()
+        .with_resolution(DENSE_RESOLUTION)
+        .unwrap();
+    assert!(dense.is_motion_valid(a, b));
+    assert!(s.checker.is_motion_valid(a, b));
+    // … yet a state on the edge collides with the plate (sampled 1e-5 rad apart) …
+    assert!(!sampled_valid(&s.checker, a, b, 1e-5));
+    let hit = (0..=140_000)
+        .map(|k| {
+            let t = k as f64 / 140_000.0;
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| x + t * (y - x))
+                .collect::<Vec<f64>>()
+        })
+        .find(|q| !s.checker.is_valid_f64(q))
+        .unwrap();
+    let contacts = s.checker.contacts(&hit).unwrap();
+    assert!(
+        contacts
+            .iter()
+            .all(|c| c.to_string().ends_with("<-> plate")),
+        "{contacts:?}"
+    );
+    // … and the certified check does not pass it.
+    assert_eq!(
+        s.checker.certify_motion(a, b).unwrap(),
+        Certification::Colliding
+    );
+    // Without the plate, the same edge is certified.
+    let mut no_plate = s.scene.clone();
+    no_plate.obstacles.retain(|o| o.name != "plate");
+    let free = Setup::new(no_plate, &SetupOptions::default()).unwrap();
+    assert_eq!(
+        free.checker.certify_motion(a, b).unwrap(),
+        Certification::Free
+    );
+}
+
+#[test]
+fn no_planner_returns_a_path_through_the_thin_plate() {
+    use armplan::path::{certified_checker, path_certified, postprocess};
+    use armplan::planners::{planner_by_name, Problem, Stop};
+    use std::time::Duration;
+    let s = setup("scenes/panda_thin_plate.toml");
+    let q = &s.scene.queries[0];
+    let certified = Arc::new(certified_checker(&s.checker));
+    for name in [
+        "rrt-connect",
+        "rrt",
+        "rrt-star",
+        "prm",
+        "prm-star",
+        "lazy-prm",
+        "parallel-rrt-connect",
+    ] {
+        let planner = planner_by_name(name, 2).unwrap();
+        let problem = Problem::new(s.checker.clone(), q.start.clone(), q.goal.clone());
+        let sol = planner
+            .solve(&problem, &Stop::after(Duration::from_secs(10)))
+            .unwrap();
+        let raw = sol.path.unwrap_or_else(|| panic!("{name}: no path"));
+        let path = postprocess(
+            &s.checker,
+            &certified,
+            &problem.space,
+            &raw,
+            50,
+            2,
+            &Stop::after(Duration::from_secs(10)),
+        )
+        .unwrap_or_else(|seg| panic!("{name}: segment {seg} could not be certified"));
+        assert!(path_certified(&s.checker, &path), "{name}");
+        for w in path.windows(2) {
+            assert!(sampled_valid(&s.checker, &w[0], &w[1], 1e-5), "{name}");
+        }
+    }
+}

@@ -31,6 +31,16 @@ fn default_job_plans_the_bundled_panda_and_writes_the_trajectory() {
             "missing '{prefix}' in\n{out}"
         );
     }
+    // The continuous-check line comes right after the dense re-check line.
+    let lines: Vec<&str> = out.lines().collect();
+    let dense = lines
+        .iter()
+        .position(|l| *l == "dense re-check (0.005 rad): valid")
+        .unwrap();
+    assert_eq!(
+        lines[dense + 1],
+        "continuous check: certified (sphere model)"
+    );
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
     let names = v["joint_names"].as_array().unwrap();
@@ -49,6 +59,7 @@ fn default_job_plans_the_bundled_panda_and_writes_the_trajectory() {
     ] {
         assert!(v["stats"][key].is_number(), "stats.{key}");
     }
+    assert_eq!(v["stats"]["certified"], "spheres");
     let points = v["points"].as_array().unwrap();
     assert_eq!(points[0]["t"], 0.0);
     let start = [-0.7, 0.6, 0.0, -1.6, 0.0, 2.2, 0.785];
@@ -77,6 +88,37 @@ fn default_job_plans_the_bundled_panda_and_writes_the_trajectory() {
         serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
     assert!(ok2);
     assert_eq!(v["points"], v2["points"]);
+}
+
+#[test]
+fn exact_certify_adds_its_line_and_says_exact_in_the_stats() {
+    let out_file =
+        std::env::temp_dir().join(format!("armplan-plan-exact-{}.json", std::process::id()));
+    let (ok, out, err) = armplan(&[
+        "plan",
+        "scenes/gen_arm_7.toml",
+        "--exact-certify",
+        "--out",
+        out_file.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    let dense = lines
+        .iter()
+        .position(|l| *l == "dense re-check (0.005 rad): valid")
+        .unwrap();
+    assert_eq!(
+        lines[dense + 1],
+        "continuous check: certified (sphere model)"
+    );
+    assert_eq!(
+        lines[dense + 2],
+        "continuous check: certified (exact geometry)"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
+    assert_eq!(v["stats"]["certified"], "exact");
+    let _ = std::fs::remove_file(&out_file);
 }
 
 #[test]

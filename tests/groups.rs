@@ -13,7 +13,10 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use armplan::path::output::{TrajectoryFile, TrajectoryStats};
-use armplan::path::{first_invalid_segment, postprocess, time_parameterize, DENSE_RESOLUTION};
+use armplan::path::{
+    certified_checker, first_invalid_segment, path_certified, postprocess, time_parameterize,
+    DENSE_RESOLUTION,
+};
 use armplan::planners::{planner_by_name, Problem, Stop, PLANNERS};
 use armplan::robot::Srdf;
 use armplan::scene::{Setup, SetupOptions};
@@ -69,13 +72,7 @@ fn plan_and_check(s: &Setup, planner: &str, seed: u64, exact: bool) -> Vec<Vec<f
     let raw = sol
         .path
         .unwrap_or_else(|| panic!("{planner} seed {seed}: no path"));
-    let dense = Arc::new(
-        s.checker
-            .as_ref()
-            .clone()
-            .with_resolution(DENSE_RESOLUTION)
-            .unwrap(),
-    );
+    let dense = Arc::new(certified_checker(&s.checker));
     let path = postprocess(
         &s.checker,
         &dense,
@@ -87,6 +84,7 @@ fn plan_and_check(s: &Setup, planner: &str, seed: u64, exact: bool) -> Vec<Vec<f
     )
     .unwrap();
     assert_eq!(first_invalid_segment(&dense, &path), None, "{planner}");
+    assert!(path_certified(&s.checker, &path), "{planner}: certified");
     assert_eq!(path.first(), Some(&q.start));
     assert_eq!(path.last(), Some(&q.goal));
     assert!(path.iter().all(|p| problem.space.contains(p)), "limits");

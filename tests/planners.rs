@@ -9,7 +9,9 @@ use std::time::{Duration, Instant};
 
 use armplan::collision::world::{pose_rpy, Obstacle, ObstacleShape};
 use armplan::collision::{CollisionChecker, World};
-use armplan::path::{first_invalid_segment, postprocess, DENSE_RESOLUTION};
+use armplan::path::{
+    certified_checker, first_invalid_segment, path_certified, postprocess, DENSE_RESOLUTION,
+};
 use armplan::planners::{planner_by_name, Problem, Stop, Termination, PLANNERS};
 use armplan::scene::{Setup, SetupOptions};
 use armplan::space::ConfigSpace;
@@ -47,13 +49,8 @@ fn every_planner_solves_every_bundled_query() {
     let _one = serial();
     for name in SCENES {
         let s = setup(name);
-        let dense = Arc::new(
-            s.checker
-                .as_ref()
-                .clone()
-                .with_resolution(DENSE_RESOLUTION)
-                .unwrap(),
-        );
+        // The output pipeline's checker: certified edges.
+        let dense = Arc::new(certified_checker(&s.checker));
         for query in &s.scene.queries {
             for planner in PLANNERS {
                 let mut solved = 0;
@@ -78,7 +75,7 @@ fn every_planner_solves_every_bundled_query() {
                         raw.iter().all(|q| s.checker.is_valid_f64(q)),
                         "waypoints valid"
                     );
-                    // The output pipeline makes it pass the dense check…
+                    // The output pipeline makes every edge certified free…
                     let path = postprocess(
                         &s.checker,
                         &dense,
@@ -90,6 +87,7 @@ fn every_planner_solves_every_bundled_query() {
                     )
                     .unwrap();
                     assert_eq!(first_invalid_segment(&dense, &path), None);
+                    assert!(path_certified(&s.checker, &path));
                     assert_eq!(
                         (path.first(), path.last()),
                         (Some(&query.start), Some(&query.goal))
@@ -291,13 +289,7 @@ fn smoothing_cuts_corners_and_stays_valid() {
     use armplan::path::{max_turn, smooth_chaikin};
     let s = setup("panda_narrow");
     let q = &s.scene.queries[0];
-    let dense = Arc::new(
-        s.checker
-            .as_ref()
-            .clone()
-            .with_resolution(DENSE_RESOLUTION)
-            .unwrap(),
-    );
+    let dense = Arc::new(certified_checker(&s.checker));
     let problem = Problem::new(s.checker.clone(), q.start.clone(), q.goal.clone());
     let raw = planner_by_name("rrt-connect", 2)
         .unwrap()
@@ -317,6 +309,7 @@ fn smoothing_cuts_corners_and_stays_valid() {
     .unwrap();
     let smooth = smooth_chaikin(&dense, &problem.space, &path, 3);
     assert_eq!(first_invalid_segment(&dense, &smooth), None);
+    assert!(path_certified(&s.checker, &smooth));
     assert_eq!((smooth.first(), smooth.last()), (path.first(), path.last()));
     if path.len() >= 3 {
         assert!(smooth.len() > path.len());

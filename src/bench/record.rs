@@ -39,7 +39,7 @@ pub struct Record {
     pub seed: u64,
     /// Run index within (query, planner).
     pub run: usize,
-    /// A path was found and passed the dense re-check and the joint limits.
+    /// A path was found, within the joint limits, every segment certified free.
     pub success: bool,
     /// Planning wall time (s).
     pub time_s: f64,
@@ -66,12 +66,21 @@ pub struct Record {
     pub termination: String,
     /// Why a run is not a success, when it is not.
     pub failure: Option<String>,
+    /// What a successful path is certified against (`"spheres"`: every
+    /// segment proved free for the sphere model); `"none"` otherwise and in
+    /// records written before certification.
+    #[serde(default = "not_certified")]
+    pub certified: String,
     /// Threads the planner itself used (1 unless the planner is parallel).
     pub planner_threads: usize,
     /// Runs executing at once.
     pub concurrent_runs: usize,
     /// Machine and build.
     pub machine: Machine,
+}
+
+fn not_certified() -> String {
+    "none".into()
 }
 
 /// Where and with what a record was made.

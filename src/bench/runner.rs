@@ -15,8 +15,10 @@
 //! (timings aside).
 //!
 //! A run counts as a success only when its final path starts at the start,
-//! ends at the goal, keeps every waypoint within the joint limits and passes
-//! the dense re-check at [`DENSE_RESOLUTION`] edge by edge.
+//! ends at the goal, keeps every waypoint within the joint limits and every
+//! segment is certified collision-free for the sphere model (continuous
+//! check: [`crate::collision::CollisionChecker::certify_motion32`]); records
+//! say so (`"certified": "spheres"`).
 
 use std::path::{Path, PathBuf};
 #[cfg(feature = "parallel")]
@@ -29,7 +31,7 @@ use crate::bench::record::{Machine, Record};
 use crate::bench::suite::{check_planner, Suite};
 use crate::collision::CollisionChecker;
 use crate::error::{Error, Result};
-use crate::path::{first_invalid_segment, path_length, postprocess, DENSE_RESOLUTION};
+use crate::path::{certified_checker, first_invalid_segment, path_length, postprocess};
 use crate::planners::{planner_by_name, Problem, Stop};
 use crate::scene::{Scene, Setup, SetupOptions};
 
@@ -492,6 +494,7 @@ impl Prepared {
             iterations: 0,
             termination: "error".into(),
             failure: None,
+            certified: "none".into(),
             planner_threads,
             concurrent_runs,
             machine: self.machine.clone(),
@@ -531,18 +534,8 @@ impl Prepared {
             return rec;
         };
         rec.path_length_raw = Some(path_length(&problem.space, &raw));
-        let dense = match case
-            .checker
-            .as_ref()
-            .clone()
-            .with_resolution(DENSE_RESOLUTION)
-        {
-            Ok(d) => Arc::new(d),
-            Err(e) => {
-                rec.failure = Some(e.to_string());
-                return rec;
-            }
-        };
+        // Output paths are repaired and revalidated with certified edges.
+        let dense = Arc::new(certified_checker(&case.checker));
         let t = std::time::Instant::now();
         let path = if self.suite.simplify {
             postprocess(
@@ -562,7 +555,7 @@ impl Prepared {
             Ok(p) => p,
             Err(seg) => {
                 rec.failure = Some(format!(
-                    "segment {seg} fails the dense re-check and could not be repaired"
+                    "segment {seg} is not certified collision-free and could not be repaired"
                 ));
                 return rec;
             }
@@ -572,6 +565,7 @@ impl Prepared {
             return rec;
         }
         rec.success = true;
+        rec.certified = "spheres".into();
         rec.path_length = Some(path_length(&problem.space, &path));
         rec.path_waypoints = Some(path.len());
         rec
@@ -726,5 +720,5 @@ pub fn revalidate(
         }
     }
     first_invalid_segment(dense, path)
-        .map(|seg| format!("segment {seg} fails the dense re-check at {DENSE_RESOLUTION} rad"))
+        .map(|seg| format!("segment {seg} is not certified collision-free (continuous check)"))
 }

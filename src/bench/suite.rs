@@ -8,7 +8,7 @@
 //! time_limit = 2.0              # seconds per run (planning; simplification has its own)
 //! seed = 1                      # run r (0-based) plans with seed + r
 //! iterations = 20000            # optional cap for every planner (as well as time_limit)
-//! simplify = true               # shortcut + dense repair before the dense re-check
+//! simplify = true               # shortcut + certified repair before the certified re-check
 //!
 //! [planner_options.rrt-star]    # extra stop rule for a planner
 //! iterations = 2000             # anytime planners: stop after this many iterations
@@ -73,7 +73,7 @@ pub struct Suite {
     /// Seed of run 0; run r uses `seed + r`.
     #[serde(default = "default_seed")]
     pub seed: u64,
-    /// Shortcut and densely repair the path before the dense re-check.
+    /// Shortcut and repair the path (certified edges) before the certified re-check.
     #[serde(default = "default_true")]
     pub simplify: bool,
     /// Extra stop rules per planner name.

@@ -2,8 +2,9 @@
 //! dense re-validation, time parameterization and the trajectory file.
 //!
 //! Every edge a simplifier adds is checked by the [`CollisionChecker`] it is
-//! given, at that checker's resolution: pass one with the dense resolution
-//! (0.005 rad) and the result stays valid under the dense check.
+//! given: pass a certified one ([`certified_checker`]) and every edge of the
+//! result is proved collision-free at every configuration along it; pass
+//! one with the dense resolution (0.005 rad) and it passes that sampling.
 
 pub mod output;
 pub mod trajectory;
@@ -108,6 +109,27 @@ pub fn shortcut(
     reduce_vertices(checker, &p)
 }
 
+/// The checker of output paths: `checker` with certified edges
+/// ([`crate::collision::EdgeCheck::Certified`]).
+pub fn certified_checker(checker: &CollisionChecker) -> CollisionChecker {
+    checker.clone().with_certified_edges()
+}
+
+/// `true` when every waypoint of `path` is valid and every segment is
+/// certified free for `checker`'s sphere model (whatever its edge mode).
+pub fn path_certified(checker: &CollisionChecker, path: &[Vec<f64>]) -> bool {
+    use crate::collision::StateChecker;
+    match path {
+        [] => false,
+        [q] => checker.is_valid(q),
+        _ => path.windows(2).all(|w| {
+            checker
+                .certify_motion(&w[0], &w[1])
+                .is_ok_and(|c| c.is_free())
+        }),
+    }
+}
+
 /// Index of the first segment of `path` that fails `checker`'s edge check
 /// (or whose waypoint is invalid), `None` when the whole path is valid.
 pub fn first_invalid_segment(checker: &CollisionChecker, path: &[Vec<f64>]) -> Option<usize> {
@@ -121,7 +143,8 @@ pub fn first_invalid_segment(checker: &CollisionChecker, path: &[Vec<f64>]) -> O
         .position(|w| !checker.is_motion_valid(&w[0], &w[1]))
 }
 
-/// Makes `path` pass `dense`'s edge checks: each failing segment is replaced
+/// Makes `path` pass `dense`'s edge checks (certified ones for a checker
+/// from [`certified_checker`]): each failing segment is replaced
 /// by an RRT-Connect path planned between its ends with `dense` itself, until
 /// every segment passes or `stop` fires (then the failing segment's index is
 /// returned as the error).
@@ -161,7 +184,8 @@ pub fn repair_dense(
 
 /// The output pipeline: shortcut (`attempts`, unless 0) with the planning
 /// checker `coarse`, then [`repair_dense`] with `dense`, so the result passes
-/// `dense` edge by edge (segments that fail it are re-planned with it).
+/// `dense` edge by edge (segments that fail it are re-planned with it). With
+/// `dense` from [`certified_checker`] the result is certified.
 pub fn postprocess(
     coarse: &CollisionChecker,
     dense: &std::sync::Arc<CollisionChecker>,

@@ -1,13 +1,15 @@
 //! The trajectory file of docs/design.md: `{ joint_names, points: [{t, q, qd}],
 //! planner, seed, stats: { planning_time_s, simplify_time_s, iterations,
-//! nodes, validity_checks, motion_checks, path_length_raw, path_length } }`.
+//! nodes, validity_checks, motion_checks, path_length_raw, path_length,
+//! certified } }`; `certified` is `"spheres"` (every segment proved free for
+//! the sphere model), `"exact"` (for the exact geometry as well) or `"none"`.
 
 use serde::Serialize;
 
 use crate::path::{Trajectory, TrajectoryPoint};
 
 /// Statistics block of the trajectory file.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TrajectoryStats {
     /// Planner wall time (s).
     pub planning_time_s: f64,
@@ -25,6 +27,24 @@ pub struct TrajectoryStats {
     pub path_length_raw: f64,
     /// Length after simplification.
     pub path_length: f64,
+    /// What the path is certified against: `"spheres"`, `"exact"` or `"none"`.
+    pub certified: &'static str,
+}
+
+impl Default for TrajectoryStats {
+    fn default() -> Self {
+        TrajectoryStats {
+            planning_time_s: 0.0,
+            simplify_time_s: 0.0,
+            iterations: 0,
+            nodes: 0,
+            validity_checks: 0,
+            motion_checks: 0,
+            path_length_raw: 0.0,
+            path_length: 0.0,
+            certified: "none",
+        }
+    }
 }
 
 /// The whole file.

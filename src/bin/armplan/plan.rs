@@ -9,7 +9,8 @@ use std::time::{Duration, Instant};
 use armplan::collision::{MotionChecker, StateChecker};
 use armplan::path::output::{TrajectoryFile, TrajectoryStats};
 use armplan::path::{
-    path_length, postprocess, smooth_chaikin, time_parameterize, DENSE_RESOLUTION,
+    certified_checker, first_invalid_segment, path_length, postprocess, smooth_chaikin,
+    time_parameterize, DENSE_RESOLUTION,
 };
 use armplan::planners::{planner_by_name, Problem, Stop};
 
@@ -48,6 +49,9 @@ pub struct Args {
     /// Corner-cutting smoothing passes after simplification (each cut checked densely).
     #[arg(long, default_value_t = 0)]
     smooth: usize,
+    /// Also certify every segment against the exact (parry3d) link geometry.
+    #[arg(long)]
+    exact_certify: bool,
     /// Acceleration limit for every joint (rad/s² or m/s²).
     #[arg(long, default_value_t = 2.0)]
     max_accel: f64,
@@ -77,6 +81,7 @@ impl Args {
             no_simplify: false,
             shortcuts: 200,
             smooth: 0,
+            exact_certify: false,
             max_accel: 2.0,
             out: PathBuf::from("out/trajectory.json"),
             csv: None,
@@ -196,20 +201,15 @@ pub fn run(a: Args) -> armplan::Result<()> {
         sol.stats.validity_checks,
         sol.stats.motion_checks
     );
-    // Simplify with the dense checker, so every edge it adds passes the dense re-check.
+    // Simplify and repair with the certified checker: every edge it keeps
+    // is proved free at every configuration along it.
     let t_simplify = Instant::now();
-    let dense = Arc::new(
-        setup
-            .checker
-            .as_ref()
-            .clone()
-            .with_resolution(DENSE_RESOLUTION)?,
-    );
+    let certified = Arc::new(certified_checker(&setup.checker));
     let attempts = if a.no_simplify { 0 } else { a.shortcuts };
     let stop = Stop::after(Duration::from_secs_f64(a.time));
     let path = postprocess(
         &setup.checker,
-        &dense,
+        &certified,
         &problem.space,
         &raw,
         attempts,
@@ -219,12 +219,10 @@ pub fn run(a: Args) -> armplan::Result<()> {
     .map_err(|seg| armplan::Error::InvalidArgument {
         what: "path".into(),
         value: format!("segment {seg}"),
-        reason: format!(
-            "fails the dense re-check at {DENSE_RESOLUTION} rad and could not be repaired"
-        ),
+        reason: "is not certified collision-free (continuous check, sphere model) and could not be repaired".into(),
     })?;
     let path = if a.smooth > 0 {
-        smooth_chaikin(&dense, &problem.space, &path, a.smooth)
+        smooth_chaikin(&certified, &problem.space, &path, a.smooth)
     } else {
         path
     };
@@ -241,7 +239,47 @@ pub fn run(a: Args) -> armplan::Result<()> {
         len,
         simplify_s
     );
+    // The sampled re-check of earlier versions, kept as a second opinion
+    // (a certified path passes it).
+    let dense = setup
+        .checker
+        .as_ref()
+        .clone()
+        .with_resolution(DENSE_RESOLUTION)?;
+    if let Some(seg) = first_invalid_segment(&dense, &path) {
+        return Err(armplan::Error::InvalidArgument {
+            what: "path".into(),
+            value: format!("segment {seg}"),
+            reason: format!("fails the dense re-check at {DENSE_RESOLUTION} rad"),
+        });
+    }
     println!("dense re-check ({DENSE_RESOLUTION} rad): valid");
+    println!("continuous check: certified (sphere model)");
+    let mut certified_against = "spheres";
+    if a.exact_certify {
+        let exact = setup.exact()?;
+        for (i, w) in path.windows(2).enumerate() {
+            match exact.certify_motion(&w[0], &w[1])? {
+                armplan::collision::Certification::Free => {}
+                verdict => {
+                    return Err(armplan::Error::InvalidArgument {
+                        what: "path".into(),
+                        value: format!("segment {i}"),
+                        reason: format!(
+                            "is not certified against the exact geometry ({})",
+                            if verdict == armplan::collision::Certification::Colliding {
+                                "a configuration on it collides"
+                            } else {
+                                "a contact within the floor: uncertified"
+                            }
+                        ),
+                    })
+                }
+            }
+        }
+        println!("continuous check: certified (exact geometry)");
+        certified_against = "exact";
+    }
     let vmax = setup.robot.velocity_limits();
     let amax = vec![a.max_accel; vmax.len()];
     let traj = time_parameterize(&path, &vmax, &amax)?;
@@ -255,10 +293,13 @@ pub fn run(a: Args) -> armplan::Result<()> {
         simplify_time_s: simplify_s,
         iterations: sol.stats.iterations,
         nodes: sol.stats.nodes,
-        validity_checks: sol.stats.validity_checks + dense.validity_checks(),
-        motion_checks: sol.stats.motion_checks + dense.motion_checks(),
+        validity_checks: sol.stats.validity_checks
+            + certified.validity_checks()
+            + dense.validity_checks(),
+        motion_checks: sol.stats.motion_checks + certified.motion_checks() + dense.motion_checks(),
         path_length_raw: raw_len,
         path_length: len,
+        certified: certified_against,
     };
     let names = setup.robot.joint_names();
     let file = TrajectoryFile::new(&names, &traj, planner.name(), a.seed, stats);
