@@ -257,5 +257,63 @@ fn srdf_gaps(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, mbm, points, dof, srdf_gaps);
+/// Free edges of output paths: the certified check against the dense
+/// (0.005 rad) discrete one it replaced, per edge, on 64 edges of 0.3 rad
+/// from valid MBM Panda configurations that the dense check passes.
+fn certified_edges(c: &mut Criterion) {
+    let mut g = c.benchmark_group("collision/edge_free_0.3rad");
+    for set in ["table_pick", "bookshelf_small", "cage"] {
+        let (s, _, _) = setup(set, 1);
+        let ch = s.checker.clone();
+        let dense = ch
+            .as_ref()
+            .clone()
+            .with_resolution(armplan::path::DENSE_RESOLUTION)
+            .unwrap();
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(9);
+        let lim = ch.robot().position_limits();
+        let mut scratch = ch.scratch();
+        let mut edges = Vec::new();
+        while edges.len() < 64 {
+            let a: Vec<f32> = lim
+                .iter()
+                .map(|&(lo, hi)| rng.random_range(lo..hi) as f32)
+                .collect();
+            let u: Vec<f32> = a.iter().map(|_| rng.random_range(-1.0f32..1.0)).collect();
+            let n = u.iter().map(|x| x * x).sum::<f32>().sqrt();
+            let b: Vec<f32> = a
+                .iter()
+                .zip(&u)
+                .zip(&lim)
+                .map(|((x, d), &(lo, hi))| (x + 0.3 * d / n).clamp(lo as f32, hi as f32))
+                .collect();
+            let mut q = a.clone();
+            if ch.is_valid32(&a, &mut scratch)
+                && dense.is_motion_valid32(&a, &b, &mut scratch, &mut q)
+            {
+                edges.push((a, b));
+            }
+        }
+        let mut q = edges[0].0.clone();
+        let mut k = 0;
+        g.throughput(Throughput::Elements(1));
+        g.bench_function(format!("{set}/dense_0.005rad"), |bch| {
+            bch.iter(|| {
+                k = (k + 1) % edges.len();
+                let (a, b) = &edges[k];
+                black_box(dense.is_motion_valid32(a, b, &mut scratch, &mut q))
+            })
+        });
+        g.bench_function(format!("{set}/certified"), |bch| {
+            bch.iter(|| {
+                k = (k + 1) % edges.len();
+                let (a, b) = &edges[k];
+                black_box(ch.certify_motion32(a, b, &mut scratch))
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, mbm, points, dof, srdf_gaps, certified_edges);
 criterion_main!(benches);
