@@ -15,7 +15,6 @@ use std::time::Duration;
 use armplan::path::output::{TrajectoryFile, TrajectoryStats};
 use armplan::path::{
     certified_checker, first_invalid_segment, path_certified, postprocess, time_parameterize,
-    DENSE_RESOLUTION,
 };
 use armplan::planners::{planner_by_name, Problem, Stop, PLANNERS};
 use armplan::robot::Srdf;
