@@ -5,11 +5,16 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use crate::collision::kernels::sphere_capsule::{Capsule, CapsuleSoa};
-use crate::collision::kernels::sphere_cuboid::{Cuboid, CuboidSoa};
-use crate::collision::kernels::sphere_cylinder::{Cylinder, CylinderSoa};
+use crate::collision::kernels::sphere_capsule::{
+    capsule_mask_vs_batch, sphere_capsule_one, Capsule,
+};
+use crate::collision::kernels::sphere_cuboid::{cuboid_mask_vs_batch, sphere_cuboid_one, Cuboid};
+use crate::collision::kernels::sphere_cylinder::{
+    cylinder_mask_vs_batch, sphere_cylinder_one, Cylinder,
+};
 use crate::collision::kernels::sphere_points::PointCloud;
-use crate::collision::kernels::sphere_sphere::SphereSoa;
+use crate::collision::kernels::sphere_sphere::{sphere_mask_vs_batch, sphere_sphere_one};
+use crate::collision::kernels::{SphereBatch, LANES};
 use crate::collision::mesh::{parry_trimesh, to_parry, ParryShapeKind};
 use crate::error::{Error, Result};
 use crate::mesh::TriangleMesh;
@@ -100,26 +105,24 @@ impl Obstacle {
 /// A placed parry3d shape.
 pub type PlacedShape = (Arc<dyn parry3d::shape::Shape>, parry3d::math::Pose);
 
-/// The obstacles of a scene, with per-type SoA blocks.
+/// The obstacles of a scene: each primitive in its f32 kernel form, with
+/// bounding spheres for the coarse pass; point clouds; exact (parry3d)
+/// shapes for meshes and reports.
 #[derive(Clone, Default)]
 pub struct World {
     obstacles: Vec<Obstacle>,
-    spheres: SphereSoa,
-    sphere_ids: Vec<usize>,
-    cuboids: CuboidSoa,
-    cuboid_ids: Vec<usize>,
-    capsules: CapsuleSoa,
-    capsule_ids: Vec<usize>,
-    cylinders: CylinderSoa,
-    cylinder_ids: Vec<usize>,
     clouds: Vec<(usize, PointCloud)>,
     /// Exact shapes per obstacle (`None` for point clouds).
     exact: Vec<Option<PlacedShape>>,
     mesh_ids: Vec<usize>,
-    prims: Vec<Prim>,
-    /// Bounding spheres of the primitive obstacles (same order as `prim_ids`),
-    /// for the coarse pass of [`World::link_hits_batches`].
-    prim_bounds: SphereSoa,
+    /// The kernel form of every obstacle, indexed like `obstacles`.
+    prims: Vec<Primitive>,
+    /// Bounding spheres `(centre, radius)` of the sphere-kernel primitives,
+    /// in the order of `prim_ids`.
+    prim_bounds: Vec<([f32; 3], f32)>,
+    /// The same bounding spheres, 8 per batch, for the coarse pass of
+    /// [`World::link_hits_batches`].
+    prim_bound_batches: Vec<SphereBatch>,
     /// Obstacle index (into `prims`) of each bounding sphere.
     prim_ids: Vec<usize>,
 }
@@ -174,10 +177,6 @@ impl World {
     /// non-finite point clouds, malformed meshes ([`Error::InvalidObstacle`]).
     pub fn new(obstacles: Vec<Obstacle>, file: &str) -> Result<World> {
         let mut w = World::default();
-        let mut spheres = Vec::new();
-        let mut boxes = Vec::new();
-        let mut caps = Vec::new();
-        let mut cyls = Vec::new();
         for (id, o) in obstacles.iter().enumerate() {
             let t = o.pose.translation.vector;
             let q = o.pose.rotation.coords;
@@ -196,9 +195,7 @@ impl World {
             match &o.shape {
                 ObstacleShape::Sphere { radius } => {
                     check_len(file, o, "radius", *radius)?;
-                    spheres.push((c, *radius as f32));
-                    w.sphere_ids.push(id);
-                    w.prims.push(Prim::Sphere(c, *radius as f32));
+                    w.prims.push(Primitive::Sphere(c, *radius as f32));
                 }
                 ObstacleShape::Cuboid { size } => {
                     for (k, v) in size.iter().enumerate() {
@@ -209,9 +206,7 @@ impl World {
                         axes,
                         half: size.map(|v| (v / 2.0) as f32),
                     };
-                    boxes.push(cub);
-                    w.prims.push(Prim::Cuboid(cub));
-                    w.cuboid_ids.push(id);
+                    w.prims.push(Primitive::Cuboid(cub));
                 }
                 ObstacleShape::Capsule { radius, length } => {
                     check_len(file, o, "radius", *radius)?;
@@ -223,9 +218,7 @@ impl World {
                         d: z.map(|v| v * 2.0 * hl),
                         radius: *radius as f32,
                     };
-                    caps.push(cap);
-                    w.prims.push(Prim::Capsule(cap));
-                    w.capsule_ids.push(id);
+                    w.prims.push(Primitive::Capsule(cap));
                 }
                 ObstacleShape::Cylinder { radius, length } => {
                     check_len(file, o, "radius", *radius)?;
@@ -236,9 +229,7 @@ impl World {
                         half_length: (*length / 2.0) as f32,
                         radius: *radius as f32,
                     };
-                    cyls.push(cyl);
-                    w.prims.push(Prim::Cylinder(cyl));
-                    w.cylinder_ids.push(id);
+                    w.prims.push(Primitive::Cylinder(cyl));
                 }
                 ObstacleShape::Mesh { mesh, .. } => {
                     if mesh.triangles.is_empty() {
@@ -272,7 +263,7 @@ impl World {
                         });
                     }
                     w.mesh_ids.push(id);
-                    w.prims.push(Prim::Mesh);
+                    w.prims.push(Primitive::Mesh);
                 }
                 ObstacleShape::Points { points, radius } => {
                     check_len(file, o, "radius", *radius)?;
@@ -298,7 +289,7 @@ impl World {
                         check_point(file, o, "point in the world", [wp.x, wp.y, wp.z])?;
                         world_pts.push([wp.x as f32, wp.y as f32, wp.z as f32]);
                     }
-                    w.prims.push(Prim::Cloud(w.clouds.len()));
+                    w.prims.push(Primitive::Cloud(w.clouds.len()));
                     w.clouds.push((
                         id,
                         PointCloud::new(world_pts, *radius as f32, POINT_GRID_PAD),
@@ -315,37 +306,36 @@ impl World {
                 (s, to_parry(&o.pose) * local)
             }));
         }
-        let mut bounds = Vec::new();
         for (id, p) in w.prims.iter().enumerate() {
             let b = match p {
-                Prim::Sphere(c, r) => Some((*c, *r)),
-                Prim::Cuboid(b) => Some((
+                Primitive::Sphere(c, r) => Some((*c, *r)),
+                Primitive::Cuboid(b) => Some((
                     b.center,
                     (b.half[0] * b.half[0] + b.half[1] * b.half[1] + b.half[2] * b.half[2]).sqrt(),
                 )),
-                Prim::Capsule(k) => {
+                Primitive::Capsule(k) => {
                     let hl = 0.5 * (k.d[0] * k.d[0] + k.d[1] * k.d[1] + k.d[2] * k.d[2]).sqrt();
                     Some((
                         std::array::from_fn(|m| k.p0[m] + 0.5 * k.d[m]),
                         hl + k.radius,
                     ))
                 }
-                Prim::Cylinder(k) => Some((
+                Primitive::Cylinder(k) => Some((
                     k.center,
                     (k.half_length * k.half_length + k.radius * k.radius).sqrt(),
                 )),
-                Prim::Cloud(_) | Prim::Mesh => None,
+                Primitive::Cloud(_) | Primitive::Mesh => None,
             };
             if let Some(b) = b {
-                bounds.push(b);
+                w.prim_bounds.push(b);
                 w.prim_ids.push(id);
             }
         }
-        w.prim_bounds = SphereSoa::new(&bounds);
-        w.spheres = SphereSoa::new(&spheres);
-        w.cuboids = CuboidSoa::new(&boxes);
-        w.capsules = CapsuleSoa::new(&caps);
-        w.cylinders = CylinderSoa::new(&cyls);
+        w.prim_bound_batches = w
+            .prim_bounds
+            .chunks(LANES)
+            .map(SphereBatch::from_spheres)
+            .collect();
         w.obstacles = obstacles;
         Ok(w)
     }
@@ -375,20 +365,6 @@ impl World {
         &self.clouds
     }
 
-    /// `true` when the sphere `(c, r)` (world frame, m) touches any obstacle.
-    ///
-    /// The hot path of the sphere checker: primitives in 8-lane blocks, then
-    /// point clouds, then meshes (parry3d).
-    #[inline]
-    pub fn any(&self, c: [f32; 3], r: f32) -> bool {
-        self.cuboids.any(c, r)
-            || self.cylinders.any(c, r)
-            || self.spheres.any(c, r)
-            || self.capsules.any(c, r)
-            || self.clouds.iter().any(|(_, pc)| pc.any(c, r))
-            || (!self.mesh_ids.is_empty() && self.mesh_hit(c, r).is_some())
-    }
-
     fn mesh_hit(&self, c: [f32; 3], r: f32) -> Option<usize> {
         self.mesh_ids
             .iter()
@@ -408,47 +384,18 @@ impl World {
         bound: [f32; 4],
         batches: &[crate::collision::kernels::SphereBatch],
     ) -> bool {
-        use crate::collision::kernels::{
-            sphere_capsule::{capsule_vs_batch, sphere_capsule_one},
-            sphere_cuboid::{cuboid_vs_batch, sphere_cuboid_one},
-            sphere_cylinder::{cylinder_vs_batch, sphere_cylinder_one},
-            sphere_sphere::sphere_vs_batch,
-        };
         let c = [bound[0], bound[1], bound[2]];
-        let pb = &self.prim_bounds;
-        for blk in 0..pb.x.len() {
-            let mask = pb.block_mask(blk, c, bound[3]);
-            if mask == 0 {
-                continue;
-            }
-            let mut m = mask;
+        for (blk, bb) in self.prim_bound_batches.iter().enumerate() {
+            let mut m = sphere_mask_vs_batch(c, bound[3], bb);
             while m != 0 {
                 let lane = m.trailing_zeros() as usize;
                 m &= m - 1;
-                let id = self.prim_ids[blk * 8 + lane];
-                let prim = &self.prims[id];
+                let prim = &self.prims[self.prim_ids[blk * LANES + lane]];
                 // The link's bounding sphere against the primitive itself
-                // (bounding spheres of long boxes and cylinders are loose).
-                let near = match prim {
-                    Prim::Cuboid(k) => sphere_cuboid_one(c, bound[3], k),
-                    Prim::Cylinder(k) => sphere_cylinder_one(c, bound[3], k),
-                    Prim::Capsule(k) => sphere_capsule_one(c, bound[3], k),
-                    Prim::Sphere(..) | Prim::Cloud(_) | Prim::Mesh => true,
-                };
-                if !near {
-                    continue;
-                }
-                for b in batches {
-                    let hit = match prim {
-                        Prim::Cuboid(k) => cuboid_vs_batch(k, b),
-                        Prim::Cylinder(k) => cylinder_vs_batch(k, b),
-                        Prim::Sphere(pc, pr) => sphere_vs_batch(*pc, *pr, b),
-                        Prim::Capsule(k) => capsule_vs_batch(k, b),
-                        Prim::Cloud(_) | Prim::Mesh => false,
-                    };
-                    if hit {
-                        return true;
-                    }
+                // (bounding spheres of long boxes and cylinders are loose),
+                // then the link's spheres.
+                if prim.touches(c, bound[3]) && batches.iter().any(|b| prim.mask(b) != 0) {
+                    return true;
                 }
             }
         }
@@ -491,16 +438,12 @@ impl World {
         alive: u32,
         out: &mut Vec<(u32, u32)>,
     ) {
-        use crate::collision::kernels::sphere_sphere::sphere_mask_vs_batch;
-        let pb = &self.prim_bounds;
-        for (i, &id) in self.prim_ids.iter().enumerate() {
-            let (blk, lane) = (i / 8, i % 8);
-            let c = [pb.x[blk][lane], pb.y[blk][lane], pb.z[blk][lane]];
-            let mut m = sphere_mask_vs_batch(c, pb.r[blk][lane], bound) & alive;
+        for (&(c, r), &id) in self.prim_bounds.iter().zip(&self.prim_ids) {
+            let mut m = sphere_mask_vs_batch(c, r, bound) & alive;
             if m != 0 {
                 // The link's bounding sphere against the primitive itself:
                 // long thin boxes and cylinders have loose bounding spheres.
-                m &= self.prim_mask_x8(id as u32, bound);
+                m &= self.prims[id].mask(bound);
                 if m != 0 {
                     out.push((id as u32, m));
                 }
@@ -516,33 +459,16 @@ impl World {
         id: u32,
         batch: &crate::collision::kernels::SphereBatch,
     ) -> u32 {
-        use crate::collision::kernels::{
-            sphere_capsule::capsule_mask_vs_batch, sphere_cuboid::cuboid_mask_vs_batch,
-            sphere_cylinder::cylinder_mask_vs_batch, sphere_sphere::sphere_mask_vs_batch,
-        };
-        match &self.prims[id as usize] {
-            Prim::Cuboid(k) => cuboid_mask_vs_batch(k, batch),
-            Prim::Cylinder(k) => cylinder_mask_vs_batch(k, batch),
-            Prim::Sphere(pc, pr) => sphere_mask_vs_batch(*pc, *pr, batch),
-            Prim::Capsule(k) => capsule_mask_vs_batch(k, batch),
-            Prim::Cloud(_) | Prim::Mesh => 0,
-        }
+        self.prims[id as usize].mask(batch)
     }
 
     /// Every obstacle the sphere `(c, r)` touches (by index, ascending), for reports.
     pub fn all_hits(&self, c: [f32; 3], r: f32) -> Vec<usize> {
-        use crate::collision::kernels::{
-            sphere_capsule::sphere_capsule_one, sphere_cuboid::sphere_cuboid_one,
-            sphere_cylinder::sphere_cylinder_one, sphere_sphere::sphere_sphere_one,
-        };
         (0..self.prims.len())
             .filter(|&i| match &self.prims[i] {
-                Prim::Sphere(pc, pr) => sphere_sphere_one(c, r, *pc, *pr),
-                Prim::Cuboid(b) => sphere_cuboid_one(c, r, b),
-                Prim::Capsule(k) => sphere_capsule_one(c, r, k),
-                Prim::Cylinder(k) => sphere_cylinder_one(c, r, k),
-                Prim::Cloud(k) => self.clouds[*k].1.any(c, r),
-                Prim::Mesh => self.mesh_hit_one(i, c, r),
+                Primitive::Cloud(k) => self.clouds[*k].1.any(c, r),
+                Primitive::Mesh => self.mesh_hit_one(i, c, r),
+                p => p.touches(c, r),
             })
             .collect()
     }
@@ -562,15 +488,45 @@ impl World {
     }
 }
 
-/// The f32 kernel form of one obstacle, for scalar tests.
+/// The f32 kernel form of one obstacle. Sphere-kernel shapes answer
+/// [`Primitive::touches`] (one sphere) and [`Primitive::mask`] (a batch of
+/// 8) from one generic formula each (`collision::kernels`); point clouds and
+/// meshes are tested by the world itself (their arms answer "no" here).
 #[derive(Debug, Clone)]
-enum Prim {
+pub(crate) enum Primitive {
     Sphere([f32; 3], f32),
     Cuboid(Cuboid),
     Capsule(Capsule),
     Cylinder(Cylinder),
+    /// Index into the world's point clouds.
     Cloud(usize),
     Mesh,
+}
+
+impl Primitive {
+    /// `true` when the sphere `(c, r)` touches this primitive.
+    #[inline(always)]
+    fn touches(&self, c: [f32; 3], r: f32) -> bool {
+        match self {
+            Primitive::Sphere(pc, pr) => sphere_sphere_one(c, r, *pc, *pr),
+            Primitive::Cuboid(k) => sphere_cuboid_one(c, r, k),
+            Primitive::Capsule(k) => sphere_capsule_one(c, r, k),
+            Primitive::Cylinder(k) => sphere_cylinder_one(c, r, k),
+            Primitive::Cloud(_) | Primitive::Mesh => false,
+        }
+    }
+
+    /// Lanes of `batch` whose sphere touches this primitive.
+    #[inline(always)]
+    fn mask(&self, batch: &SphereBatch) -> u32 {
+        match self {
+            Primitive::Sphere(pc, pr) => sphere_mask_vs_batch(*pc, *pr, batch),
+            Primitive::Cuboid(k) => cuboid_mask_vs_batch(k, batch),
+            Primitive::Capsule(k) => capsule_mask_vs_batch(k, batch),
+            Primitive::Cylinder(k) => cylinder_mask_vs_batch(k, batch),
+            Primitive::Cloud(_) | Primitive::Mesh => 0,
+        }
+    }
 }
 
 /// A pose from a position and fixed-axis roll-pitch-yaw (URDF convention).

@@ -1,10 +1,25 @@
 //! Sphere-vs-primitive kernels, one file per shape pair.
 //!
-//! Obstacles of one type are stored struct-of-arrays in blocks of
-//! [`LANES`] = 8, padded with entries that can never be hit, so each kernel
-//! tests one robot sphere against 8 obstacles with straight-line code that
-//! LLVM turns into 8-lane AVX instructions. Each kernel also has a scalar
-//! form (`*_one`) used to name what was hit and for tests.
+//! Each formula is written once, generic over [`Real`]: `f32` for one robot
+//! sphere (`sphere_*_one`, used for link bounding spheres and reports) and
+//! `wide::f32x8` for 8 robot spheres at once (`*_mask_vs_batch`, the hot
+//! path of both the single-configuration and the 8-configuration checks:
+//! 8 spheres of one link, or one sphere in 8 configurations). Both forms run
+//! the same operations in the same order, so they agree bit for bit — the
+//! approach of VAMP's `collision/sphere_*.hh`, which serve scalar and SIMD
+//! from one template (Thomason et al., ICRA 2024).
+//!
+//! ## Adding an obstacle shape
+//! 1. A kernel file here: the shape's f32 struct, one generic function
+//!    giving the squared distance from a point to the shape (or the
+//!    squared distance and the reach to compare it with), its `_one` and
+//!    `_mask_vs_batch` forms, and a test of both against parry3d
+//!    (`tests_support::parry_intersects`) — hits and misses.
+//! 2. An arm of `Primitive` in `collision/world.rs` (its `touches` and
+//!    `mask` methods) and of `World::new`'s shape match, with the
+//!    obstacle's bounding sphere for the coarse pass.
+//! 3. The shape in `ObstacleShape`, the scene loaders (`scene/`), parry's
+//!    exact form (`collision/mesh.rs`, `ParryShapeKind`) and docs/formats.md.
 
 pub mod sphere_capsule;
 pub mod sphere_cuboid;
@@ -12,14 +27,85 @@ pub mod sphere_cylinder;
 pub mod sphere_points;
 pub mod sphere_sphere;
 
-/// Lanes per block.
+use std::ops::{Add, Mul, Sub};
+
+/// Lanes per batch.
 pub const LANES: usize = 8;
 
 /// Coordinate of padding entries: far from anything a robot reaches.
 pub(crate) const FAR: f32 = 1.0e6;
 
-/// One block of 8 lanes.
-pub type Lane = [f32; LANES];
+/// The number types the kernels are written over: `f32` (one sphere) and
+/// `wide::f32x8` (eight).
+pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
+    /// The value `v` (in every lane).
+    fn splat(v: f32) -> Self;
+    /// Absolute value.
+    fn abs(self) -> Self;
+    /// Larger of the two (lane by lane).
+    fn max(self, o: Self) -> Self;
+    /// Smaller of the two (lane by lane).
+    fn min(self, o: Self) -> Self;
+    /// Square root.
+    fn sqrt(self) -> Self;
+}
+
+impl Real for f32 {
+    #[inline(always)]
+    fn splat(v: f32) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f32::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        f32::max(self, o)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        f32::min(self, o)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f32::sqrt(self)
+    }
+}
+
+impl Real for wide::f32x8 {
+    #[inline(always)]
+    fn splat(v: f32) -> Self {
+        wide::f32x8::splat(v)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        wide::f32x8::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        wide::f32x8::max(self, o)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        wide::f32x8::min(self, o)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        wide::f32x8::sqrt(self)
+    }
+}
+
+/// `|p − c|²` for a point `p` and a fixed point `c`.
+#[inline(always)]
+pub(crate) fn dist2_to_point<R: Real>(p: [R; 3], c: [f32; 3]) -> R {
+    let d = [
+        p[0] - R::splat(c[0]),
+        p[1] - R::splat(c[1]),
+        p[2] - R::splat(c[2]),
+    ];
+    d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+}
 
 /// Up to 8 robot spheres (world frame) in 8-lane registers, padded with
 /// spheres that can never touch anything.
@@ -43,6 +129,12 @@ impl SphereBatch {
         d2.simd_le(reach * reach).to_bitmask() & self.r.simd_ge(wide::f32x8::ZERO).to_bitmask()
     }
 
+    /// The centres as a point of lanes.
+    #[inline(always)]
+    pub fn centres(&self) -> [wide::f32x8; 3] {
+        [self.x, self.y, self.z]
+    }
+
     /// Loads spheres `start..start + 8` (or fewer) of the slices.
     #[inline(always)]
     pub fn load(xs: &[f32], ys: &[f32], zs: &[f32], rs: &[f32], start: usize) -> SphereBatch {
@@ -59,21 +151,13 @@ impl SphereBatch {
             r: b.3.into(),
         }
     }
-}
 
-/// Rounds `n` up to a multiple of [`LANES`].
-pub(crate) fn padded_len(n: usize) -> usize {
-    n.div_ceil(LANES) * LANES
-}
-
-/// Pushes `v` to `dst` and pads the vector to a multiple of [`LANES`] with `pad`.
-pub(crate) fn to_blocks(src: &[f32], pad: f32) -> Vec<Lane> {
-    let n = padded_len(src.len());
-    let mut out = vec![[pad; LANES]; n / LANES];
-    for (i, &v) in src.iter().enumerate() {
-        out[i / LANES][i % LANES] = v;
+    /// Spheres `(centre, radius)`, at most 8, padded.
+    pub fn from_spheres(spheres: &[([f32; 3], f32)]) -> SphereBatch {
+        let col = |k: usize| spheres.iter().map(|s| s.0[k]).collect::<Vec<_>>();
+        let r: Vec<f32> = spheres.iter().map(|s| s.1).collect();
+        SphereBatch::load(&col(0), &col(1), &col(2), &r, 0)
     }
-    out
 }
 
 #[cfg(test)]
@@ -84,6 +168,11 @@ pub(crate) mod tests_support {
 
     use crate::collision::mesh::parry_pose;
     pub use crate::collision::mesh::ParryShapeKind;
+
+    /// A batch holding only `(c, r)` in lane 0 (the others are padding).
+    pub fn one_sphere(c: [f32; 3], r: f32) -> super::SphereBatch {
+        super::SphereBatch::from_spheres(&[(c, r)])
+    }
 
     #[derive(Debug, Clone, Copy)]
     pub struct Case {
@@ -125,7 +214,8 @@ pub(crate) mod tests_support {
     }
 
     /// parry3d's verdict on a ball `(c, r)` against `shape` at `(pos, rot)`;
-    /// `None` when the distance is within 1e-4 m of touching (float noise decides).
+    /// `None` when the signed distance is within 1e-4 m of touching (float
+    /// noise decides) or parry gives no answer.
     pub fn parry_intersects(
         c: [f32; 3],
         r: f32,
@@ -141,9 +231,11 @@ pub(crate) mod tests_support {
         let p = [pos[0] as f64, pos[1] as f64, pos[2] as f64];
         let q = [rot[0] as f64, rot[1] as f64, rot[2] as f64, rot[3] as f64];
         let (shape, pose) = shape.build(p, q);
-        let d = parry3d::query::distance(&ball_pose, &ball, &pose, shape.as_ref())
-            .ok()?
-            .distance;
+        // Signed distance (negative: penetration depth); parry's `distance`
+        // is 0 for every overlap, which would leave hits untested.
+        let d = parry3d::query::contact(&ball_pose, &ball, &pose, shape.as_ref(), 10.0)
+            .ok()??
+            .dist;
         if d.abs() < 1e-4 {
             None
         } else {
