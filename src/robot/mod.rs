@@ -4,6 +4,7 @@
 pub mod generate;
 pub mod kinematics;
 pub mod model;
+pub mod pose;
 pub mod spheres;
 pub mod spherize;
 pub mod srdf;
