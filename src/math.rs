@@ -1,32 +1,5 @@
 //! Small numeric kernels shared by the hot paths.
 
-use std::ops::{Add, Mul, Sub};
-
-/// The reduction and polynomials of [`sin_cos_f32`], generic over the lane
-/// type: `(k, sin r, cos r)` with `x = k·π/2 + r`, `|r| ≤ π/4`.
-#[inline(always)]
-fn sin_cos_reduced<T: Real>(x: T) -> (T, T, T) {
-    let splat = T::splat;
-    // π/2 = PIO2_HI + PIO2_LO, PIO2_HI exactly representable with few bits.
-    const PIO2_HI: f32 = 1.570_312_5;
-    const PIO2_LO: f32 = 4.838_268e-4;
-    // Round to nearest by the 1.5·2²³ trick (no libm call, |x| < 2²² assumed).
-    const MAGIC: f32 = 12_582_912.0;
-    let k = (x * splat(std::f32::consts::FRAC_2_PI) + splat(MAGIC)) - splat(MAGIC);
-    let r = (x - k * splat(PIO2_HI)) - k * splat(PIO2_LO);
-    let r2 = r * r;
-    let one = splat(1.0);
-    let s = r
-        * (one
-            + r2 * (splat(-1.0 / 6.0)
-                + r2 * (splat(1.0 / 120.0)
-                    + r2 * (splat(-1.0 / 5040.0) + r2 * splat(1.0 / 362_880.0)))));
-    let c = one
-        + r2 * (splat(-0.5)
-            + r2 * (splat(1.0 / 24.0) + r2 * (splat(-1.0 / 720.0) + r2 * splat(1.0 / 40_320.0))));
-    (k, s, c)
-}
-
 /// `(sin x, cos x)` in `f32`, about 2× faster than `f32::sin_cos`.
 ///
 /// Reduces `x` to `r ∈ [-π/4, π/4]` with `x = k·π/2 + r` (π/2 split in two
@@ -36,7 +9,20 @@ fn sin_cos_reduced<T: Real>(x: T) -> (T, T, T) {
 /// far below what joint angles need. Not for huge arguments.
 #[inline(always)]
 pub fn sin_cos_f32(x: f32) -> (f32, f32) {
-    let (k, s, c) = sin_cos_reduced(x);
+    const TWO_OVER_PI: f32 = std::f32::consts::FRAC_2_PI;
+    // π/2 = PIO2_HI + PIO2_LO, PIO2_HI exactly representable with few bits.
+    const PIO2_HI: f32 = 1.570_312_5;
+    const PIO2_LO: f32 = 4.838_268e-4;
+    // Round to nearest by the 1.5·2²³ trick (no libm call, |x| < 2²² assumed).
+    const MAGIC: f32 = 12_582_912.0;
+    let k = (x * TWO_OVER_PI + MAGIC) - MAGIC;
+    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let r2 = r * r;
+    let s = r
+        * (1.0
+            + r2 * (-1.0 / 6.0
+                + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362_880.0)))));
+    let c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24.0 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40_320.0))));
     match (k as i32) & 3 {
         0 => (s, c),
         1 => (c, -s),
@@ -46,12 +32,25 @@ pub fn sin_cos_f32(x: f32) -> (f32, f32) {
 }
 
 /// [`sin_cos_f32`] on 8 lanes at once (the same reduction and polynomials,
-/// so each lane equals the scalar result bit for bit); the quadrant
-/// rotation is done with lane selects.
+/// operation for operation, so each lane equals the scalar result bit for
+/// bit); the quadrant rotation is done with lane selects.
 #[inline(always)]
 pub fn sin_cos_f32x8(x: wide::f32x8) -> (wide::f32x8, wide::f32x8) {
     use wide::f32x8;
-    let (k, s, c) = sin_cos_reduced(x);
+    let k = (x * f32x8::splat(std::f32::consts::FRAC_2_PI) + f32x8::splat(12_582_912.0))
+        - f32x8::splat(12_582_912.0);
+    let r = (x - k * f32x8::splat(1.570_312_5)) - k * f32x8::splat(4.838_268e-4);
+    let r2 = r * r;
+    let one = f32x8::ONE;
+    let s = r
+        * (one
+            + r2 * (f32x8::splat(-1.0 / 6.0)
+                + r2 * (f32x8::splat(1.0 / 120.0)
+                    + r2 * (f32x8::splat(-1.0 / 5040.0) + r2 * f32x8::splat(1.0 / 362_880.0)))));
+    let c = one
+        + r2 * (f32x8::splat(-0.5)
+            + r2 * (f32x8::splat(1.0 / 24.0)
+                + r2 * (f32x8::splat(-1.0 / 720.0) + r2 * f32x8::splat(1.0 / 40_320.0))));
     // k mod 4 from the fractional parts of k/2 and k/4 (k is integral).
     let half = k * f32x8::splat(0.5);
     let swap = (half - half.floor()).simd_ne(f32x8::ZERO);
@@ -59,78 +58,6 @@ pub fn sin_cos_f32x8(x: wide::f32x8) -> (wide::f32x8, wide::f32x8) {
     let negate = (quarter - quarter.floor()).simd_ge(f32x8::splat(0.5));
     let (a, b) = (swap.bitselect(c, s), swap.bitselect(-s, c));
     (negate.bitselect(-a, a), negate.bitselect(-b, b))
-}
-
-/// The number types the hot formulas (collision kernels, FK, sin/cos) are
-/// written over: `f32` (one value) and `wide::f32x8` (eight lanes), so the
-/// scalar and the 8-lane paths share one formula and agree bit for bit.
-pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
-    /// The value `v` (in every lane).
-    fn splat(v: f32) -> Self;
-    /// Absolute value.
-    fn abs(self) -> Self;
-    /// Larger of the two (lane by lane).
-    fn max(self, o: Self) -> Self;
-    /// Smaller of the two (lane by lane).
-    fn min(self, o: Self) -> Self;
-    /// Square root.
-    fn sqrt(self) -> Self;
-    /// `(sin x, cos x)`: [`sin_cos_f32`], lane by lane.
-    fn sin_cos(self) -> (Self, Self);
-}
-
-impl Real for f32 {
-    #[inline(always)]
-    fn splat(v: f32) -> Self {
-        v
-    }
-    #[inline(always)]
-    fn abs(self) -> Self {
-        f32::abs(self)
-    }
-    #[inline(always)]
-    fn max(self, o: Self) -> Self {
-        f32::max(self, o)
-    }
-    #[inline(always)]
-    fn min(self, o: Self) -> Self {
-        f32::min(self, o)
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f32::sqrt(self)
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        sin_cos_f32(self)
-    }
-}
-
-impl Real for wide::f32x8 {
-    #[inline(always)]
-    fn splat(v: f32) -> Self {
-        wide::f32x8::splat(v)
-    }
-    #[inline(always)]
-    fn abs(self) -> Self {
-        wide::f32x8::abs(self)
-    }
-    #[inline(always)]
-    fn max(self, o: Self) -> Self {
-        wide::f32x8::max(self, o)
-    }
-    #[inline(always)]
-    fn min(self, o: Self) -> Self {
-        wide::f32x8::min(self, o)
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        wide::f32x8::sqrt(self)
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        sin_cos_f32x8(self)
-    }
 }
 
 #[cfg(test)]

@@ -18,10 +18,111 @@
 use nalgebra::{Isometry3, Matrix6xX, Translation3, UnitQuaternion, Vector3};
 
 use crate::error::{Error, Result};
-use crate::math::Real;
 use crate::robot::model::{JointKind, Robot, ValueSource};
-use crate::robot::pose::Frame;
-pub use crate::robot::pose::{Pose32, Pose32x8};
+
+/// A rigid transform in `f32`, column-major 4×4 with padded columns:
+/// `m[0..3]` are the rotation's columns `(x, y, z, 0)`, `m[3]` the
+/// translation `(x, y, z, 1)`. The layout lets every product run on 4-lane
+/// vectors (LLVM turns the column loops into SSE/AVX code).
+///
+/// Applies as `p' = m[0]·p.x + m[1]·p.y + m[2]·p.z + m[3]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(16))]
+pub struct Pose32 {
+    /// Columns: rotation x, y, z axes, then translation (m).
+    pub m: [[f32; 4]; 4],
+}
+
+impl Default for Pose32 {
+    fn default() -> Self {
+        Pose32::IDENTITY
+    }
+}
+
+#[inline(always)]
+fn axpy4(acc: &mut [f32; 4], a: &[f32; 4], s: f32) {
+    for k in 0..4 {
+        acc[k] += a[k] * s;
+    }
+}
+
+impl Pose32 {
+    /// The identity transform.
+    pub const IDENTITY: Pose32 = Pose32 {
+        m: [
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+        ],
+    };
+
+    /// Converts from an `f64` isometry.
+    pub fn from_isometry(iso: &Isometry3<f64>) -> Self {
+        let rot = iso.rotation.to_rotation_matrix();
+        let r = rot.matrix();
+        let t = iso.translation.vector;
+        let mut m = Pose32::IDENTITY.m;
+        for j in 0..3 {
+            for i in 0..3 {
+                m[j][i] = r[(i, j)] as f32;
+            }
+            m[3][j] = t[j] as f32;
+        }
+        Pose32 { m }
+    }
+
+    /// Converts to an `f64` isometry (re-orthonormalizing the rotation).
+    pub fn to_isometry(&self) -> Isometry3<f64> {
+        let m = &self.m;
+        let r = nalgebra::Matrix3::from_fn(|i, j| m[j][i] as f64);
+        let rot = nalgebra::Rotation3::from_matrix(&r);
+        Isometry3::from_parts(
+            Translation3::new(m[3][0] as f64, m[3][1] as f64, m[3][2] as f64),
+            UnitQuaternion::from_rotation_matrix(&rot),
+        )
+    }
+
+    /// Rotation entry at row `i`, column `j`.
+    #[inline(always)]
+    pub fn rot(&self, i: usize, j: usize) -> f32 {
+        self.m[j][i]
+    }
+
+    /// The translation (m).
+    #[inline(always)]
+    pub fn translation(&self) -> [f32; 3] {
+        [self.m[3][0], self.m[3][1], self.m[3][2]]
+    }
+
+    /// `self · other`.
+    #[inline(always)]
+    pub fn mul(&self, o: &Pose32) -> Pose32 {
+        // Rotation columns have w = 0, so they take three terms; the
+        // translation column (w = 1) takes the fourth too.
+        let mut out = [[0.0f32; 4]; 4];
+        for (j, col) in out.iter_mut().enumerate().take(3) {
+            for k in 0..3 {
+                axpy4(col, &self.m[k], o.m[j][k]);
+            }
+        }
+        out[3] = self.m[3];
+        for k in 0..3 {
+            axpy4(&mut out[3], &self.m[k], o.m[3][k]);
+        }
+        Pose32 { m: out }
+    }
+
+    /// `R·p + t`.
+    #[inline(always)]
+    pub fn transform_point(&self, p: [f32; 3]) -> [f32; 3] {
+        let mut acc = self.m[3];
+        for (col, &pk) in self.m.iter().zip(&p) {
+            axpy4(&mut acc, col, pk);
+        }
+        [acc[0], acc[1], acc[2]]
+    }
+}
 
 /// How a step moves its child frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -139,36 +240,184 @@ fn value32(s: &ValueSource, q: &[f32]) -> f32 {
     }
 }
 
-/// `frame · M(v)`: the joint frame moved by the joint value — one step for
-/// the scalar ([`Pose32`]) and the 8-lane ([`Pose32x8`]) FK, so each lane of
-/// the latter equals the former bit for bit.
+/// Columns `(a, b) ← (a·c + b·s, b·c − a·s)`: a rotation about the third axis.
 #[inline(always)]
-fn apply_motion<F: Frame>(frame: &F, motion: Motion, v: F::T) -> F {
-    let splat = <F::T as Real>::splat;
+fn mix_columns<const A: usize, const B: usize>(frame: &Pose32, s: f32, c: f32) -> Pose32 {
+    let mut p = *frame;
+    let (ca, cb) = (frame.m[A], frame.m[B]);
+    for k in 0..4 {
+        p.m[A][k] = ca[k] * c + cb[k] * s;
+        p.m[B][k] = cb[k] * c - ca[k] * s;
+    }
+    p
+}
+
+/// `frame · M(v)` in f32: the joint frame moved by the joint value.
+#[inline(always)]
+fn apply_motion(frame: &Pose32, motion: Motion, v: f32) -> Pose32 {
     match motion {
         Motion::Fixed => *frame,
         Motion::RevolvePrincipal { axis, sign } => {
-            let (s, c) = (splat(sign) * v).sin_cos();
-            // R·R_k(θ) mixes the two columns orthogonal to axis k:
-            // (a, b) ← (a·c + b·s, b·c − a·s).
-            let (ca, cb) = match axis {
-                0 => (1, 2),
-                1 => (2, 0),
-                _ => (0, 1),
+            let (s, c) = crate::math::sin_cos_f32(sign * v);
+            // R·R_k(θ) mixes the two columns orthogonal to axis k.
+            match axis {
+                0 => mix_columns::<1, 2>(frame, s, c),
+                1 => mix_columns::<2, 0>(frame, s, c),
+                _ => mix_columns::<0, 1>(frame, s, c),
+            }
+        }
+        Motion::Revolve { axis: k } => {
+            let (s, c) = crate::math::sin_cos_f32(v);
+            let t = 1.0 - c;
+            // Rodrigues: R = cI + s[k]× + t k kᵀ, stored by columns.
+            let rot = Pose32 {
+                m: [
+                    [
+                        c + t * k[0] * k[0],
+                        t * k[1] * k[0] + s * k[2],
+                        t * k[2] * k[0] - s * k[1],
+                        0.0,
+                    ],
+                    [
+                        t * k[0] * k[1] - s * k[2],
+                        c + t * k[1] * k[1],
+                        t * k[2] * k[1] + s * k[0],
+                        0.0,
+                    ],
+                    [
+                        t * k[0] * k[2] + s * k[1],
+                        t * k[1] * k[2] - s * k[0],
+                        c + t * k[2] * k[2],
+                        0.0,
+                    ],
+                    [0.0, 0.0, 0.0, 1.0],
+                ],
             };
+            frame.mul(&rot)
+        }
+        Motion::Slide { axis: k } => {
             let mut p = *frame;
-            for i in 0..3 {
-                let (x, y) = (frame.at(ca, i), frame.at(cb, i));
-                p.set(ca, i, x * c + y * s);
-                p.set(cb, i, y * c - x * s);
+            for (j, &kj) in k.iter().enumerate() {
+                let col = frame.m[j];
+                axpy4(&mut p.m[3], &col, v * kj);
             }
             p
         }
+    }
+}
+
+/// Eight poses at once, one per lane (lane k of every entry belongs to
+/// configuration k): columns of the rotation and the translation, rows x, y,
+/// z (the homogeneous row is implicit). The layout of [`Robot::fk32x8`].
+#[derive(Debug, Clone, Copy)]
+pub struct Pose32x8 {
+    /// `m[j][i]`: row `i` of column `j` (columns 0–2 rotation, 3 translation).
+    pub m: [[wide::f32x8; 3]; 4],
+}
+
+impl Default for Pose32x8 {
+    fn default() -> Self {
+        Pose32x8::IDENTITY
+    }
+}
+
+impl Pose32x8 {
+    /// The identity in every lane.
+    pub const IDENTITY: Pose32x8 = {
+        use wide::f32x8;
+        let (o, z) = (f32x8::ONE, f32x8::ZERO);
+        Pose32x8 {
+            m: [[o, z, z], [z, o, z], [z, z, o], [z, z, z]],
+        }
+    };
+
+    /// `self · o` for a pose `o` shared by all lanes, in the operation order
+    /// of [`Pose32::mul`] (so each lane equals the scalar product exactly).
+    #[inline(always)]
+    pub fn mul_shared(&self, o: &Pose32) -> Pose32x8 {
+        use wide::f32x8;
+        let mut out = [[f32x8::ZERO; 3]; 4];
+        for (j, col) in out.iter_mut().enumerate().take(3) {
+            for k in 0..3 {
+                let w = f32x8::splat(o.m[j][k]);
+                for (c, &m) in col.iter_mut().zip(&self.m[k]) {
+                    *c += m * w;
+                }
+            }
+        }
+        out[3] = self.m[3];
+        for k in 0..3 {
+            let w = f32x8::splat(o.m[3][k]);
+            for (c, &m) in out[3].iter_mut().zip(&self.m[k]) {
+                *c += m * w;
+            }
+        }
+        Pose32x8 { m: out }
+    }
+
+    /// `R·p + t` for a point shared by all lanes (order of [`Pose32::transform_point`]).
+    #[inline(always)]
+    pub fn transform_point(&self, p: [f32; 3]) -> [wide::f32x8; 3] {
+        let mut acc = self.m[3];
+        for (col, &pk) in self.m.iter().zip(&p) {
+            let w = wide::f32x8::splat(pk);
+            for i in 0..3 {
+                acc[i] += col[i] * w;
+            }
+        }
+        acc
+    }
+
+    /// The same pose in every lane.
+    pub fn splat(p: &Pose32) -> Pose32x8 {
+        let mut m = [[wide::f32x8::ZERO; 3]; 4];
+        for (j, col) in m.iter_mut().enumerate() {
+            for (i, c) in col.iter_mut().enumerate() {
+                *c = wide::f32x8::splat(p.m[j][i]);
+            }
+        }
+        Pose32x8 { m }
+    }
+
+    /// Lane `k` as a scalar pose.
+    pub fn lane(&self, k: usize) -> Pose32 {
+        let mut p = Pose32::IDENTITY;
+        for j in 0..4 {
+            for i in 0..3 {
+                p.m[j][i] = self.m[j][i].to_array()[k];
+            }
+        }
+        p
+    }
+}
+
+/// [`apply_motion`] on 8 lanes, operation for operation.
+#[inline(always)]
+fn apply_motion_x8(frame: &Pose32x8, motion: Motion, v: wide::f32x8) -> Pose32x8 {
+    use wide::f32x8;
+    let mix = |a: usize, b: usize, s: f32x8, c: f32x8| {
+        let mut p = *frame;
+        for k in 0..3 {
+            p.m[a][k] = frame.m[a][k] * c + frame.m[b][k] * s;
+            p.m[b][k] = frame.m[b][k] * c - frame.m[a][k] * s;
+        }
+        p
+    };
+    match motion {
+        Motion::Fixed => *frame,
+        Motion::RevolvePrincipal { axis, sign } => {
+            let (s, c) = crate::math::sin_cos_f32x8(f32x8::splat(sign) * v);
+            match axis {
+                0 => mix(1, 2, s, c),
+                1 => mix(2, 0, s, c),
+                _ => mix(0, 1, s, c),
+            }
+        }
         Motion::Revolve { axis: k } => {
-            let (s, c) = v.sin_cos();
-            let t = splat(1.0) - c;
-            let kk = k.map(splat);
-            // Rodrigues: R = cI + s[k]× + t k kᵀ, by columns.
+            let (s, c) = crate::math::sin_cos_f32x8(v);
+            let t = f32x8::ONE - c;
+            let kk = k.map(f32x8::splat);
+            // The scalar Rodrigues matrix, entry by entry (columns).
             let rot = [
                 [
                     c + t * kk[0] * kk[0],
@@ -186,24 +435,23 @@ fn apply_motion<F: Frame>(frame: &F, motion: Motion, v: F::T) -> F {
                     c + t * kk[2] * kk[2],
                 ],
             ];
-            let mut p = *frame;
-            for (j, col) in rot.iter().enumerate() {
-                for i in 0..3 {
-                    let mut acc = splat(0.0);
-                    for (kx, &w) in col.iter().enumerate() {
-                        acc = acc + frame.at(kx, i) * w;
+            let mut out = [[f32x8::ZERO; 3]; 4];
+            for (j, col) in out.iter_mut().enumerate().take(3) {
+                for (kx, &w) in rot[j].iter().enumerate() {
+                    for (c, &m) in col.iter_mut().zip(&frame.m[kx]) {
+                        *c += m * w;
                     }
-                    p.set(j, i, acc);
                 }
             }
-            p
+            out[3] = frame.m[3];
+            Pose32x8 { m: out }
         }
         Motion::Slide { axis: k } => {
             let mut p = *frame;
             for (j, &kj) in k.iter().enumerate() {
-                let w = v * splat(kj);
+                let w = v * f32x8::splat(kj);
                 for i in 0..3 {
-                    p.set(3, i, p.at(3, i) + frame.at(j, i) * w);
+                    p.m[3][i] += frame.m[j][i] * w;
                 }
             }
             p
@@ -329,7 +577,7 @@ impl Robot {
                 None => wide::f32x8::splat(s.source.offset as f32),
             };
             let joint_frame = frames[s.parent].mul_shared(&s.origin32);
-            frames[s.link] = apply_motion(&joint_frame, s.motion, v);
+            frames[s.link] = apply_motion_x8(&joint_frame, s.motion, v);
         }
     }
 

@@ -4,7 +4,6 @@
 pub mod generate;
 pub mod kinematics;
 pub mod model;
-pub mod pose;
 pub mod spheres;
 pub mod spherize;
 pub mod srdf;

@@ -27,13 +27,74 @@ pub mod sphere_cylinder;
 pub mod sphere_points;
 pub mod sphere_sphere;
 
-pub use crate::math::Real;
+use std::ops::{Add, Mul, Sub};
 
 /// Lanes per batch.
 pub const LANES: usize = 8;
 
 /// Coordinate of padding entries: far from anything a robot reaches.
 pub(crate) const FAR: f32 = 1.0e6;
+
+/// The number types the kernels are written over: `f32` (one sphere) and
+/// `wide::f32x8` (eight).
+pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
+    /// The value `v` (in every lane).
+    fn splat(v: f32) -> Self;
+    /// Absolute value.
+    fn abs(self) -> Self;
+    /// Larger of the two (lane by lane).
+    fn max(self, o: Self) -> Self;
+    /// Smaller of the two (lane by lane).
+    fn min(self, o: Self) -> Self;
+    /// Square root.
+    fn sqrt(self) -> Self;
+}
+
+impl Real for f32 {
+    #[inline(always)]
+    fn splat(v: f32) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f32::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        f32::max(self, o)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        f32::min(self, o)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f32::sqrt(self)
+    }
+}
+
+impl Real for wide::f32x8 {
+    #[inline(always)]
+    fn splat(v: f32) -> Self {
+        wide::f32x8::splat(v)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        wide::f32x8::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        wide::f32x8::max(self, o)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        wide::f32x8::min(self, o)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        wide::f32x8::sqrt(self)
+    }
+}
 
 /// `|p − c|²` for a point `p` and a fixed point `c`.
 #[inline(always)]
