@@ -8,8 +8,9 @@ use std::hint::black_box;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use armplan::collision::world::{pose_rpy, Obstacle, ObstacleShape};
+use armplan::collision::world::{Obstacle, ObstacleShape};
 use armplan::collision::{CollisionChecker, World};
+use armplan::math::pose_rpy;
 use armplan::scene::{moveit, Setup, SetupOptions};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::{RngExt, SeedableRng};

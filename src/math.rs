@@ -60,6 +60,20 @@ pub fn sin_cos_f32x8(x: wide::f32x8) -> (wide::f32x8, wide::f32x8) {
     (negate.bitselect(-a, a), negate.bitselect(-b, b))
 }
 
+/// A pose from a position and fixed-axis roll-pitch-yaw (URDF convention).
+pub fn pose_rpy(position: [f64; 3], rpy: [f64; 3]) -> nalgebra::Isometry3<f64> {
+    crate::robot::urdf::pose_to_isometry(position, rpy)
+}
+
+/// A pose from a position and a quaternion `[x, y, z, w]` (normalized here).
+pub fn pose_quat(position: [f64; 3], q_xyzw: [f64; 4]) -> nalgebra::Isometry3<f64> {
+    let q = nalgebra::Quaternion::new(q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]);
+    nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::from(nalgebra::Vector3::from(position)),
+        nalgebra::UnitQuaternion::from_quaternion(q),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

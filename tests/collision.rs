@@ -5,11 +5,12 @@ use std::f64::consts::FRAC_PI_2;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use armplan::collision::world::{pose_rpy, Obstacle, ObstacleShape};
+use armplan::collision::world::{Obstacle, ObstacleShape};
 use armplan::collision::{
     AllowedCollisionMatrix, CollisionChecker, Contact, ExactChecker, MotionChecker, StateChecker,
     World,
 };
+use armplan::math::pose_rpy;
 use armplan::robot::generate::{generate_arm, ArmKind, ArmSpec};
 use armplan::robot::{Sphere, SphereModel};
 use armplan::scene::{moveit, Scene, Setup, SetupOptions};

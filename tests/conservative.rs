@@ -5,8 +5,9 @@
 
 use std::sync::Arc;
 
-use armplan::collision::world::{pose_rpy, Obstacle, ObstacleShape};
+use armplan::collision::world::{Obstacle, ObstacleShape};
 use armplan::collision::{CollisionChecker, ExactChecker, StateChecker, World};
+use armplan::math::pose_rpy;
 use armplan::scene::{Setup, SetupOptions};
 use rand::{RngExt, SeedableRng};
 

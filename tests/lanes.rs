@@ -137,7 +137,7 @@ fn lanes_agree_for_other_robots_and_point_clouds() {
     let world = armplan::collision::World::new(
         vec![armplan::collision::world::Obstacle::new(
             "cloud",
-            armplan::collision::world::pose_rpy([0.0; 3], [0.0; 3]),
+            armplan::math::pose_rpy([0.0; 3], [0.0; 3]),
             armplan::collision::world::ObstacleShape::Points {
                 points: std::sync::Arc::new(pts),
                 radius: 0.01,

@@ -7,8 +7,9 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use armplan::collision::world::{pose_rpy, Obstacle, ObstacleShape};
+use armplan::collision::world::{Obstacle, ObstacleShape};
 use armplan::collision::{CollisionChecker, World};
+use armplan::math::pose_rpy;
 use armplan::path::{
     certified_checker, first_invalid_segment, path_certified, postprocess, DENSE_RESOLUTION,
 };

@@ -8,8 +8,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
 
-use armplan::collision::world::{pose_rpy, Obstacle, ObstacleShape, World};
+use armplan::collision::world::{Obstacle, ObstacleShape, World};
 use armplan::grid::{CellState, DStarLite, GridSearch, GridSettings, OccupancyGrid};
+use armplan::math::pose_rpy;
 use armplan::mesh::TriangleMesh;
 use armplan::path::trajectory::{Trajectory, TrajectoryPoint};
 use armplan::path::{postprocess, time_parameterize, DENSE_RESOLUTION};

@@ -11,7 +11,7 @@ use std::sync::Arc;
 use crate::collision::acm::AllowedCollisionMatrix;
 use crate::collision::bound::DisplacementBound;
 use crate::collision::checker::Contact;
-use crate::collision::mesh::{compose, distance, intersects, parry_trimesh, ParryShapeKind};
+use crate::collision::parry::{compose, distance, intersects, parry_trimesh, ParryShapeKind};
 use crate::collision::world::{PlacedShape, World};
 use crate::collision::{Certification, CERTIFY_FLOOR};
 use crate::error::Result;

@@ -6,9 +6,9 @@ pub mod acm;
 pub mod bound;
 pub mod checker;
 pub mod exact;
-pub mod kernels;
-pub mod mesh;
+pub(crate) mod kernels;
 pub mod motion;
+pub mod parry;
 pub mod world;
 
 pub use acm::AllowedCollisionMatrix;

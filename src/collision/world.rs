@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3};
 
 use crate::collision::kernels::sphere_capsule::{
     capsule_mask_vs_batch, sphere_capsule_one, Capsule,
@@ -15,7 +15,7 @@ use crate::collision::kernels::sphere_cylinder::{
 use crate::collision::kernels::sphere_points::PointCloud;
 use crate::collision::kernels::sphere_sphere::{sphere_mask_vs_batch, sphere_sphere_one};
 use crate::collision::kernels::{SphereBatch, LANES};
-use crate::collision::mesh::{parry_trimesh, to_parry, ParryShapeKind};
+use crate::collision::parry::{parry_trimesh, to_parry, ParryShapeKind};
 use crate::error::{Error, Result};
 use crate::mesh::TriangleMesh;
 
@@ -476,14 +476,14 @@ impl World {
     fn mesh_hit_one(&self, i: usize, c: [f32; 3], r: f32) -> bool {
         let ball: PlacedShape = (
             Arc::new(parry3d::shape::Ball::new(r)),
-            crate::collision::mesh::parry_pose(
+            crate::collision::parry::parry_pose(
                 [c[0] as f64, c[1] as f64, c[2] as f64],
                 [0.0, 0.0, 0.0, 1.0],
             ),
         );
         self.exact[i]
             .as_ref()
-            .map(|s| crate::collision::mesh::intersects(&ball, s))
+            .map(|s| crate::collision::parry::intersects(&ball, s))
             .unwrap_or(false)
     }
 }
@@ -527,18 +527,4 @@ impl Primitive {
             Primitive::Cloud(_) | Primitive::Mesh => 0,
         }
     }
-}
-
-/// A pose from a position and fixed-axis roll-pitch-yaw (URDF convention).
-pub fn pose_rpy(position: [f64; 3], rpy: [f64; 3]) -> Isometry3<f64> {
-    crate::robot::urdf::pose_to_isometry(position, rpy)
-}
-
-/// A pose from a position and a quaternion `[x, y, z, w]` (normalized here).
-pub fn pose_quat(position: [f64; 3], q_xyzw: [f64; 4]) -> Isometry3<f64> {
-    let q = nalgebra::Quaternion::new(q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]);
-    Isometry3::from_parts(
-        nalgebra::Translation3::from(Vector3::from(position)),
-        nalgebra::UnitQuaternion::from_quaternion(q),
-    )
 }

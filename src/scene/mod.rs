@@ -41,8 +41,9 @@ use std::sync::Arc;
 
 use serde::Deserialize;
 
-use crate::collision::world::{pose_quat, pose_rpy, Obstacle, ObstacleShape};
+use crate::collision::world::{Obstacle, ObstacleShape};
 use crate::error::{Error, Result};
+use crate::math::{pose_quat, pose_rpy};
 
 pub use setup::{Setup, SetupOptions};
 

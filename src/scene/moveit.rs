@@ -15,8 +15,9 @@ use std::sync::Arc;
 use nalgebra::Isometry3;
 use serde::Deserialize;
 
-use crate::collision::world::{pose_quat, Obstacle, ObstacleShape};
+use crate::collision::world::{Obstacle, ObstacleShape};
 use crate::error::{Error, Result};
+use crate::math::pose_quat;
 use crate::mesh::TriangleMesh;
 use crate::robot::Robot;
 use crate::scene::{Query, Scene};

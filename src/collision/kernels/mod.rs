@@ -19,7 +19,7 @@
 //!    `mask` methods) and of `World::new`'s shape match, with the
 //!    obstacle's bounding sphere for the coarse pass.
 //! 3. The shape in `ObstacleShape`, the scene loaders (`scene/`), parry's
-//!    exact form (`collision/mesh.rs`, `ParryShapeKind`) and docs/formats.md.
+//!    exact form (`collision/parry.rs`, `ParryShapeKind`) and docs/formats.md.
 
 pub mod sphere_capsule;
 pub mod sphere_cuboid;
@@ -166,8 +166,8 @@ pub(crate) mod tests_support {
     use rand::{RngExt, SeedableRng};
     use rand_xoshiro::Xoshiro256PlusPlus;
 
-    use crate::collision::mesh::parry_pose;
-    pub use crate::collision::mesh::ParryShapeKind;
+    use crate::collision::parry::parry_pose;
+    pub use crate::collision::parry::ParryShapeKind;
 
     /// A batch holding only `(c, r)` in lane 0 (the others are padding).
     pub fn one_sphere(c: [f32; 3], r: f32) -> super::SphereBatch {

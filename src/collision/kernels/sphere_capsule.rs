@@ -40,12 +40,6 @@ pub fn capsule_mask_vs_batch(c: &Capsule, batch: &SphereBatch) -> u32 {
     batch.within(segment_dist2(batch.centres(), c), reach)
 }
 
-/// Any robot sphere of `batch` overlapping `c`.
-#[inline(always)]
-pub fn capsule_vs_batch(c: &Capsule, batch: &SphereBatch) -> bool {
-    capsule_mask_vs_batch(c, batch) != 0
-}
-
 /// Scalar sphere–capsule test (touching counts as overlap).
 #[inline]
 pub fn sphere_capsule_one(p: [f32; 3], r: f32, c: &Capsule) -> bool {

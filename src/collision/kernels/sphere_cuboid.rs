@@ -40,12 +40,6 @@ pub fn cuboid_mask_vs_batch(b: &Cuboid, batch: &SphereBatch) -> u32 {
     batch.within(cuboid_dist2(batch.centres(), b), batch.r)
 }
 
-/// Any robot sphere of `batch` overlapping `b`.
-#[inline(always)]
-pub fn cuboid_vs_batch(b: &Cuboid, batch: &SphereBatch) -> bool {
-    cuboid_mask_vs_batch(b, batch) != 0
-}
-
 /// Scalar sphere–box test (touching counts as overlap).
 #[inline]
 pub fn sphere_cuboid_one(p: [f32; 3], r: f32, b: &Cuboid) -> bool {

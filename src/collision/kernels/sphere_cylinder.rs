@@ -42,12 +42,6 @@ pub fn cylinder_mask_vs_batch(c: &Cylinder, batch: &SphereBatch) -> u32 {
     batch.within(cylinder_dist2(batch.centres(), c), batch.r)
 }
 
-/// Any robot sphere of `batch` overlapping `c`.
-#[inline(always)]
-pub fn cylinder_vs_batch(c: &Cylinder, batch: &SphereBatch) -> bool {
-    cylinder_mask_vs_batch(c, batch) != 0
-}
-
 /// Scalar sphere–cylinder test (touching counts as overlap).
 #[inline]
 pub fn sphere_cylinder_one(p: [f32; 3], r: f32, c: &Cylinder) -> bool {
