@@ -1,4 +1,5 @@
-//! Writing output files under one rule (reading is [`crate::fileio`]'s).
+//! Small shared helpers: writing output files under one rule (this file;
+//! reading is [`crate::fileio`]'s) and the crate's seed mixer ([`mix`]).
 //!
 //! [`write_file`] and [`AtomicFile`] put the bytes in a temporary
 //! file in the target's folder, which is renamed over the target only once
@@ -15,6 +16,9 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::{Error, Result};
+
+pub mod mix;
+pub use mix::{mix64, splitmix64};
 
 /// What a path that is not a regular file is, for messages.
 fn kind_of(meta: &std::fs::Metadata) -> &'static str {

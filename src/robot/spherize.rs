@@ -375,12 +375,10 @@ fn worst_gap(parts: &[Part], spheres: &[Sphere]) -> f64 {
 
 /// A seed per (link, element), independent of the order of work.
 fn mix(seed: u64, a: u64, b: u64) -> u64 {
-    let mut z =
-        seed ^ a.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ b.wrapping_mul(0xC2B2_AE3D_27D4_EB4F);
-    // splitmix64 finaliser
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    crate::util::mix64(
+        seed ^ a.wrapping_mul(crate::util::mix::GOLDEN_GAMMA)
+            ^ b.wrapping_mul(0xC2B2_AE3D_27D4_EB4F),
+    )
 }
 
 // ------------------------------------------------------------------ budget

@@ -60,6 +60,7 @@ use crate::graph::astar_indexed;
 use crate::nn::{distance2, KdTree, Neighbours};
 use crate::planners::{Stop, Termination};
 use crate::space::{ConfigSpace, JointSpace};
+use crate::util::splitmix64;
 
 /// How each new node picks the nodes it tries to connect to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -217,15 +218,6 @@ pub(crate) enum QueryOutcome {
     NotConnected,
     /// The stop fired.
     Stopped(Termination),
-}
-
-/// splitmix64 (Steele, Lea & Flood, OOPSLA 2014): a bijective mixer, used to
-/// derive an independent seed per sample attempt.
-pub fn splitmix64(x: u64) -> u64 {
-    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
 }
 
 /// `f(state, i)` for `i in 0..n`, results in index order, or the first

@@ -23,11 +23,11 @@ use std::time::Instant;
 
 use crate::collision::{MotionChecker, StateChecker};
 use crate::error::Result;
-use crate::planners::prm::roadmap::splitmix64;
 use crate::planners::rrt::rrt_connect::{ConnectRun, RunState};
 use crate::planners::{
     Planner, Problem, SearchGraph, SearchRecord, Solution, Stats, Stop, Termination,
 };
+use crate::util::splitmix64;
 
 /// Settings of [`ParallelRrtConnect`].
 #[derive(Debug, Clone, PartialEq)]
