@@ -21,6 +21,8 @@
 
 pub mod prm;
 pub mod rrt;
+mod sample;
+mod solve;
 pub mod trace;
 
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -17,9 +17,9 @@ use std::time::Instant;
 
 pub use roadmap::{star_k, Connection, EdgeState, Roadmap, RoadmapSettings};
 
-use crate::collision::{MotionChecker, StateChecker};
 use crate::error::Result;
-use crate::planners::{Problem, SearchGraph, SearchRecord, Solution, Stats, Stop, Termination};
+use crate::planners::solve::{self, Checks};
+use crate::planners::{Problem, SearchGraph, Solution, Stop, Termination};
 use roadmap::{QueryCache, QueryOutcome};
 
 /// Settings shared by [`prm::Prm`], [`prm_star::PrmStar`] and [`lazy_prm::LazyPrm`].
@@ -61,48 +61,25 @@ pub(crate) fn solve_growing(
     connection: Connection,
     lazy: bool,
 ) -> Result<Solution> {
-    let started = Instant::now();
-    problem.validate()?;
-    let checker = problem.checker.as_ref().clone();
+    let (started, checker) = solve::open(problem)?;
+    if let Some(s) = solve::direct(problem, &checker, started, settings.try_direct) {
+        return Ok(s);
+    }
     // Construction counts on the workers' checker copies (roadmap.work()),
     // queries on `checker`.
-    let stats = |roadmap: Option<&Roadmap>| {
-        let w = roadmap.map(|r| r.work()).unwrap_or_default();
-        Stats {
-            time_s: started.elapsed().as_secs_f64(),
-            iterations: w.attempts,
-            nodes: roadmap.map_or(2, |r| r.len() as u64),
-            validity_checks: checker.validity_checks() + w.validity_checks,
-            motion_checks: checker.motion_checks() + w.motion_checks,
-        }
+    let done = |path, termination, roadmap: Roadmap| {
+        let w = roadmap.work();
+        let checks = Checks::of(&checker) + Checks::from(w);
+        let stats = solve::stats(started, w.attempts, roadmap.len(), checks);
+        let graph = SearchGraph::Roadmap(Box::new(roadmap));
+        Ok(solve::searched(path, termination, stats, graph))
     };
-    let done = |path, termination, roadmap: Option<Roadmap>| {
-        let stats = stats(roadmap.as_ref());
-        let search = roadmap.map(|r| {
-            SearchRecord::new(
-                SearchGraph::Roadmap(Box::new(r)),
-                stats.time_s,
-                stats.validity_checks,
-            )
-        });
-        Ok(Solution {
-            path,
-            termination,
-            stats,
-            cost_history: Vec::new(),
-            search,
-        })
-    };
-    if settings.try_direct && checker.is_motion_valid(&problem.start, &problem.goal) {
-        let path = vec![problem.start.clone(), problem.goal.clone()];
-        return done(Some(path), Termination::Exact, None);
-    }
     let mut roadmap = Roadmap::empty(&problem.space, connection, lazy, settings.seed);
     let mut cache = QueryCache::default();
     let mut batch = settings.initial_batch.max(1);
     loop {
         if let Some(t) = stop.reason(roadmap.attempts()) {
-            return done(None, t, Some(roadmap));
+            return done(None, t, roadmap);
         }
         // Within the last few milliseconds before the deadline work stays on
         // this thread: on a loaded machine waking pool workers can cost a
@@ -111,13 +88,11 @@ pub(crate) fn solve_growing(
             .deadline()
             .is_none_or(|d| d.saturating_duration_since(Instant::now()) > SERIAL_TAIL);
         if let Some(t) = roadmap.grow_on(&checker, batch, stop, parallel) {
-            return done(None, t, Some(roadmap));
+            return done(None, t, roadmap);
         }
         match roadmap.query_cached(&checker, &problem.start, &problem.goal, &mut cache, stop) {
-            QueryOutcome::Found(path) => {
-                return done(Some(path), Termination::Exact, Some(roadmap))
-            }
-            QueryOutcome::Stopped(t) => return done(None, t, Some(roadmap)),
+            QueryOutcome::Found(path) => return done(Some(path), Termination::Exact, roadmap),
+            QueryOutcome::Stopped(t) => return done(None, t, roadmap),
             QueryOutcome::NotConnected => {}
         }
         // Doubling keeps the kd-tree rebuilds O(n log n) in all; the cap

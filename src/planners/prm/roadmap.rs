@@ -50,7 +50,7 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
@@ -58,6 +58,7 @@ use crate::collision::{CheckScratch, CollisionChecker, MotionChecker, StateCheck
 use crate::error::{Error, Result};
 use crate::graph::astar_indexed;
 use crate::nn::{distance2, KdTree, Neighbours};
+use crate::planners::sample::sample_box;
 use crate::planners::{Stop, Termination};
 use crate::space::{ConfigSpace, JointSpace};
 use crate::util::splitmix64;
@@ -403,13 +404,7 @@ impl Roadmap {
 
     fn sample_at(&self, i: u64, out: &mut [f32]) {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(splitmix64(self.seed ^ splitmix64(i)));
-        for (k, o) in out.iter_mut().enumerate() {
-            *o = if self.upper[k] > self.lower[k] {
-                rng.random_range(self.lower[k]..self.upper[k])
-            } else {
-                self.lower[k]
-            };
-        }
+        sample_box(&mut rng, &self.lower, &self.upper, out);
     }
 
     /// Adds `count` valid nodes and their edges (one batch). Returns why it

@@ -19,14 +19,11 @@
 //! RRT-Connect.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::time::Instant;
 
-use crate::collision::{MotionChecker, StateChecker};
 use crate::error::Result;
 use crate::planners::rrt::rrt_connect::{ConnectRun, RunState};
-use crate::planners::{
-    Planner, Problem, SearchGraph, SearchRecord, Solution, Stats, Stop, Termination,
-};
+use crate::planners::solve::{self, Checks};
+use crate::planners::{Planner, Problem, SearchGraph, Solution, Stop, Termination};
 use crate::util::splitmix64;
 
 /// Settings of [`ParallelRrtConnect`].
@@ -98,25 +95,13 @@ impl Planner for ParallelRrtConnect {
     }
 
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
-        let started = Instant::now();
-        problem.validate()?;
-        let checker = problem.checker.as_ref().clone();
-        if self.settings.try_direct && checker.is_motion_valid(&problem.start, &problem.goal) {
-            return Ok(Solution {
-                path: Some(vec![problem.start.clone(), problem.goal.clone()]),
-                termination: Termination::Exact,
-                stats: Stats {
-                    time_s: started.elapsed().as_secs_f64(),
-                    iterations: 0,
-                    nodes: 2,
-                    validity_checks: checker.validity_checks(),
-                    motion_checks: checker.motion_checks(),
-                },
-                cost_history: Vec::new(),
-                search: None,
-            });
+        let (started, checker) = solve::open(problem)?;
+        if let Some(s) = solve::direct(problem, &checker, started, self.settings.try_direct) {
+            return Ok(s);
         }
         let k = self.instances();
+        // Search 0 goes on with the direct check's checker (and its count).
+        let mut first = Some(checker);
         let mut slots: Vec<Slot> = (0..k)
             .map(|i| {
                 let seed = if i == 0 {
@@ -124,8 +109,13 @@ impl Planner for ParallelRrtConnect {
                 } else {
                     splitmix64(self.settings.seed ^ splitmix64(i as u64))
                 };
+                // A checker copy per search: its own counters, on no cache
+                // line another search's core writes.
+                let checker = first
+                    .take()
+                    .unwrap_or_else(|| problem.checker.as_ref().clone());
                 Slot {
-                    run: ConnectRun::new(problem, self.settings.range, seed),
+                    run: ConnectRun::new(checker, problem, self.settings.range, seed),
                     stop: stop.child().0,
                     state: RunState::Running,
                 }
@@ -185,33 +175,16 @@ impl Planner for ParallelRrtConnect {
                 break (None, t);
             }
         };
-        let stats = Stats {
-            time_s: started.elapsed().as_secs_f64(),
-            iterations: slots.iter().map(|s| s.run.iter).sum(),
-            nodes: slots.iter().map(|s| s.run.nodes() as u64).sum(),
-            validity_checks: checker.validity_checks()
-                + slots
-                    .iter()
-                    .map(|s| s.run.ctx.checker.validity_checks())
-                    .sum::<u64>(),
-            motion_checks: checker.motion_checks()
-                + slots
-                    .iter()
-                    .map(|s| s.run.ctx.checker.motion_checks())
-                    .sum::<u64>(),
-        };
+        let checks: Checks = slots.iter().map(|s| s.run.ctx.checks()).sum();
+        let iterations = slots.iter().map(|s| s.run.iter).sum();
+        let nodes = slots.iter().map(|s| s.run.nodes()).sum();
+        let stats = solve::stats(started, iterations, nodes, checks);
         let trees = slots.into_iter().flat_map(|s| s.run.into_trees()).collect();
-        let search = SearchRecord::new(
-            SearchGraph::Trees(trees),
-            stats.time_s,
-            stats.validity_checks,
-        );
-        Ok(Solution {
-            path: outcome.0,
-            termination: outcome.1,
+        Ok(solve::searched(
+            outcome.0,
+            outcome.1,
             stats,
-            cost_history: Vec::new(),
-            search: Some(search),
-        })
+            SearchGraph::Trees(trees),
+        ))
     }
 }

@@ -4,15 +4,14 @@
 //! `goal_bias`); a node within `range` of the goal whose edge to it is free
 //! ends the search.
 
-use std::time::Instant;
-
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use crate::error::Result;
-use crate::planners::rrt::rrt_connect::Ctx;
+use crate::planners::rrt::ctx::Ctx;
 use crate::planners::rrt::tree::Tree;
-use crate::planners::{Planner, Problem, SearchGraph, SearchRecord, Solution, Stop, Termination};
+use crate::planners::solve;
+use crate::planners::{ompl_range, Planner, Problem, SearchGraph, Solution, Stop, Termination};
 
 /// Settings of [`Rrt`].
 #[derive(Debug, Clone, PartialEq)]
@@ -55,34 +54,21 @@ impl Planner for Rrt {
     }
 
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
-        let started = Instant::now();
-        problem.validate()?;
+        let (started, checker) = solve::open(problem)?;
         let range = self
             .settings
             .range
-            .unwrap_or_else(|| crate::planners::ompl_range(&problem.space));
-        let mut ctx = Ctx::new(problem, Some(range));
+            .unwrap_or_else(|| ompl_range(&problem.space));
+        let mut ctx = Ctx::new(checker, problem, range);
         let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
         let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.settings.seed);
         let mut tree = Tree::new(&start);
         let mut sample = vec![0.0f32; start.len()];
         let mut iter = 0u64;
-        loop {
+        let (path, termination) = loop {
             if let Some(t) = stop.reason(iter) {
-                let stats = ctx.stats(started, iter, tree.len());
-                let search = SearchRecord::new(
-                    SearchGraph::Trees(vec![tree]),
-                    stats.time_s,
-                    stats.validity_checks,
-                );
-                return Ok(Solution {
-                    path: None,
-                    termination: t,
-                    stats,
-                    cost_history: Vec::new(),
-                    search: Some(search),
-                });
+                break (None, t);
             }
             iter += 1;
             if rng.random_bool(self.settings.goal_bias.clamp(0.0, 1.0)) {
@@ -105,20 +91,11 @@ impl Planner for Rrt {
                     path.push(problem.goal.clone());
                 }
                 problem.pin_endpoints(&mut path);
-                let stats = ctx.stats(started, iter, tree.len());
-                let search = SearchRecord::new(
-                    SearchGraph::Trees(vec![tree]),
-                    stats.time_s,
-                    stats.validity_checks,
-                );
-                return Ok(Solution {
-                    path: Some(path),
-                    termination: Termination::Exact,
-                    stats,
-                    cost_history: Vec::new(),
-                    search: Some(search),
-                });
+                break (Some(path), Termination::Exact);
             }
-        }
+        };
+        let stats = solve::stats(started, iter, tree.len(), ctx.checks());
+        let trees = SearchGraph::Trees(vec![tree]);
+        Ok(solve::searched(path, termination, stats, trees))
     }
 }

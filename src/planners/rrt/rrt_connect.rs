@@ -8,18 +8,15 @@
 //! f32 arenas with parent indices; nearest neighbours are a linear scan;
 //! edges are checked far end first, then coarse to fine.
 
-use std::time::Instant;
-
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use crate::collision::{MotionChecker, StateChecker};
+use crate::collision::CollisionChecker;
 use crate::error::Result;
+use crate::planners::rrt::ctx::Ctx;
 use crate::planners::rrt::tree::Tree;
-use crate::planners::{
-    default_range, Planner, Problem, SearchGraph, SearchRecord, Solution, Stats, Stop, Termination,
-};
-use crate::space::ConfigSpace;
+use crate::planners::solve;
+use crate::planners::{default_range, Planner, Problem, SearchGraph, Solution, Stop, Termination};
 
 /// Settings of [`RrtConnect`].
 #[derive(Debug, Clone, PartialEq)]
@@ -60,83 +57,6 @@ enum Step {
     Reached(usize),
     Advanced(usize),
     Trapped,
-}
-
-pub(crate) struct Ctx<'a> {
-    pub checker: crate::collision::CollisionChecker,
-    pub scratch: crate::collision::CheckScratch,
-    pub tmp: Vec<f32>,
-    pub q_new: Vec<f32>,
-    pub weights: Vec<f32>,
-    pub range: f32,
-    pub lower: Vec<f32>,
-    pub upper: Vec<f32>,
-    pub _p: std::marker::PhantomData<&'a ()>,
-}
-
-impl Ctx<'_> {
-    pub fn new(problem: &Problem, range: Option<f64>) -> Ctx<'static> {
-        let checker = problem.checker.as_ref().clone();
-        let scratch = checker.scratch();
-        let dof = problem.start.len();
-        let (lower, upper): (Vec<f32>, Vec<f32>) = problem
-            .space
-            .bounds()
-            .iter()
-            .map(|&(a, b)| (a as f32, b as f32))
-            .unzip();
-        Ctx {
-            checker,
-            scratch,
-            tmp: vec![0.0; dof],
-            q_new: vec![0.0; dof],
-            weights: vec![1.0; dof],
-            range: range.unwrap_or_else(|| default_range(&problem.space)) as f32,
-            lower,
-            upper,
-            _p: std::marker::PhantomData,
-        }
-    }
-
-    pub fn sample(&self, rng: &mut Xoshiro256PlusPlus, out: &mut [f32]) {
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = if self.upper[i] > self.lower[i] {
-                rng.random_range(self.lower[i]..self.upper[i])
-            } else {
-                self.lower[i]
-            };
-        }
-    }
-
-    pub fn edge(&mut self, a: &[f32], b: &[f32]) -> bool {
-        self.checker
-            .is_motion_valid32(a, b, &mut self.scratch, &mut self.tmp)
-    }
-
-    /// q_new = from + (to − from)·min(1, range/d); returns whether `to` was reached.
-    pub fn steer(&mut self, from: &[f32], to: &[f32]) -> bool {
-        let d = crate::nn::distance2(from, to, &self.weights).sqrt();
-        if d <= self.range {
-            self.q_new.copy_from_slice(to);
-            true
-        } else {
-            let t = self.range / d;
-            for k in 0..from.len() {
-                self.q_new[k] = from[k] + t * (to[k] - from[k]);
-            }
-            false
-        }
-    }
-
-    pub fn stats(&self, started: Instant, iterations: u64, nodes: usize) -> Stats {
-        Stats {
-            time_s: started.elapsed().as_secs_f64(),
-            iterations,
-            nodes: nodes as u64,
-            validity_checks: self.checker.validity_checks(),
-            motion_checks: self.checker.motion_checks(),
-        }
-    }
 }
 
 fn extend(ctx: &mut Ctx, tree: &mut Tree, target: &[f32]) -> Step {
@@ -185,7 +105,7 @@ pub(crate) enum RunState {
 /// An RRT-Connect search that can be advanced a few iterations at a time
 /// (the parallel planner runs several in lock-step rounds).
 pub(crate) struct ConnectRun {
-    pub ctx: Ctx<'static>,
+    pub ctx: Ctx,
     rng: Xoshiro256PlusPlus,
     ta: Tree,
     tb: Tree,
@@ -196,9 +116,16 @@ pub(crate) struct ConnectRun {
 }
 
 impl ConnectRun {
-    /// A run with its own checker copy (fresh counters), trees at start and goal.
-    pub fn new(problem: &Problem, range: Option<f64>, seed: u64) -> ConnectRun {
-        let ctx = Ctx::new(problem, range);
+    /// A run checking (and counting) on `checker`, extending by at most
+    /// `range` ([`default_range`] when `None`), trees at start and goal.
+    pub fn new(
+        checker: CollisionChecker,
+        problem: &Problem,
+        range: Option<f64>,
+        seed: u64,
+    ) -> ConnectRun {
+        let range = range.unwrap_or_else(|| default_range(&problem.space));
+        let ctx = Ctx::new(checker, problem, range);
         let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
         let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
         ConnectRun {
@@ -269,38 +196,20 @@ impl Planner for RrtConnect {
     }
 
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
-        let started = Instant::now();
-        problem.validate()?;
-        let mut run = ConnectRun::new(problem, self.settings.range, self.settings.seed);
-        if self.settings.try_direct {
-            let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
-            let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
-            if run.ctx.edge(&start, &goal) {
-                return Ok(Solution {
-                    path: Some(vec![problem.start.clone(), problem.goal.clone()]),
-                    termination: Termination::Exact,
-                    stats: run.ctx.stats(started, 0, 2),
-                    cost_history: Vec::new(),
-                    search: None,
-                });
-            }
+        let (started, checker) = solve::open(problem)?;
+        if let Some(s) = solve::direct(problem, &checker, started, self.settings.try_direct) {
+            return Ok(s);
         }
-        loop {
-            let (path, termination) = match run.advance(problem, stop, u64::MAX) {
+        let mut run = ConnectRun::new(checker, problem, self.settings.range, self.settings.seed);
+        let (path, termination) = loop {
+            match run.advance(problem, stop, u64::MAX) {
                 RunState::Running => continue,
-                RunState::Solved(p) => (Some(p), Termination::Exact),
-                RunState::Stopped(t) => (None, t),
-            };
-            let stats = run.ctx.stats(started, run.iter, run.nodes());
-            let trees = SearchGraph::Trees(run.into_trees().into());
-            let search = SearchRecord::new(trees, stats.time_s, stats.validity_checks);
-            return Ok(Solution {
-                path,
-                termination,
-                stats,
-                cost_history: Vec::new(),
-                search: Some(search),
-            });
-        }
+                RunState::Solved(p) => break (Some(p), Termination::Exact),
+                RunState::Stopped(t) => break (None, t),
+            }
+        };
+        let stats = solve::stats(started, run.iter, run.nodes(), run.ctx.checks());
+        let trees = SearchGraph::Trees(run.into_trees().into());
+        Ok(solve::searched(path, termination, stats, trees))
     }
 }

@@ -19,18 +19,18 @@
 //! Nodes are stored flat (f32) with parent, cost and child lists; near
 //! neighbours come from a [`DynamicKdTree`].
 
-use std::time::Instant;
-
 use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use crate::collision::StateChecker;
 use crate::error::Result;
 use crate::nn::{distance2, DynamicKdTree};
 use crate::planners::prm::star_k;
-use crate::planners::rrt::rrt_connect::Ctx;
+use crate::planners::rrt::ctx::Ctx;
 use crate::planners::rrt::tree::Tree;
-use crate::planners::{Planner, Problem, SearchGraph, SearchRecord, Solution, Stop, Termination};
+use crate::planners::solve;
+use crate::planners::{
+    ompl_range, Planner, Problem, SearchGraph, SearchRecord, Solution, Stop, Termination,
+};
 use crate::space::ConfigSpace;
 
 /// How RRT* picks the near neighbours of a new node.
@@ -95,61 +95,45 @@ fn unit_ball_volume(d: usize) -> f64 {
     v[d % 2]
 }
 
+/// RRT*'s tree: a [`Tree`] plus each node's cost-to-come and children,
+/// which rewiring needs.
 struct StarTree {
-    dof: usize,
-    q: Vec<f32>,
-    parent: Vec<u32>,
+    tree: Tree,
     cost: Vec<f64>,
     children: Vec<Vec<u32>>,
 }
 
 impl StarTree {
-    fn node(&self, i: usize) -> &[f32] {
-        &self.q[i * self.dof..(i + 1) * self.dof]
+    /// A tree with one root at cost 0.
+    fn new(root: &[f32]) -> StarTree {
+        StarTree {
+            tree: Tree::new(root),
+            cost: vec![0.0],
+            children: vec![Vec::new()],
+        }
     }
 
-    fn push(&mut self, q: &[f32], parent: u32, cost: f64) -> usize {
-        self.q.extend_from_slice(q);
-        self.parent.push(parent);
+    /// Adds a node below `parent` at cost `cost`; returns its index.
+    fn push(&mut self, q: &[f32], parent: usize, cost: f64) -> usize {
+        let i = self.tree.push(q, parent);
         self.cost.push(cost);
         self.children.push(Vec::new());
-        if parent != u32::MAX {
-            self.children[parent as usize].push((self.parent.len() - 1) as u32);
-        }
-        self.parent.len() - 1
-    }
-
-    fn len(&self) -> usize {
-        self.parent.len()
+        self.children[parent].push(i as u32);
+        i
     }
 
     /// Makes `new_parent` the parent of `j` at cost `c`, updating the subtree.
     fn reparent(&mut self, j: usize, new_parent: usize, c: f64) {
-        let old = self.parent[j] as usize;
+        let old = self.tree.parent[j] as usize;
         self.children[old].retain(|&x| x as usize != j);
         self.children[new_parent].push(j as u32);
-        self.parent[j] = new_parent as u32;
+        self.tree.parent[j] = new_parent as u32;
         let delta = c - self.cost[j];
         let mut stack = vec![j as u32];
         while let Some(u) = stack.pop() {
             self.cost[u as usize] += delta;
             stack.extend_from_slice(&self.children[u as usize]);
         }
-    }
-
-    fn path_to(&self, i: usize) -> Vec<Vec<f64>> {
-        let mut out = Vec::new();
-        let mut k = i;
-        loop {
-            out.push(self.node(k).iter().map(|&v| v as f64).collect());
-            let p = self.parent[k];
-            if p == u32::MAX {
-                break;
-            }
-            k = p as usize;
-        }
-        out.reverse();
-        out
     }
 }
 
@@ -159,26 +143,21 @@ impl Planner for RrtStar {
     }
 
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
-        let started = Instant::now();
-        problem.validate()?;
+        let (started, checker) = solve::open(problem)?;
         let range = self
             .settings
             .range
-            .unwrap_or_else(|| crate::planners::ompl_range(&problem.space));
-        let mut ctx = Ctx::new(problem, Some(range));
+            .unwrap_or_else(|| ompl_range(&problem.space));
+        let mut ctx = Ctx::new(checker, problem, range);
         let dof = problem.start.len();
         let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
         let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
         let dist = |a: &[f32], b: &[f32], w: &[f32]| distance2(a, b, w).sqrt() as f64;
-        if self.settings.try_direct && ctx.edge(&start, &goal) {
-            let c = dist(&start, &goal, &ctx.weights);
-            return Ok(Solution {
-                path: Some(vec![problem.start.clone(), problem.goal.clone()]),
-                termination: Termination::Exact,
-                stats: ctx.stats(started, 0, 2),
-                cost_history: vec![(started.elapsed().as_secs_f64(), c)],
-                search: None,
-            });
+        if let Some(mut s) = solve::direct(problem, &ctx.checker, started, self.settings.try_direct)
+        {
+            // The straight edge is optimal: one cost sample, its length.
+            s.cost_history = vec![(s.stats.time_s, dist(&start, &goal, &ctx.weights))];
+            return Ok(s);
         }
         let d = dof.max(1) as f64;
         let volume: f64 = problem
@@ -190,14 +169,7 @@ impl Planner for RrtStar {
         let gamma =
             2.0 * (1.0 + 1.0 / d).powf(1.0 / d) * (volume / unit_ball_volume(dof)).powf(1.0 / d);
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.settings.seed);
-        let mut tree = StarTree {
-            dof,
-            q: Vec::new(),
-            parent: Vec::new(),
-            cost: Vec::new(),
-            children: Vec::new(),
-        };
-        tree.push(&start, u32::MAX, 0.0);
+        let mut tree = StarTree::new(&start);
         let mut nn = DynamicKdTree::new(dof, &ctx.weights);
         nn.push(&start);
         // Nodes with a free edge to the goal: (node, edge length).
@@ -221,7 +193,7 @@ impl Planner for RrtStar {
             let Some(nearest) = nn.nearest(&sample) else {
                 continue;
             };
-            let from = tree.node(nearest).to_vec();
+            let from = tree.tree.node(nearest).to_vec();
             ctx.steer(&from, &sample);
             let q_new = ctx.q_new.clone();
             let d_near = dist(&from, &q_new, &ctx.weights);
@@ -229,7 +201,7 @@ impl Planner for RrtStar {
                 continue;
             }
             // Near set.
-            let n = tree.len() + 1;
+            let n = tree.tree.len() + 1;
             let near: Vec<(f32, u32)> = match self.settings.near {
                 NearSet::KNearest => nn.knn(&q_new, star_k(n, dof)),
                 NearSet::Radius => {
@@ -255,13 +227,13 @@ impl Planner for RrtStar {
                 if let Some(t) = stop.reason(iter) {
                     break 'main t;
                 }
-                let qj = tree.node(j).to_vec();
+                let qj = tree.tree.node(j).to_vec();
                 if ctx.edge(&qj, &q_new) {
                     parent = (j, c);
                     break;
                 }
             }
-            let new = tree.push(&q_new, parent.0 as u32, parent.1);
+            let new = tree.push(&q_new, parent.0, parent.1);
             nn.push(&q_new);
             // Rewire.
             for &(_, j, dj) in &cands {
@@ -275,7 +247,7 @@ impl Planner for RrtStar {
                 if stop.reason(iter).is_some() {
                     break;
                 }
-                let qj = tree.node(j).to_vec();
+                let qj = tree.tree.node(j).to_vec();
                 if ctx.edge(&q_new, &qj) {
                     tree.reparent(j, new, c);
                 }
@@ -294,7 +266,7 @@ impl Planner for RrtStar {
                     best = Some((i, c));
                     let t = started.elapsed().as_secs_f64();
                     history.push((t, c));
-                    checks.push((t, ctx.checker.validity_checks()));
+                    checks.push((t, ctx.checks().validity));
                 }
             }
         };
@@ -303,15 +275,11 @@ impl Planner for RrtStar {
             .iter()
             .map(|&(i, dg)| (i, tree.cost[i] + dg, dg))
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-        let stats = ctx.stats(started, iter, tree.len());
+        let stats = solve::stats(started, iter, tree.tree.len(), ctx.checks());
         checks.push((stats.time_s, stats.validity_checks));
-        let found = best.map(|(i, c, dg)| (tree.path_to(i), c, dg));
+        let found = best.map(|(i, c, dg)| (tree.tree.path_to(i), c, dg));
         let search = Some(SearchRecord {
-            graph: SearchGraph::Trees(vec![Tree {
-                q: tree.q,
-                parent: tree.parent,
-                dof,
-            }]),
+            graph: SearchGraph::Trees(vec![tree.tree]),
             checks_over_time: checks,
         });
         let Some((mut path, c, dg)) = found else {
