@@ -106,11 +106,6 @@ pub struct Prepared {
     pub machine: Machine,
 }
 
-/// `true` for planners that use the whole thread pool themselves.
-pub fn is_parallel_planner(name: &str) -> bool {
-    name == "parallel-rrt-connect"
-}
-
 /// Parses `I/N` (1 ≤ I ≤ N).
 pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
     let bad = || Error::InvalidArgument {
@@ -598,10 +593,14 @@ impl Prepared {
                     .get_or_insert(e);
             }
         };
-        let (parallel, serial): (Vec<Job>, Vec<Job>) = self
-            .jobs
+        // Planners that use the whole pool themselves (`Planner::is_parallel`).
+        let pooled: Vec<bool> = self
+            .planners
             .iter()
-            .partition(|j| is_parallel_planner(&self.planners[j.planner]));
+            .map(|name| planner_by_name(name, 0).is_ok_and(|p| p.is_parallel()))
+            .collect();
+        let (parallel, serial): (Vec<Job>, Vec<Job>) =
+            self.jobs.iter().partition(|j| pooled[j.planner]);
         #[cfg(feature = "parallel")]
         {
             self.run_serial(&serial, threads, &stop, &deliver)?;

@@ -231,10 +231,9 @@ impl Stop {
 /// Why a planner stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Termination {
-    /// A path reaching the goal exactly was found.
+    /// A path reaching the goal exactly was found (the only kind of path a
+    /// planner returns: none stops short of the goal).
     Exact,
-    /// Only a path ending near the goal was found.
-    Approximate,
     /// The deadline passed.
     Timeout,
     /// The iteration cap was reached.
@@ -248,7 +247,6 @@ impl Termination {
     pub fn as_str(self) -> &'static str {
         match self {
             Termination::Exact => "exact",
-            Termination::Approximate => "approximate",
             Termination::Timeout => "timeout",
             Termination::IterationLimit => "iteration_limit",
             Termination::Cancelled => "cancelled",
@@ -300,6 +298,13 @@ pub trait Planner: Send + Sync {
     fn name(&self) -> &'static str;
     /// Plans from `problem.start` to `problem.goal` until a path is found or `stop` fires.
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution>;
+    /// `true` for a planner that spreads one run over the whole rayon pool
+    /// (the bench runner then runs it alone on a pool of all its threads);
+    /// `false` (the default) for one whose run belongs on one thread, even
+    /// if it uses the pool it is given (PRM's roadmap construction).
+    fn is_parallel(&self) -> bool {
+        false
+    }
 }
 
 /// Names of the planners [`planner_by_name`] knows.

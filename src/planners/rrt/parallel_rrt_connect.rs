@@ -94,6 +94,10 @@ impl Planner for ParallelRrtConnect {
         "parallel-rrt-connect"
     }
 
+    fn is_parallel(&self) -> bool {
+        true
+    }
+
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
         let (started, checker) = solve::open(problem)?;
         if let Some(s) = solve::direct(problem, &checker, started, self.settings.try_direct) {
