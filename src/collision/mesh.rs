@@ -50,6 +50,17 @@ pub enum ParryShapeKind {
     Mesh(Arc<TriMesh>),
 }
 
+/// A size as parry wants it: sizes are checked non-negative before they get
+/// here, but `-0.0` passes `>= 0` and fails parry's `is_sign_positive`
+/// assertions (a panic on a file with `radius = -0`): it becomes `+0.0`.
+fn size(v: f32) -> f32 {
+    if v > 0.0 {
+        v
+    } else {
+        0.0
+    }
+}
+
 impl ParryShapeKind {
     /// The parry shape and its pose for an object placed at `t`, `q_xyzw`.
     pub fn build(&self, t: [f64; 3], q_xyzw: [f64; 4]) -> (Arc<dyn Shape>, Pose) {
@@ -57,12 +68,18 @@ impl ParryShapeKind {
         // Turn parry's y axis onto our z axis: rotation +90° about x maps y to z.
         let y_to_z = Pose::from_rotation(Rotation::from_rotation_x(std::f32::consts::FRAC_PI_2));
         match self {
-            ParryShapeKind::Ball(r) => (Arc::new(Ball::new(*r)), pose),
-            ParryShapeKind::Cuboid(h) => {
-                (Arc::new(Cuboid::new(Vector::new(h[0], h[1], h[2]))), pose)
+            ParryShapeKind::Ball(r) => (Arc::new(Ball::new(size(*r))), pose),
+            ParryShapeKind::Cuboid(h) => (
+                Arc::new(Cuboid::new(Vector::new(size(h[0]), size(h[1]), size(h[2])))),
+                pose,
+            ),
+            ParryShapeKind::Capsule(hl, r) => {
+                (Arc::new(Capsule::new_z(size(*hl), size(*r))), pose)
             }
-            ParryShapeKind::Capsule(hl, r) => (Arc::new(Capsule::new_z(*hl, *r)), pose),
-            ParryShapeKind::Cylinder(hl, r) => (Arc::new(Cylinder::new(*hl, *r)), pose * y_to_z),
+            ParryShapeKind::Cylinder(hl, r) => (
+                Arc::new(Cylinder::new(size(*hl), size(*r))),
+                pose * y_to_z,
+            ),
             ParryShapeKind::Mesh(m) => (m.clone() as Arc<dyn Shape>, pose),
         }
     }

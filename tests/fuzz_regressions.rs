@@ -1,0 +1,86 @@
+//! Regression tests for the defects the fuzzing harness found (issue #15):
+//! every input under `tests/fuzz_regressions/inputs/<target>/` once made its
+//! loader panic or break a property; each must now end in a typed error or
+//! a model whose invariants hold (the same property `tests/fuzz` checks).
+//! A file named `<ctx>--<what>.<ext>` runs against context `<ctx>` (the
+//! robot a sphere file or request is for).
+
+#[path = "fuzz/engine.rs"]
+#[allow(dead_code)]
+mod engine;
+#[path = "fuzz/targets.rs"]
+#[allow(dead_code)]
+mod targets;
+
+use std::path::Path;
+
+use armplan::collision::{Obstacle, ObstacleShape, World};
+
+fn inputs() -> std::path::PathBuf {
+    Path::new(targets::ROOT).join("tests/fuzz_regressions/inputs")
+}
+
+/// Every saved input of every target: no panic, a typed error or a valid model.
+#[test]
+fn saved_inputs_hold_their_property() {
+    let mut checked = 0;
+    let mut bad = Vec::new();
+    let mut dirs: Vec<_> = std::fs::read_dir(inputs())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    dirs.sort();
+    for dir in dirs {
+        let name = dir.file_name().unwrap().to_str().unwrap().to_string();
+        let t = targets::target(&name);
+        let mut files: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        files.sort();
+        for f in files {
+            let stem = f.file_stem().unwrap().to_str().unwrap();
+            let ctx = stem.split_once("--").map_or("", |(c, _)| c);
+            // The targets take `'static` extensions and contexts.
+            let ext: &'static str = f.extension().unwrap().to_str().unwrap().to_string().leak();
+            let ctx: &'static str = ctx.to_string().leak();
+            let bytes = std::fs::read(&f).unwrap();
+            let v = engine::execute(&t, &bytes, ext, ctx);
+            if v.is_err() {
+                bad.push(format!("{}: {v:?}", f.display()));
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked > 0, "no saved inputs");
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// A size of `-0.0` passes the `>= 0` checks; parry asserts sign-positive
+/// sizes, so a cylinder or capsule of radius or length `-0` used to panic
+/// in `World::new` (found in a scene file and a MoveIt scene).
+#[test]
+fn negative_zero_sizes_build_a_world() {
+    let pose = nalgebra::Isometry3::translation(0.5, 0.0, 0.3);
+    for shape in [
+        ObstacleShape::Cylinder {
+            radius: -0.0,
+            length: 0.2,
+        },
+        ObstacleShape::Cylinder {
+            radius: 0.1,
+            length: -0.0,
+        },
+        ObstacleShape::Capsule {
+            radius: -0.0,
+            length: -0.0,
+        },
+        ObstacleShape::Cuboid {
+            size: [-0.0, 0.1, 0.1],
+        },
+        ObstacleShape::Sphere { radius: -0.0 },
+    ] {
+        let w = World::new(vec![Obstacle::new("o", pose, shape.clone())], "<test>");
+        assert!(w.is_ok(), "{shape:?}: {w:?}");
+    }
+}
