@@ -355,6 +355,15 @@ pub enum Error {
         /// The goal, as text.
         to: String,
     },
+    /// A path connects start and goal, but every one costs more than the
+    /// largest finite `f64` (about 1.8e308): the sum of its edge costs overflows.
+    #[error("every path from {from} to {to} costs more than {max:e} (the sum of its edge costs overflows)", max = f64::MAX)]
+    CostOverflow {
+        /// The start, as text (a node name).
+        from: String,
+        /// The goal, as text.
+        to: String,
+    },
 
     // ---------------------------------------------------------------- visualization
     /// A rerun recording could not be created, written, sent or read back

@@ -73,13 +73,10 @@ impl ParryShapeKind {
                 Arc::new(Cuboid::new(Vector::new(size(h[0]), size(h[1]), size(h[2])))),
                 pose,
             ),
-            ParryShapeKind::Capsule(hl, r) => {
-                (Arc::new(Capsule::new_z(size(*hl), size(*r))), pose)
+            ParryShapeKind::Capsule(hl, r) => (Arc::new(Capsule::new_z(size(*hl), size(*r))), pose),
+            ParryShapeKind::Cylinder(hl, r) => {
+                (Arc::new(Cylinder::new(size(*hl), size(*r))), pose * y_to_z)
             }
-            ParryShapeKind::Cylinder(hl, r) => (
-                Arc::new(Cylinder::new(size(*hl), size(*r))),
-                pose * y_to_z,
-            ),
             ParryShapeKind::Mesh(m) => (m.clone() as Arc<dyn Shape>, pose),
         }
     }

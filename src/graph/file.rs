@@ -259,9 +259,21 @@ impl NamedGraph {
         self.graph.bfs(a, b).map_err(|e| self.rename(e, from, to))
     }
 
+    /// Cheapest path between two named nodes by bidirectional Dijkstra.
+    pub fn bidirectional_dijkstra(&self, from: &str, to: &str) -> Result<SearchResult<usize>> {
+        let (a, b) = (self.node(from)?, self.node(to)?);
+        self.graph
+            .bidirectional_dijkstra(a, b)
+            .map_err(|e| self.rename(e, from, to))
+    }
+
     fn rename(&self, e: Error, from: &str, to: &str) -> Error {
         match e {
             Error::NoPath { .. } => Error::NoPath {
+                from: format!("'{from}'"),
+                to: format!("'{to}'"),
+            },
+            Error::CostOverflow { .. } => Error::CostOverflow {
                 from: format!("'{from}'"),
                 to: format!("'{to}'"),
             },

@@ -184,6 +184,26 @@ impl Graph {
         }
     }
 
+    /// Why a cost search found nothing: [`Error::CostOverflow`] when `to` is
+    /// reachable from `from` (so every path's cost summed to infinity),
+    /// else [`Error::NoPath`].
+    fn unreached(&self, from: usize, to: usize) -> Error {
+        let reachable = bfs(
+            from,
+            |u| self.successors(u).iter().map(|e| e.0),
+            |u| u == to,
+        )
+        .is_some();
+        if reachable {
+            Error::CostOverflow {
+                from: format!("node {from}"),
+                to: format!("node {to}"),
+            }
+        } else {
+            Self::no_path(from, to)
+        }
+    }
+
     /// Cost of a path given as a node sequence (the cheapest parallel edge
     /// is taken between consecutive nodes); `None` when two consecutive nodes
     /// are not joined by an edge.
@@ -205,7 +225,8 @@ impl Graph {
     }
 
     /// Fewest-edges path from `from` to `to` (breadth-first); `cost` is the
-    /// sum of the edge weights along that path.
+    /// sum of the edge weights along that path ([`Error::CostOverflow`] when
+    /// that sum overflows `f64`).
     pub fn bfs(&self, from: usize, to: usize) -> Result<SearchResult<usize>> {
         self.check_node(from, "start node")?;
         self.check_node(to, "goal node")?;
@@ -216,6 +237,12 @@ impl Graph {
         )
         .ok_or_else(|| Self::no_path(from, to))?;
         r.cost = self.path_cost(&r.path).unwrap_or(f64::NAN);
+        if r.cost == f64::INFINITY {
+            return Err(Error::CostOverflow {
+                from: format!("node {from}"),
+                to: format!("node {to}"),
+            });
+        }
         Ok(r)
     }
 
@@ -245,6 +272,11 @@ impl Graph {
 
     /// Weighted A*: `f = g + weight·h`. With an admissible `h` the cost is at
     /// most `weight` times the optimum; `weight` must be ≥ 1.
+    ///
+    /// Errors: [`Error::NoPath`] when `to` is not reachable from `from`,
+    /// [`Error::CostOverflow`] when it is but every path's cost sums past
+    /// `f64::MAX` (these searches, [`Graph::dijkstra`] and
+    /// [`Graph::bidirectional_dijkstra`] never call such a goal unreachable).
     pub fn weighted_astar(
         &self,
         from: usize,
@@ -262,7 +294,7 @@ impl Graph {
             |u| weight * h(u),
             |u| u == to,
         )
-        .ok_or_else(|| Self::no_path(from, to))
+        .ok_or_else(|| self.unreached(from, to))
     }
 
     /// Cheapest path by Dijkstra's algorithm run from both ends at once.
@@ -275,7 +307,7 @@ impl Graph {
             |u| self.successors(u).iter().copied(),
             |u| self.predecessors(u).iter().copied(),
         )
-        .ok_or_else(|| Self::no_path(from, to))
+        .ok_or_else(|| self.unreached(from, to))
     }
 }
 

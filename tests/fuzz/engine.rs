@@ -133,8 +133,7 @@ fn number_spans(b: &[u8]) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     let mut i = 0;
     while i < b.len() {
-        if b[i].is_ascii_digit() || (b[i] == b'-' && b.get(i + 1).is_some_and(u8::is_ascii_digit))
-        {
+        if b[i].is_ascii_digit() || (b[i] == b'-' && b.get(i + 1).is_some_and(u8::is_ascii_digit)) {
             let s = i;
             i += 1;
             while i < b.len() && (b[i].is_ascii_digit() || b"+-.eE".contains(&b[i])) {
@@ -358,7 +357,11 @@ pub struct Budget {
 impl Budget {
     /// From `ARMPLAN_FUZZ_EXECS` / `ARMPLAN_FUZZ_SECS` (neither: 2 s).
     pub fn from_env() -> Budget {
-        let num = |k: &str| std::env::var(k).ok().and_then(|v| v.trim().parse::<f64>().ok());
+        let num = |k: &str| {
+            std::env::var(k)
+                .ok()
+                .and_then(|v| v.trim().parse::<f64>().ok())
+        };
         let execs = num("ARMPLAN_FUZZ_EXECS").map(|v| v as u64);
         let time = num("ARMPLAN_FUZZ_SECS").map(Duration::from_secs_f64);
         match (execs, time) {

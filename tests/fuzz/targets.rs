@@ -60,7 +60,10 @@ fn typed<T>(r: armplan::Result<T>, check: impl FnOnce(T) -> Result<(), String>) 
 }
 
 /// A later stage on a loaded model: its errors are fine when typed.
-fn stage<T>(r: armplan::Result<T>, check: impl FnOnce(T) -> Result<(), String>) -> Result<(), String> {
+fn stage<T>(
+    r: armplan::Result<T>,
+    check: impl FnOnce(T) -> Result<(), String>,
+) -> Result<(), String> {
     match r {
         Ok(v) => check(v),
         Err(e) => refused(&e),
@@ -107,28 +110,43 @@ const MAXM: f64 = armplan::fileio::MAX_MAGNITUDE;
 pub fn robot_ok(r: &Robot) -> Result<(), String> {
     let nl = r.links().len();
     ensure(nl > 0 && r.root() < nl, || "no links / bad root".into())?;
-    ensure(r.link_order().len() == nl, || "link order misses links".into())?;
+    ensure(r.link_order().len() == nl, || {
+        "link order misses links".into()
+    })?;
     for j in r.joints() {
         let n = &j.name;
-        ensure(j.parent < nl && j.child < nl, || format!("joint {n}: link index"))?;
+        ensure(j.parent < nl && j.child < nl, || {
+            format!("joint {n}: link index")
+        })?;
         let t = j.origin.translation.vector;
         let q = j.origin.rotation.coords;
         ensure(finite(t.as_slice()) && finite(q.as_slice()), || {
             format!("joint {n}: origin not finite {:?}", j.origin)
         })?;
-        ensure((q.norm() - 1.0).abs() < 1e-6, || format!("joint {n}: rotation not unit"))?;
+        ensure((q.norm() - 1.0).abs() < 1e-6, || {
+            format!("joint {n}: rotation not unit")
+        })?;
         if j.kind.is_movable() {
             let a = j.axis.into_inner();
-            ensure(finite(a.as_slice()) && (a.norm() - 1.0).abs() < 1e-6, || {
-                format!("joint {n}: axis {a:?} not unit")
-            })?;
+            ensure(
+                finite(a.as_slice()) && (a.norm() - 1.0).abs() < 1e-6,
+                || format!("joint {n}: axis {a:?} not unit"),
+            )?;
             let l = j.limits;
             ensure(
                 l.lower.is_finite() && l.upper.is_finite() && l.lower <= l.upper,
-                || format!("joint {n}: limits {} {} not ordered/finite", l.lower, l.upper),
+                || {
+                    format!(
+                        "joint {n}: limits {} {} not ordered/finite",
+                        l.lower, l.upper
+                    )
+                },
             )?;
             ensure(l.lower.abs() <= MAXM && l.upper.abs() <= MAXM, || {
-                format!("joint {n}: limits {} {} beyond the range cap", l.lower, l.upper)
+                format!(
+                    "joint {n}: limits {} {} beyond the range cap",
+                    l.lower, l.upper
+                )
             })?;
             ensure(!l.velocity.is_nan() && l.velocity >= 0.0, || {
                 format!("joint {n}: velocity {}", l.velocity)
@@ -157,7 +175,9 @@ pub fn robot_ok(r: &Robot) -> Result<(), String> {
                 Shape::Mesh { scale, .. } => scale.iter().map(|v| v.abs()).collect(),
             };
             ensure(
-                sizes.iter().all(|v| v.is_finite() && *v >= 0.0 && *v <= MAXM),
+                sizes
+                    .iter()
+                    .all(|v| v.is_finite() && *v >= 0.0 && *v <= MAXM),
                 || format!("link {}: shape sizes {:?}", l.name, g.shape),
             )?;
         }
@@ -171,9 +191,9 @@ pub fn robot_ok(r: &Robot) -> Result<(), String> {
     let mut frames = vec![nalgebra::Isometry3::identity(); nl];
     stage(r.fk(&q, &mut frames), |()| {
         ensure(
-            frames
-                .iter()
-                .all(|f| finite(f.translation.vector.as_slice()) && finite(f.rotation.coords.as_slice())),
+            frames.iter().all(|f| {
+                finite(f.translation.vector.as_slice()) && finite(f.rotation.coords.as_slice())
+            }),
             || "forward kinematics not finite".into(),
         )
     })
@@ -181,7 +201,9 @@ pub fn robot_ok(r: &Robot) -> Result<(), String> {
 
 /// The invariants of a sphere model for `robot`.
 fn spheres_ok(m: &SphereModel, robot: &Robot) -> Result<(), String> {
-    ensure(m.ranges.len() == robot.links().len(), || "ranges per link".into())?;
+    ensure(m.ranges.len() == robot.links().len(), || {
+        "ranges per link".into()
+    })?;
     for i in 0..m.len() {
         let v = [m.x[i], m.y[i], m.z[i], m.r[i]];
         ensure(v.iter().all(|x| x.is_finite()) && m.r[i] >= 0.0, || {
@@ -189,9 +211,10 @@ fn spheres_ok(m: &SphereModel, robot: &Robot) -> Result<(), String> {
         })?;
     }
     for b in &m.bounds {
-        ensure(finite(&b.center) && b.radius.is_finite() && b.radius >= 0.0, || {
-            format!("bound {b:?}")
-        })?;
+        ensure(
+            finite(&b.center) && b.radius.is_finite() && b.radius >= 0.0,
+            || format!("bound {b:?}"),
+        )?;
     }
     Ok(())
 }
@@ -202,7 +225,14 @@ fn grid_ok(g: &OccupancyGrid) -> Result<(), String> {
             && g.height() > 0
             && g.cells().len() == g.width() * g.height()
             && g.cells().len() <= armplan::grid::MAX_CELLS,
-        || format!("grid {}x{} with {} cells", g.width(), g.height(), g.cells().len()),
+        || {
+            format!(
+                "grid {}x{} with {} cells",
+                g.width(),
+                g.height(),
+                g.cells().len()
+            )
+        },
     )?;
     ensure(
         g.resolution().is_finite() && g.resolution() > 0.0 && finite(&g.origin()),
@@ -240,7 +270,9 @@ fn world_ok(obstacles: &[Obstacle], file: &str) -> Result<(), String> {
                 }
             };
             ensure(
-                sizes.iter().all(|v| v.is_finite() && *v >= 0.0 && *v <= MAXM),
+                sizes
+                    .iter()
+                    .all(|v| v.is_finite() && *v >= 0.0 && *v <= MAXM),
                 || format!("obstacle {}: sizes {sizes:?}", o.name),
             )?;
         }
@@ -253,7 +285,9 @@ fn world_ok(obstacles: &[Obstacle], file: &str) -> Result<(), String> {
 
 fn scene_ok(s: &Scene) -> Result<(), String> {
     for q in &s.queries {
-        ensure(finite(&q.start) && finite(&q.goal), || format!("query {}", q.name))?;
+        ensure(finite(&q.start) && finite(&q.goal), || {
+            format!("query {}", q.name)
+        })?;
     }
     world_ok(&s.obstacles, &s.file.display().to_string())
 }
@@ -286,7 +320,8 @@ fn robots() -> &'static HashMap<&'static str, Robot> {
         robot_paths()
             .into_iter()
             .map(|(k, p)| {
-                let r = Robot::from_urdf_file(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+                let r =
+                    Robot::from_urdf_file(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
                 (k, r)
             })
             .collect()
@@ -435,7 +470,16 @@ const TOML_DICT: &[&[u8]] = &[
     b"seeds = 18446744073709551615\n",
 ];
 
-const JSON_DICT: &[&[u8]] = &[b"[", b"{", b"{\"a\":", b"],", b"null", b"1e999", b"\"\\u0000\"", b"[[0,0,true]]"];
+const JSON_DICT: &[&[u8]] = &[
+    b"[",
+    b"{",
+    b"{\"a\":",
+    b"],",
+    b"null",
+    b"1e999",
+    b"\"\\u0000\"",
+    b"[[0,0,true]]",
+];
 
 const YAML_DICT: &[&[u8]] = &[
     b"- ",
@@ -494,8 +538,16 @@ fn srdf() -> Target {
         seed(&s.join("panda/panda.srdf"), "srdf", "spanda"),
         seed(&s.join("ur5/ur5.srdf"), "srdf", "sur5"),
         seed(&rw.join("yumi/config/yumi.srdf"), "srdf", "yumi"),
-        seed(&rw.join("shadowhand/config/shadowhand.srdf"), "srdf", "hand"),
-        seed(&shared().join("benchmarks/mbm/panda/panda.srdf"), "srdf", "mbm"),
+        seed(
+            &rw.join("shadowhand/config/shadowhand.srdf"),
+            "srdf",
+            "hand",
+        ),
+        seed(
+            &shared().join("benchmarks/mbm/panda/panda.srdf"),
+            "srdf",
+            "mbm",
+        ),
     ];
     Target {
         name: "srdf",
@@ -529,11 +581,23 @@ fn spheres() -> Target {
         seed(&r.join("panda/panda.spheres.toml"), "toml", "panda"),
         seed(&r.join("ur5/ur5.spheres.toml"), "toml", "ur5"),
         seed(&r.join("yumi/yumi.spheres.toml"), "toml", "yumi"),
-        seed(&r.join("shadowhand/shadowhand.spheres.toml"), "toml", "hand"),
+        seed(
+            &r.join("shadowhand/shadowhand.spheres.toml"),
+            "toml",
+            "hand",
+        ),
         seed(&r.join("gen/arm_7dof.spheres.toml"), "toml", "gen7"),
         seed(&r.join("gen/dual_2x7dof.spheres.toml"), "toml", "dual7"),
-        seed(&s.join("panda/spheres/vamp_panda_spheres.json"), "json", "spanda"),
-        seed(&s.join("panda/spheres/curobo_franka_spheres.json"), "json", "spanda"),
+        seed(
+            &s.join("panda/spheres/vamp_panda_spheres.json"),
+            "json",
+            "spanda",
+        ),
+        seed(
+            &s.join("panda/spheres/curobo_franka_spheres.json"),
+            "json",
+            "spanda",
+        ),
         seed(&s.join("ur5/spheres/vamp_ur5_spheres.json"), "json", "sur5"),
         seed(&s.join("panda/spheres/curobo_franka.yml"), "yml", "spanda"),
     ];
@@ -545,7 +609,10 @@ fn spheres() -> Target {
     ));
     let mut dict = TOML_DICT.to_vec();
     dict.extend_from_slice(JSON_DICT);
-    dict.extend_from_slice(&[b"{ center = [0, 0, 0], radius = 1e39 }," as &[u8], b"[collision_spheres]\n"]);
+    dict.extend_from_slice(&[
+        b"{ center = [0, 0, 0], radius = 1e39 }," as &[u8],
+        b"[collision_spheres]\n",
+    ]);
     Target {
         name: "spheres",
         seeds,
@@ -570,7 +637,9 @@ fn spheres() -> Target {
                         ..SetupOptions::default()
                     };
                     match Setup::new(setup.scene.clone(), &opts) {
-                        Ok(_) => Err("a model without spheres on a moving link was accepted".into()),
+                        Ok(_) => {
+                            Err("a model without spheres on a moving link was accepted".into())
+                        }
                         Err(e) if e.to_string().contains("no spheres for links") => Ok(()),
                         Err(e) => refused(&e),
                     }
@@ -594,7 +663,14 @@ fn scene() -> Target {
         .collect();
     let json: Vec<Seed> = seeds
         .iter()
-        .map(|s| seed_bytes(&format!("{}.json", s.name), toml_to_json(&s.bytes), "json", ""))
+        .map(|s| {
+            seed_bytes(
+                &format!("{}.json", s.name),
+                toml_to_json(&s.bytes),
+                "json",
+                "",
+            )
+        })
         .collect();
     seeds.extend(json);
     // Every shape, point clouds inline and from a file, meshes.
@@ -638,7 +714,10 @@ fn mbm_files(prefix: &str, per_problem: usize) -> Vec<PathBuf> {
         files_under(&p, &["yaml"], &mut fs);
         out.extend(
             fs.into_iter()
-                .filter(|f| f.file_name().is_some_and(|n| n.to_string_lossy().starts_with(prefix)))
+                .filter(|f| {
+                    f.file_name()
+                        .is_some_and(|n| n.to_string_lossy().starts_with(prefix))
+                })
                 .take(per_problem),
         );
     }
@@ -647,8 +726,15 @@ fn mbm_files(prefix: &str, per_problem: usize) -> Vec<PathBuf> {
 
 /// MoveIt `PlanningScene` YAML: `moveit::load_planning_scene`, then the world.
 fn moveit_scene() -> Target {
-    let mut seeds: Vec<Seed> = mbm_files("scene", 2).iter().map(|p| seed(p, "yaml", "")).collect();
-    seeds.push(seed(&root().join("scenes/moveit/yumi_shelf_scene.yaml"), "yaml", ""));
+    let mut seeds: Vec<Seed> = mbm_files("scene", 2)
+        .iter()
+        .map(|p| seed(p, "yaml", ""))
+        .collect();
+    seeds.push(seed(
+        &root().join("scenes/moveit/yumi_shelf_scene.yaml"),
+        "yaml",
+        "",
+    ));
     Target {
         name: "moveit_scene",
         seeds,
@@ -663,8 +749,15 @@ fn moveit_scene() -> Target {
 /// MoveIt `MotionPlanRequest` YAML for its robot: start and goal over the
 /// planned joints, finite; held joints and base poses finite.
 fn moveit_request() -> Target {
-    let mut seeds: Vec<Seed> = mbm_files("request", 2).iter().map(|p| seed(p, "yaml", "panda")).collect();
-    seeds.push(seed(&root().join("scenes/moveit/yumi_shelf_request.yaml"), "yaml", "yumi"));
+    let mut seeds: Vec<Seed> = mbm_files("request", 2)
+        .iter()
+        .map(|p| seed(p, "yaml", "panda"))
+        .collect();
+    seeds.push(seed(
+        &root().join("scenes/moveit/yumi_shelf_request.yaml"),
+        "yaml",
+        "yumi",
+    ));
     Target {
         name: "moveit_request",
         seeds,
@@ -676,13 +769,16 @@ fn moveit_request() -> Target {
             let _ = moveit::request_group(&p);
             typed(moveit::load_motion_plan_request(&p, r), |req| {
                 let d = r.dof();
-                ensure(req.query.start.len() == d && req.query.goal.len() == d, || {
-                    "start/goal length".into()
-                })?;
+                ensure(
+                    req.query.start.len() == d && req.query.goal.len() == d,
+                    || "start/goal length".into(),
+                )?;
                 ensure(finite(&req.query.start) && finite(&req.query.goal), || {
                     "start/goal not finite".into()
                 })?;
-                ensure(req.held.iter().all(|(_, v)| v.is_finite()), || "held".into())?;
+                ensure(req.held.iter().all(|(_, v)| v.is_finite()), || {
+                    "held".into()
+                })?;
                 for (n, pose) in &req.multi_dof {
                     ensure(
                         finite(pose.translation.vector.as_slice())
@@ -690,7 +786,9 @@ fn moveit_request() -> Target {
                         || format!("multi_dof {n}"),
                     )?;
                 }
-                stage(r.as_ref().clone().with_held_positions(&req.held), |hr| robot_ok(&hr))
+                stage(r.as_ref().clone().with_held_positions(&req.held), |hr| {
+                    robot_ok(&hr)
+                })
             })
         }),
     }
@@ -754,10 +852,13 @@ fn mesh() -> Target {
 }
 
 fn png(w: u32, h: u32) -> Vec<u8> {
-    let px: Vec<u8> = (0..w * h).map(|i| [0u8, 255, 205, 100][(i % 7 % 4) as usize]).collect();
+    let px: Vec<u8> = (0..w * h)
+        .map(|i| [0u8, 255, 205, 100][(i % 7 % 4) as usize])
+        .collect();
     let img = image::GrayImage::from_raw(w, h, px).expect("image");
     let mut out = std::io::Cursor::new(Vec::new());
-    img.write_to(&mut out, image::ImageFormat::Png).expect("png");
+    img.write_to(&mut out, image::ImageFormat::Png)
+        .expect("png");
     out.into_inner()
 }
 
@@ -769,7 +870,12 @@ fn image() -> Target {
     p5_16.extend([0u8, 0, 255, 255, 128, 0, 0, 1]);
     let seeds = vec![
         seed(&root().join("scenes/maps/office.pgm"), "pgm", ""),
-        seed_bytes("p2.pgm", b"P2\n# c\n3 2\n255\n0 255 205\n100 0 255\n".to_vec(), "pgm", ""),
+        seed_bytes(
+            "p2.pgm",
+            b"P2\n# c\n3 2\n255\n0 255 205\n100 0 255\n".to_vec(),
+            "pgm",
+            "",
+        ),
         seed_bytes("p5.pgm", p5, "pgm", ""),
         seed_bytes("p5_16.pgm", p5_16, "pgm", ""),
         seed_bytes("small.png", png(5, 4), "png", ""),
@@ -778,7 +884,15 @@ fn image() -> Target {
     Target {
         name: "image",
         seeds,
-        dict: vec![b"P5\n", b"65535", b"4294967295 4294967295", b"IHDR", b"IDAT", b"IEND", b"\x00\x00\xff\xff"],
+        dict: vec![
+            b"P5\n",
+            b"65535",
+            b"4294967295 4294967295",
+            b"IHDR",
+            b"IDAT",
+            b"IEND",
+            b"\x00\x00\xff\xff",
+        ],
         run: Box::new(|b, ext, _| {
             let p = temp_input("image", ext, b);
             typed(OccupancyGrid::from_image(&p), |g| grid_ok(&g))
@@ -799,14 +913,23 @@ fn ros_map() -> Target {
         ),
     ];
     let mut dict = YAML_DICT.to_vec();
-    dict.extend_from_slice(&[b"image: /dev/zero\n" as &[u8], b"image: office.yaml\n", b"mode: scale\n", b"negate: 2\n"]);
+    dict.extend_from_slice(&[
+        b"image: /dev/zero\n" as &[u8],
+        b"image: office.yaml\n",
+        b"mode: scale\n",
+        b"negate: 2\n",
+    ]);
     Target {
         name: "ros_map",
         seeds,
         dict,
         run: Box::new(move |b, _, _| {
             typed(
-                OccupancyGrid::from_ros_yaml_str(&text(b), "<fuzz>.yaml", &root().join("scenes/maps")),
+                OccupancyGrid::from_ros_yaml_str(
+                    &text(b),
+                    "<fuzz>.yaml",
+                    &root().join("scenes/maps"),
+                ),
                 |g| grid_ok(&g),
             )
         }),
@@ -824,7 +947,12 @@ fn movingai_map() -> Target {
     let mut seeds = Vec::new();
     for p in movingai_sources() {
         let t = std::fs::read_to_string(&p).expect("map");
-        seeds.push(seed_bytes(&p.display().to_string(), crop_movingai(&t, 32), "map", ""));
+        seeds.push(seed_bytes(
+            &p.display().to_string(),
+            crop_movingai(&t, 32),
+            "map",
+            "",
+        ));
         if t.len() < 16 << 10 {
             seeds.push(seed(&p, "map", ""));
         }
@@ -832,8 +960,23 @@ fn movingai_map() -> Target {
     Target {
         name: "movingai_map",
         seeds,
-        dict: vec![b"height ", b"width ", b"type octile\n", b"map\n", b"@", b"T", b"S", b"W", b"."],
-        run: Box::new(|b, _, _| typed(OccupancyGrid::from_movingai_str(&text(b), "<fuzz>.map"), |g| grid_ok(&g))),
+        dict: vec![
+            b"height ",
+            b"width ",
+            b"type octile\n",
+            b"map\n",
+            b"@",
+            b"T",
+            b"S",
+            b"W",
+            b".",
+        ],
+        run: Box::new(|b, _, _| {
+            typed(
+                OccupancyGrid::from_movingai_str(&text(b), "<fuzz>.map"),
+                |g| grid_ok(&g),
+            )
+        }),
     }
 }
 
@@ -851,13 +994,18 @@ fn movingai_scen() -> Target {
     Target {
         name: "movingai_scen",
         seeds,
-        dict: vec![b"version 1\n", b"\t", b"0\tx.map\t512\t512\t0\t0\t511\t511\t1e308\n"],
+        dict: vec![
+            b"version 1\n",
+            b"\t",
+            b"0\tx.map\t512\t512\t0\t0\t511\t511\t1e308\n",
+        ],
         run: Box::new(|b, _, _| {
             typed(parse_scenarios(&text(b), "<fuzz>.scen"), |v| {
                 for s in v {
-                    ensure(s.optimal_length.is_finite() && s.optimal_length >= 0.0, || {
-                        format!("scenario {s:?}")
-                    })?;
+                    ensure(
+                        s.optimal_length.is_finite() && s.optimal_length >= 0.0,
+                        || format!("scenario {s:?}"),
+                    )?;
                 }
                 Ok(())
             })
@@ -867,9 +1015,19 @@ fn movingai_scen() -> Target {
 
 /// A search result on a graph: a path of edges from `from` to `to` whose
 /// cost is finite and is the sum of its edges.
-fn graph_result_ok(g: &NamedGraph, r: &armplan::graph::SearchResult<usize>, a: usize, b: usize) -> Result<(), String> {
-    ensure(r.path.first() == Some(&a) && r.path.last() == Some(&b), || format!("path ends {:?}", r.path))?;
-    ensure(r.cost.is_finite() && r.cost >= 0.0, || format!("cost {}", r.cost))?;
+fn graph_result_ok(
+    g: &NamedGraph,
+    r: &armplan::graph::SearchResult<usize>,
+    a: usize,
+    b: usize,
+) -> Result<(), String> {
+    ensure(
+        r.path.first() == Some(&a) && r.path.last() == Some(&b),
+        || format!("path ends {:?}", r.path),
+    )?;
+    ensure(r.cost.is_finite() && r.cost >= 0.0, || {
+        format!("cost {}", r.cost)
+    })?;
     let c = g.graph.path_cost(&r.path);
     ensure(c.is_some(), || "path uses a missing edge".into())
 }
@@ -883,7 +1041,14 @@ fn graph() -> Target {
     let mut seeds: Vec<Seed> = files.iter().map(|p| seed(p, "toml", "")).collect();
     let json: Vec<Seed> = seeds
         .iter()
-        .map(|s| seed_bytes(&format!("{}.json", s.name), toml_to_json(&s.bytes), "json", ""))
+        .map(|s| {
+            seed_bytes(
+                &format!("{}.json", s.name),
+                toml_to_json(&s.bytes),
+                "json",
+                "",
+            )
+        })
         .collect();
     seeds.extend(json);
     let mut dict = TOML_DICT.to_vec();
@@ -904,7 +1069,9 @@ fn graph() -> Target {
                 ensure(g.graph.node_count() == n, || "node count".into())?;
                 for u in 0..n {
                     for &(v, c) in g.graph.successors(u) {
-                        ensure(v < n && c.is_finite() && c >= 0.0, || format!("edge {u}->{v} {c}"))?;
+                        ensure(v < n && c.is_finite() && c >= 0.0, || {
+                            format!("edge {u}->{v} {c}")
+                        })?;
                     }
                 }
                 if n == 0 {
@@ -912,15 +1079,16 @@ fn graph() -> Target {
                 }
                 let (a, z) = (g.names[0].clone(), g.names[n - 1].clone());
                 let (ia, iz) = (0, n - 1);
-                let reach = g
-                    .graph
-                    .bfs(ia, iz)
-                    .is_ok();
+                let reach = g.graph.bfs(ia, iz).is_ok();
                 for (what, r) in [("dijkstra", g.dijkstra(&a, &z)), ("astar", g.astar(&a, &z))] {
                     match r {
-                        Ok(res) => graph_result_ok(&g, &res, ia, iz).map_err(|e| format!("{what}: {e}"))?,
+                        Ok(res) => {
+                            graph_result_ok(&g, &res, ia, iz).map_err(|e| format!("{what}: {e}"))?
+                        }
                         Err(Error::NoPath { .. }) if reach => {
-                            return Err(format!("{what}: 'no path' from {a} to {z}, but bfs reaches it"))
+                            return Err(format!(
+                                "{what}: 'no path' from {a} to {z}, but bfs reaches it"
+                            ))
                         }
                         Err(e) => refused(&e)?,
                     }
@@ -949,7 +1117,10 @@ fn bench_suite() -> Target {
         dict: TOML_DICT.to_vec(),
         run: Box::new(|b, _, _| {
             let suite_file = root().join("scenes/bench/fuzz.toml");
-            typed(Suite::from_toml(&text(b), &suite_file.display().to_string()), |_| Ok(()))
+            typed(
+                Suite::from_toml(&text(b), &suite_file.display().to_string()),
+                |_| Ok(()),
+            )
         }),
     }
 }
@@ -973,7 +1144,12 @@ fn roadmap() -> Target {
                 seed: 3,
             };
             let r = Roadmap::build_with(&space, &s.checker, &st).expect("roadmap");
-            seeds.push(seed_bytes(&format!("{ctx}-{lazy}.json"), r.to_json().into_bytes(), "json", ctx));
+            seeds.push(seed_bytes(
+                &format!("{ctx}-{lazy}.json"),
+                r.to_json().into_bytes(),
+                "json",
+                ctx,
+            ));
         }
     }
     Target {
@@ -984,9 +1160,13 @@ fn roadmap() -> Target {
             typed(Roadmap::from_json_str(&text(b), "<fuzz>.json"), |mut r| {
                 let d = r.dof();
                 ensure(r.nodes().len() == r.len() * d, || "node array".into())?;
-                ensure(r.nodes().iter().all(|v| v.is_finite()), || "node not finite".into())?;
+                ensure(r.nodes().iter().all(|v| v.is_finite()), || {
+                    "node not finite".into()
+                })?;
                 for (a, b, _) in r.edges() {
-                    ensure((a as usize) < r.len() && (b as usize) < r.len(), || format!("edge {a} {b}"))?;
+                    ensure((a as usize) < r.len() && (b as usize) < r.len(), || {
+                        format!("edge {a} {b}")
+                    })?;
                 }
                 let s = &setups()[ctx];
                 if d == s.robot.dof() {
@@ -1005,7 +1185,12 @@ const RECORD: &str = r#"{"suite":"s","robot":"panda","dof":7,"arms":1,"scene":"p
 /// writes trajectory JSON but has no reader for it; records are the JSON it
 /// reads back.
 fn records() -> Target {
-    let two = format!("{RECORD}\n\n{}\n", RECORD.replace("\"success\":true", "\"success\":false").replace("\"path_length\":2.5", "\"path_length\":null"));
+    let two = format!(
+        "{RECORD}\n\n{}\n",
+        RECORD
+            .replace("\"success\":true", "\"success\":false")
+            .replace("\"path_length\":2.5", "\"path_length\":null")
+    );
     Target {
         name: "records",
         seeds: vec![
@@ -1026,7 +1211,11 @@ fn ascii_grid() -> Target {
             seed_bytes("tiny.txt", b"..#\n?..\n".to_vec(), "txt", ""),
         ],
         dict: vec![b"#", b".", b"?", b"\n", b"\r\n", b"@"],
-        run: Box::new(|b, _, _| typed(OccupancyGrid::from_ascii_str(&text(b), "<fuzz>.txt"), |g| grid_ok(&g))),
+        run: Box::new(|b, _, _| {
+            typed(OccupancyGrid::from_ascii_str(&text(b), "<fuzz>.txt"), |g| {
+                grid_ok(&g)
+            })
+        }),
     }
 }
 

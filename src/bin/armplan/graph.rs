@@ -44,15 +44,7 @@ pub fn run(a: Args) -> Result<()> {
         Algo::Dijkstra => g.dijkstra(&a.from, &a.to)?,
         Algo::Astar => g.astar(&a.from, &a.to)?,
         Algo::Bfs => g.bfs(&a.from, &a.to)?,
-        Algo::Bidirectional => {
-            let (s, t) = (g.node(&a.from)?, g.node(&a.to)?);
-            g.graph
-                .bidirectional_dijkstra(s, t)
-                .map_err(|_| armplan::Error::NoPath {
-                    from: format!("'{}'", a.from),
-                    to: format!("'{}'", a.to),
-                })?
-        }
+        Algo::Bidirectional => g.bidirectional_dijkstra(&a.from, &a.to)?,
     };
     println!("path: {}", g.path_names(&r.path).join(" "));
     println!("cost: {}", r.cost);
