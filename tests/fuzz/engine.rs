@@ -6,12 +6,13 @@
 //!
 //! Budget (per target): `ARMPLAN_FUZZ_EXECS` executions and/or
 //! `ARMPLAN_FUZZ_SECS` seconds, whichever ends first; neither set: 2 s.
-//! `ARMPLAN_FUZZ_SEED` changes the random stream (default 0).
+//! `ARMPLAN_FUZZ_SEED` changes the random stream (default 0). An execution
+//! still running after 30 s aborts the process with its input saved (a hang).
 
 use std::cell::RefCell;
 use std::panic::{self, AssertUnwindSafe};
 use std::path::PathBuf;
-use std::sync::Once;
+use std::sync::{Arc, Mutex, Once};
 use std::time::{Duration, Instant};
 
 /// Largest input handed to a target (bytes): bigger mutants are cut.
@@ -402,6 +403,43 @@ fn fnv(b: &[u8]) -> u64 {
     })
 }
 
+/// An execution still running after this long is a hang: the watchdog
+/// saves its input and aborts the process (a test cannot stop a thread).
+pub const HANG: Duration = Duration::from_secs(30);
+
+/// What a fuzzing thread is running now: since when, and on which input.
+type Slot = Arc<Mutex<Option<(Instant, String, Vec<u8>)>>>;
+
+/// The watchdog: one thread for the process, watching every slot.
+fn watch(slot: Slot) {
+    static SLOTS: Mutex<Vec<Slot>> = Mutex::new(Vec::new());
+    static ONCE: Once = Once::new();
+    SLOTS.lock().unwrap_or_else(|e| e.into_inner()).push(slot);
+    ONCE.call_once(|| {
+        std::thread::spawn(|| loop {
+            std::thread::sleep(Duration::from_millis(250));
+            for s in SLOTS.lock().unwrap_or_else(|e| e.into_inner()).iter() {
+                let cur = s.lock().unwrap_or_else(|e| e.into_inner());
+                if let Some((t0, name, input)) = cur.as_ref() {
+                    if t0.elapsed() > HANG {
+                        let (target, ext) = name.split_once('/').unwrap_or((name, "bin"));
+                        let dir = findings_dir(target);
+                        std::fs::create_dir_all(&dir).ok();
+                        let p = dir.join(format!("hang-{:016x}.{ext}", fnv(input)));
+                        std::fs::write(&p, input).ok();
+                        eprintln!(
+                            "fuzz {name}: an execution ran over {} s (a hang); input saved as {}",
+                            HANG.as_secs(),
+                            p.display()
+                        );
+                        std::process::abort();
+                    }
+                }
+            }
+        });
+    });
+}
+
 /// Fuzzes `t` within `budget`: mutants of its seeds (and of mutants that
 /// loaded fine, kept in a small pool), 1–4 stacked mutations each.
 pub fn fuzz(t: &Target, budget: Budget, seed: u64) -> Report {
@@ -419,6 +457,8 @@ pub fn fuzz(t: &Target, budget: Budget, seed: u64) -> Report {
         .map(|(i, s)| (s.bytes.clone(), i))
         .collect();
     queue.reverse();
+    let slot: Slot = Arc::new(Mutex::new(None));
+    watch(slot.clone());
     loop {
         if budget.execs.is_some_and(|n| report.execs >= n)
             || budget.time.is_some_and(|d| start.elapsed() >= d)
@@ -444,8 +484,11 @@ pub fn fuzz(t: &Target, budget: Budget, seed: u64) -> Report {
         };
         let s = &t.seeds[si];
         let t0 = Instant::now();
+        *slot.lock().unwrap_or_else(|e| e.into_inner()) =
+            Some((t0, format!("{}/{}", t.name, s.ext), input.clone()));
         let verdict = execute(t, &input, s.ext, s.ctx);
         let dt = t0.elapsed();
+        *slot.lock().unwrap_or_else(|e| e.into_inner()) = None;
         report.execs += 1;
         report.slowest = report.slowest.max(dt);
         let finding = match verdict {
