@@ -46,6 +46,9 @@ pub enum Outcome {
 /// What one execution concluded: `Err` is a broken property (or a panic).
 pub type Verdict = Result<Outcome, String>;
 
+/// A target's property: runs the loader on `(bytes, ext, ctx)`.
+pub type Run = dyn Fn(&[u8], &str, &str) -> Verdict + Sync;
+
 /// A fuzz target: seeds, a token dictionary and the property.
 pub struct Target {
     /// Name (also the findings folder).
@@ -55,7 +58,7 @@ pub struct Target {
     /// Tokens the structure-aware mutations insert (keywords, elements).
     pub dict: Vec<&'static [u8]>,
     /// Runs the loader on `(bytes, ext, ctx)`; `Err` is a broken property.
-    pub run: Box<dyn Fn(&[u8], &str, &str) -> Verdict + Sync>,
+    pub run: Box<Run>,
 }
 
 /// Hostile numbers written over numeric tokens.
