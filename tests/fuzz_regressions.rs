@@ -84,3 +84,25 @@ fn negative_zero_sizes_build_a_world() {
         assert!(w.is_ok(), "{shape:?}: {w:?}");
     }
 }
+
+/// The same for robot link geometry: a URDF cylinder of radius `-0` used to
+/// panic when the exact checker built its parry shapes.
+#[test]
+fn negative_zero_link_sizes_build_an_exact_checker() {
+    use armplan::collision::{AllowedCollisionMatrix, ExactChecker};
+    for geometry in [
+        "<cylinder radius='-0' length='0.2'/>",
+        "<cylinder radius='0.1' length='-0.0'/>",
+        "<box size='-0 0.1 0.1'/>",
+        "<sphere radius='-0'/>",
+    ] {
+        let urdf = format!(
+            "<robot name='t'><link name='a'/><link name='b'><collision><geometry>{geometry}</geometry></collision></link>\
+             <joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>"
+        );
+        let robot = std::sync::Arc::new(armplan::Robot::from_urdf_str(&urdf, ".").unwrap());
+        let acm = AllowedCollisionMatrix::adjacent(&robot, |_| true);
+        let exact = ExactChecker::new(robot, std::sync::Arc::new(World::empty()), acm);
+        assert!(exact.is_ok(), "{geometry}: {exact:?}");
+    }
+}

@@ -519,6 +519,23 @@ fn urdf() -> Target {
                 if SphereModel::is_spherized(&r) {
                     stage(SphereModel::from_urdf_spheres(&r), |m| spheres_ok(&m, &r))?;
                 }
+                // The exact checker's shapes, when they need no mesh file.
+                let meshes = r
+                    .links()
+                    .iter()
+                    .flat_map(|l| &l.collision)
+                    .any(|g| matches!(g.shape, Shape::Mesh { .. }));
+                if !meshes {
+                    let acm = armplan::collision::AllowedCollisionMatrix::adjacent(&r, |_| true);
+                    stage(
+                        armplan::collision::ExactChecker::new(
+                            Arc::new(r),
+                            Arc::new(World::empty()),
+                            acm,
+                        ),
+                        |_| Ok(()),
+                    )?;
+                }
                 Ok(())
             })
         }),
