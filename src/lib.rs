@@ -57,6 +57,8 @@ pub mod docs {
     pub struct Design;
     #[doc = include_str!("../docs/formats.md")]
     pub struct Formats;
+    #[doc = include_str!("../docs/fuzzing.md")]
+    pub struct Fuzzing;
     #[doc = include_str!("../docs/grid.md")]
     pub struct Grid;
     #[doc = include_str!("../docs/planners.md")]
