@@ -106,3 +106,37 @@ fn negative_zero_link_sizes_build_an_exact_checker() {
         assert!(exact.is_ok(), "{geometry}: {exact:?}");
     }
 }
+
+/// A MotionPlanRequest holding a joint off the group (a YuMi gripper) at
+/// 1e308 m used to load, and every link pose beyond it was infinite: start
+/// and goal positions are now held to the ±1e4 range cap, and so are
+/// `Robot::with_held_positions`' values.
+#[test]
+fn held_positions_beyond_the_range_cap_are_refused() {
+    let f = Path::new(targets::ROOT)
+        .join("tests/fuzz_regressions/inputs/moveit_request/yumi--held_finger_1e308.yaml");
+    let setup = armplan::scene::Setup::load(
+        Path::new(targets::ROOT).join("scenes/yumi_shelf.toml"),
+        &armplan::scene::SetupOptions {
+            acm_samples: 0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    match armplan::scene::moveit::load_motion_plan_request(&f, &setup.robot) {
+        Err(armplan::Error::OutOfRange { field, value, .. }) => {
+            assert!(field.contains("gripper_r_joint"), "{field}");
+            assert_eq!(value, 1e308);
+        }
+        other => panic!("{other:?}"),
+    }
+    let r = setup
+        .robot
+        .as_ref()
+        .clone()
+        .with_held_positions(&[("gripper_r_joint".into(), 2e4)]);
+    assert!(
+        matches!(r, Err(armplan::Error::InvalidArgument { .. })),
+        "{r:?}"
+    );
+}

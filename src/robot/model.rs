@@ -312,7 +312,10 @@ impl Robot {
     }
 
     /// A copy of this robot with several non-active joints held at once
-    /// (`(name, value)` pairs; see [`Robot::with_held_position`]).
+    /// (`(name, value)` pairs; see [`Robot::with_held_position`]). Values
+    /// must be finite and within ±[`crate::fileio::MAX_MAGNITUDE`]; they need
+    /// not lie within the joint's limits (MoveIt start states often hold
+    /// grippers outside them).
     pub fn with_held_positions(mut self, values: &[(String, f64)]) -> crate::Result<Robot> {
         for (name, value) in values {
             let j = self
@@ -326,6 +329,16 @@ impl Robot {
                 return Err(crate::Error::NonFiniteJoint {
                     joint: name.clone(),
                     value: *value,
+                });
+            }
+            if value.abs() > crate::fileio::MAX_MAGNITUDE {
+                return Err(crate::Error::InvalidArgument {
+                    what: format!("held position of joint '{name}'"),
+                    value: value.to_string(),
+                    reason: format!(
+                        "outside the accepted range (|value| <= {} rad or m): the link poses beyond it would overflow",
+                        crate::fileio::MAX_MAGNITUDE
+                    ),
                 });
             }
             if self.chain.active.contains(&j) {

@@ -491,6 +491,14 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
                 format!("start_state: joint '{n}' position is {}", js.position[i]),
             ));
         }
+        // Joints off the planned group are held at these values: a finger
+        // at 1e308 m would make every link pose beyond it infinite.
+        crate::fileio::check_magnitude(
+            &file,
+            "start_state",
+            &format!("joint '{n}' position"),
+            js.position[i],
+        )?;
     }
     let goal = r
         .goal_constraints
@@ -515,6 +523,12 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
                 ),
             ));
         }
+        crate::fileio::check_magnitude(
+            &file,
+            "goal joint_constraints",
+            &format!("joint '{}' position", c.joint_name),
+            c.position,
+        )?;
     }
     let names = robot.joint_names();
     let group = robot
