@@ -52,6 +52,9 @@ fn saved_inputs_hold_their_property() {
             checked += 1;
         }
     }
+    for name in targets::TARGETS {
+        targets::remove_temp(name);
+    }
     assert!(checked > 0, "no saved inputs");
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }

@@ -21,6 +21,7 @@ fn run(name: &str) {
         .and_then(|v| v.parse().ok())
         .unwrap_or(0);
     let r = fuzz(&t, Budget::from_env(), seed);
+    targets::remove_temp(name);
     // One line per target for the README figures (shown with --nocapture).
     println!(
         "fuzz {name}: {} execs in {:.1} s ({:.0}/s), {} refused, slowest {:.3} s, {} seeds, {} findings",
@@ -57,6 +58,9 @@ fn seeds_load() {
                 ));
             }
         }
+    }
+    for name in targets::TARGETS {
+        targets::remove_temp(name);
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }

@@ -74,16 +74,30 @@ fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
 }
 
-/// Writes `b` to a per-thread temp file `input.<ext>` and returns its path.
-pub fn temp_input(target: &str, ext: &str, b: &[u8]) -> PathBuf {
+/// The per-process, per-thread temp folder of a target.
+fn temp_dir(target: &str) -> PathBuf {
     let tid = format!("{:?}", std::thread::current().id())
         .chars()
         .filter(char::is_ascii_digit)
         .collect::<String>();
-    let dir = std::env::temp_dir().join(format!(
+    std::env::temp_dir().join(format!(
         "armplan-fuzz-{}/{target}-{tid}",
         std::process::id()
-    ));
+    ))
+}
+
+/// Removes this thread's temp folder of `target` (and the process's, once empty).
+pub fn remove_temp(target: &str) {
+    let d = temp_dir(target);
+    std::fs::remove_dir_all(&d).ok();
+    if let Some(parent) = d.parent() {
+        std::fs::remove_dir(parent).ok();
+    }
+}
+
+/// Writes `b` to a per-thread temp file `input.<ext>` and returns its path.
+pub fn temp_input(target: &str, ext: &str, b: &[u8]) -> PathBuf {
+    let dir = temp_dir(target);
     std::fs::create_dir_all(&dir).ok();
     let p = dir.join(format!("input.{ext}"));
     std::fs::write(&p, b).ok();
