@@ -15,13 +15,14 @@
 
 use std::sync::Arc;
 
-use armplan::collision::world::{pose_rpy, Obstacle, ObstacleShape};
+use armplan::collision::world::{Obstacle, ObstacleShape};
 use armplan::collision::{CollisionChecker, ExactChecker, StateChecker, World};
 use armplan::graph::{Graph, NamedGraph};
 use armplan::grid::{
     dijkstra_distances, CellState, Connectivity, DStarLite, GridPath, GridSearch, GridSettings,
     Heuristic, NavigationFunction, OccupancyGrid,
 };
+use armplan::math::pose_rpy;
 use armplan::mesh::TriangleMesh;
 use armplan::scene::{Setup, SetupOptions};
 use armplan::Error;

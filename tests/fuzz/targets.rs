@@ -291,7 +291,7 @@ fn world_ok(obstacles: &[Obstacle], file: &str) -> Result<(), String> {
             )?;
         }
         // Queries on the world run.
-        let _ = w.any([0.0, 0.0, 0.5], 0.1);
+        let _ = w.all_hits([0.0, 0.0, 0.5], 0.1);
         let _ = w.all_hits([0.3, 0.1, 0.4], 0.2);
         Ok(())
     })
