@@ -197,11 +197,12 @@ fn unsolvable_problem_stops_at_the_deadline() {
         assert_eq!(sol.termination, Termination::Timeout);
         assert!(sol.stats.iterations > 100);
         // Not a timing benchmark: the bound only tells "stops at the
-        // deadline" from "runs on"; it is loose because CI machines are
-        // shared (9 ms late was seen with three builds on two cores).
+        // deadline" from "runs on"; it is loose because machines are
+        // shared (63 ms late was seen with a fuzz run and two builds on
+        // two cores).
         let late = took.as_secs_f64() - limit.as_secs_f64();
         assert!(
-            (-0.005..=0.05).contains(&late),
+            (-0.005..=0.25).contains(&late),
             "{planner}: stopped {late} s off the deadline"
         );
     }

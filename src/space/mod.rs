@@ -2,6 +2,15 @@
 //!
 //! Following OMPL's split (`StateSpace.h`), distance and step size belong to
 //! the space, not to the planner.
+//!
+//! **One rule for every joint, continuous ones included:** a motion between
+//! two configurations is the straight line in joint values,
+//! `q(t) = a + t (b − a)`. The space's distance and interpolation, the
+//! checkers' edges (sampled and certified) and the trajectory all follow it,
+//! so what is checked is what a controller executes. A continuous joint is
+//! an unbounded revolute joint: its values are not wrapped, samples are
+//! drawn in `[−π, π]`, and a goal of `−3.0` from a start of `3.0` turns the
+//! long way (6 rad) — give it as `3.283` (= −3.0 + 2π) to turn the short way.
 
 use rand::RngExt;
 
@@ -28,32 +37,35 @@ pub trait ConfigSpace: Send + Sync {
     fn contains(&self, q: &[f64]) -> bool;
 }
 
+/// Default edge resolution: largest joint change between checked states (rad).
+pub const DEFAULT_RESOLUTION: f64 = 0.02;
+
 /// The joint space of a robot's active joints: box bounds from the joint
-/// limits, continuous joints wrapping at ±π, weighted Euclidean metric
-/// `d(a, b) = sqrt(Σ wᵢ (bᵢ − aᵢ)²)` (shortest angle for continuous joints).
+/// limits (continuous joints unbounded, sampled in `[−π, π]`), the
+/// Euclidean metric `d(a, b) = |b − a|` and straight-line interpolation
+/// for every joint (see the module docs).
 #[derive(Debug, Clone)]
 pub struct JointSpace {
     bounds: Vec<(f64, f64)>,
-    weights: Vec<f64>,
-    wraps: Vec<bool>,
+    /// Continuous joints: no position limits.
+    unbounded: Vec<bool>,
     resolution: f64,
 }
 
 impl JointSpace {
-    /// The space of `robot`'s active joints, unit weights, resolution 0.02 rad.
+    /// The space of `robot`'s active joints, resolution 0.02 rad.
     pub fn of_robot(robot: &Robot) -> JointSpace {
         JointSpace {
             bounds: robot.position_limits(),
-            weights: vec![1.0; robot.dof()],
-            wraps: robot
+            unbounded: robot
                 .active_joints()
                 .map(|j| j.kind == JointKind::Continuous)
                 .collect(),
-            resolution: crate::collision::checker::DEFAULT_RESOLUTION,
+            resolution: DEFAULT_RESOLUTION,
         }
     }
 
-    /// A box space (no wrapping) with unit weights.
+    /// A box space (every coordinate bounded).
     pub fn from_bounds(bounds: Vec<(f64, f64)>) -> Result<JointSpace> {
         for (i, &(lo, hi)) in bounds.iter().enumerate() {
             if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
@@ -67,25 +79,9 @@ impl JointSpace {
         let n = bounds.len();
         Ok(JointSpace {
             bounds,
-            weights: vec![1.0; n],
-            wraps: vec![false; n],
-            resolution: crate::collision::checker::DEFAULT_RESOLUTION,
+            unbounded: vec![false; n],
+            resolution: DEFAULT_RESOLUTION,
         })
-    }
-
-    /// Sets per-joint metric weights (positive, one per joint).
-    pub fn with_weights(mut self, weights: Vec<f64>) -> Result<JointSpace> {
-        if weights.len() != self.bounds.len()
-            || weights.iter().any(|w| !(w.is_finite() && *w > 0.0))
-        {
-            return Err(Error::InvalidArgument {
-                what: "weights".into(),
-                value: format!("{weights:?}"),
-                reason: format!("need {} positive numbers", self.bounds.len()),
-            });
-        }
-        self.weights = weights;
-        Ok(self)
     }
 
     /// Sets the edge resolution (rad or m, positive).
@@ -101,19 +97,9 @@ impl JointSpace {
         Ok(self)
     }
 
-    /// Which coordinates wrap (continuous joints).
-    pub fn wraps(&self) -> &[bool] {
-        &self.wraps
-    }
-
-    fn delta(&self, i: usize, a: f64, b: f64) -> f64 {
-        let d = b - a;
-        if self.wraps[i] {
-            let tau = std::f64::consts::TAU;
-            (d + std::f64::consts::PI).rem_euclid(tau) - std::f64::consts::PI
-        } else {
-            d
-        }
+    /// Which coordinates are unbounded (continuous joints).
+    pub fn unbounded(&self) -> &[bool] {
+        &self.unbounded
     }
 }
 
@@ -127,20 +113,16 @@ impl ConfigSpace for JointSpace {
     }
 
     fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
-        (0..self.bounds.len())
-            .map(|i| self.weights[i] * self.delta(i, a[i], b[i]).powi(2))
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (y - x) * (y - x))
             .sum::<f64>()
             .sqrt()
     }
 
     fn interpolate(&self, a: &[f64], b: &[f64], t: f64, out: &mut [f64]) {
-        for i in 0..self.bounds.len() {
-            let mut v = a[i] + t * self.delta(i, a[i], b[i]);
-            if self.wraps[i] {
-                v = (v + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-                    - std::f64::consts::PI;
-            }
-            out[i] = v;
+        for ((o, x), y) in out.iter_mut().zip(a).zip(b) {
+            *o = x + t * (y - x);
         }
     }
 
@@ -164,7 +146,7 @@ impl ConfigSpace for JointSpace {
                 .zip(&self.bounds)
                 .enumerate()
                 .all(|(i, (v, &(lo, hi)))| {
-                    v.is_finite() && (self.wraps[i] || (*v >= lo && *v <= hi))
+                    v.is_finite() && (self.unbounded[i] || (*v >= lo && *v <= hi))
                 })
     }
 }

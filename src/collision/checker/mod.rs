@@ -179,8 +179,9 @@ impl Clone for CollisionChecker {
     }
 }
 
-/// Default edge resolution: largest joint change between checked states (rad).
-pub const DEFAULT_RESOLUTION: f64 = 0.02;
+/// Default edge resolution: largest joint change between checked states
+/// (rad); the space's ([`crate::space::DEFAULT_RESOLUTION`]).
+pub use crate::space::DEFAULT_RESOLUTION;
 
 impl CollisionChecker {
     /// A checker for `robot` with `spheres` in `world`; `acm` pairs are never
