@@ -84,3 +84,87 @@ pub fn check_magnitude(file: &str, element: &str, field: &str, v: f64) -> Result
     }
     Ok(())
 }
+
+/// Appends `` (did you mean `KNOWN`?)`` to a serde message about an unknown
+/// field or variant — ``unknown field `resolutoin`, expected one of
+/// `resolution`, …`` — naming the known name closest to the one given (edit
+/// distance at most a third of its length, at least 1); other messages are
+/// returned unchanged.
+///
+/// ```
+/// let m = armplan::fileio::with_suggestion(
+///     "unknown field `spherse`, expected one of `urdf`, `spheres`, `srdf`".into(),
+/// );
+/// assert!(m.ends_with("(did you mean `spheres`?)"), "{m}");
+/// ```
+pub fn with_suggestion(message: String) -> String {
+    let Some(at) = message
+        .find("unknown field `")
+        .map(|i| i + "unknown field `".len())
+        .or_else(|| {
+            message
+                .find("unknown variant `")
+                .map(|i| i + "unknown variant `".len())
+        })
+    else {
+        return message;
+    };
+    let Some(len) = message[at..].find('`') else {
+        return message;
+    };
+    let given = &message[at..at + len];
+    let rest = &message[at + len + 1..];
+    let line_end = rest.find('\n').unwrap_or(rest.len());
+    let known: Vec<&str> = rest[..line_end].split('`').skip(1).step_by(2).collect();
+    let best = known
+        .iter()
+        .map(|k| (edit_distance(given, k), *k))
+        .min_by_key(|(d, _)| *d);
+    match best {
+        Some((d, k)) if d > 0 && d <= (given.chars().count() / 3).max(1) => {
+            format!("{} (did you mean `{k}`?)", message.trim_end())
+        }
+        _ => message,
+    }
+}
+
+/// Levenshtein distance (insertions, deletions, substitutions) in chars.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0; b.len() + 1];
+    for (i, ca) in a.chars().enumerate() {
+        cur[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::with_suggestion;
+
+    #[test]
+    fn suggests_the_closest_known_key_only_when_close() {
+        let m = |s: &str| with_suggestion(s.to_string());
+        assert!(
+            m("unknown field `resolutoin`, expected one of `resolution`, `seed`")
+                .ends_with("(did you mean `resolution`?)")
+        );
+        assert!(
+            m("unknown variant `cuboidd`, expected one of `sphere`, `cuboid`")
+                .ends_with("(did you mean `cuboid`?)")
+        );
+        // serde's two-name form.
+        assert!(m("unknown field `raduis`, expected `radius` or `length`")
+            .ends_with("(did you mean `radius`?)"));
+        // Nothing close: the message as it was.
+        let far = "unknown field `zzzzzz`, expected one of `urdf`, `spheres`";
+        assert_eq!(m(far), far);
+        assert_eq!(m("missing field `urdf`"), "missing field `urdf`");
+    }
+}

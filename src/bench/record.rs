@@ -182,7 +182,10 @@ pub fn parse_records(text: &str, file: &str) -> Result<Vec<Record>> {
         .map(|(i, l)| {
             serde_json::from_str(l).map_err(|e| Error::Format {
                 file: file.into(),
-                message: format!("line {}: not a benchmark record: {e}", i + 1),
+                message: crate::fileio::with_suggestion(format!(
+                    "line {}: not a benchmark record: {e}",
+                    i + 1
+                )),
             })
         })
         .collect()

@@ -234,7 +234,7 @@ impl Suite {
     pub fn from_toml(text: &str, file: &str) -> Result<Suite> {
         let suite: Suite = toml::from_str(text).map_err(|e| Error::Format {
             file: file.into(),
-            message: e.to_string(),
+            message: crate::fileio::with_suggestion(e.to_string()),
         })?;
         suite.check(file)?;
         Ok(suite)

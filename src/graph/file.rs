@@ -108,7 +108,7 @@ impl NamedGraph {
     pub fn from_toml_str(text: &str, file: &str) -> Result<Self> {
         let f: GraphFile = toml::from_str(text).map_err(|e| Error::Format {
             file: file.into(),
-            message: e.to_string(),
+            message: crate::fileio::with_suggestion(e.to_string()),
         })?;
         Self::build(f, file)
     }
@@ -117,7 +117,7 @@ impl NamedGraph {
     pub fn from_json_str(text: &str, file: &str) -> Result<Self> {
         let f: GraphFile = serde_json::from_str(text).map_err(|e| Error::Format {
             file: file.into(),
-            message: e.to_string(),
+            message: crate::fileio::with_suggestion(e.to_string()),
         })?;
         Self::build(f, file)
     }

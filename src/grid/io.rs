@@ -168,7 +168,8 @@ impl OccupancyGrid {
             file: file.into(),
             message: m,
         };
-        let y: RosYaml = serde_norway::from_str(text).map_err(|e| bad(e.to_string()))?;
+        let y: RosYaml = serde_norway::from_str(text)
+            .map_err(|e| bad(crate::fileio::with_suggestion(e.to_string())))?;
         if !(y.resolution.is_finite() && y.resolution > 0.0) {
             return Err(bad(format!("resolution {} must be > 0", y.resolution)));
         }

@@ -309,13 +309,22 @@ pub fn read_sphere_file(path: &Path) -> Result<SphereMap> {
         message: m,
     };
     let parsed: SphereFile = match ext.as_str() {
-        "toml" => toml::from_str(&text).map_err(|e| bad(format!("malformed sphere file: {e}")))?,
-        "json" => {
-            serde_json::from_str(&text).map_err(|e| bad(format!("malformed sphere file: {e}")))?
-        }
+        "toml" => toml::from_str(&text).map_err(|e| {
+            bad(crate::fileio::with_suggestion(format!(
+                "malformed sphere file: {e}"
+            )))
+        })?,
+        "json" => serde_json::from_str(&text).map_err(|e| {
+            bad(crate::fileio::with_suggestion(format!(
+                "malformed sphere file: {e}"
+            )))
+        })?,
         "yml" | "yaml" => {
-            let v: serde_json::Value = serde_norway::from_str(&text)
-                .map_err(|e| bad(format!("malformed sphere file: {e}")))?;
+            let v: serde_json::Value = serde_norway::from_str(&text).map_err(|e| {
+                bad(crate::fileio::with_suggestion(format!(
+                    "malformed sphere file: {e}"
+                )))
+            })?;
             let found = find_key(&v, "collision_spheres")
                 .ok_or_else(|| bad("no 'collision_spheres' map in the YAML file".into()))?;
             let map: SphereMap = serde_json::from_value(found.clone())

@@ -231,12 +231,12 @@ fn load_own(path: &Path, ext: &str) -> Result<Scene> {
     let parsed: SceneFile = if ext == "toml" {
         toml::from_str(&text).map_err(|e| Error::Format {
             file: file.clone(),
-            message: format!("malformed scene: {e}"),
+            message: crate::fileio::with_suggestion(format!("malformed scene: {e}")),
         })?
     } else {
         serde_json::from_str(&text).map_err(|e| Error::Format {
             file: file.clone(),
-            message: format!("malformed scene: {e}"),
+            message: crate::fileio::with_suggestion(format!("malformed scene: {e}")),
         })?
     };
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();

@@ -173,8 +173,12 @@ pub fn load_planning_scene(path: &Path) -> Result<Scene> {
     if text.trim().is_empty() {
         return Err(fmt_err(&file, "empty file: not a PlanningScene".into()));
     }
-    let s: SceneY = serde_norway::from_str(&text)
-        .map_err(|e| fmt_err(&file, format!("malformed PlanningScene: {e}")))?;
+    let s: SceneY = serde_norway::from_str(&text).map_err(|e| {
+        fmt_err(
+            &file,
+            crate::fileio::with_suggestion(format!("malformed PlanningScene: {e}")),
+        )
+    })?;
     if s.start_state.is_some() || s.goal_constraints.is_some() {
         return Err(fmt_err(
             &file,
@@ -446,8 +450,12 @@ pub struct MotionPlanRequest {
 fn read_request(path: &Path) -> Result<RequestY> {
     let file = path.display().to_string();
     let text = crate::fileio::read_text(path)?;
-    serde_norway::from_str(&text)
-        .map_err(|e| fmt_err(&file, format!("malformed MotionPlanRequest: {e}")))
+    serde_norway::from_str(&text).map_err(|e| {
+        fmt_err(
+            &file,
+            crate::fileio::with_suggestion(format!("malformed MotionPlanRequest: {e}")),
+        )
+    })
 }
 
 /// Peeks at a request's `group_name` without a robot.

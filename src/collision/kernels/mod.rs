@@ -169,6 +169,32 @@ pub(crate) mod tests_support {
     use crate::collision::parry::parry_pose;
     pub use crate::collision::parry::ParryShapeKind;
 
+    /// Checks a kernel against parry3d on `n` random cases: `ours(case)`
+    /// gives parry's form of the obstacle, the scalar verdict for the case's
+    /// sphere and the 8-lane mask of a batch holding only that sphere
+    /// ([`one_sphere`]). Both forms must agree with parry on every case it
+    /// decides, and both hits and misses must occur.
+    pub fn assert_matches_parry(
+        n: usize,
+        seed: u64,
+        ours: impl Fn(&Case) -> (ParryShapeKind, bool, u32),
+    ) {
+        let (mut hits, mut misses) = (0, 0);
+        for case in random_cases(n, seed) {
+            let (shape, one, mask) = ours(&case);
+            if let Some(w) = parry_intersects(case.c, case.r, &shape, case.pos, case.rot) {
+                assert_eq!(one, w, "scalar form: {case:?}");
+                assert_eq!(mask, u32::from(w), "8-lane form: {case:?}");
+                if w {
+                    hits += 1
+                } else {
+                    misses += 1
+                }
+            }
+        }
+        assert!(hits > 100 && misses > 100, "{hits} hits / {misses} misses");
+    }
+
     /// A batch holding only `(c, r)` in lane 0 (the others are padding).
     pub fn one_sphere(c: [f32; 3], r: f32) -> super::SphereBatch {
         super::SphereBatch::from_spheres(&[(c, r)])

@@ -51,38 +51,24 @@ pub fn sphere_capsule_one(p: [f32; 3], r: f32, c: &Capsule) -> bool {
 mod tests {
     use super::*;
     use crate::collision::kernels::tests_support::{
-        axes_of, one_sphere, parry_intersects, random_cases, ParryShape,
+        assert_matches_parry, axes_of, one_sphere, ParryShape,
     };
 
     #[test]
     fn both_forms_match_parry_hits_and_misses() {
-        let (mut hits, mut misses) = (0, 0);
-        for case in random_cases(3000, 3) {
+        assert_matches_parry(3000, 3, |case| {
             let radius = case.size[0].abs() * 0.3 + 0.01;
             let half_len = case.size[1].abs() * 0.5 + 0.01;
             let z = axes_of(case.rot)[2];
             let p0 = std::array::from_fn(|k| case.pos[k] - z[k] * half_len);
             let d = z.map(|v| v * 2.0 * half_len);
             let cap = Capsule { p0, d, radius };
-            let want = parry_intersects(
-                case.c,
-                case.r,
-                &ParryShape::Capsule(half_len, radius),
-                case.pos,
-                case.rot,
-            );
-            if let Some(w) = want {
-                assert_eq!(sphere_capsule_one(case.c, case.r, &cap), w, "{case:?}");
-                let mask = capsule_mask_vs_batch(&cap, &one_sphere(case.c, case.r));
-                assert_eq!(mask, u32::from(w), "{case:?}");
-                if w {
-                    hits += 1
-                } else {
-                    misses += 1
-                }
-            }
-        }
-        assert!(hits > 100 && misses > 100, "{hits} / {misses}");
+            (
+                ParryShape::Capsule(half_len, radius),
+                sphere_capsule_one(case.c, case.r, &cap),
+                capsule_mask_vs_batch(&cap, &one_sphere(case.c, case.r)),
+            )
+        });
     }
 
     #[test]

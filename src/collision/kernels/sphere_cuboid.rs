@@ -50,38 +50,24 @@ pub fn sphere_cuboid_one(p: [f32; 3], r: f32, b: &Cuboid) -> bool {
 mod tests {
     use super::*;
     use crate::collision::kernels::tests_support::{
-        axes_of, one_sphere, parry_intersects, random_cases, ParryShape,
+        assert_matches_parry, axes_of, one_sphere, ParryShape,
     };
 
     #[test]
     fn both_forms_match_parry_hits_and_misses() {
-        let (mut hits, mut misses) = (0, 0);
-        for case in random_cases(3000, 2) {
+        assert_matches_parry(3000, 2, |case| {
             let half = case.size.map(|v| v.abs() * 0.5 + 0.01);
             let cub = Cuboid {
                 center: case.pos,
                 axes: axes_of(case.rot),
                 half,
             };
-            let want = parry_intersects(
-                case.c,
-                case.r,
-                &ParryShape::Cuboid(half),
-                case.pos,
-                case.rot,
-            );
-            if let Some(w) = want {
-                assert_eq!(sphere_cuboid_one(case.c, case.r, &cub), w, "{case:?}");
-                let mask = cuboid_mask_vs_batch(&cub, &one_sphere(case.c, case.r));
-                assert_eq!(mask, u32::from(w), "{case:?}");
-                if w {
-                    hits += 1
-                } else {
-                    misses += 1
-                }
-            }
-        }
-        assert!(hits > 100 && misses > 100, "{hits} / {misses}");
+            (
+                ParryShape::Cuboid(half),
+                sphere_cuboid_one(case.c, case.r, &cub),
+                cuboid_mask_vs_batch(&cub, &one_sphere(case.c, case.r)),
+            )
+        });
     }
 
     #[test]

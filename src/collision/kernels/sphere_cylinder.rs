@@ -52,13 +52,12 @@ pub fn sphere_cylinder_one(p: [f32; 3], r: f32, c: &Cylinder) -> bool {
 mod tests {
     use super::*;
     use crate::collision::kernels::tests_support::{
-        axes_of, one_sphere, parry_intersects, random_cases, ParryShape,
+        assert_matches_parry, axes_of, one_sphere, ParryShape,
     };
 
     #[test]
     fn both_forms_match_parry_hits_and_misses() {
-        let (mut hits, mut misses) = (0, 0);
-        for case in random_cases(3000, 4) {
+        assert_matches_parry(3000, 4, |case| {
             let radius = case.size[0].abs() * 0.4 + 0.01;
             let half_length = case.size[1].abs() * 0.5 + 0.01;
             let cyl = Cylinder {
@@ -67,24 +66,11 @@ mod tests {
                 half_length,
                 radius,
             };
-            let want = parry_intersects(
-                case.c,
-                case.r,
-                &ParryShape::Cylinder(half_length, radius),
-                case.pos,
-                case.rot,
-            );
-            if let Some(w) = want {
-                assert_eq!(sphere_cylinder_one(case.c, case.r, &cyl), w, "{case:?}");
-                let mask = cylinder_mask_vs_batch(&cyl, &one_sphere(case.c, case.r));
-                assert_eq!(mask, u32::from(w), "{case:?}");
-                if w {
-                    hits += 1
-                } else {
-                    misses += 1
-                }
-            }
-        }
-        assert!(hits > 100 && misses > 100, "{hits} / {misses}");
+            (
+                ParryShape::Cylinder(half_length, radius),
+                sphere_cylinder_one(case.c, case.r, &cyl),
+                cylinder_mask_vs_batch(&cyl, &one_sphere(case.c, case.r)),
+            )
+        });
     }
 }

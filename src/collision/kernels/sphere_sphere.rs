@@ -33,32 +33,18 @@ pub fn sphere_sphere_one(c1: [f32; 3], r1: f32, c2: [f32; 3], r2: f32) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collision::kernels::tests_support::{
-        one_sphere, parry_intersects, random_cases, ParryShape,
-    };
+    use crate::collision::kernels::tests_support::{assert_matches_parry, one_sphere, ParryShape};
 
     #[test]
     fn both_forms_match_parry_hits_and_misses() {
-        let (mut hits, mut misses) = (0, 0);
-        for case in random_cases(2000, 1) {
+        assert_matches_parry(2000, 1, |case| {
             let r2 = case.size[0].abs() * 0.8 + 0.05;
-            let want = parry_intersects(case.c, case.r, &ParryShape::Ball(r2), case.pos, case.rot);
-            if let Some(w) = want {
-                assert_eq!(
-                    sphere_sphere_one(case.c, case.r, case.pos, r2),
-                    w,
-                    "{case:?}"
-                );
-                let mask = sphere_mask_vs_batch(case.pos, r2, &one_sphere(case.c, case.r));
-                assert_eq!(mask, u32::from(w), "{case:?}");
-                if w {
-                    hits += 1
-                } else {
-                    misses += 1
-                }
-            }
-        }
-        assert!(hits > 100 && misses > 100, "{hits} / {misses}");
+            (
+                ParryShape::Ball(r2),
+                sphere_sphere_one(case.c, case.r, case.pos, r2),
+                sphere_mask_vs_batch(case.pos, r2, &one_sphere(case.c, case.r)),
+            )
+        });
     }
 
     #[test]

@@ -59,8 +59,8 @@ impl Roadmap {
             file: file.to_string(),
             message,
         };
-        let f: RoadmapFile =
-            serde_json::from_str(text).map_err(|e| bad(format!("roadmap: {e}")))?;
+        let f: RoadmapFile = serde_json::from_str(text)
+            .map_err(|e| bad(crate::fileio::with_suggestion(format!("roadmap: {e}"))))?;
         if f.format != FORMAT || f.version != 1 {
             return Err(bad(format!(
                 "format '{}' version {}: expected '{FORMAT}' version 1",
