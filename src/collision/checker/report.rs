@@ -52,12 +52,7 @@ impl CollisionChecker {
     /// Every contact at `q` (all colliding link–obstacle and link–link pairs,
     /// sorted), ignoring joint limits. The slow, complete form for reports.
     pub fn contacts(&self, q: &[f64]) -> Result<Vec<Contact>> {
-        self.robot.check_configuration(q)?;
-        let mut s = self.scratch();
-        let q32: Vec<f32> = q.iter().map(|&v| v as f32).collect();
-        self.robot.fk32(&q32, &mut s.frames);
-        // Fill world spheres and bounds (ignore the verdict).
-        self.place_all_spheres(&mut s);
+        let s = self.placed_at(q)?;
         let m = &self.spheres;
         let links = self.robot.links();
         let mut out = std::collections::BTreeSet::new();
@@ -82,6 +77,17 @@ impl CollisionChecker {
         Ok(out.into_iter().collect())
     }
 
+    /// A scratch holding every sphere and link bound placed at `q` (checked
+    /// for length and finiteness; limits ignored).
+    fn placed_at(&self, q: &[f64]) -> Result<CheckScratch> {
+        self.robot.check_configuration(q)?;
+        let mut s = self.scratch();
+        let q32: Vec<f32> = q.iter().map(|&v| v as f32).collect();
+        self.robot.fk32(&q32, &mut s.frames);
+        self.place_all_spheres(&mut s);
+        Ok(s)
+    }
+
     /// World positions of every sphere and link bound from `s.frames`
     /// (no collision test, no early exit).
     pub(super) fn place_all_spheres(&self, s: &mut CheckScratch) {
@@ -100,11 +106,7 @@ impl CollisionChecker {
 
     /// World positions of every sphere at `q` (centre, radius), for drawing and tests.
     pub fn world_spheres(&self, q: &[f64]) -> Result<Vec<(usize, [f32; 3], f32)>> {
-        self.robot.check_configuration(q)?;
-        let mut s = self.scratch();
-        let q32: Vec<f32> = q.iter().map(|&v| v as f32).collect();
-        self.robot.fk32(&q32, &mut s.frames);
-        self.place_all_spheres(&mut s);
+        let s = self.placed_at(q)?;
         let m = &self.spheres;
         Ok((0..m.len())
             .map(|i| (m.link_of[i] as usize, [s.wx[i], s.wy[i], s.wz[i]], m.r[i]))
@@ -114,11 +116,7 @@ impl CollisionChecker {
     /// Link pairs in collision at configuration `q` (MoveIt's "Default"
     /// reason when `q` is the robot's default pose).
     pub fn colliding_pairs(&self, q: &[f64]) -> Result<Vec<(usize, usize)>> {
-        self.robot.check_configuration(q)?;
-        let mut s = self.scratch();
-        let q32: Vec<f32> = q.iter().map(|&v| v as f32).collect();
-        self.robot.fk32(&q32, &mut s.frames);
-        self.place_all_spheres(&mut s);
+        let s = self.placed_at(q)?;
         Ok(self
             .all_pairs()
             .copied()
