@@ -4,6 +4,10 @@
 //! resolution — a 100k-point cloud, and the generated
 //! arms of 2 to 30 joints in the DoF benchmark scene (`scenes/bench/`).
 
+#[allow(dead_code)]
+#[path = "../tests/common/data.rs"]
+mod data;
+
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -15,19 +19,20 @@ use armplan::scene::{moveit, Setup, SetupOptions};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rand::{RngExt, SeedableRng};
 
-const MBM: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/benchmarks/mbm/panda"
-);
+/// The MotionBenchMaker Panda (`ARMPLAN_DATA`, default ../shared).
+fn mbm_dir() -> String {
+    data::require_shared("benchmarks/mbm/panda")
+}
 
 fn setup(set: &str, i: usize) -> (Setup, Vec<f64>, Vec<f64>) {
+    let mbm = mbm_dir();
     let opts = SetupOptions {
-        robot: Some(PathBuf::from(format!("{MBM}/panda_spherized.urdf"))),
-        srdf: Some(PathBuf::from(format!("{MBM}/panda.srdf"))),
+        robot: Some(PathBuf::from(format!("{mbm}/panda_spherized.urdf"))),
+        srdf: Some(PathBuf::from(format!("{mbm}/panda.srdf"))),
         group: Some("panda_arm".into()),
         ..Default::default()
     };
-    let dir = format!("{MBM}/problems/{set}_panda");
+    let dir = format!("{mbm}/problems/{set}_panda");
     let s = Setup::load(format!("{dir}/scene{i:04}.yaml"), &opts).unwrap();
     let r = moveit::load_motion_plan_request(
         &PathBuf::from(format!("{dir}/request{i:04}.yaml")),
@@ -218,7 +223,8 @@ fn srdf_gaps(c: &mut Criterion) {
     use armplan::collision::AllowedCollisionMatrix;
     use armplan::robot::{Robot, SphereModel, Srdf};
     let root = env!("CARGO_MANIFEST_DIR");
-    let rw = format!("{root}/../shared/robots/robowflex_resources");
+    let rw = data::require_shared("robots/robowflex_resources");
+    let mbm = mbm_dir();
     let robots = [
         (
             "yumi",
@@ -234,8 +240,8 @@ fn srdf_gaps(c: &mut Criterion) {
         ),
         (
             "panda_mbm",
-            format!("{MBM}/panda_spherized.urdf"),
-            format!("{MBM}/panda.srdf"),
+            format!("{mbm}/panda_spherized.urdf"),
+            format!("{mbm}/panda.srdf"),
             None,
         ),
     ];

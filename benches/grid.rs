@@ -16,6 +16,10 @@
 //! prints a table of CPU time per query (thread CPU time, which a busy
 //! shared machine disturbs much less than wall time).
 
+#[allow(dead_code)]
+#[path = "../tests/common/data.rs"]
+mod data;
+
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -28,10 +32,7 @@ const MAPS: [&str; 4] = ["random512-10-0", "8room_000", "Berlin_0_512", "maze512
 const QUERIES: usize = 20;
 
 fn load(name: &str) -> (OccupancyGrid, Vec<Scenario>) {
-    let dir = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/benchmarks/movingai"
-    ));
+    let dir = PathBuf::from(data::require_shared("benchmarks/movingai"));
     let rows = load_scenarios(dir.join(format!("{name}.map.scen"))).expect("scen");
     let grid = OccupancyGrid::from_file(rows[0].map_path_in(&dir)).expect("map");
     let hard: Vec<Scenario> = rows[rows.len() - QUERIES..].to_vec();

@@ -10,6 +10,10 @@
 //!
 //! `cargo run --release --example mbm [-- SEED [RANGE]]`
 
+#[allow(dead_code)]
+#[path = "../tests/common/data.rs"]
+mod data;
+
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -20,10 +24,6 @@ use armplan::path::{
 use armplan::planners::{Planner, Problem, RrtConnect, RrtConnectSettings, Stop};
 use armplan::scene::{moveit, Setup, SetupOptions};
 
-const MBM: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/benchmarks/mbm/panda"
-);
 const SETS: [&str; 7] = [
     "bookshelf_small",
     "bookshelf_tall",
@@ -46,6 +46,7 @@ fn stats(v: &mut [f64]) -> (f64, f64, f64) {
 }
 
 fn main() {
+    let mbm = data::require_shared("benchmarks/mbm/panda");
     let seed: u64 = std::env::args()
         .nth(1)
         .and_then(|s| s.parse().ok())
@@ -61,8 +62,8 @@ fn main() {
         }
     );
     let opts = SetupOptions {
-        robot: Some(PathBuf::from(format!("{MBM}/panda_spherized.urdf"))),
-        srdf: Some(PathBuf::from(format!("{MBM}/panda.srdf"))),
+        robot: Some(PathBuf::from(format!("{mbm}/panda_spherized.urdf"))),
+        srdf: Some(PathBuf::from(format!("{mbm}/panda.srdf"))),
         group: Some("panda_arm".into()),
         ..Default::default()
     };
@@ -74,7 +75,7 @@ fn main() {
         let (mut plan_t, mut simp_t) = (Vec::new(), Vec::new());
         let (mut valid, mut solved) = (0, 0);
         for i in 1..=100 {
-            let dir = format!("{MBM}/problems/{set}_panda");
+            let dir = format!("{mbm}/problems/{set}_panda");
             let s = Setup::load(format!("{dir}/scene{i:04}.yaml"), &opts).expect("scene");
             let req = moveit::load_motion_plan_request(
                 &PathBuf::from(format!("{dir}/request{i:04}.yaml")),

@@ -6,6 +6,10 @@
 //!
 //! `cargo run --release --example parallel_speedup [-- NODES SEEDS]`
 
+#[allow(dead_code)]
+#[path = "../tests/common/data.rs"]
+mod data;
+
 use std::time::{Duration, Instant};
 
 use armplan::planners::prm::Roadmap;
@@ -175,15 +179,15 @@ fn main() -> armplan::Result<()> {
         "sum of means: rrt-connect {all_rc:.4} s, parallel {all_prc:.4} s ({:.2}x)",
         all_rc / all_prc
     );
-    mbm(root, seeds.min(3))
+    mbm(seeds.min(3))
 }
 
-/// The MotionBenchMaker Panda problems (`../shared/benchmarks/mbm`, when
-/// present): the first 30 valid problems of each set, `seeds` seeds each.
-fn mbm(root: &str, seeds: u64) -> armplan::Result<()> {
+/// The MotionBenchMaker Panda problems (`benchmarks/mbm` of `ARMPLAN_DATA`,
+/// default ../shared, when present): the first 30 valid problems of each set, `seeds` seeds each.
+fn mbm(seeds: u64) -> armplan::Result<()> {
     use armplan::scene::moveit;
     use std::path::PathBuf;
-    let base = format!("{root}/../shared/benchmarks/mbm/panda");
+    let base = data::shared_path("benchmarks/mbm/panda");
     if !std::path::Path::new(&base).exists() {
         println!("\n(no {base}: MBM comparison skipped)");
         return Ok(());

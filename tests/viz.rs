@@ -2,6 +2,7 @@
 //! own decoder (`armplan::viz::read_recording`).
 #![cfg(feature = "rerun")]
 
+#[allow(dead_code)]
 mod common;
 
 use std::path::PathBuf;
@@ -188,8 +189,11 @@ fn record_frames(robot: &Robot, points: usize, name: &str) -> (u64, PathBuf) {
 
 #[test]
 fn meshes_are_logged_once_not_per_frame() {
+    let Some(shared) = common::data("") else {
+        return;
+    };
     // The vendor Panda: STL visual meshes on every link.
-    let robot = Robot::from_urdf_file(format!("{ROOT}/../shared/robots/panda/panda.urdf")).unwrap();
+    let robot = Robot::from_urdf_file(format!("{shared}/robots/panda/panda.urdf")).unwrap();
     let (small, f2) = record_frames(&robot, 2, "frames2");
     let (large, f200) = record_frames(&robot, 200, "frames200");
     let posed = robot

@@ -7,14 +7,25 @@
 //!
 //! Budget per target: `ARMPLAN_FUZZ_SECS` (default 2) or
 //! `ARMPLAN_FUZZ_EXECS`; `ARMPLAN_FUZZ_SEED` picks another stream.
-//! See docs/fuzzing.md.
+//! See docs/fuzzing.md. The seeds and the models the targets check against
+//! include the shared data (`ARMPLAN_DATA`, default ../shared): without it
+//! every test here says so and skips.
+//!
+//! `regressions` holds the saved inputs of the defects the harness found.
+//! The harness stays a binary of its own: a hung execution aborts the
+//! process (the watchdog), and its budget comes from `ARMPLAN_FUZZ_*`.
 
+#[allow(dead_code)]
+#[path = "../common/mod.rs"]
+mod common;
 mod engine;
+mod regressions;
 mod targets;
 
 use engine::{execute, fuzz, Budget, Outcome};
 
 fn run(name: &str) {
+    let Some(_) = common::data("") else { return };
     let t = targets::target(name);
     let seed = std::env::var("ARMPLAN_FUZZ_SEED")
         .ok()
@@ -44,6 +55,7 @@ fn run(name: &str) {
 /// Every seed is valid: it loads and passes the target's checks.
 #[test]
 fn seeds_load() {
+    let Some(_) = common::data("") else { return };
     let mut bad = Vec::new();
     for name in targets::TARGETS {
         let t = targets::target(name);

@@ -29,7 +29,7 @@ fn root() -> PathBuf {
 }
 
 fn shared() -> PathBuf {
-    root().join("../shared")
+    crate::common::shared_dir()
 }
 
 thread_local! {

@@ -1,7 +1,6 @@
 //! CLI: `armplan inspect` and `armplan gen-arm`.
 
-mod common;
-use common::armplan;
+use crate::common::armplan;
 
 #[test]
 fn inspect_prints_dof_and_flange() {

@@ -1,11 +1,12 @@
 //! Forward kinematics and Jacobian: known answers, vendor agreement, finite differences.
 
+use crate::common;
+
 use armplan::{ChainSpec, Error, Robot};
 use nalgebra::{Isometry3, Vector3};
-use rand::{RngExt, SeedableRng};
+use rand::RngExt;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn shipped(name: &str) -> Robot {
@@ -63,7 +64,7 @@ fn ur5_tool_at_zero_matches_dh_by_hand() {
 fn agree(ours: &Robot, vendor: &Robot, links: &[&str], seed: u64) {
     assert_eq!(ours.dof(), vendor.dof());
     assert_eq!(ours.joint_names(), vendor.joint_names());
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut rng = common::rng(seed);
     let (mut fa, mut fb) = (ours.new_frames(), vendor.new_frames());
     for _ in 0..1000 {
         let q = random_q(vendor, &mut rng);
@@ -81,9 +82,12 @@ fn agree(ours: &Robot, vendor: &Robot, links: &[&str], seed: u64) {
 
 #[test]
 fn panda_agrees_with_vendor_urdf() {
+    let Some(shared) = common::data("") else {
+        return;
+    };
     let ours = shipped("panda/panda.urdf");
     let vendor = Robot::from_urdf_file_with(
-        format!("{SHARED}/robots/panda/panda.urdf"),
+        format!("{shared}/robots/panda/panda.urdf"),
         &ChainSpec::to_tip("panda_hand"),
     )
     .unwrap();
@@ -96,7 +100,7 @@ fn panda_agrees_with_vendor_urdf() {
     ];
     agree(&ours, &vendor, &links, 1);
     let mbm = Robot::from_urdf_file_with(
-        format!("{SHARED}/benchmarks/mbm/panda/panda.urdf"),
+        format!("{shared}/benchmarks/mbm/panda/panda.urdf"),
         &ChainSpec::to_tip("panda_hand"),
     )
     .unwrap();
@@ -105,9 +109,12 @@ fn panda_agrees_with_vendor_urdf() {
 
 #[test]
 fn ur5_agrees_with_vendor_urdf() {
+    let Some(shared) = common::data("") else {
+        return;
+    };
     let ours = shipped("ur5/ur5.urdf");
     let vendor = Robot::from_urdf_file_with(
-        format!("{SHARED}/robots/ur5/ur5.urdf"),
+        format!("{shared}/robots/ur5/ur5.urdf"),
         &ChainSpec::to_tip("tool0"),
     )
     .unwrap();
@@ -116,9 +123,12 @@ fn ur5_agrees_with_vendor_urdf() {
 
 #[test]
 fn fk32_matches_fk64() {
+    let Some(shared) = common::data("") else {
+        return;
+    };
     for name in ["panda/panda.urdf", "ur5/ur5.urdf", "gen/arm_14dof.urdf"] {
         let r = shipped(name);
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(4);
+        let mut rng = common::rng(4);
         let (mut f64s, mut f32s) = (r.new_frames(), r.new_frames32());
         for _ in 0..200 {
             let q = random_q(&r, &mut rng);
@@ -132,7 +142,7 @@ fn fk32_matches_fk64() {
         }
     }
     // Vendor iiwa has general (non-principal) joint origins and a fixed world link.
-    let iiwa = Robot::from_urdf_file(format!("{SHARED}/robots/iiwa/iiwa14.urdf")).unwrap();
+    let iiwa = Robot::from_urdf_file(format!("{shared}/robots/iiwa/iiwa14.urdf")).unwrap();
     let q = vec![0.3; iiwa.dof()];
     let q32 = vec![0.3f32; iiwa.dof()];
     let (mut a, mut b) = (iiwa.new_frames(), iiwa.new_frames32());
@@ -162,7 +172,7 @@ fn general_axis_and_prismatic_joints() {
 
 #[test]
 fn jacobian_matches_finite_differences() {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    let mut rng = common::rng(5);
     for name in ["panda/panda.urdf", "ur5/ur5.urdf", "gen/arm_7dof.urdf"] {
         let r = shipped(name);
         let tip = r.chain().tip;
@@ -188,8 +198,11 @@ fn jacobian_matches_finite_differences() {
 
 #[test]
 fn jacobian_of_mimic_and_prismatic_chain() {
+    let Some(shared) = common::data("") else {
+        return;
+    };
     // Vendor Panda default chain ends in a prismatic finger: its column is the finger axis.
-    let r = Robot::from_urdf_file(format!("{SHARED}/robots/panda/panda.urdf")).unwrap();
+    let r = Robot::from_urdf_file(format!("{shared}/robots/panda/panda.urdf")).unwrap();
     let finger = r.chain().tip;
     let q = [0.1, -0.3, 0.2, -1.5, 0.1, 1.2, 0.3, 0.02];
     let jac = r.jacobian(&q, finger).unwrap();

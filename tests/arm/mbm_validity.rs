@@ -1,14 +1,11 @@
 //! All 700 MotionBenchMaker Panda problems load; exactly one endpoint is invalid.
 
+use crate::common;
+
 use std::path::PathBuf;
 
 use armplan::collision::{Contact, StateChecker};
 use armplan::scene::{moveit, Scene, Setup, SetupOptions};
-
-const MBM: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/benchmarks/mbm/panda"
-);
 
 const SETS: [&str; 7] = [
     "table_pick",
@@ -21,9 +18,10 @@ const SETS: [&str; 7] = [
 ];
 
 fn opts() -> SetupOptions {
+    let mbm = common::shared_path("benchmarks/mbm/panda");
     SetupOptions {
-        robot: Some(PathBuf::from(format!("{MBM}/panda_spherized.urdf"))),
-        srdf: Some(PathBuf::from(format!("{MBM}/panda.srdf"))),
+        robot: Some(PathBuf::from(format!("{mbm}/panda_spherized.urdf"))),
+        srdf: Some(PathBuf::from(format!("{mbm}/panda.srdf"))),
         group: Some("panda_arm".into()),
         ..Default::default()
     }
@@ -31,11 +29,14 @@ fn opts() -> SetupOptions {
 
 #[test]
 fn all_700_problems_load_and_exactly_one_endpoint_is_invalid() {
+    let Some(mbm) = common::data("benchmarks/mbm/panda") else {
+        return;
+    };
     let mut invalid = Vec::new();
     let mut n = 0;
     for set in SETS {
         for i in 1..=100 {
-            let dir = format!("{MBM}/problems/{set}_panda");
+            let dir = format!("{mbm}/problems/{set}_panda");
             let scene = Scene::load(format!("{dir}/scene{i:04}.yaml")).unwrap();
             assert!(!scene.obstacles.is_empty());
             let setup = Setup::new(scene, &opts()).unwrap();

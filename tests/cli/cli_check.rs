@@ -1,19 +1,17 @@
 //! CLI contract of `armplan check`: exact line forms and exit codes.
 
-mod common;
-use common::armplan;
-
-const MBM: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/benchmarks/mbm/panda"
-);
+use crate::common;
+use crate::common::armplan;
 
 #[test]
 fn start_valid_goal_in_collision() {
-    let scene = format!("{MBM}/problems/table_pick_panda/scene0041.yaml");
-    let request = format!("{MBM}/problems/table_pick_panda/request0041.yaml");
-    let robot = format!("{MBM}/panda_spherized.urdf");
-    let srdf = format!("{MBM}/panda.srdf");
+    let Some(mbm) = common::data("benchmarks/mbm/panda") else {
+        return;
+    };
+    let scene = format!("{mbm}/problems/table_pick_panda/scene0041.yaml");
+    let request = format!("{mbm}/problems/table_pick_panda/request0041.yaml");
+    let robot = format!("{mbm}/panda_spherized.urdf");
+    let srdf = format!("{mbm}/panda.srdf");
     let (ok, out, err) = armplan(&[
         "check",
         "--robot",
@@ -67,8 +65,11 @@ fn start_valid_goal_in_collision() {
 
 #[test]
 fn bad_input_exits_non_zero() {
-    let scene = format!("{MBM}/problems/table_pick_panda/scene0041.yaml");
-    let robot = format!("{MBM}/panda_spherized.urdf");
+    let Some(mbm) = common::data("benchmarks/mbm/panda") else {
+        return;
+    };
+    let scene = format!("{mbm}/problems/table_pick_panda/scene0041.yaml");
+    let robot = format!("{mbm}/panda_spherized.urdf");
     for args in [
         vec!["check", scene.as_str()], // MoveIt scene without --robot
         vec![

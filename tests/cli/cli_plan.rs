@@ -1,7 +1,6 @@
 //! CLI contract of `armplan plan`: the default job, the summary, the trajectory JSON keys.
 
-mod common;
-use common::armplan;
+use crate::common::armplan;
 
 #[test]
 fn default_job_plans_the_bundled_panda_and_writes_the_trajectory() {

@@ -3,18 +3,20 @@
 //! collision for the sphere checker. 10,000 random configurations per robot
 //! in cluttered scenes.
 
+use crate::common;
+
 use std::sync::Arc;
 
 use armplan::collision::world::{Obstacle, ObstacleShape};
 use armplan::collision::{CollisionChecker, ExactChecker, StateChecker, World};
 use armplan::math::pose_rpy;
 use armplan::scene::{Setup, SetupOptions};
-use rand::{RngExt, SeedableRng};
+use rand::RngExt;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn clutter(seed: u64) -> Vec<Obstacle> {
-    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut rng = common::rng(seed);
     let mut out = Vec::new();
     for i in 0..24 {
         let p = [
@@ -69,7 +71,7 @@ fn conservative(scene: &str, seed: u64) {
     )
     .unwrap();
     let exact = ExactChecker::new(s.robot.clone(), world, s.acm.clone()).unwrap();
-    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed + 100);
+    let mut rng = common::rng(seed + 100);
     let limits = s.robot.position_limits();
     let (mut exact_hits, mut sphere_hits) = (0, 0);
     for _ in 0..10_000 {

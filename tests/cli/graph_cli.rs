@@ -1,28 +1,12 @@
 //! `armplan graph` contract: `path:` and `cost:` lines, integral costs
 //! without `.0`, JSON input, and errors on stderr with a non-zero exit.
 
-use std::process::Command;
-
-const BIN: &str = env!("CARGO_BIN_EXE_armplan");
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
-fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(BIN)
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+use crate::common::armplan;
 
 #[test]
 fn graph_prints_path_and_cost() {
     for algo in ["dijkstra", "astar", "bidirectional"] {
-        let (ok, out, err) = run(&[
+        let (ok, out, err) = armplan(&[
             "graph",
             "scenes/graphs/example.toml",
             "--from",
@@ -38,7 +22,7 @@ fn graph_prints_path_and_cost() {
         assert_eq!(lines[1], "cost: 14", "{algo}");
         assert!(lines[2].starts_with("expansions: "));
     }
-    let (ok, out, _) = run(&[
+    let (ok, out, _) = armplan(&[
         "graph",
         "scenes/graphs/romania.toml",
         "--from",
@@ -54,7 +38,7 @@ fn graph_prints_path_and_cost() {
         "{out}"
     );
     // BFS: fewest edges; the cost is that path's weight.
-    let (ok, out, _) = run(&[
+    let (ok, out, _) = armplan(&[
         "graph",
         "scenes/graphs/romania.toml",
         "--from",
@@ -82,7 +66,7 @@ fn graph_json_and_fractional_cost() {
             "nodes": {"s": {"x": 0, "y": 0}, "m": {"x": 0.1, "y": 0}, "t": {"x": 0.2, "y": 0.1}}}"#,
     )
     .unwrap();
-    let (ok, out, err) = run(&[
+    let (ok, out, err) = armplan(&[
         "graph",
         p.to_str().unwrap(),
         "--from",
@@ -98,14 +82,14 @@ fn graph_json_and_fractional_cost() {
         "{out}"
     );
     // Directed: no way back.
-    let (ok, _, err) = run(&["graph", p.to_str().unwrap(), "--from", "t", "--to", "s"]);
+    let (ok, _, err) = armplan(&["graph", p.to_str().unwrap(), "--from", "t", "--to", "s"]);
     assert!(!ok);
     assert_eq!(err.trim(), "error: no path from 't' to 's'");
 }
 
 #[test]
 fn graph_errors_exit_non_zero() {
-    let (ok, _, err) = run(&[
+    let (ok, _, err) = armplan(&[
         "graph",
         "scenes/graphs/example.toml",
         "--from",
@@ -114,7 +98,7 @@ fn graph_errors_exit_non_zero() {
         "Q",
     ]);
     assert!(!ok && err.contains("unknown graph node 'Q'"), "{err}");
-    let (ok, _, err) = run(&[
+    let (ok, _, err) = armplan(&[
         "graph",
         "scenes/graphs/missing.toml",
         "--from",

@@ -1,8 +1,8 @@
 //! URDF loading: every vendor file loads; each validation error has its own variant.
 
-use armplan::{ChainSpec, Error, Robot};
+use crate::common;
 
-const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared");
+use armplan::{ChainSpec, Error, Robot};
 
 fn urdf(joints: &str, links: &str) -> String {
     format!("<robot name=\"t\">{links}{joints}</robot>")
@@ -24,6 +24,9 @@ fn load(text: &str) -> armplan::Result<Robot> {
 
 #[test]
 fn every_vendor_urdf_loads() {
+    let Some(shared) = common::data("") else {
+        return;
+    };
     let mut n = 0;
     for dir in [
         "robots/panda",
@@ -31,7 +34,7 @@ fn every_vendor_urdf_loads() {
         "robots/iiwa",
         "benchmarks/mbm/panda",
     ] {
-        for entry in std::fs::read_dir(format!("{SHARED}/{dir}")).unwrap() {
+        for entry in std::fs::read_dir(format!("{shared}/{dir}")).unwrap() {
             let p = entry.unwrap().path();
             if p.extension().map(|e| e == "urdf").unwrap_or(false) {
                 let r =
@@ -46,7 +49,10 @@ fn every_vendor_urdf_loads() {
 
 #[test]
 fn vendor_panda_chain_selection() {
-    let p = format!("{SHARED}/robots/panda/panda.urdf");
+    let Some(shared) = common::data("") else {
+        return;
+    };
+    let p = format!("{shared}/robots/panda/panda.urdf");
     // Default: the longest chain runs into a finger (7 arm joints + finger 1; finger 2 mimics it).
     let r = Robot::from_urdf_file(&p).unwrap();
     assert_eq!(r.dof(), 8);
@@ -70,7 +76,10 @@ fn vendor_panda_chain_selection() {
 
 #[test]
 fn mimic_joint_follows_its_leader() {
-    let p = format!("{SHARED}/robots/panda/panda.urdf");
+    let Some(shared) = common::data("") else {
+        return;
+    };
+    let p = format!("{shared}/robots/panda/panda.urdf");
     let r = Robot::from_urdf_file(&p).unwrap();
     let f1 = r.joint_index("panda_finger_joint1").unwrap();
     let f2 = r.joint_index("panda_finger_joint2").unwrap();
@@ -93,7 +102,10 @@ fn mimic_joint_follows_its_leader() {
 
 #[test]
 fn held_position_moves_off_chain_joint() {
-    let p = format!("{SHARED}/robots/panda/panda.urdf");
+    let Some(shared) = common::data("") else {
+        return;
+    };
+    let p = format!("{shared}/robots/panda/panda.urdf");
     let arm = Robot::from_urdf_file_with(&p, &ChainSpec::to_tip("panda_hand")).unwrap();
     let arm = arm.with_held_position("panda_finger_joint1", 0.04).unwrap();
     let mut frames = arm.new_frames();

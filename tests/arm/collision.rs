@@ -1,6 +1,8 @@
 //! Collision checking: known answers, limits, edges, ACM/SRDF, exact checker,
 //! point clouds, bad scene input.
 
+use crate::common;
+
 use std::f64::consts::FRAC_PI_2;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -18,10 +20,6 @@ use armplan::space::{ConfigSpace, JointSpace};
 use armplan::{Error, Robot};
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-const MBM: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/benchmarks/mbm/panda"
-);
 
 fn tmp(name: &str, text: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("armplan-coll-{}", std::process::id()));
@@ -144,18 +142,33 @@ fn edges_check_far_end_first_then_bisect() {
     assert_eq!(c.validity_checks() - before, n);
     // Ball sitting mid-sweep (at 45 degrees) with free ends: caught by bisection.
     let c = checker(vec![ball("ball", [0.6364, 0.6364, 0.1], 0.03)]);
-    assert!(c.is_valid(&[0.0, 0.0]) && c.is_valid(&[FRAC_PI_2, 0.0]));
-    assert!(!c.is_motion_valid(&[0.0, 0.0], &[FRAC_PI_2, 0.0]));
-    assert!(c.motion_checks() >= 1);
+    let (a, b) = ([0.0, 0.0], [FRAC_PI_2, 0.0]);
+    assert!(c.is_valid(&a) && c.is_valid(&b));
+    let (before, motions) = (c.validity_checks(), c.motion_checks());
+    assert!(!c.is_motion_valid(&a, &b));
+    let tested = c.validity_checks() - before;
+    assert_eq!(c.motion_checks() - motions, 1);
+    // The first colliding state from `a`, at the same resolution: where a
+    // linear sweep would stop.
+    let n = (FRAC_PI_2 / 0.02).ceil() as u64;
+    let first = (1..n)
+        .find(|&k| !c.is_valid(&[FRAC_PI_2 * k as f64 / n as f64, 0.0]))
+        .expect("the ball blocks the sweep");
+    assert!(first > 30, "the ball is mid-sweep: state {first} of {n}");
+    // Far end, then the coarse states first, 8 at a time: the midpoint is in
+    // the first group of 8, so the verdict comes after at most 1 + 8 states.
+    assert!(
+        tested <= 9 && tested < first,
+        "{tested} states tested, a linear sweep needs {first}"
+    );
 }
 
 #[test]
 fn sampling_is_deterministic_for_a_seed() {
-    use rand::SeedableRng;
     let (robot, _) = planar();
     let space = JointSpace::of_robot(&robot);
     let draw = |seed| {
-        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut rng = common::rng(seed);
         let mut out = vec![0.0; 20];
         for q in out.chunks_mut(2) {
             space.sample(&mut rng, q);
@@ -171,8 +184,11 @@ fn sampling_is_deterministic_for_a_seed() {
 
 #[test]
 fn srdf_and_scene_acm_are_honoured() {
-    let urdf = PathBuf::from(format!("{MBM}/panda_spherized.urdf"));
-    let scene = Scene::load(format!("{MBM}/problems/box_panda/scene0001.yaml")).unwrap();
+    let Some(mbm) = common::data("benchmarks/mbm/panda") else {
+        return;
+    };
+    let urdf = PathBuf::from(format!("{mbm}/panda_spherized.urdf"));
+    let scene = Scene::load(format!("{mbm}/problems/box_panda/scene0001.yaml")).unwrap();
     let bare = Setup::new(
         Scene {
             allowed: vec![],
@@ -191,7 +207,7 @@ fn srdf_and_scene_acm_are_honoured() {
         },
         &SetupOptions {
             robot: Some(urdf.clone()),
-            srdf: Some(format!("{MBM}/panda.srdf").into()),
+            srdf: Some(format!("{mbm}/panda.srdf").into()),
             ..Default::default()
         },
     )
@@ -226,6 +242,9 @@ fn srdf_and_scene_acm_are_honoured() {
 
 #[test]
 fn exact_checker_on_shipped_primitives_and_vendor_meshes() {
+    let Some(shared) = common::data("") else {
+        return;
+    };
     let robot = Arc::new(Robot::from_urdf_file(format!("{ROOT}/robots/panda/panda.urdf")).unwrap());
     let table = Obstacle::new(
         "table",
@@ -236,7 +255,7 @@ fn exact_checker_on_shipped_primitives_and_vendor_meshes() {
     );
     let world = Arc::new(World::new(vec![table], "<test>").unwrap());
     // The vendor SRDF's pairs (same link names) on top of adjacency.
-    let srdf = PathBuf::from(format!("{ROOT}/../shared/robots/panda/panda.srdf"));
+    let srdf = PathBuf::from(format!("{shared}/robots/panda/panda.srdf"));
     let mut acm =
         AllowedCollisionMatrix::adjacent(&robot, |l| !robot.links()[l].collision.is_empty());
     acm.merge_srdf_file(&robot, &srdf).unwrap();
@@ -260,7 +279,7 @@ fn exact_checker_on_shipped_primitives_and_vendor_meshes() {
     // Vendor meshes load (resolved relative to the URDF) and work the same way.
     let vendor = Arc::new(
         Robot::from_urdf_file_with(
-            format!("{ROOT}/../shared/robots/panda/panda.urdf"),
+            format!("{shared}/robots/panda/panda.urdf"),
             &armplan::ChainSpec::to_tip("panda_hand"),
         )
         .unwrap(),
@@ -275,8 +294,8 @@ fn exact_checker_on_shipped_primitives_and_vendor_meshes() {
 
 #[test]
 fn point_cloud_obstacles() {
-    use rand::{RngExt, SeedableRng};
-    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(5);
+    use rand::RngExt;
+    let mut rng = common::rng(5);
     let pts: Vec<[f32; 3]> = (0..20_000)
         .map(|_| {
             [
@@ -296,6 +315,7 @@ fn point_cloud_obstacles() {
     );
     let c = checker(vec![cloud]);
     let spheres = c.spheres().clone();
+    let (mut hits, mut misses) = (0, 0);
     for _ in 0..300 {
         let q = [rng.random_range(-2.6..2.6), rng.random_range(-2.6..2.6)];
         let ws = c.world_spheres(&q).unwrap();
@@ -313,8 +333,18 @@ fn point_cloud_obstacles() {
             .all(|k| matches!(k, Contact::World { .. }));
         if self_ok {
             assert_eq!(!c.is_valid(&q), brute, "q {q:?}");
+            if brute {
+                hits += 1;
+            } else {
+                misses += 1;
+            }
         }
     }
+    // Both answers were compared: a checker blind to point clouds fails.
+    assert!(
+        hits > 10 && misses > 10,
+        "{hits} in the cloud, {misses} clear"
+    );
     assert_eq!(spheres.len(), 4);
 }
 
@@ -331,6 +361,9 @@ fn scene_error(body: &str) -> Error {
 
 #[test]
 fn bad_scene_input() {
+    let Some(mbm) = common::data("benchmarks/mbm/panda") else {
+        return;
+    };
     let e = scene_error("[[obstacles]]\nname = \"x\"\nshape = \"cone\"\nradius = 1.0\n");
     assert!(
         matches!(&e, Error::InvalidObstacle { obstacle, message, .. } if obstacle == "x" && message.contains("cone")),
@@ -360,7 +393,7 @@ fn bad_scene_input() {
     assert!(matches!(&e, Error::Format { .. }), "{e}");
     // MoveIt: a start state naming a joint the robot lacks is read (the
     // name is reported in `ignored`), a goal naming one is an error.
-    let robot = Robot::from_urdf_file(format!("{MBM}/panda_spherized.urdf")).unwrap();
+    let robot = Robot::from_urdf_file(format!("{mbm}/panda_spherized.urdf")).unwrap();
     let joints: Vec<String> = robot.joint_names();
     let list = joints.join(", ");
     let zeros = vec!["0"; joints.len()].join(", ");

@@ -3,14 +3,14 @@
 //! test here — a typed error naming file, element and value, never a panic,
 //! never a silent different answer.
 
+use crate::common;
+
 use std::path::PathBuf;
-use std::process::Command;
 
 use armplan::scene::{moveit, Scene, Setup, SetupOptions};
 use armplan::{Error, Robot};
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-const BIN: &str = env!("CARGO_BIN_EXE_armplan");
 
 fn tmp(name: &str, text: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("armplan-hostile-{}", std::process::id()));
@@ -132,7 +132,7 @@ fn a_revolute_joint_needs_a_limit_and_plan_needs_velocities() {
     let u = dir.join("panda_v0.urdf");
     std::fs::write(&u, urdf).unwrap();
     let out = dir.join("never.json");
-    let o = Command::new(BIN)
+    let o = common::command()
         .args([
             "plan",
             "--robot",
@@ -214,7 +214,7 @@ fn only_regular_files_within_the_size_cap_are_read() {
     let m = Scene::load(&scene_dir).unwrap_err().to_string();
     assert!(m.contains("is a directory"), "{m}");
     // ARMPLAN_MAX_FILE caps every input, named in the error.
-    let o = Command::new(BIN)
+    let o = common::command()
         .args(["inspect", &format!("{ROOT}/robots/panda/panda.urdf")])
         .env("ARMPLAN_MAX_FILE", "100")
         .output()

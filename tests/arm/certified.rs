@@ -3,13 +3,13 @@
 //! with a colliding sample is never certified, for the sphere model and the
 //! exact geometry; a 0.5 mm plate that sampling steps over is caught.
 
-mod common;
+use crate::common;
 
 use std::sync::Arc;
 
 use armplan::collision::{Certification, CollisionChecker};
 use armplan::scene::{Setup, SetupOptions};
-use rand::{RngExt, SeedableRng};
+use rand::RngExt;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
@@ -105,14 +105,17 @@ fn sampled_valid(c: &CollisionChecker, a: &[f64], b: &[f64], step: f64) -> bool 
 
 #[test]
 fn displacement_bound_holds_on_random_segments() {
-    let setups = [
+    let mut setups = vec![
         setup("scenes/panda_shelf.toml"),
         setup("scenes/ur5_shelf.toml"),
-        setup("scenes/yumi_shelf.toml"),
-        setup("scenes/shadowhand_grasp.toml"),
-        setup_30dof(),
     ];
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+    // YuMi and the Shadow Hand are read from ../shared by their scenes.
+    if common::need_shared().is_some() {
+        setups.push(setup("scenes/yumi_shelf.toml"));
+        setups.push(setup("scenes/shadowhand_grasp.toml"));
+    }
+    setups.push(setup_30dof());
+    let mut rng = common::rng(7);
     for s in &setups {
         let c = &s.checker;
         let bound = c.displacement_bound();
@@ -160,7 +163,7 @@ fn displacement_bound_holds_on_random_segments() {
 /// checks them against sampling at 1e-4 rad; returns (free, colliding, uncertified).
 fn certify_against_sampling(s: &Setup, n: usize, max_len: f64, seed: u64) -> [usize; 3] {
     let c = &s.checker;
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut rng = common::rng(seed);
     let mut counts = [0usize; 3];
     for i in 0..n {
         let a = valid_sample(c, &mut rng);
@@ -187,12 +190,15 @@ fn certify_against_sampling(s: &Setup, n: usize, max_len: f64, seed: u64) -> [us
 #[test]
 fn certified_sphere_edges_never_hold_a_colliding_sample() {
     // 10,000 segments in all: Panda, UR5, the 30-DoF arm, YuMi's two arms.
-    let cases: [(Setup, f64); 4] = [
+    let mut cases: Vec<(Setup, f64)> = vec![
         (setup("scenes/panda_shelf.toml"), 0.4),
         (setup("scenes/ur5_shelf.toml"), 0.4),
         (setup_30dof(), 0.25),
-        (setup("scenes/yumi_shelf.toml"), 0.4),
     ];
+    // YuMi is read from ../shared by its scene.
+    if common::need_shared().is_some() {
+        cases.push((setup("scenes/yumi_shelf.toml"), 0.4));
+    }
     for (k, (s, len)) in cases.iter().enumerate() {
         let [free, colliding, uncertified] =
             certify_against_sampling(s, 2500, *len, 100 + k as u64);
@@ -214,7 +220,7 @@ fn certified_sphere_edges_never_hold_a_colliding_sample() {
 fn colliding_samples_are_never_certified_and_free_sampling_mostly_is() {
     let s = setup("scenes/panda_shelf.toml");
     let c = &s.checker;
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+    let mut rng = common::rng(3);
     let (mut sampled_bad, mut sampled_good, mut good_certified) = (0, 0, 0);
     for _ in 0..1500 {
         let a = valid_sample(c, &mut rng);
@@ -245,7 +251,7 @@ fn exact_certified_edges_never_hold_a_colliding_sample() {
     let s = setup("scenes/gen_arm_7.toml");
     let exact = s.exact().unwrap();
     let c = &s.checker;
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(11);
+    let mut rng = common::rng(11);
     let (mut free, mut colliding) = (0, 0);
     let mut q = vec![0.0; c.robot().dof()];
     for i in 0..1000 {
@@ -299,7 +305,7 @@ fn exact_certified_edges_never_hold_a_colliding_sample() {
 fn certified_checker_edges_are_the_certified_verdict() {
     let s = setup("scenes/panda_shelf.toml");
     let certified = Arc::new(s.checker.as_ref().clone().with_certified_edges());
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    let mut rng = common::rng(5);
     use armplan::collision::MotionChecker;
     for _ in 0..300 {
         let a = valid_sample(&s.checker, &mut rng);

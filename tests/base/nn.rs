@@ -1,7 +1,9 @@
 //! Nearest neighbours: the kd-trees against brute force in many dimensions.
 
+use crate::common;
+
 use armplan::nn::{knn_linear, nearest_linear, DynamicKdTree, KdTree};
-use rand::{RngExt, SeedableRng};
+use rand::RngExt;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 fn points(rng: &mut Xoshiro256PlusPlus, n: usize, dof: usize) -> Vec<f32> {
@@ -12,7 +14,7 @@ fn points(rng: &mut Xoshiro256PlusPlus, n: usize, dof: usize) -> Vec<f32> {
 
 #[test]
 fn kd_tree_equals_brute_force() {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+    let mut rng = common::rng(1);
     for dof in [1usize, 2, 3, 7, 14, 30] {
         for n in [0usize, 1, 5, 9, 100, 2000] {
             let pts = points(&mut rng, n, dof);
@@ -57,7 +59,7 @@ fn duplicates_and_ties_are_broken_by_index() {
 
 #[test]
 fn dynamic_tree_equals_brute_force_while_growing() {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(2);
+    let mut rng = common::rng(2);
     for dof in [2usize, 7, 14] {
         let w = vec![1.0f32; dof];
         let mut t = DynamicKdTree::new(dof, &w);

@@ -2,23 +2,9 @@
 //! PNG and JSON outputs, the Moving AI runner's final `agreement:` line, and
 //! errors on stderr with a non-zero exit.
 
-use std::process::Command;
+use crate::common::armplan;
 
-const BIN: &str = env!("CARGO_BIN_EXE_armplan");
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
-fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(BIN)
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
+use crate::common;
 
 fn field<'a>(stdout: &'a str, prefix: &str) -> &'a str {
     stdout
@@ -44,7 +30,7 @@ fn grid_prints_length_expansions_time() {
         "theta",
         "lazy-theta",
     ] {
-        let (ok, out, err) = run(&[
+        let (ok, out, err) = armplan(&[
             "grid",
             "scenes/maps/office.txt",
             "--start",
@@ -95,7 +81,7 @@ fn grid_prints_length_expansions_time() {
 fn grid_world_coordinates_and_inflation() {
     // office.yaml: 0.1 m cells, origin (-2, -1). Cell (2, 2) has its centre
     // at (-1.75, 0.55); (37, 15) at (1.75, -0.75).
-    let (ok, out, err) = run(&[
+    let (ok, out, err) = armplan(&[
         "grid",
         "scenes/maps/office.yaml",
         "--world",
@@ -105,7 +91,7 @@ fn grid_world_coordinates_and_inflation() {
         "1.75,-0.75",
     ]);
     assert!(ok, "{err}");
-    let (ok2, out2, _) = run(&[
+    let (ok2, out2, _) = armplan(&[
         "grid",
         "scenes/maps/office.txt",
         "--start",
@@ -116,7 +102,7 @@ fn grid_world_coordinates_and_inflation() {
     assert!(ok2);
     assert_eq!(field(&out, "length: "), field(&out2, "length: "));
     // Inflating by 0.1 m closes the one-cell doors.
-    let (ok, _, err) = run(&[
+    let (ok, _, err) = armplan(&[
         "grid",
         "scenes/maps/office.yaml",
         "--world",
@@ -192,7 +178,7 @@ fn grid_errors_exit_non_zero() {
             "whole numbers",
         ),
     ] {
-        let (ok, out, err) = run(&args);
+        let (ok, out, err) = armplan(&args);
         assert!(!ok, "{args:?}: {out}");
         assert!(
             err.starts_with("error: ") && err.contains(want),
@@ -203,24 +189,27 @@ fn grid_errors_exit_non_zero() {
 
 #[test]
 fn scen_runner_prints_agreement_line() {
-    let scen = format!("{ROOT}/../shared/benchmarks/movingai/arena2.map.scen");
+    let Some(shared) = common::data("") else {
+        return;
+    };
+    let scen = format!("{shared}/benchmarks/movingai/arena2.map.scen");
     for algo in ["astar", "jps"] {
-        let (ok, out, err) = run(&["grid", "--scen", &scen, "--algo", algo]);
+        let (ok, out, err) = armplan(&["grid", "--scen", &scen, "--algo", algo]);
         assert!(ok, "{err}");
         let last = out.lines().last().unwrap();
         assert_eq!(last, "agreement: 910/910 within 1e-5", "{out}");
         assert!(out.contains("time per query: "));
     }
     // With an explicit --map, and a disagreeing planner (any-angle is shorter).
-    let map = format!("{ROOT}/../shared/benchmarks/movingai/rmtst01.map");
-    let scen = format!("{ROOT}/../shared/benchmarks/movingai/rmtst01.map.scen");
-    let (ok, out, _) = run(&["grid", "--scen", &scen, "--map", &map, "--algo", "dijkstra"]);
+    let map = format!("{shared}/benchmarks/movingai/rmtst01.map");
+    let scen = format!("{shared}/benchmarks/movingai/rmtst01.map.scen");
+    let (ok, out, _) = armplan(&["grid", "--scen", &scen, "--map", &map, "--algo", "dijkstra"]);
     assert!(ok);
     assert_eq!(
         out.lines().last().unwrap(),
         "agreement: 470/470 within 1e-5"
     );
-    let (ok, out, _) = run(&["grid", "--scen", &scen, "--algo", "theta"]);
+    let (ok, out, _) = armplan(&["grid", "--scen", &scen, "--algo", "theta"]);
     assert!(ok);
     let last = out.lines().last().unwrap();
     let n: usize = last

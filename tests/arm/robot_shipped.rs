@@ -1,24 +1,25 @@
 //! The robots this project ships: primitives enclose the vendor meshes; generated arms.
 
+use crate::common;
+
 use armplan::mesh::load_mesh;
 use armplan::robot::generate::{generate_arm, ArmKind, ArmSpec, BASE_HEIGHT};
 use armplan::{ChainSpec, Robot};
 use nalgebra::Point3;
-use rand::{RngExt, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
+use rand::RngExt;
 
-const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared");
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 /// Every vertex of the vendor's collision meshes, carried through the vendor's
 /// FK into world and back through ours into our link frame, lies inside one
 /// of our primitives for that link (1 mm tolerance for the meshes' float noise).
 fn primitives_enclose_vendor_meshes(ours: &str, vendor: &str, tip: &str) {
+    let shared = common::shared_path("");
     let ours = Robot::from_urdf_file(format!("{ROOT}/robots/{ours}")).unwrap();
     let vendor =
-        Robot::from_urdf_file_with(format!("{SHARED}/robots/{vendor}"), &ChainSpec::to_tip(tip))
+        Robot::from_urdf_file_with(format!("{shared}/robots/{vendor}"), &ChainSpec::to_tip(tip))
             .unwrap();
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(9);
+    let mut rng = common::rng(9);
     let q: Vec<f64> = vendor
         .position_limits()
         .iter()

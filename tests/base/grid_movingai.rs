@@ -22,15 +22,14 @@
 
 use std::path::PathBuf;
 
+use crate::common;
+
 use armplan::grid::movingai::{load_scenarios, Scenario};
 use armplan::grid::{GridPath, GridSearch, GridSettings, OccupancyGrid};
 use armplan::Error;
 
 fn dir() -> PathBuf {
-    PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/benchmarks/movingai"
-    ))
+    PathBuf::from(common::shared_path("benchmarks/movingai"))
 }
 
 fn load(name: &str) -> (OccupancyGrid, Vec<Scenario>) {
@@ -96,6 +95,7 @@ fn segment_free(grid: &OccupancyGrid, a: (usize, usize), b: (usize, usize)) -> b
 }
 
 fn run_chunk(name: &str, chunk: usize, chunks: usize, dijkstra: bool, theta_every: usize) {
+    let Some(_) = common::data("") else { return };
     let (grid, all) = load(name);
     let per = all.len().div_ceil(chunks);
     let lo = (chunk * per).min(all.len());
@@ -198,6 +198,7 @@ scen_tests! {
 /// All ten files are covered, every row exactly once.
 #[test]
 fn every_scen_file_is_covered() {
+    let Some(_) = common::data("") else { return };
     let mut names: Vec<String> = std::fs::read_dir(dir())
         .unwrap()
         .filter_map(|e| e.ok()?.file_name().into_string().ok())

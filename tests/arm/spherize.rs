@@ -2,8 +2,10 @@
 //! coverage, known answers, budget monotonicity, shipped files, determinism,
 //! bad input and the CLI contract.
 
+use crate::common;
+use crate::common::armplan;
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use armplan::mesh::load_mesh;
 use armplan::robot::spheres::{read_sphere_file, Sphere, SphereMap, SphereModel};
@@ -11,11 +13,10 @@ use armplan::robot::spherize::{evaluate, spherize, LinkReport, SpherizeSettings}
 use armplan::robot::Shape;
 use armplan::{Error, Robot};
 use nalgebra::{Point3, Vector3};
-use rand::{RngExt, SeedableRng};
+use rand::RngExt;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared");
 
 /// The robots this project ships, with their sphere files.
 const SHIPPED: [&str; 12] = [
@@ -147,7 +148,7 @@ fn interior_point(shape: &Shape, rng: &mut Xoshiro256PlusPlus) -> Vector3<f64> {
 
 /// Every link's primitives, surface and interior, are covered by its spheres.
 fn assert_primitives_covered(robot: &Robot, map: &SphereMap, per_shape: usize, eps: f64) -> usize {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(12345);
+    let mut rng = common::rng(12345);
     let mut checked = 0;
     for link in robot.links() {
         let spheres = map.get(&link.name).map(Vec::as_slice).unwrap_or(&[]);
@@ -179,7 +180,7 @@ fn assert_primitives_covered(robot: &Robot, map: &SphereMap, per_shape: usize, e
 /// Every vertex, every triangle centroid and `per_triangle` random points of
 /// every triangle of every collision mesh are covered.
 fn assert_meshes_covered(robot: &Robot, map: &SphereMap, per_triangle: usize, eps: f64) -> usize {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(777);
+    let mut rng = common::rng(777);
     let mut checked = 0;
     for link in robot.links() {
         let spheres = map.get(&link.name).map(Vec::as_slice).unwrap_or(&[]);
@@ -226,7 +227,8 @@ fn shipped(name: &str) -> Robot {
 }
 
 fn vendor(name: &str) -> Robot {
-    Robot::from_urdf_file(format!("{SHARED}/robots/{name}.urdf")).unwrap()
+    let shared = common::shared_path("");
+    Robot::from_urdf_file(format!("{shared}/robots/{name}.urdf")).unwrap()
 }
 
 fn settings(max_per_link: usize, tolerance: f64) -> SpherizeSettings {
@@ -255,7 +257,7 @@ fn report<'a>(reports: &'a [LinkReport], link: &str) -> &'a LinkReport {
 /// Largest distance to a primitive over many random points on the spheres
 /// (an estimate independent of the generator's probe directions).
 fn measured_protrusion(spheres: &[Sphere], shape: &Shape) -> f64 {
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+    let mut rng = common::rng(3);
     let dist = |p: Vector3<f64>| -> f64 {
         match *shape {
             Shape::Cylinder { radius, length } => {
@@ -441,10 +443,13 @@ fn a_flat_cylinder_uses_sectors_and_beats_one_sphere() {
 
 #[test]
 fn more_budget_never_increases_protrusion() {
+    let Some(shared) = common::data("") else {
+        return;
+    };
     let (_dir, mesh_robot) = one_link_urdf(
         "budget-mesh",
         &format!(
-            r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="{SHARED}/robots/panda/meshes/collision/link3.stl"/></geometry></collision>"#
+            r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="{shared}/robots/panda/meshes/collision/link3.stl"/></geometry></collision>"#
         ),
     );
     for robot in [
@@ -538,10 +543,13 @@ fn shipped_panda_has_a_sensible_count() {
 
 #[test]
 fn same_seed_same_spheres() {
+    let Some(shared) = common::data("") else {
+        return;
+    };
     let (_dir, robot) = one_link_urdf(
         "seed",
         &format!(
-            r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="{SHARED}/robots/ur5/meshes/collision/wrist3.stl"/></geometry></collision>
+            r#"<collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="{shared}/robots/ur5/meshes/collision/wrist3.stl"/></geometry></collision>
                <collision><origin xyz="0 0 0.2" rpy="0 0 0"/><geometry><cylinder radius="0.03" length="0.1"/></geometry></collision>"#
         ),
     );
@@ -637,19 +645,6 @@ fn bad_settings_are_invalid_arguments() {
 }
 
 // ------------------------------------------------------------------ (g) CLI
-
-fn armplan(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_armplan"))
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 #[test]
 fn cli_writes_a_loadable_file_and_reports_each_link() {

@@ -5,10 +5,9 @@
 //! (`ARMPLAN_DATA` overrides `../shared`); without it these tests say so and
 //! pass.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -23,23 +22,6 @@ use armplan::space::ConfigSpace;
 use armplan::{Error, Robot};
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-const BIN: &str = env!("CARGO_BIN_EXE_armplan");
-
-fn shared() -> Option<PathBuf> {
-    let dir = std::env::var_os("ARMPLAN_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(ROOT).join("../shared"));
-    let ok = dir
-        .join("robots/robowflex_resources/yumi/urdf/yumi.urdf")
-        .is_file();
-    if !ok {
-        eprintln!(
-            "skipped: {} has no robots/robowflex_resources (set ARMPLAN_DATA)",
-            dir.display()
-        );
-    }
-    ok.then_some(dir)
-}
 
 fn yumi(shared: &Path) -> (PathBuf, PathBuf) {
     let y = shared.join("robots/robowflex_resources/yumi");
@@ -98,7 +80,9 @@ fn plan_and_check(s: &Setup, planner: &str, seed: u64, exact: bool) -> Vec<Vec<f
 
 #[test]
 fn yumi_both_arms_plans_with_every_planner() {
-    let Some(_) = shared() else { return };
+    let Some(_) = common::need_shared() else {
+        return;
+    };
     let s = Setup::load(
         format!("{ROOT}/scenes/yumi_shelf.toml"),
         &SetupOptions::default(),
@@ -135,7 +119,9 @@ fn yumi_both_arms_plans_with_every_planner() {
 fn group_fk_equals_the_chain_fk() {
     // The two-arm group is the union of the two chains: at the same joint
     // values every link sits where the single-chain robots put it.
-    let Some(d) = shared() else { return };
+    let Some(d) = common::need_shared() else {
+        return;
+    };
     let (urdf, srdf) = yumi(&d);
     let base = Robot::from_urdf_file(&urdf).unwrap();
     let srdf = Srdf::load(&srdf).unwrap();
@@ -182,7 +168,9 @@ fn group_fk_equals_the_chain_fk() {
 
 #[test]
 fn yumi_moveit_pair_with_the_full_robot_state() {
-    let Some(d) = shared() else { return };
+    let Some(d) = common::need_shared() else {
+        return;
+    };
     let (urdf, srdf) = yumi(&d);
     let request = PathBuf::from(format!("{ROOT}/scenes/moveit/yumi_shelf_request.yaml"));
     let opts = SetupOptions {
@@ -269,7 +257,9 @@ fn yumi_moveit_pair_with_the_full_robot_state() {
 
 #[test]
 fn shadow_hand_all_fingers_plans_with_rrt_connect_and_lazy_prm() {
-    let Some(_) = shared() else { return };
+    let Some(_) = common::need_shared() else {
+        return;
+    };
     let s = Setup::load(
         format!("{ROOT}/scenes/shadowhand_grasp.toml"),
         &SetupOptions::default(),
@@ -303,12 +293,14 @@ fn shadow_hand_all_fingers_plans_with_rrt_connect_and_lazy_prm() {
 }
 
 fn run(args: &[&str]) -> std::process::Output {
-    Command::new(BIN).args(args).output().unwrap()
+    common::command().args(args).output().unwrap()
 }
 
 #[test]
 fn requests_that_do_not_match_their_group_are_errors() {
-    let Some(d) = shared() else { return };
+    let Some(d) = common::need_shared() else {
+        return;
+    };
     let (urdf, srdf) = yumi(&d);
     let (urdf, srdf) = (urdf.to_str().unwrap(), srdf.to_str().unwrap());
     let spheres = format!("{ROOT}/robots/yumi/yumi.spheres.toml");
@@ -379,7 +371,9 @@ fn requests_that_do_not_match_their_group_are_errors() {
 
 #[test]
 fn srdf_gaps_are_found_warned_and_kept_with_strict_acm() {
-    let Some(d) = shared() else { return };
+    let Some(d) = common::need_shared() else {
+        return;
+    };
     let scene = format!("{ROOT}/scenes/yumi_shelf.toml");
     let out = tmp("gap_trajectory.json");
     // Default: the pairs the vendor SRDF misses (the sphere model makes them
@@ -457,7 +451,9 @@ fn srdf_gaps_are_found_warned_and_kept_with_strict_acm() {
 
 #[test]
 fn start_state_joints_the_urdf_lacks_are_ignored_with_one_warning() {
-    let Some(d) = shared() else { return };
+    let Some(d) = common::need_shared() else {
+        return;
+    };
     let (urdf, srdf) = yumi(&d);
     let (urdf, srdf) = (urdf.to_str().unwrap(), srdf.to_str().unwrap());
     let spheres = format!("{ROOT}/robots/yumi/yumi.spheres.toml");
@@ -515,7 +511,9 @@ fn start_state_joints_the_urdf_lacks_are_ignored_with_one_warning() {
 
 #[test]
 fn inspect_lists_groups_in_the_pinned_form() {
-    let Some(d) = shared() else { return };
+    let Some(d) = common::need_shared() else {
+        return;
+    };
     let (urdf, srdf) = yumi(&d);
     let o = run(&[
         "inspect",
@@ -550,14 +548,10 @@ fn inspect_lists_groups_in_the_pinned_form() {
 #[test]
 fn named_states_serve_as_query_ends() {
     // The MotionBenchMaker Panda SRDF names `ready`, `extended`, `transport`.
-    let dir = std::env::var_os("ARMPLAN_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(ROOT).join("../shared"))
-        .join("benchmarks/mbm/panda");
-    if !dir.join("panda.srdf").is_file() {
-        eprintln!("skipped: no {}", dir.display());
+    let Some(shared) = common::need_shared() else {
         return;
-    }
+    };
+    let dir = shared.join("benchmarks/mbm/panda");
     let scene = tmp("named.toml");
     std::fs::write(
         &scene,

@@ -1,18 +1,18 @@
 //! `armplan bench`: suites, records, shards, repeatability, report, plots,
 //! bad input.
 
-mod common;
+use crate::common;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
+use crate::common::armplan;
 use armplan::bench::record::{read_records_dir, Record};
 use armplan::bench::report::{markdown, median, percentile, summarize};
 use armplan::bench::runner::{parse_shard, prepare, revalidate, RunOptions};
 use armplan::bench::suite::Suite;
 use armplan::planners::Problem;
 use armplan::scene::{Setup, SetupOptions};
-use common::armplan;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
@@ -374,8 +374,16 @@ fn shipped_suites_load() {
 
 #[test]
 fn the_mbm_suite_reads_all_700_problems() {
+    let Some(data) = common::need_shared() else {
+        return;
+    };
     let mbm = Suite::load(format!("{ROOT}/scenes/bench/mbm.toml")).unwrap();
-    let p = prepare(mbm, &RunOptions::default()).unwrap();
+    // The suite's own `data` (../shared beside the clone) unless ARMPLAN_DATA says otherwise.
+    let opts = RunOptions {
+        data: std::env::var_os("ARMPLAN_DATA").map(|_| data.join("benchmarks/mbm/panda")),
+        ..RunOptions::default()
+    };
+    let p = prepare(mbm, &opts).unwrap();
     assert_eq!(p.cases.len(), 700);
     assert_eq!(p.total_jobs, 700);
     let sets: BTreeSet<_> = p.cases.iter().map(|c| c.set.as_str()).collect();

@@ -13,6 +13,8 @@
 //!   `f64` overflow included: a goal reachable only through paths whose cost
 //!   overflows is [`Error::CostOverflow`], never "no path".
 
+use crate::common;
+
 use std::sync::Arc;
 
 use armplan::collision::world::{Obstacle, ObstacleShape};
@@ -583,7 +585,7 @@ fn graph_file_costs_that_overflow_are_an_overflow_error() {
     let f = dir.join("overflow.toml");
     std::fs::write(&f, toml).unwrap();
     for algo in ["dijkstra", "astar", "bfs", "bidirectional"] {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_armplan"))
+        let out = common::command()
             .args([
                 "graph",
                 f.to_str().unwrap(),

@@ -3,13 +3,12 @@
 //! nothing left behind on error), negative numbers reaching the commands'
 //! own checks, and map files that are not regular files or are too large.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::time::{Duration, Instant};
 
-use common::armplan;
+use crate::common::armplan;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
@@ -58,9 +57,8 @@ fn map_and_graph_files_are_checked_before_reading() {
     }
     // ARMPLAN_MAX_FILE caps every read, named in the error.
     let run_capped = |cap: &str, args: &[&str]| {
-        let out = Command::new(env!("CARGO_BIN_EXE_armplan"))
+        let out = common::command()
             .args(args)
-            .current_dir(ROOT)
             .env("ARMPLAN_MAX_FILE", cap)
             .output()
             .unwrap();
@@ -418,7 +416,7 @@ fn negative_numbers_reach_the_commands_own_checks() {
 fn plan_refuses_a_directory_as_output_before_planning() {
     let dir = std::env::temp_dir().join(format!("armplan-plan-outdir-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_armplan"))
+    let o = common::command()
         .args(["plan", "--out", dir.to_str().unwrap()])
         .output()
         .unwrap();

@@ -1,23 +1,21 @@
 //! The 8-configuration checker (`valid_lanes_x8`, `valid_batch32`) and FK
 //! (`fk32x8`) agree with the scalar ones configuration by configuration.
 
+use crate::common;
+
 use std::path::PathBuf;
 
 use armplan::collision::CollisionChecker;
 use armplan::robot::{Pose32x8, Robot};
 use armplan::scene::{moveit, Setup, SetupOptions};
-use rand::{RngExt, SeedableRng};
+use rand::RngExt;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-const MBM: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/benchmarks/mbm/panda"
-);
 
 /// `n` configurations, flat: uniform in the limits widened by 10% (so some
 /// fall outside), a few NaN.
 fn samples(c: &CollisionChecker, n: usize, seed: u64) -> Vec<f32> {
-    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut rng = common::rng(seed);
     let lim = c.robot().position_limits();
     let mut out = Vec::with_capacity(n * lim.len());
     for i in 0..n {
@@ -53,9 +51,12 @@ fn agree(c: &CollisionChecker, n: usize, seed: u64) -> (usize, usize) {
 
 #[test]
 fn lanes_agree_with_the_scalar_checker_on_every_mbm_set() {
+    let Some(mbm) = common::data("benchmarks/mbm/panda") else {
+        return;
+    };
     let opts = SetupOptions {
-        robot: Some(PathBuf::from(format!("{MBM}/panda_spherized.urdf"))),
-        srdf: Some(PathBuf::from(format!("{MBM}/panda.srdf"))),
+        robot: Some(PathBuf::from(format!("{mbm}/panda_spherized.urdf"))),
+        srdf: Some(PathBuf::from(format!("{mbm}/panda.srdf"))),
         group: Some("panda_arm".into()),
         ..Default::default()
     };
@@ -69,14 +70,14 @@ fn lanes_agree_with_the_scalar_checker_on_every_mbm_set() {
         "table_under_pick",
     ] {
         for i in [1, 41] {
-            let dir = format!("{MBM}/problems/{set}_panda");
+            let dir = format!("{mbm}/problems/{set}_panda");
             let s = Setup::load(format!("{dir}/scene{i:04}.yaml"), &opts).unwrap();
             let (valid, n) = agree(&s.checker, 3_000, i as u64);
             // Both verdicts occur, so the agreement means something.
             assert!(valid > 0 && valid < n, "{set} {i}: {valid}/{n} valid");
         }
         // The problem's own start and goal (table_pick 41's goal is invalid).
-        let dir = format!("{MBM}/problems/{set}_panda");
+        let dir = format!("{mbm}/problems/{set}_panda");
         let s = Setup::load(format!("{dir}/scene0041.yaml"), &opts).unwrap();
         let r = moveit::load_motion_plan_request(
             &PathBuf::from(format!("{dir}/request0041.yaml")),
@@ -162,7 +163,7 @@ fn fk_lanes_equal_scalar_fk_bit_for_bit() {
     for name in ["panda/panda", "ur5/ur5", "gen/arm_7dof", "gen/arm_30dof"] {
         let r = Robot::from_urdf_file(format!("{ROOT}/robots/{name}.urdf")).unwrap();
         let d = r.dof();
-        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(5);
+        let mut rng = common::rng(5);
         let lim = r.position_limits();
         let mut frames8 = vec![Pose32x8::IDENTITY; r.links().len()];
         let mut frames = r.new_frames32();

@@ -5,16 +5,11 @@
 //! A file named `<ctx>--<what>.<ext>` runs against context `<ctx>` (the
 //! robot a sphere file or request is for).
 
-#[path = "fuzz/engine.rs"]
-#[allow(dead_code)]
-mod engine;
-#[path = "fuzz/targets.rs"]
-#[allow(dead_code)]
-mod targets;
-
 use std::path::Path;
 
 use armplan::collision::{Obstacle, ObstacleShape, World};
+
+use crate::{common, engine, targets};
 
 fn inputs() -> std::path::PathBuf {
     Path::new(targets::ROOT).join("tests/fuzz_regressions/inputs")
@@ -23,6 +18,8 @@ fn inputs() -> std::path::PathBuf {
 /// Every saved input of every target: no panic, a typed error or a valid model.
 #[test]
 fn saved_inputs_hold_their_property() {
+    // The targets check their models against robots of the shared data.
+    let Some(_) = common::data("") else { return };
     let mut checked = 0;
     let mut bad = Vec::new();
     let mut dirs: Vec<_> = std::fs::read_dir(inputs())
@@ -116,6 +113,8 @@ fn negative_zero_link_sizes_build_an_exact_checker() {
 /// `Robot::with_held_positions`' values.
 #[test]
 fn held_positions_beyond_the_range_cap_are_refused() {
+    // scenes/yumi_shelf.toml reads YuMi from ../shared.
+    let Some(_) = common::data("") else { return };
     let f = Path::new(targets::ROOT)
         .join("tests/fuzz_regressions/inputs/moveit_request/yumi--held_finger_1e308.yaml");
     let setup = armplan::scene::Setup::load(

@@ -1,7 +1,7 @@
 //! Planners: every bundled query over many seeds, dense and exact
 //! re-validation, determinism, unsolvable problems, bad input, cancellation.
 
-mod common;
+use crate::common;
 
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -312,13 +312,14 @@ fn smoothing_cuts_corners_and_stays_valid() {
     assert_eq!(first_invalid_segment(&dense, &smooth), None);
     assert!(path_certified(&s.checker, &smooth));
     assert_eq!((smooth.first(), smooth.last()), (path.first(), path.last()));
-    if path.len() >= 3 {
-        assert!(smooth.len() > path.len());
-        assert!(
-            max_turn(&smooth) < max_turn(&path),
-            "{} !< {}",
-            max_turn(&smooth),
-            max_turn(&path)
-        );
-    }
+    // The narrow passage leaves corners to cut (a straight path would make
+    // the claims below vacuous).
+    assert!(path.len() >= 3, "{} waypoints", path.len());
+    assert!(smooth.len() > path.len());
+    assert!(
+        max_turn(&smooth) < max_turn(&path),
+        "{} !< {}",
+        max_turn(&smooth),
+        max_turn(&path)
+    );
 }
