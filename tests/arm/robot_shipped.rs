@@ -14,7 +14,9 @@ const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 /// FK into world and back through ours into our link frame, lies inside one
 /// of our primitives for that link (1 mm tolerance for the meshes' float noise).
 fn primitives_enclose_vendor_meshes(ours: &str, vendor: &str, tip: &str) {
-    let shared = common::shared_path("");
+    let Some(shared) = common::data("") else {
+        return;
+    };
     let ours = Robot::from_urdf_file(format!("{ROOT}/robots/{ours}")).unwrap();
     let vendor =
         Robot::from_urdf_file_with(format!("{shared}/robots/{vendor}"), &ChainSpec::to_tip(tip))

@@ -303,6 +303,9 @@ fn shipped_robots_primitives_are_covered() {
 
 #[test]
 fn vendor_panda_meshes_are_covered() {
+    let Some(_) = common::need_shared() else {
+        return;
+    };
     let robot = vendor("panda/panda");
     let (map, reports) = spherize(&robot, &SpherizeSettings::default()).unwrap();
     assert!(reports.len() >= 9, "{reports:?}");
@@ -316,6 +319,9 @@ fn vendor_panda_meshes_are_covered() {
 
 #[test]
 fn vendor_ur5_meshes_are_covered() {
+    let Some(_) = common::need_shared() else {
+        return;
+    };
     let robot = vendor("ur5/ur5");
     let (map, reports) = spherize(&robot, &SpherizeSettings::default()).unwrap();
     // Measuring the result again agrees: covered, and no worse against the
