@@ -1,8 +1,6 @@
 //! Continuous joints follow the one rule of the space: straight lines in
 //! joint values, unwrapped — the checked edge is the executed motion.
 
-mod common;
-
 use std::sync::Arc;
 use std::time::Duration;
 
