@@ -193,6 +193,13 @@ fn save_and_load_round_trip() {
         Roadmap::load(dir.join("missing.json")),
         Err(Error::Io { .. })
     ));
+    // Saving follows the one rule for output files: a directory target is
+    // refused and leaves nothing behind.
+    let r = Roadmap::build(&space, &s.checker, 5, 1).unwrap();
+    let before = std::fs::read_dir(&dir).unwrap().count();
+    let err = r.save(&dir).unwrap_err().to_string();
+    assert!(err.contains("is a directory"), "{err}");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), before);
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -12,11 +12,12 @@ use crate::nn::{distance2, KdTree};
 use super::{Connection, EdgeState, Roadmap, RoadmapWork, NONE};
 
 impl Roadmap {
-    /// Writes the roadmap as JSON (format in the module docs).
+    /// Writes the roadmap as JSON (format in the module docs), by the
+    /// crate's one rule for output files ([`crate::util::write_file`]): a
+    /// temporary file beside `path`, renamed over it when complete — a
+    /// directory target is refused and nothing is left behind on error.
     pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
-        let path = path.as_ref();
-        let text = self.to_json();
-        std::fs::write(path, text).map_err(|e| Error::io(path, e))
+        crate::util::write_file(path, self.to_json())
     }
 
     /// The JSON text [`Roadmap::save`] writes.
