@@ -18,9 +18,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use armplan::path::{
-    certified_checker, first_invalid_segment, path_certified, postprocess, DENSE_RESOLUTION,
-};
+use armplan::path::{certified_checker, path_certified, postprocess, DENSE_RESOLUTION};
 use armplan::planners::{Planner, Problem, RrtConnect, RrtConnectSettings, Stop};
 use armplan::scene::{moveit, Setup, SetupOptions};
 
@@ -119,7 +117,8 @@ fn main() {
             );
             let simp_s = t.elapsed().as_secs_f64();
             if let Ok(p) = path {
-                if first_invalid_segment(&dense, &p).is_none() && path_certified(&s.checker, &p) {
+                // postprocess's Ok already means every segment passed `dense`.
+                if path_certified(&s.checker, &p) {
                     solved += 1;
                     plan_t.push(plan_s * 1e6);
                     simp_t.push(simp_s * 1e6);

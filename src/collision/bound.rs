@@ -116,24 +116,23 @@ impl DisplacementBound {
     /// Largest distance any point of link `l`'s model travels along the
     /// straight motion `a → b` (`Σ_i c_{l,i} |b_i − a_i|`).
     pub fn link_travel(&self, l: usize, a: &[f64], b: &[f64]) -> f64 {
-        self.coefficients(l)
-            .iter()
-            .zip(a.iter().zip(b))
-            .map(|(c, (x, y))| c * (y - x).abs())
-            .sum()
+        self.travel(l, a.iter().zip(b).map(|(x, y)| (y - x).abs()))
     }
 
-    /// [`Self::link_travel`] for every link, in f32, into `out` (one per link).
+    /// [`Self::link_travel`] for every link, from f32 ends, into `out` (one per link).
     pub fn travels32(&self, a: &[f32], b: &[f32], out: &mut [f32]) {
         for (l, o) in out.iter_mut().enumerate() {
-            let c = &self.coeff[l * self.dof..(l + 1) * self.dof];
-            let mut t = 0.0f64;
-            for (i, ci) in c.iter().enumerate() {
-                if *ci != 0.0 {
-                    t += ci * (b[i] as f64 - a[i] as f64).abs();
-                }
-            }
-            *o = t as f32;
+            let steps = a.iter().zip(b).map(|(x, y)| (*y as f64 - *x as f64).abs());
+            *o = self.travel(l, steps) as f32;
         }
+    }
+
+    /// `Σ_i c_{l,i} · steps_i`: the one formula of the bound.
+    fn travel(&self, l: usize, steps: impl Iterator<Item = f64>) -> f64 {
+        self.coefficients(l)
+            .iter()
+            .zip(steps)
+            .map(|(c, d)| c * d)
+            .sum()
     }
 }

@@ -11,9 +11,10 @@ use std::sync::Arc;
 use crate::collision::acm::AllowedCollisionMatrix;
 use crate::collision::bound::DisplacementBound;
 use crate::collision::checker::Contact;
+use crate::collision::motion::certify_by_bisection;
 use crate::collision::parry::{compose, distance, intersects, parry_trimesh, ParryShapeKind};
 use crate::collision::world::{PlacedShape, World};
-use crate::collision::{Certification, CERTIFY_FLOOR};
+use crate::collision::Certification;
 use crate::error::Result;
 use crate::mesh::load_mesh;
 use crate::robot::{Robot, Shape};
@@ -166,23 +167,19 @@ impl ExactChecker {
     /// `true` when no link touches an obstacle or another (non-allowed) link.
     /// Joint limits are not checked here.
     pub fn is_collision_free(&self, q: &[f64]) -> Result<bool> {
-        let placed = self.placed(q)?;
-        for shapes in &placed {
-            for s in shapes {
-                if !self.hits_world(s).is_empty() {
-                    return Ok(false);
-                }
-            }
-        }
-        for &(a, b) in &self.pairs {
-            if placed[a]
-                .iter()
-                .any(|sa| placed[b].iter().any(|sb| intersects(sa, sb)))
-            {
-                return Ok(false);
-            }
-        }
-        Ok(true)
+        Ok(self.placed_free(&self.placed(q)?))
+    }
+
+    /// [`Self::is_collision_free`] of shapes already placed.
+    fn placed_free(&self, placed: &[Vec<PlacedShape>]) -> bool {
+        placed
+            .iter()
+            .all(|shapes| shapes.iter().all(|s| self.hits_world(s).is_empty()))
+            && self.pairs.iter().all(|&(a, b)| {
+                !placed[a]
+                    .iter()
+                    .any(|sa| placed[b].iter().any(|sb| intersects(sa, sb)))
+            })
     }
 
     /// The displacement bound of the links' collision geometry.
@@ -230,8 +227,8 @@ impl ExactChecker {
     /// farther from each obstacle than the distance it can travel over half
     /// the piece (and two checked links farther apart than the sum of theirs)
     /// — conservative advancement with the bound of
-    /// [`DisplacementBound`]; failing pieces are bisected (see
-    /// [`crate::collision::checker`]'s certified edges for the verdicts).
+    /// [`DisplacementBound`]; failing pieces are bisected by the bisection
+    /// the sphere checker's certified edges use (same verdicts).
     /// Joint limits are not checked here.
     pub fn certify_motion(&self, a: &[f64], b: &[f64]) -> Result<Certification> {
         self.robot.check_configuration(a)?;
@@ -250,14 +247,10 @@ impl ExactChecker {
         let travel: Vec<f64> = (0..self.shapes.len())
             .map(|l| self.bound.link_travel(l, a, b))
             .collect();
-        let mut pieces = std::collections::VecDeque::from([(0.0f64, 1.0f64)]);
+        let mut pieces = std::collections::VecDeque::new();
         let mut q = vec![0.0; a.len()];
-        let mut tested = 0usize;
-        while let Some((t0, t1)) = pieces.pop_front() {
-            tested += 1;
-            if tested > EXACT_CERTIFY_MAX_PIECES {
-                return Ok(Certification::Uncertified);
-            }
+        certify_by_bisection(span, 1, EXACT_CERTIFY_MAX_PIECES, &mut pieces, |group| {
+            let (t0, t1) = group[0];
             let (mid, half) = (0.5 * (t0 + t1), 0.5 * (t1 - t0));
             for (j, v) in q.iter_mut().enumerate() {
                 *v = a[j] + mid * (b[j] - a[j]);
@@ -274,19 +267,8 @@ impl ExactChecker {
                         .iter()
                         .all(|sa| placed[lb].iter().all(|sb| distance(sa, sb) > g))
                 });
-            if free {
-                continue;
-            }
-            if !self.is_collision_free(&q)? {
-                return Ok(Certification::Colliding);
-            }
-            if (t1 - t0) * span < CERTIFY_FLOOR {
-                return Ok(Certification::Uncertified);
-            }
-            pieces.push_back((t0, mid));
-            pieces.push_back((mid, t1));
-        }
-        Ok(Certification::Free)
+            Ok((u32::from(free), !free && !self.placed_free(&placed)))
+        })
     }
 
     /// Every contact at `q`, sorted.

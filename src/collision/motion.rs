@@ -4,7 +4,9 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use crate::collision::{MotionChecker, StateChecker};
+use std::collections::VecDeque;
+
+use crate::collision::{Certification, MotionChecker, StateChecker, CERTIFY_FLOOR};
 use crate::space::ConfigSpace;
 
 /// Discrete edge checker over a state checker and a space.
@@ -114,6 +116,66 @@ impl Iterator for BisectionOrder {
         }
         None
     }
+}
+
+/// The bisection of a certified edge check, shared by the sphere and the
+/// exact checker: pieces `(t₀, t₁)` of `[0, 1]` are handed to `test` up to
+/// `batch` (≤ 8) at a time, coarse first (breadth-first); `test` answers
+/// bit `k` set for each piece `k` proved free, and whether the midpoint of
+/// a piece not proved free collides. A colliding midpoint ends the search
+/// ([`Certification::Colliding`]); a piece not proved free is split in two,
+/// unless its largest joint change (`(t₁ − t₀) · span`) is below
+/// [`CERTIFY_FLOOR`] or more than `max_pieces` pieces were tested
+/// ([`Certification::Uncertified`]). `pieces` is the caller's reusable queue.
+pub(crate) fn certify_by_bisection<E>(
+    span: f64,
+    batch: usize,
+    max_pieces: usize,
+    pieces: &mut VecDeque<(f64, f64)>,
+    mut test: impl FnMut(&[(f64, f64)]) -> std::result::Result<(u32, bool), E>,
+) -> std::result::Result<Certification, E> {
+    let batch = batch.clamp(1, 8);
+    pieces.clear();
+    pieces.push_back((0.0, 1.0));
+    let mut group = [(0.0, 0.0); 8];
+    let mut tested = 0usize;
+    loop {
+        let take = pieces.len().min(batch);
+        if take == 0 {
+            return Ok(Certification::Free);
+        }
+        tested += take;
+        if tested > max_pieces {
+            return Ok(Certification::Uncertified);
+        }
+        for g in group.iter_mut().take(take) {
+            *g = pieces.pop_front().unwrap_or((0.0, 0.0));
+        }
+        let (free, colliding) = test(&group[..take])?;
+        if colliding {
+            return Ok(Certification::Colliding);
+        }
+        for (k, &(t0, t1)) in group[..take].iter().enumerate() {
+            if free & (1 << k) != 0 {
+                continue;
+            }
+            if (t1 - t0) * span < CERTIFY_FLOOR {
+                return Ok(Certification::Uncertified);
+            }
+            let m = 0.5 * (t0 + t1);
+            pieces.push_back((t0, m));
+            pieces.push_back((m, t1));
+        }
+    }
+}
+
+/// Largest `|bᵢ − aᵢ|`: the joint change an edge's resolution and
+/// certification floor are measured in.
+pub fn largest_step(a: &[f32], b: &[f32]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (y - x).abs())
+        .fold(0.0f32, f32::max)
 }
 
 #[cfg(test)]

@@ -9,8 +9,10 @@
 //! midpoint, so nothing the grown spheres miss can be touched. A piece that
 //! fails is split in two; when its midpoint itself collides the segment is
 //! [`Certification::Colliding`]; when pieces shrink below
-//! [`CERTIFY_FLOOR`] (a touching contact) or their number passes
-//! [`CERTIFY_MAX_PIECES`] it is [`Certification::Uncertified`]. Pieces are
+//! [`crate::collision::CERTIFY_FLOOR`] (a touching contact) or their number
+//! passes [`CERTIFY_MAX_PIECES`] it is [`Certification::Uncertified`] (the
+//! bisection itself is [`crate::collision::motion`]'s, shared with the exact
+//! checker). Pieces are
 //! tested 8 at a time, one per lane of the 8-configuration check, coarse
 //! first (breadth-first), so collisions in the middle of an edge surface
 //! early, as in the rake of discrete edges.
@@ -18,7 +20,8 @@
 use std::sync::atomic::Ordering;
 
 use super::{CheckScratch, CollisionChecker, SCRATCH};
-use crate::collision::{Certification, CERTIFY_FLOOR, CERTIFY_MAX_PIECES};
+use crate::collision::motion::{certify_by_bisection, largest_step};
+use crate::collision::{Certification, CERTIFY_MAX_PIECES};
 use crate::error::Result;
 
 impl CollisionChecker {
@@ -32,84 +35,47 @@ impl CollisionChecker {
         if a.len() != d || b.len() != d || !self.is_valid32(a, s) || !self.is_valid32(b, s) {
             return Certification::Colliding;
         }
-        let span = a
-            .iter()
-            .zip(b)
-            .map(|(x, y)| (y - x).abs())
-            .fold(0.0f32, f32::max);
+        let span = largest_step(a, b);
         if span == 0.0 {
             return Certification::Free;
         }
         let x8 = s.x8.get_or_insert_with(|| Box::new(self.scratch_x8()));
         self.fit_x8(x8);
         self.bound.travels32(a, b, &mut x8.travel);
-        x8.pieces.clear();
-        x8.pieces.push_back((0.0, 1.0));
-        let mut tested = 0usize;
+        let mut pieces = std::mem::take(&mut x8.pieces);
         let mut lanes = std::mem::take(&mut x8.lanes);
-        let verdict = loop {
-            let take = x8.pieces.len().min(8);
-            if take == 0 {
-                break Certification::Free;
-            }
-            tested += take;
-            if tested > CERTIFY_MAX_PIECES {
-                break Certification::Uncertified;
-            }
-            let mut piece = [(0.0f32, 0.0f32); 8];
-            for p in piece.iter_mut().take(take) {
-                *p = x8.pieces.pop_front().unwrap_or((0.0, 0.0));
-            }
-            // Short groups repeat their last piece.
-            for k in take..8 {
-                piece[k] = piece[take - 1];
-            }
-            let mut mid = [0.0f32; 8];
-            let mut half = [0.0f32; 8];
-            for k in 0..8 {
-                mid[k] = 0.5 * (piece[k].0 + piece[k].1);
-                half[k] = 0.5 * (piece[k].1 - piece[k].0);
-            }
-            for (j, lane) in lanes.iter_mut().enumerate() {
-                let (aj, dj) = (a[j], b[j] - a[j]);
-                *lane = mid.map(|t| aj + t * dj).into();
-            }
-            let half8: wide::f32x8 = half.into();
-            let eps = wide::f32x8::splat(self.certify_eps);
-            for &l in &self.env_links {
-                x8.infl[l] = half8 * wide::f32x8::splat(x8.travel[l]) + eps;
-            }
-            self.validity.fetch_add(take as u64, Ordering::Relaxed);
-            let want = (1u32 << take) - 1;
-            let failed = want & !self.lanes_valid_by::<true>(&lanes, x8);
-            if failed == 0 {
-                continue;
-            }
-            // A failed piece whose midpoint collides ends the search.
-            if failed & !self.lanes_valid(&lanes, x8) != 0 {
-                break Certification::Colliding;
-            }
-            let mut left = failed;
-            let mut floor_hit = false;
-            while left != 0 {
-                let k = left.trailing_zeros() as usize;
-                left &= left - 1;
-                let (t0, t1) = piece[k];
-                let m = mid[k];
-                // Below the floor, or no longer splittable in f32: a touch.
-                if (((t1 - t0) * span) as f64) < CERTIFY_FLOOR || !(t0 < m && m < t1) {
-                    floor_hit = true;
-                    break;
+        let verdict =
+            certify_by_bisection(span as f64, 8, CERTIFY_MAX_PIECES, &mut pieces, |group| {
+                // Short groups repeat their last piece.
+                let piece = |k: usize| group[k.min(group.len() - 1)];
+                let mid: [f32; 8] =
+                    std::array::from_fn(|k| (0.5 * (piece(k).0 + piece(k).1)) as f32);
+                let half: [f32; 8] =
+                    std::array::from_fn(|k| (0.5 * (piece(k).1 - piece(k).0)) as f32);
+                for (j, lane) in lanes.iter_mut().enumerate() {
+                    let (aj, dj) = (a[j], b[j] - a[j]);
+                    *lane = mid.map(|t| aj + t * dj).into();
                 }
-                x8.pieces.push_back((t0, m));
-                x8.pieces.push_back((m, t1));
-            }
-            if floor_hit {
-                break Certification::Uncertified;
-            }
-        };
+                let half8: wide::f32x8 = half.into();
+                let eps = wide::f32x8::splat(self.certify_eps);
+                for &l in &self.env_links {
+                    x8.infl[l] = half8 * wide::f32x8::splat(x8.travel[l]) + eps;
+                }
+                self.validity
+                    .fetch_add(group.len() as u64, Ordering::Relaxed);
+                let want = (1u32 << group.len()) - 1;
+                let free = want & self.lanes_valid_by::<true>(&lanes, x8);
+                let failed = want & !free;
+                // A failed piece whose midpoint collides ends the search.
+                let colliding = failed != 0 && failed & !self.lanes_valid(&lanes, x8) != 0;
+                Ok::<_, std::convert::Infallible>((free, colliding))
+            });
         x8.lanes = lanes;
-        verdict
+        x8.pieces = pieces;
+        match verdict {
+            Ok(v) => v,
+            Err(never) => match never {},
+        }
     }
 
     /// [`Self::certify_motion32`] from f64 states with a per-thread scratch;

@@ -99,7 +99,7 @@ pub struct CheckScratchX8 {
     /// Per link: its displacement bound over the edge being certified (m).
     travel: Vec<f32>,
     /// Pieces `(t₀, t₁)` of the edge being certified still to test.
-    pieces: std::collections::VecDeque<(f32, f32)>,
+    pieces: std::collections::VecDeque<(f64, f64)>,
 }
 
 thread_local! {
@@ -425,10 +425,7 @@ pub fn always_count(samples: usize) -> usize {
 /// Number of segments an edge `a → b` is cut into so that no joint moves more
 /// than `resolution` per segment (at least 1).
 pub fn motion_steps(a: &[f32], b: &[f32], resolution: f64) -> usize {
-    let mut m = 0.0f32;
-    for (x, y) in a.iter().zip(b) {
-        m = m.max((y - x).abs());
-    }
+    let m = crate::collision::motion::largest_step(a, b);
     ((m as f64 / resolution).ceil() as usize).max(1)
 }
 
