@@ -31,7 +31,7 @@ impl CollisionChecker {
     /// every edge check of this checker. Counts one validity check per
     /// state (or grown-state) test.
     pub fn certify_motion32(&self, a: &[f32], b: &[f32], s: &mut CheckScratch) -> Certification {
-        let d = self.lower32.len();
+        let d = self.m.lower32.len();
         if a.len() != d || b.len() != d || !self.is_valid32(a, s) || !self.is_valid32(b, s) {
             return Certification::Colliding;
         }
@@ -41,7 +41,7 @@ impl CollisionChecker {
         }
         let x8 = s.x8.get_or_insert_with(|| Box::new(self.scratch_x8()));
         self.fit_x8(x8);
-        self.bound.travels32(a, b, &mut x8.travel);
+        self.m.bound.travels32(a, b, &mut x8.travel);
         let mut pieces = std::mem::take(&mut x8.pieces);
         let mut lanes = std::mem::take(&mut x8.lanes);
         let verdict =
@@ -57,8 +57,8 @@ impl CollisionChecker {
                     *lane = mid.map(|t| aj + t * dj).into();
                 }
                 let half8: wide::f32x8 = half.into();
-                let eps = wide::f32x8::splat(self.certify_eps);
-                for &l in &self.env_links {
+                let eps = wide::f32x8::splat(self.m.certify_eps);
+                for &l in &self.m.env_links {
                     x8.infl[l] = half8 * wide::f32x8::splat(x8.travel[l]) + eps;
                 }
                 self.validity
@@ -81,8 +81,8 @@ impl CollisionChecker {
     /// [`Self::certify_motion32`] from f64 states with a per-thread scratch;
     /// a wrong length or a non-finite value is an error.
     pub fn certify_motion(&self, a: &[f64], b: &[f64]) -> Result<Certification> {
-        self.robot.check_configuration(a)?;
-        self.robot.check_configuration(b)?;
+        self.m.robot.check_configuration(a)?;
+        self.m.robot.check_configuration(b)?;
         let a32: Vec<f32> = a.iter().map(|&v| v as f32).collect();
         let b32: Vec<f32> = b.iter().map(|&v| v as f32).collect();
         Ok(SCRATCH.with(|cell| self.certify_motion32(&a32, &b32, &mut cell.borrow_mut())))

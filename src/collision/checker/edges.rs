@@ -73,7 +73,7 @@ impl CollisionChecker {
                 for j in 0..d {
                     q[j] = a[j] + t * (b[j] - a[j]);
                 }
-                self.robot.fk32(q, &mut x8.one.frames);
+                self.m.robot.fk32(q, &mut x8.one.frames);
                 self.within_limits32(q) && self.collision_free(&mut x8.one)
             });
         }
@@ -97,7 +97,7 @@ impl CollisionChecker {
 
     /// Edge check from f64 states with a per-thread scratch.
     pub fn is_motion_valid_f64(&self, a: &[f64], b: &[f64]) -> bool {
-        if a.len() != self.lower.len() || b.len() != self.lower.len() {
+        if a.len() != self.m.lower.len() || b.len() != self.m.lower.len() {
             self.motions.fetch_add(1, Ordering::Relaxed);
             return false;
         }

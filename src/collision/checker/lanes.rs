@@ -15,7 +15,7 @@ impl CollisionChecker {
     }
 
     pub(super) fn fit_x8(&self, s: &mut CheckScratchX8) {
-        let nl = self.robot.links().len();
+        let nl = self.m.robot.links().len();
         let far = SphereBatch {
             x: wide::f32x8::splat(1.0e6),
             y: wide::f32x8::splat(1.0e6),
@@ -27,10 +27,10 @@ impl CollisionChecker {
             s.bounds = vec![far; nl];
             s.placed = vec![false; nl];
         }
-        if s.spheres.len() != self.spheres.len() {
-            s.spheres = vec![far; self.spheres.len()];
+        if s.spheres.len() != self.m.spheres.len() {
+            s.spheres = vec![far; self.m.spheres.len()];
         }
-        let d = self.robot.dof();
+        let d = self.m.robot.dof();
         if s.q1.len() != d {
             s.q1 = vec![0.0; d];
             s.lanes = vec![wide::f32x8::ZERO; d];
@@ -73,24 +73,24 @@ impl CollisionChecker {
         s: &mut CheckScratchX8,
     ) -> u32 {
         use wide::f32x8;
-        if q.len() != self.lower32.len() {
+        if q.len() != self.m.lower32.len() {
             return 0;
         }
         let mut alive = 0xffu32;
         for (i, &v) in q.iter().enumerate() {
             // NaN fails every comparison, so it is invalid too.
             alive &= v.abs().simd_lt(f32x8::splat(f32::INFINITY)).to_bitmask();
-            if self.bounded[i] {
-                alive &= (v.simd_ge(f32x8::splat(self.lower32[i]))
-                    & v.simd_le(f32x8::splat(self.upper32[i])))
+            if self.m.bounded[i] {
+                alive &= (v.simd_ge(f32x8::splat(self.m.lower32[i]))
+                    & v.simd_le(f32x8::splat(self.m.upper32[i])))
                 .to_bitmask();
             }
         }
-        if alive == 0 || self.static_blocked {
+        if alive == 0 || self.m.static_blocked {
             return 0;
         }
         self.fit_x8(s);
-        if self.world.has_clouds_or_meshes() {
+        if self.m.world.has_clouds_or_meshes() {
             let mut valid = 0;
             for k in 0..8 {
                 if alive & (1 << k) == 0 {
@@ -104,17 +104,17 @@ impl CollisionChecker {
                         *o = g.to_array()[k];
                     }
                 }
-                self.robot.fk32(&s.q1, &mut s.one.frames);
+                self.m.robot.fk32(&s.q1, &mut s.one.frames);
                 if self.collision_free_by::<INFLATE>(&mut s.one) {
                     valid |= 1 << k;
                 }
             }
             return valid;
         }
-        self.robot.fk32x8(q, &mut s.frames);
+        self.m.robot.fk32x8(q, &mut s.frames);
         s.placed.fill(false);
-        let m = &self.spheres;
-        for &l in &self.env_links {
+        let m = &self.m.spheres;
+        for &l in &self.m.env_links {
             let b = &m.bounds[l];
             let c = s.frames[l].transform_point([
                 b.center[0] as f32,
@@ -133,7 +133,7 @@ impl CollisionChecker {
             };
             s.bounds[l] = bound;
             s.cands.clear();
-            self.world.prim_candidates_x8(&bound, alive, &mut s.cands);
+            self.m.world.prim_candidates_x8(&bound, alive, &mut s.cands);
             if s.cands.is_empty() {
                 continue;
             }
@@ -145,7 +145,7 @@ impl CollisionChecker {
                     if need == 0 {
                         break;
                     }
-                    let h = self.world.prim_mask_x8(id, &s.spheres[k]) & need;
+                    let h = self.m.world.prim_mask_x8(id, &s.spheres[k]) & need;
                     hit |= h;
                     need &= !h;
                 }
@@ -155,7 +155,7 @@ impl CollisionChecker {
                 return 0;
             }
         }
-        for &(a, b) in &self.self_pairs {
+        for &(a, b) in &self.m.self_pairs {
             let (ba, bb) = (s.bounds[a], s.bounds[b]);
             let (dx, dy, dz) = (ba.x - bb.x, ba.y - bb.y, ba.z - bb.z);
             let rr = ba.r + bb.r;
@@ -205,7 +205,7 @@ impl CollisionChecker {
         }
         s.placed[l] = true;
         let t = &s.frames[l].m;
-        let m = &self.spheres;
+        let m = &self.m.spheres;
         for k in m.ranges[l].clone() {
             let (lx, ly, lz) = (
                 f32x8::splat(m.x[k]),
@@ -230,7 +230,7 @@ impl CollisionChecker {
     /// time through [`Self::valid_lanes_x8`]; `out[i]` for configuration `i`.
     /// Counts `n` validity checks.
     pub fn valid_batch32(&self, qs: &[f32], out: &mut [bool], s: &mut CheckScratchX8) {
-        let d = self.lower32.len().max(1);
+        let d = self.m.lower32.len().max(1);
         let n = (qs.len() / d).min(out.len());
         self.fit_x8(s);
         let mut start = 0;

@@ -107,8 +107,24 @@ thread_local! {
 }
 
 /// Robot (sphere model) vs world and self. `Send + Sync`; counts its checks.
+///
+/// Cloning is cheap (one reference count): the model — spheres, pairs,
+/// limits, bounds — is shared, and the clone's counters start at zero, which
+/// is how every `solve` counts its own checks.
 #[derive(Debug)]
 pub struct CollisionChecker {
+    /// Everything fixed at construction, shared by the clones.
+    m: Arc<Model>,
+    resolution: f64,
+    /// How edges are checked: sampled, or certified.
+    edges: EdgeCheck,
+    validity: AtomicU64,
+    motions: AtomicU64,
+}
+
+/// The part of a [`CollisionChecker`] fixed at construction.
+#[derive(Debug)]
+struct Model {
     robot: Arc<Robot>,
     spheres: SphereModel,
     world: Arc<World>,
@@ -129,15 +145,10 @@ pub struct CollisionChecker {
     lower32: Vec<f32>,
     upper32: Vec<f32>,
     bounded: Vec<bool>,
-    resolution: f64,
-    /// How edges are checked: sampled, or certified.
-    edges: EdgeCheck,
     /// Displacement bounds of the links' sphere centres (certified edges).
-    bound: Arc<DisplacementBound>,
+    bound: DisplacementBound,
     /// Slack added to every inflation: the f32 rounding of FK and kernels (m).
     certify_eps: f32,
-    validity: AtomicU64,
-    motions: AtomicU64,
 }
 
 /// How [`CollisionChecker`]'s edge checks ([`crate::collision::MotionChecker`],
@@ -152,27 +163,13 @@ pub enum EdgeCheck {
 }
 
 impl Clone for CollisionChecker {
+    /// The same checker (shared model, same resolution and edge check) with
+    /// its counters at zero.
     fn clone(&self) -> Self {
         CollisionChecker {
-            robot: self.robot.clone(),
-            spheres: self.spheres.clone(),
-            world: self.world.clone(),
-            acm: self.acm.clone(),
-            env_links: self.env_links.clone(),
-            self_pairs: self.self_pairs.clone(),
-            static_pairs: self.static_pairs.clone(),
-            static_blocked: self.static_blocked,
-            local_batches: self.local_batches.clone(),
-            chunk_ranges: self.chunk_ranges.clone(),
-            lower: self.lower.clone(),
-            upper: self.upper.clone(),
-            lower32: self.lower32.clone(),
-            upper32: self.upper32.clone(),
-            bounded: self.bounded.clone(),
+            m: self.m.clone(),
             resolution: self.resolution,
             edges: self.edges,
-            bound: self.bound.clone(),
-            certify_eps: self.certify_eps,
             validity: AtomicU64::new(0),
             motions: AtomicU64::new(0),
         }
@@ -254,7 +251,7 @@ impl CollisionChecker {
                     .fold(0.0, f64::max)
             })
             .collect();
-        let bound = Arc::new(DisplacementBound::new(&robot, &reach));
+        let bound = DisplacementBound::new(&robot, &reach);
         // f32 FK and kernels round by a few ulps of the largest coordinate
         // (the root's offset plus the farthest any sphere can be from it) at
         // each of up to a few dozen operations: 4e-6 relative covers twice
@@ -265,7 +262,7 @@ impl CollisionChecker {
             .active_joints()
             .map(|j| j.kind != JointKind::Continuous)
             .collect();
-        let mut checker = CollisionChecker {
+        let mut m = Model {
             lower: limits.iter().map(|l| l.0).collect(),
             upper: limits.iter().map(|l| l.1).collect(),
             lower32: limits.iter().map(|l| l.0 as f32).collect(),
@@ -281,24 +278,40 @@ impl CollisionChecker {
             static_blocked: false,
             local_batches,
             chunk_ranges,
-            resolution: DEFAULT_RESOLUTION,
-            edges: EdgeCheck::Discrete,
             bound,
             certify_eps,
-            validity: AtomicU64::new(0),
-            motions: AtomicU64::new(0),
         };
-        if !checker.static_pairs.is_empty() {
-            let mut s = checker.scratch();
-            let q = vec![0f32; checker.lower.len()];
-            checker.robot.fk32(&q, &mut s.frames);
-            checker.place_all_spheres(&mut s);
-            checker.static_blocked = checker
+        // Static pairs are tested once, here, by a checker of the model so far.
+        let static_blocked = !m.static_pairs.is_empty() && {
+            let probe = CollisionChecker::of(Arc::new(Model {
+                static_blocked: false,
+                ..m
+            }));
+            let mut s = probe.scratch();
+            let q = vec![0f32; probe.m.lower.len()];
+            probe.m.robot.fk32(&q, &mut s.frames);
+            probe.place_all_spheres(&mut s);
+            let blocked = probe
+                .m
                 .static_pairs
                 .iter()
-                .any(|&(a, b)| checker.link_pair_hits(&s, a, b));
-        }
+                .any(|&(a, b)| probe.link_pair_hits(&s, a, b));
+            m = Arc::try_unwrap(probe.m).expect("the probe's model is not shared");
+            blocked
+        };
+        m.static_blocked = static_blocked;
+        let checker = CollisionChecker::of(Arc::new(m));
         Ok(checker)
+    }
+
+    fn of(m: Arc<Model>) -> CollisionChecker {
+        CollisionChecker {
+            m,
+            resolution: DEFAULT_RESOLUTION,
+            edges: EdgeCheck::Discrete,
+            validity: AtomicU64::new(0),
+            motions: AtomicU64::new(0),
+        }
     }
 
     /// Same checker with another edge resolution (largest joint step, rad).
@@ -329,44 +342,44 @@ impl CollisionChecker {
 
     /// The displacement bound of the links' sphere centres.
     pub fn displacement_bound(&self) -> &DisplacementBound {
-        &self.bound
+        &self.m.bound
     }
 
     /// The robot.
     pub fn robot(&self) -> &Arc<Robot> {
-        &self.robot
+        &self.m.robot
     }
 
     /// The world.
     pub fn world(&self) -> &Arc<World> {
-        &self.world
+        &self.m.world
     }
 
     /// The sphere model.
     pub fn spheres(&self) -> &SphereModel {
-        &self.spheres
+        &self.m.spheres
     }
 
     /// The allowed-collision matrix.
     pub fn acm(&self) -> &AllowedCollisionMatrix {
-        &self.acm
+        &self.m.acm
     }
 
     /// Link pairs checked for self-collision in every check (at least one
     /// link of each moves with the planned joints).
     pub fn self_pairs(&self) -> &[(usize, usize)] {
-        &self.self_pairs
+        &self.m.self_pairs
     }
 
     /// Link pairs checked for self-collision once, at construction: neither
     /// link moves with the planned joints.
     pub fn static_pairs(&self) -> &[(usize, usize)] {
-        &self.static_pairs
+        &self.m.static_pairs
     }
 
     /// All self-collision pairs checked, moving and static.
     fn all_pairs(&self) -> impl Iterator<Item = &(usize, usize)> + '_ {
-        self.self_pairs.iter().chain(&self.static_pairs)
+        self.m.self_pairs.iter().chain(&self.m.static_pairs)
     }
 
     /// Edge resolution (rad).
@@ -384,28 +397,28 @@ impl CollisionChecker {
     /// Link `l`'s bounding sphere `[x, y, z, r]` in the world, its frame being `t`.
     #[inline]
     fn link_bound(&self, t: &Pose32, l: usize) -> [f32; 4] {
-        let b = &self.spheres.bounds[l];
+        let b = &self.m.spheres.bounds[l];
         let c = t.transform_point([b.center[0] as f32, b.center[1] as f32, b.center[2] as f32]);
         [c[0], c[1], c[2], b.radius as f32]
     }
 
     fn fit(&self, s: &mut CheckScratch) {
-        let nl = self.robot.links().len();
-        let ns = self.spheres.len();
+        let nl = self.m.robot.links().len();
+        let ns = self.m.spheres.len();
         if s.frames.len() != nl {
             s.frames = vec![Pose32::IDENTITY; nl];
             s.bounds = vec![[0.0; 4]; nl];
             s.infl = vec![0.0; nl];
         }
-        if s.batches.len() != self.local_batches.len() {
-            s.batches = self.local_batches.clone();
+        if s.batches.len() != self.m.local_batches.len() {
+            s.batches = self.m.local_batches.clone();
         }
         if s.wx.len() != ns {
             s.wx = vec![0.0; ns];
             s.wy = vec![0.0; ns];
             s.wz = vec![0.0; ns];
         }
-        let d = self.robot.dof();
+        let d = self.m.robot.dof();
         if s.q32.len() != d {
             s.q32 = vec![0.0; d];
             s.q64 = vec![0.0; d];

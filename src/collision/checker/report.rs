@@ -6,7 +6,7 @@ use crate::error::Result;
 
 impl CollisionChecker {
     pub(super) fn link_pair_hits(&self, s: &CheckScratch, a: usize, b: usize) -> bool {
-        let m = &self.spheres;
+        let m = &self.m.spheres;
         let (ra, rb) = (m.ranges[a].clone(), m.ranges[b].clone());
         let (bx, by, bz, br) = (
             &s.wx[rb.clone()],
@@ -37,15 +37,16 @@ impl CollisionChecker {
 
     /// Joints of `q` outside their limits: `(joint, value, lower, upper)`.
     pub fn limit_violations(&self, q: &[f64]) -> Result<Vec<(String, f64, f64, f64)>> {
-        self.robot.check_configuration(q)?;
+        self.m.robot.check_configuration(q)?;
         Ok(self
+            .m
             .robot
             .active_joints()
             .enumerate()
             .filter(|(i, _)| {
-                self.bounded[*i] && !(q[*i] >= self.lower[*i] && q[*i] <= self.upper[*i])
+                self.m.bounded[*i] && !(q[*i] >= self.m.lower[*i] && q[*i] <= self.m.upper[*i])
             })
-            .map(|(i, j)| (j.name.clone(), q[i], self.lower[i], self.upper[i]))
+            .map(|(i, j)| (j.name.clone(), q[i], self.m.lower[i], self.m.upper[i]))
             .collect())
     }
 
@@ -53,15 +54,15 @@ impl CollisionChecker {
     /// sorted), ignoring joint limits. The slow, complete form for reports.
     pub fn contacts(&self, q: &[f64]) -> Result<Vec<Contact>> {
         let s = self.placed_at(q)?;
-        let m = &self.spheres;
-        let links = self.robot.links();
+        let m = &self.m.spheres;
+        let links = self.m.robot.links();
         let mut out = std::collections::BTreeSet::new();
-        for &l in &self.env_links {
+        for &l in &self.m.env_links {
             for i in m.ranges[l].clone() {
-                for o in self.world.all_hits([s.wx[i], s.wy[i], s.wz[i]], m.r[i]) {
+                for o in self.m.world.all_hits([s.wx[i], s.wy[i], s.wz[i]], m.r[i]) {
                     out.insert(Contact::World {
                         link: links[l].name.clone(),
-                        obstacle: self.world.obstacles()[o].name.clone(),
+                        obstacle: self.m.world.obstacles()[o].name.clone(),
                     });
                 }
             }
@@ -80,10 +81,10 @@ impl CollisionChecker {
     /// A scratch holding every sphere and link bound placed at `q` (checked
     /// for length and finiteness; limits ignored).
     fn placed_at(&self, q: &[f64]) -> Result<CheckScratch> {
-        self.robot.check_configuration(q)?;
+        self.m.robot.check_configuration(q)?;
         let mut s = self.scratch();
         let q32: Vec<f32> = q.iter().map(|&v| v as f32).collect();
-        self.robot.fk32(&q32, &mut s.frames);
+        self.m.robot.fk32(&q32, &mut s.frames);
         self.place_all_spheres(&mut s);
         Ok(s)
     }
@@ -91,8 +92,8 @@ impl CollisionChecker {
     /// World positions of every sphere and link bound from `s.frames`
     /// (no collision test, no early exit).
     pub(super) fn place_all_spheres(&self, s: &mut CheckScratch) {
-        let m = &self.spheres;
-        for &l in &self.env_links {
+        let m = &self.m.spheres;
+        for &l in &self.m.env_links {
             let t = s.frames[l];
             s.bounds[l] = self.link_bound(&t, l);
             for i in m.ranges[l].clone() {
@@ -107,7 +108,7 @@ impl CollisionChecker {
     /// World positions of every sphere at `q` (centre, radius), for drawing and tests.
     pub fn world_spheres(&self, q: &[f64]) -> Result<Vec<(usize, [f32; 3], f32)>> {
         let s = self.placed_at(q)?;
-        let m = &self.spheres;
+        let m = &self.m.spheres;
         Ok((0..m.len())
             .map(|i| (m.link_of[i] as usize, [s.wx[i], s.wy[i], s.wz[i]], m.r[i]))
             .collect())
@@ -146,12 +147,12 @@ impl CollisionChecker {
         let pairs: Vec<(usize, usize)> = self.all_pairs().copied().collect();
         let mut counts = vec![0usize; pairs.len()];
         let mut s = self.scratch();
-        let mut q = vec![0f32; self.lower.len()];
+        let mut q = vec![0f32; self.m.lower.len()];
         for _ in 0..samples {
             for (i, v) in q.iter_mut().enumerate() {
-                *v = rng.random_range(self.lower32[i]..=self.upper32[i]);
+                *v = rng.random_range(self.m.lower32[i]..=self.m.upper32[i]);
             }
-            self.robot.fk32(&q, &mut s.frames);
+            self.m.robot.fk32(&q, &mut s.frames);
             self.place_all_spheres(&mut s);
             for (k, &(a, b)) in pairs.iter().enumerate() {
                 let (ba, bb) = (s.bounds[a], s.bounds[b]);

@@ -14,14 +14,14 @@ impl CollisionChecker {
     /// allocation, early exit. `q.len()` must equal the dof (else `false`).
     pub fn is_valid32(&self, q: &[f32], s: &mut CheckScratch) -> bool {
         self.validity.fetch_add(1, Ordering::Relaxed);
-        if q.len() != self.lower32.len() {
+        if q.len() != self.m.lower32.len() {
             return false;
         }
         if !self.within_limits32(q) {
             return false;
         }
         self.fit(s);
-        self.robot.fk32(q, &mut s.frames);
+        self.m.robot.fk32(q, &mut s.frames);
         self.collision_free(s)
     }
 
@@ -35,10 +35,10 @@ impl CollisionChecker {
     /// `l` (and its bound) grown by `s.infl[l]` metres.
     pub(super) fn collision_free_by<const INFLATE: bool>(&self, s: &mut CheckScratch) -> bool {
         use wide::f32x8;
-        if self.static_blocked {
+        if self.m.static_blocked {
             return false;
         }
-        for &l in &self.env_links {
+        for &l in &self.m.env_links {
             let t = &s.frames[l];
             let mut bound = self.link_bound(t, l);
             let grow = if INFLATE { s.infl[l] } else { 0.0 };
@@ -46,9 +46,9 @@ impl CollisionChecker {
             s.bounds[l] = bound;
             let c = &t.m;
             let col = |j: usize, k: usize| f32x8::splat(c[j][k]);
-            let range = self.chunk_ranges[l].clone();
+            let range = self.m.chunk_ranges[l].clone();
             for k in range.clone() {
-                let lb = &self.local_batches[k];
+                let lb = &self.m.local_batches[k];
                 s.batches[k] = SphereBatch {
                     x: col(0, 0) * lb.x + col(1, 0) * lb.y + col(2, 0) * lb.z + col(3, 0),
                     y: col(0, 1) * lb.x + col(1, 1) * lb.y + col(2, 1) * lb.z + col(3, 1),
@@ -62,11 +62,11 @@ impl CollisionChecker {
                     },
                 };
             }
-            if self.world.link_hits_batches(bound, &s.batches[range]) {
+            if self.m.world.link_hits_batches(bound, &s.batches[range]) {
                 return false;
             }
         }
-        for &(a, b) in &self.self_pairs {
+        for &(a, b) in &self.m.self_pairs {
             let (ba, bb) = (s.bounds[a], s.bounds[b]);
             let d = [ba[0] - bb[0], ba[1] - bb[1], ba[2] - bb[2]];
             let rr = ba[3] + bb[3];
@@ -86,7 +86,7 @@ impl CollisionChecker {
     pub(super) fn batch_pair_hits(&self, s: &CheckScratch, a: usize, b: usize) -> bool {
         use crate::collision::kernels::sphere_sphere::sphere_mask_vs_batch;
         let bb = s.bounds[b];
-        for ka in self.chunk_ranges[a].clone() {
+        for ka in self.m.chunk_ranges[a].clone() {
             let ba = &s.batches[ka];
             let mut near = sphere_mask_vs_batch([bb[0], bb[1], bb[2]], bb[3], ba);
             if near == 0 {
@@ -101,7 +101,7 @@ impl CollisionChecker {
             while near != 0 {
                 let i = near.trailing_zeros() as usize;
                 near &= near - 1;
-                for kb in self.chunk_ranges[b].clone() {
+                for kb in self.m.chunk_ranges[b].clone() {
                     if sphere_vs_batch([x[i], y[i], z[i]], r[i], &s.batches[kb]) {
                         return true;
                     }
@@ -113,7 +113,7 @@ impl CollisionChecker {
 
     /// [`Self::is_valid32`] from an f64 configuration, with a per-thread scratch.
     pub fn is_valid_f64(&self, q: &[f64]) -> bool {
-        if q.len() != self.lower.len() {
+        if q.len() != self.m.lower.len() {
             self.validity.fetch_add(1, Ordering::Relaxed);
             return false;
         }
@@ -133,14 +133,15 @@ impl CollisionChecker {
 
     /// Checked validity: wrong length or NaN is an error, not `false`.
     pub fn check(&self, q: &[f64]) -> Result<bool> {
-        self.robot.check_configuration(q)?;
+        self.m.robot.check_configuration(q)?;
         Ok(self.is_valid_f64(q))
     }
 
     /// Limits (and finiteness) of an f32 configuration, as [`Self::is_valid32`] tests them.
     pub(super) fn within_limits32(&self, q: &[f32]) -> bool {
         q.iter().enumerate().all(|(i, &v)| {
-            v.is_finite() && (!self.bounded[i] || (v >= self.lower32[i] && v <= self.upper32[i]))
+            v.is_finite()
+                && (!self.m.bounded[i] || (v >= self.m.lower32[i] && v <= self.m.upper32[i]))
         })
     }
 }
