@@ -25,7 +25,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use armplan::grid::movingai::{load_scenarios, Scenario};
-use armplan::grid::{GridSearch, GridSettings, OccupancyGrid};
+use armplan::grid::{GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
 use criterion::{criterion_group, Criterion};
 
 const MAPS: [&str; 4] = ["random512-10-0", "8room_000", "Berlin_0_512", "maze512-1-0"];
@@ -101,15 +101,24 @@ fn check(name: &str, grid: &OccupancyGrid, rows: &[Scenario]) {
         let want = r.optimal_length;
         let ok = |l: f64| (l - want).abs() <= 1e-5 * want.max(1.0);
         assert!(
-            ok(ws.astar(grid, r.start, r.goal, &s).unwrap().length),
+            ok(ws
+                .search(GridAlgorithm::Astar, grid, r.start, r.goal, &s)
+                .unwrap()
+                .length),
             "{name} A* {r:?}"
         );
         assert!(
-            ok(ws.jps(grid, r.start, r.goal, &s).unwrap().length),
+            ok(ws
+                .search(GridAlgorithm::Jps, grid, r.start, r.goal, &s)
+                .unwrap()
+                .length),
             "{name} JPS {r:?}"
         );
         assert!(
-            ok(ws.dijkstra(grid, r.start, r.goal, &s).unwrap().length),
+            ok(ws
+                .search(GridAlgorithm::Dijkstra, grid, r.start, r.goal, &s)
+                .unwrap()
+                .length),
             "{name} Dijkstra {r:?}"
         );
         assert!(ok(pf_astar(grid, r).unwrap()), "{name} pathfinding {r:?}");
@@ -129,21 +138,33 @@ fn bench(c: &mut Criterion) {
         g.bench_function("armplan-astar", |b| {
             b.iter(|| {
                 for r in &rows {
-                    black_box(ws.astar(&grid, r.start, r.goal, &s).unwrap().length);
+                    black_box(
+                        ws.search(GridAlgorithm::Astar, &grid, r.start, r.goal, &s)
+                            .unwrap()
+                            .length,
+                    );
                 }
             })
         });
         g.bench_function("armplan-jps", |b| {
             b.iter(|| {
                 for r in &rows {
-                    black_box(ws.jps(&grid, r.start, r.goal, &s).unwrap().length);
+                    black_box(
+                        ws.search(GridAlgorithm::Jps, &grid, r.start, r.goal, &s)
+                            .unwrap()
+                            .length,
+                    );
                 }
             })
         });
         g.bench_function("armplan-dijkstra", |b| {
             b.iter(|| {
                 for r in &rows {
-                    black_box(ws.dijkstra(&grid, r.start, r.goal, &s).unwrap().length);
+                    black_box(
+                        ws.search(GridAlgorithm::Dijkstra, &grid, r.start, r.goal, &s)
+                            .unwrap()
+                            .length,
+                    );
                 }
             })
         });
@@ -199,17 +220,29 @@ fn cpu_summary() {
         let n = rows.len();
         let a = cpu_ms_per_query(n, || {
             for r in &rows {
-                black_box(ws.astar(&grid, r.start, r.goal, &s).unwrap().length);
+                black_box(
+                    ws.search(GridAlgorithm::Astar, &grid, r.start, r.goal, &s)
+                        .unwrap()
+                        .length,
+                );
             }
         });
         let j = cpu_ms_per_query(n, || {
             for r in &rows {
-                black_box(ws.jps(&grid, r.start, r.goal, &s).unwrap().length);
+                black_box(
+                    ws.search(GridAlgorithm::Jps, &grid, r.start, r.goal, &s)
+                        .unwrap()
+                        .length,
+                );
             }
         });
         let d = cpu_ms_per_query(n, || {
             for r in &rows {
-                black_box(ws.dijkstra(&grid, r.start, r.goal, &s).unwrap().length);
+                black_box(
+                    ws.search(GridAlgorithm::Dijkstra, &grid, r.start, r.goal, &s)
+                        .unwrap()
+                        .length,
+                );
             }
         });
         let p = cpu_ms_per_query(n, || {

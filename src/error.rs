@@ -196,6 +196,45 @@ pub enum Error {
         /// Poses in the buffer.
         got: usize,
     },
+    /// A number that must be positive and finite (a resolution, a limit, a
+    /// length) is not.
+    #[error(
+        "invalid {what}: {value} (must be a positive, finite number{})",
+        of_unit(unit)
+    )]
+    NotPositive {
+        /// The argument or field.
+        what: String,
+        /// Its value.
+        value: f64,
+        /// Its unit (`rad`, `m`, …; empty when it has none).
+        unit: &'static str,
+    },
+    /// A name (planner, grid algorithm, named state, query …) that is none
+    /// of the known ones.
+    #[error("{}", describe_unknown(file, what, name, known))]
+    UnknownName {
+        /// The file the names come from (empty when none).
+        file: String,
+        /// What kind of name (`planner`, `named state`, …).
+        what: String,
+        /// The name given.
+        name: String,
+        /// The names known.
+        known: Vec<String>,
+    },
+    /// An index (of a link, a node, a joint …) past the end.
+    #[error("invalid {what}: {index} ({of} has {len}, numbered from 0)")]
+    IndexOutOfRange {
+        /// What the index is of.
+        what: String,
+        /// The index given.
+        index: usize,
+        /// How many there are.
+        len: usize,
+        /// Whose they are (`robot 'panda'`, `the graph`).
+        of: String,
+    },
     /// A command-line or API argument is out of its domain.
     #[error("invalid {what}: {value} ({reason})")]
     InvalidArgument {
@@ -365,6 +404,20 @@ pub enum Error {
         to: String,
     },
 
+    // ---------------------------------------------------------------- context
+    /// An error met while doing `what` (reading a query of a scene, a row of
+    /// a scenario file, an obstacle of a world …): the message is
+    /// `{what}: {source}`, and [`Error::root`] (or `source()`) gives the
+    /// typed error underneath.
+    #[error("{what}: {source}")]
+    Context {
+        /// What was being done, naming the file and element.
+        what: String,
+        /// The error it met.
+        #[source]
+        source: Box<Error>,
+    },
+
     // ---------------------------------------------------------------- visualization
     /// A rerun recording could not be created, written, sent or read back
     /// (or armplan was built without the `rerun` feature).
@@ -385,6 +438,108 @@ impl Error {
             source,
         }
     }
+}
+
+impl Error {
+    /// This error as met while doing `what` ([`Error::Context`]).
+    pub fn context(self, what: impl Into<String>) -> Self {
+        Error::Context {
+            what: what.into(),
+            source: Box::new(self),
+        }
+    }
+
+    /// The typed error under every [`Error::Context`] layer.
+    ///
+    /// ```
+    /// use armplan::Error;
+    /// let e = Error::NoPath { from: "a".into(), to: "b".into() }
+    ///     .context("scenarios.scen: line 3");
+    /// assert_eq!(e.to_string(), "scenarios.scen: line 3: no path from a to b");
+    /// assert!(matches!(e.root(), Error::NoPath { .. }));
+    /// ```
+    pub fn root(&self) -> &Error {
+        match self {
+            Error::Context { source, .. } => source.root(),
+            e => e,
+        }
+    }
+}
+
+/// [`Error::context`] on results: `load(f).context(|| format!("{f}: query"))`.
+pub trait ResultExt<T> {
+    /// The error, if any, as met while doing `what()`.
+    fn context<S: Into<String>>(self, what: impl FnOnce() -> S) -> Result<T>;
+}
+
+impl<T> ResultExt<T> for Result<T> {
+    fn context<S: Into<String>>(self, what: impl FnOnce() -> S) -> Result<T> {
+        self.map_err(|e| e.context(what()))
+    }
+}
+
+impl Error {
+    /// `Ok(value)` when `value` is positive and finite, else
+    /// [`Error::NotPositive`] naming `what` and `unit`.
+    ///
+    /// ```
+    /// use armplan::Error;
+    /// assert_eq!(Error::positive("resolution", 0.01, "rad").unwrap(), 0.01);
+    /// let e = Error::positive("resolution", -1.0, "rad").unwrap_err();
+    /// assert_eq!(e.to_string(), "invalid resolution: -1 (must be a positive, finite number of rad)");
+    /// ```
+    pub fn positive(what: impl Into<String>, value: f64, unit: &'static str) -> Result<f64> {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(Error::NotPositive {
+                what: what.into(),
+                value,
+                unit,
+            })
+        }
+    }
+
+    /// [`Error::UnknownName`]: `name` is none of `known` (of `file`, when
+    /// not empty); the message lists them and suggests the closest.
+    pub fn unknown_name<S: AsRef<str>>(
+        file: impl Into<String>,
+        what: impl Into<String>,
+        name: impl Into<String>,
+        known: impl IntoIterator<Item = S>,
+    ) -> Self {
+        Error::UnknownName {
+            file: file.into(),
+            what: what.into(),
+            name: name.into(),
+            known: known.into_iter().map(|k| k.as_ref().to_string()).collect(),
+        }
+    }
+}
+
+fn of_unit(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" of {unit}")
+    }
+}
+
+fn describe_unknown(file: &str, what: &str, name: &str, known: &[String]) -> String {
+    let at = if file.is_empty() {
+        String::new()
+    } else {
+        format!("{file}: ")
+    };
+    let list = if known.is_empty() {
+        "none are defined".to_string()
+    } else {
+        format!("known: {}", known.join(", "))
+    };
+    let hint = crate::fileio::closest(name, known.iter().map(String::as_str))
+        .map(|k| format!(" (did you mean '{k}'?)"))
+        .unwrap_or_default();
+    format!("{at}unknown {what} '{name}' ({list}){hint}")
 }
 
 fn describe_mismatch(missing: &[String], extra: &[String]) -> String {

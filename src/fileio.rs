@@ -116,16 +116,42 @@ pub fn with_suggestion(message: String) -> String {
     let rest = &message[at + len + 1..];
     let line_end = rest.find('\n').unwrap_or(rest.len());
     let known: Vec<&str> = rest[..line_end].split('`').skip(1).step_by(2).collect();
-    let best = known
-        .iter()
-        .map(|k| (edit_distance(given, k), *k))
-        .min_by_key(|(d, _)| *d);
-    match best {
-        Some((d, k)) if d > 0 && d <= (given.chars().count() / 3).max(1) => {
-            format!("{} (did you mean `{k}`?)", message.trim_end())
-        }
-        _ => message,
+    match closest(given, known) {
+        Some(k) => format!("{} (did you mean `{k}`?)", message.trim_end()),
+        None => message,
     }
+}
+
+/// The one of `known` nearest to `given` by edit distance, when it is near
+/// enough to be a typo (at most a third of `given`'s characters differ) and
+/// not `given` itself.
+///
+/// ```
+/// assert_eq!(armplan::fileio::closest("rrt-conect", ["rrt", "rrt-connect"]), Some("rrt-connect"));
+/// assert_eq!(armplan::fileio::closest("prm", ["rrt-connect"]), None);
+/// ```
+pub fn closest<'a>(given: &str, known: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    known
+        .into_iter()
+        .map(|k| (edit_distance(given, k), k))
+        .min_by_key(|(d, _)| *d)
+        .filter(|&(d, _)| d > 0 && d <= (given.chars().count() / 3).max(1))
+        .map(|(_, k)| k)
+}
+
+/// The extension of `path`, lower-cased (`""` when it has none): what
+/// chooses a file's format.
+///
+/// ```
+/// use std::path::Path;
+/// assert_eq!(armplan::fileio::extension(Path::new("maps/Berlin.MAP")), "map");
+/// assert_eq!(armplan::fileio::extension(Path::new("README")), "");
+/// ```
+pub fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase()
 }
 
 /// Levenshtein distance (insertions, deletions, substitutions) in chars.

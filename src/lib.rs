@@ -33,7 +33,7 @@ pub mod util;
 #[cfg(feature = "rerun")]
 pub mod viz;
 
-pub use error::{Error, Result};
+pub use error::{Error, Result, ResultExt};
 pub use robot::{ChainSpec, Robot};
 
 /// The README's Rust examples, compiled and run as doc tests.

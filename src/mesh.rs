@@ -38,11 +38,7 @@ impl TriangleMesh {
 /// it is malformed, empty, has an unknown extension or indexes a missing vertex.
 pub fn load_mesh(path: &Path, scale: [f64; 3]) -> Result<TriangleMesh> {
     let file = path.display().to_string();
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .unwrap_or_default();
+    let ext = crate::fileio::extension(path);
     if !matches!(ext.as_str(), "stl" | "obj" | "dae") {
         return Err(Error::Format {
             file,

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use armplan::collision::world::{Obstacle, ObstacleShape, World};
-use armplan::grid::{CellState, DStarLite, GridSearch, GridSettings, OccupancyGrid};
+use armplan::grid::{CellState, DStarLite, GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
 use armplan::math::pose_rpy;
 use armplan::mesh::TriangleMesh;
 use armplan::path::trajectory::{Trajectory, TrajectoryPoint};
@@ -369,7 +369,9 @@ fn grid_map_search_and_dstar_steps() {
     .unwrap();
     let settings = GridSettings::default();
     let mut ws = GridSearch::new();
-    let path = ws.astar(&grid, (0, 1), (9, 1), &settings).unwrap();
+    let path = ws
+        .search(GridAlgorithm::Astar, &grid, (0, 1), (9, 1), &settings)
+        .unwrap();
     let explored: Vec<bool> = (0..grid.width() * grid.height())
         .map(|i| ws.was_expanded(&grid, i % grid.width(), i / grid.width()))
         .collect();

@@ -30,7 +30,7 @@ use std::time::Duration;
 use crate::bench::record::{Machine, Record};
 use crate::bench::suite::{check_planner, Suite};
 use crate::collision::CollisionChecker;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, ResultExt};
 use crate::path::{certified_checker, first_invalid_segment, path_length, postprocess};
 use crate::planners::{planner_by_name, Problem, Stop};
 use crate::scene::{Scene, Setup, SetupOptions};
@@ -252,10 +252,7 @@ pub fn prepare(suite: Suite, opts: &RunOptions) -> Result<Prepared> {
                 setup
                     .robot
                     .check_configuration(v)
-                    .map_err(|e| Error::Format {
-                        file: file.display().to_string(),
-                        message: format!("query '{}' {which}: {e}", q.name),
-                    })?;
+                    .context(|| format!("{}: query '{}' {which}", file.display(), q.name))?;
             }
             cases.push(Case {
                 checker: setup.checker.clone(),

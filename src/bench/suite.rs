@@ -254,10 +254,7 @@ impl Suite {
             return bad("`planners` is empty".into());
         }
         for p in self.planners.iter().chain(self.planner_options.keys()) {
-            check_planner(p).map_err(|_| Error::Format {
-                file: file.into(),
-                message: format!("unknown planner '{p}' (known: {})", PLANNERS.join(", ")),
-            })?;
+            check_planner(p).map_err(|_| Error::unknown_name(file, "planner", p, PLANNERS))?;
         }
         if self.runs == 0 {
             return bad("`runs` must be at least 1".into());
@@ -321,11 +318,7 @@ pub fn check_planner(name: &str) -> Result<()> {
     if PLANNERS.contains(&name) {
         Ok(())
     } else {
-        Err(Error::InvalidArgument {
-            what: "planner".into(),
-            value: name.into(),
-            reason: format!("known planners: {}", PLANNERS.join(", ")),
-        })
+        Err(Error::unknown_name("", "planner", name, PLANNERS))
     }
 }
 

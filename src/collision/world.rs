@@ -16,7 +16,7 @@ use crate::collision::kernels::sphere_points::PointCloud;
 use crate::collision::kernels::sphere_sphere::{sphere_mask_vs_batch, sphere_sphere_one};
 use crate::collision::kernels::{SphereBatch, LANES};
 use crate::collision::parry::{parry_trimesh, to_parry, ParryShapeKind};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, ResultExt};
 use crate::mesh::TriangleMesh;
 
 /// An obstacle's geometry, in its own frame (cylinders and capsules along z).
@@ -296,11 +296,9 @@ impl World {
                     ));
                 }
             }
-            let exact = o.parry_kind().map_err(|e| Error::InvalidObstacle {
-                file: file.into(),
-                obstacle: o.name.clone(),
-                message: e.to_string(),
-            })?;
+            let exact = o
+                .parry_kind()
+                .context(|| format!("{file}: obstacle '{}'", o.name))?;
             w.exact.push(exact.map(|k| {
                 let (s, local) = k.build([0.0; 3], [0.0, 0.0, 0.0, 1.0]);
                 (s, to_parry(&o.pose) * local)

@@ -12,7 +12,7 @@ use std::collections::{BinaryHeap, HashMap};
 use std::hash::Hash;
 
 use super::heap::Entry;
-use super::SearchResult;
+use super::{trace_parents, SearchResult};
 
 /// A* from `start` until `is_goal` holds, over any graph given by closures.
 ///
@@ -31,19 +31,12 @@ use super::SearchResult;
 /// assert_eq!(r.cost, 5.0); // 0 → 3 → 6 → 7
 /// assert_eq!(r.path, vec![0, 3, 6, 7]);
 /// ```
-pub fn astar<N, FS, IS, FH, FG>(
+pub fn astar<N: Copy + Eq + Hash, IS: IntoIterator<Item = (N, f64)>>(
     start: N,
-    successors: FS,
-    heuristic: FH,
-    is_goal: FG,
-) -> Option<SearchResult<N>>
-where
-    N: Copy + Eq + Hash,
-    FS: FnMut(N) -> IS,
-    IS: IntoIterator<Item = (N, f64)>,
-    FH: FnMut(N) -> f64,
-    FG: FnMut(N) -> bool,
-{
+    successors: impl FnMut(N) -> IS,
+    heuristic: impl FnMut(N) -> f64,
+    is_goal: impl FnMut(N) -> bool,
+) -> Option<SearchResult<N>> {
     weighted_astar(start, successors, heuristic, 1.0, is_goal)
 }
 
@@ -57,20 +50,13 @@ where
 /// let r = weighted_astar(0i32, |n| [(n + 1, 1.0)], |n| (10 - n) as f64, 2.0, |n| n == 10).unwrap();
 /// assert_eq!(r.cost, 10.0);
 /// ```
-pub fn weighted_astar<N, FS, IS, FH, FG>(
+pub fn weighted_astar<N: Copy + Eq + Hash, IS: IntoIterator<Item = (N, f64)>>(
     start: N,
-    mut successors: FS,
-    mut heuristic: FH,
+    mut successors: impl FnMut(N) -> IS,
+    mut heuristic: impl FnMut(N) -> f64,
     weight: f64,
-    mut is_goal: FG,
-) -> Option<SearchResult<N>>
-where
-    N: Copy + Eq + Hash,
-    FS: FnMut(N) -> IS,
-    IS: IntoIterator<Item = (N, f64)>,
-    FH: FnMut(N) -> f64,
-    FG: FnMut(N) -> bool,
-{
+    mut is_goal: impl FnMut(N) -> bool,
+) -> Option<SearchResult<N>> {
     // Node table: index per node; g, parent and closed flag per index.
     let mut index: HashMap<N, usize> = HashMap::new();
     let mut nodes: Vec<N> = vec![start];
@@ -92,15 +78,11 @@ where
         closed[i] = true;
         let n = nodes[i];
         if is_goal(n) {
-            let mut path = vec![n];
-            let mut k = i;
-            while parent[k] != usize::MAX {
-                k = parent[k];
-                path.push(nodes[k]);
-            }
-            path.reverse();
             return Some(SearchResult {
-                path,
+                path: trace_parents(&parent, i)
+                    .into_iter()
+                    .map(|k| nodes[k])
+                    .collect(),
                 cost: g[i],
                 expansions,
             });
@@ -152,19 +134,13 @@ where
 /// let r = astar_indexed(3, 0, |u| adj[u].iter().copied(), |_| 0.0, |u| u == 2).unwrap();
 /// assert_eq!((r.path, r.cost), (vec![0, 1, 2], 3.0));
 /// ```
-pub fn astar_indexed<FS, IS, FH, FG>(
+pub fn astar_indexed<IS: IntoIterator<Item = (usize, f64)>>(
     node_count: usize,
     start: usize,
-    mut successors: FS,
-    mut heuristic: FH,
-    mut is_goal: FG,
-) -> Option<SearchResult<usize>>
-where
-    FS: FnMut(usize) -> IS,
-    IS: IntoIterator<Item = (usize, f64)>,
-    FH: FnMut(usize) -> f64,
-    FG: FnMut(usize) -> bool,
-{
+    mut successors: impl FnMut(usize) -> IS,
+    mut heuristic: impl FnMut(usize) -> f64,
+    mut is_goal: impl FnMut(usize) -> bool,
+) -> Option<SearchResult<usize>> {
     if start >= node_count {
         return None;
     }
@@ -185,15 +161,8 @@ where
         }
         closed[u] = true;
         if is_goal(u) {
-            let mut path = vec![u];
-            let mut k = u;
-            while parent[k] != usize::MAX {
-                k = parent[k];
-                path.push(k);
-            }
-            path.reverse();
             return Some(SearchResult {
-                path,
+                path: trace_parents(&parent, u),
                 cost: g[u],
                 expansions,
             });

@@ -74,19 +74,16 @@ impl<N: Copy + Eq + Hash> Side<N> {
 /// assert_eq!(r.cost, 6.0);
 /// assert_eq!(r.path, (0..=6).collect::<Vec<_>>());
 /// ```
-pub fn bidirectional_dijkstra<N, FS, IS, FP, IP>(
+pub fn bidirectional_dijkstra<
+    N: Copy + Eq + Hash,
+    IS: IntoIterator<Item = (N, f64)>,
+    IP: IntoIterator<Item = (N, f64)>,
+>(
     start: N,
     goal: N,
-    mut successors: FS,
-    mut predecessors: FP,
-) -> Option<SearchResult<N>>
-where
-    N: Copy + Eq + Hash,
-    FS: FnMut(N) -> IS,
-    IS: IntoIterator<Item = (N, f64)>,
-    FP: FnMut(N) -> IP,
-    IP: IntoIterator<Item = (N, f64)>,
-{
+    mut successors: impl FnMut(N) -> IS,
+    mut predecessors: impl FnMut(N) -> IP,
+) -> Option<SearchResult<N>> {
     if start == goal {
         return Some(SearchResult {
             path: vec![start],

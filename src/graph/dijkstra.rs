@@ -151,14 +151,7 @@ impl ShortestPathTree {
         if !self.dist.get(target)?.is_finite() {
             return None;
         }
-        let mut path = vec![target];
-        let mut n = target;
-        while self.parent[n] != usize::MAX {
-            n = self.parent[n];
-            path.push(n);
-        }
-        path.reverse();
-        Some(path)
+        Some(super::trace_parents(&self.parent, target))
     }
 }
 

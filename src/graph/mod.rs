@@ -169,10 +169,11 @@ impl Graph {
         if u < self.node_count() {
             Ok(())
         } else {
-            Err(Error::InvalidArgument {
+            Err(Error::IndexOutOfRange {
                 what: what.into(),
-                value: u.to_string(),
-                reason: format!("the graph has nodes 0..{}", self.node_count()),
+                index: u,
+                len: self.node_count(),
+                of: "the graph (nodes)".into(),
             })
         }
     }
@@ -309,6 +310,19 @@ impl Graph {
         )
         .ok_or_else(|| self.unreached(from, to))
     }
+}
+
+/// The path from the root to `last` along `parent` links (`usize::MAX`
+/// marks the root), root first.
+pub(crate) fn trace_parents(parent: &[usize], last: usize) -> Vec<usize> {
+    let mut path = vec![last];
+    let mut k = last;
+    while parent[k] != usize::MAX {
+        k = parent[k];
+        path.push(k);
+    }
+    path.reverse();
+    path
 }
 
 pub(crate) fn check_weight(weight: f64) -> Result<()> {

@@ -1,6 +1,7 @@
 //! The grid planners by name: one enum for the command line, the Moving AI
 //! runner and anything else that picks a planner at run time.
 
+use super::search::Query;
 use super::{
     Cell, DStarLite, GridPath, GridSearch, GridSettings, NavigationFunction, OccupancyGrid,
 };
@@ -20,17 +21,19 @@ use crate::{Error, Result};
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum GridAlgorithm {
-    /// [`GridSearch::astar`] with the settings' heuristic and weight.
+    /// A* with the settings' heuristic and weight (weighted A* above 1;
+    /// Hart, Nilsson & Raphael 1968; Pohl 1970).
     Astar,
-    /// [`GridSearch::dijkstra`].
+    /// Dijkstra (A* without heuristic).
     Dijkstra,
-    /// [`GridSearch::bfs`].
+    /// Breadth-first search: fewest moves (Moore 1959).
     Bfs,
-    /// [`GridSearch::jps`].
+    /// Jump Point Search (Harabor & Grastien 2011), 8-connected without
+    /// corner cutting.
     Jps,
-    /// [`GridSearch::theta_star`].
+    /// Theta* (any-angle; Nash et al. 2007); `cells` are the turning points.
     Theta,
-    /// [`GridSearch::lazy_theta_star`].
+    /// Lazy Theta* (any-angle; Nash, Koenig & Tovey 2010).
     LazyTheta,
     /// [`NavigationFunction::compute`] from the goal, then
     /// [`NavigationFunction::descend`] from the start.
@@ -90,10 +93,8 @@ impl GridAlgorithm {
         Self::ALL
             .into_iter()
             .find(|a| a.name() == name)
-            .ok_or_else(|| Error::InvalidArgument {
-                what: "grid algorithm".into(),
-                value: name.into(),
-                reason: format!("expected one of {}", Self::ALL.map(|a| a.name()).join(", ")),
+            .ok_or_else(|| {
+                Error::unknown_name("", "grid algorithm", name, Self::ALL.map(|a| a.name()))
             })
     }
 
@@ -114,13 +115,13 @@ impl GridAlgorithm {
         s: &GridSettings,
         explored: Option<&mut [bool]>,
     ) -> Result<GridPath> {
-        let path = match self {
-            GridAlgorithm::Astar => ws.astar(grid, start, goal, s),
-            GridAlgorithm::Dijkstra => ws.dijkstra(grid, start, goal, s),
-            GridAlgorithm::Bfs => ws.bfs(grid, start, goal, s),
-            GridAlgorithm::Jps => ws.jps(grid, start, goal, s),
-            GridAlgorithm::Theta => ws.theta_star(grid, start, goal, s),
-            GridAlgorithm::LazyTheta => ws.lazy_theta_star(grid, start, goal, s),
+        let search: fn(&mut GridSearch, &Query<'_>) -> Result<GridPath> = match self {
+            GridAlgorithm::Astar => GridSearch::astar,
+            GridAlgorithm::Dijkstra => GridSearch::dijkstra,
+            GridAlgorithm::Bfs => GridSearch::bfs,
+            GridAlgorithm::Jps => GridSearch::jps,
+            GridAlgorithm::Theta => GridSearch::theta_star,
+            GridAlgorithm::LazyTheta => GridSearch::lazy_theta_star,
             GridAlgorithm::Dt => {
                 grid.check_free("start", start)?;
                 let nav = NavigationFunction::compute(grid, goal, s)?;
@@ -133,6 +134,8 @@ impl GridAlgorithm {
             }
             GridAlgorithm::DstarLite => return DStarLite::new(grid, start, goal, s)?.plan(),
         };
+        let query = ws.open(grid, start, goal, s)?;
+        let path = search(ws, &query);
         if let (Some(explored), Ok(_)) = (explored, &path) {
             for y in 0..grid.height() {
                 for x in 0..grid.width() {

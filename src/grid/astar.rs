@@ -7,8 +7,8 @@
 //! Ties on `f` are broken toward the larger `g`, which on grids with many
 //! equal-cost paths expands far fewer cells.
 
-use super::search::GridSearch;
-use super::{octile, Cell, Connectivity, GridPath, GridSettings, Heuristic, OccupancyGrid};
+use super::search::{GridSearch, Query};
+use super::{octile, Connectivity, GridPath, Heuristic};
 use crate::graph::check_weight;
 use crate::Result;
 
@@ -22,64 +22,32 @@ impl GridSearch {
     /// octile or Euclidean on either.
     ///
     /// ```
-    /// use armplan::grid::{GridSearch, GridSettings, OccupancyGrid};
+    /// use armplan::grid::{GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
     ///
     /// let grid = OccupancyGrid::new(10, 10)?;
-    /// let p = GridSearch::new().astar(&grid, (0, 0), (9, 3), &GridSettings::default())?;
+    /// let p = GridSearch::new().search(GridAlgorithm::Astar, &grid, (0, 0), (9, 3), &GridSettings::default())?;
     /// assert!((p.length - (6.0 + 3.0 * 2f64.sqrt())).abs() < 1e-9);
     /// # Ok::<(), armplan::Error>(())
     /// ```
-    pub fn astar(
-        &mut self,
-        grid: &OccupancyGrid,
-        start: Cell,
-        goal: Cell,
-        settings: &GridSettings,
-    ) -> Result<GridPath> {
-        check_weight(settings.weight)?;
-        let w = settings.weight;
-        let h = match settings.heuristic {
-            Heuristic::Auto => match settings.connectivity {
+    pub(crate) fn astar(&mut self, q: &Query<'_>) -> Result<GridPath> {
+        check_weight(q.settings.weight)?;
+        let w = q.settings.weight;
+        let h = match q.settings.heuristic {
+            Heuristic::Auto => match q.settings.connectivity {
                 Connectivity::Four => Heuristic::Manhattan,
                 Connectivity::Eight => Heuristic::Octile,
             },
             h => h,
         };
         match h {
-            Heuristic::Manhattan => {
-                self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| {
-                    w * (dx + dy)
-                })
-            }
+            Heuristic::Manhattan => self.best_first(q, w == 1.0, |dx, dy| w * (dx + dy)),
             Heuristic::Octile | Heuristic::Auto => {
-                self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| {
-                    w * octile(dx, dy)
-                })
+                self.best_first(q, w == 1.0, |dx, dy| w * octile(dx, dy))
             }
             Heuristic::Euclidean => {
-                self.best_first(grid, start, goal, settings, w == 1.0, |dx, dy| {
-                    w * (dx * dx + dy * dy).sqrt()
-                })
+                self.best_first(q, w == 1.0, |dx, dy| w * (dx * dx + dy * dy).sqrt())
             }
-            Heuristic::Zero => self.best_first(grid, start, goal, settings, w == 1.0, |_, _| 0.0),
+            Heuristic::Zero => self.best_first(q, w == 1.0, |_, _| 0.0),
         }
-    }
-
-    /// Weighted A* with the default heuristic of the move set and the given
-    /// weight (≥ 1); shorthand for [`GridSearch::astar`] with
-    /// `settings.weight = weight`.
-    pub fn weighted_astar(
-        &mut self,
-        grid: &OccupancyGrid,
-        start: Cell,
-        goal: Cell,
-        settings: &GridSettings,
-        weight: f64,
-    ) -> Result<GridPath> {
-        let s = GridSettings {
-            weight,
-            ..*settings
-        };
-        self.astar(grid, start, goal, &s)
     }
 }

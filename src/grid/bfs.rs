@@ -5,31 +5,25 @@
 
 use std::collections::VecDeque;
 
-use super::search::{no_path, GridSearch};
-use super::{steps, Cell, GridPath, GridSettings, OccupancyGrid};
+use super::search::{GridSearch, Query};
+use super::{steps, GridPath};
 use crate::Result;
 
 impl GridSearch {
     /// Fewest-moves path from `start` to `goal`.
     ///
     /// ```
-    /// use armplan::grid::{Connectivity, GridSearch, GridSettings, OccupancyGrid};
+    /// use armplan::grid::{Connectivity, GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
     ///
     /// let grid = OccupancyGrid::new(5, 5)?;
     /// let s = GridSettings::with_connectivity(Connectivity::Four);
-    /// let p = GridSearch::new().bfs(&grid, (0, 0), (4, 4), &s)?;
+    /// let p = GridSearch::new().search(GridAlgorithm::Bfs, &grid, (0, 0), (4, 4), &s)?;
     /// assert_eq!(p.cells.len(), 9);
     /// assert_eq!(p.length, 8.0);
     /// # Ok::<(), armplan::Error>(())
     /// ```
-    pub fn bfs(
-        &mut self,
-        grid: &OccupancyGrid,
-        start: Cell,
-        goal: Cell,
-        settings: &GridSettings,
-    ) -> Result<GridPath> {
-        let (s, t) = self.start_query(grid, start, goal)?;
+    pub(crate) fn bfs(&mut self, q: &Query<'_>) -> Result<GridPath> {
+        let (grid, s, t, settings) = (q.grid, q.s, q.t, q.settings);
         let gen = self.gen;
         self.reach_start(s);
         let mut queue = VecDeque::from([s]);
@@ -49,6 +43,6 @@ impl GridSearch {
                 }
             }
         }
-        Err(no_path(start, goal))
+        Err(q.no_path())
     }
 }

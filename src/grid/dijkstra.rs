@@ -2,7 +2,7 @@
 //! problems in connexion with graphs", Numerische Mathematik 1, 1959): to one
 //! goal, or from one source to every cell.
 
-use super::search::GridSearch;
+use super::search::{GridSearch, Query};
 use super::{moves, Cell, GridPath, GridSettings, OccupancyGrid};
 use crate::Result;
 use std::cmp::Reverse;
@@ -12,21 +12,15 @@ impl GridSearch {
     /// Cheapest path from `start` to `goal` (A* without heuristic).
     ///
     /// ```
-    /// use armplan::grid::{GridSearch, GridSettings, OccupancyGrid};
+    /// use armplan::grid::{GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
     ///
     /// let grid = OccupancyGrid::from_ascii_str("...\n.#.\n...\n", "<string>")?;
-    /// let p = GridSearch::new().dijkstra(&grid, (0, 1), (2, 1), &GridSettings::default())?;
+    /// let p = GridSearch::new().search(GridAlgorithm::Dijkstra, &grid, (0, 1), (2, 1), &GridSettings::default())?;
     /// assert_eq!(p.length, 4.0); // around the block: no corner cutting
     /// # Ok::<(), armplan::Error>(())
     /// ```
-    pub fn dijkstra(
-        &mut self,
-        grid: &OccupancyGrid,
-        start: Cell,
-        goal: Cell,
-        settings: &GridSettings,
-    ) -> Result<GridPath> {
-        self.best_first(grid, start, goal, settings, true, |_, _| 0.0)
+    pub(crate) fn dijkstra(&mut self, q: &Query<'_>) -> Result<GridPath> {
+        self.best_first(q, true, |_, _| 0.0)
     }
 }
 

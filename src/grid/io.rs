@@ -36,7 +36,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::{CellState, OccupancyGrid, MAX_CELLS};
-use crate::{Error, Result};
+use crate::{Error, Result, ResultExt};
 
 #[derive(Debug, Deserialize)]
 struct RosYaml {
@@ -72,11 +72,7 @@ impl OccupancyGrid {
     /// else ASCII.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .unwrap_or("")
-            .to_ascii_lowercase();
+        let ext = crate::fileio::extension(path);
         match ext.as_str() {
             "yaml" | "yml" => Self::from_ros_yaml(path),
             "pgm" | "png" | "pnm" => Self::from_image(path),
@@ -270,9 +266,6 @@ impl OccupancyGrid {
                 }
             })
             .collect();
-        OccupancyGrid::from_cells(w, h, cells).map_err(|e| Error::Format {
-            file: path.display().to_string(),
-            message: e.to_string(),
-        })
+        OccupancyGrid::from_cells(w, h, cells).context(|| path.display().to_string())
     }
 }

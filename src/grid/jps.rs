@@ -14,8 +14,8 @@
 //! a jump point. Costs between jump points are octile distances, so the
 //! lengths equal A*'s.
 
-use super::search::{key, no_path, GridSearch};
-use super::{octile, Cell, Connectivity, GridPath, GridSettings, OccupancyGrid};
+use super::search::{key, GridSearch, Query};
+use super::{octile, Connectivity, GridPath, OccupancyGrid};
 use crate::{Error, Result};
 
 /// Signed padded-grid geometry used by the jumps.
@@ -91,7 +91,7 @@ impl GridSearch {
     /// `cells` lists every cell of the path; `expansions` counts jump points.
     ///
     /// ```
-    /// use armplan::grid::{GridSearch, GridSettings, OccupancyGrid};
+    /// use armplan::grid::{GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
     ///
     /// let grid = OccupancyGrid::from_ascii_str(
     ///     "........\n\
@@ -100,19 +100,14 @@ impl GridSearch {
     ///     "<string>",
     /// )?;
     /// let mut s = GridSearch::new();
-    /// let a = s.astar(&grid, (0, 1), (7, 1), &GridSettings::default())?;
-    /// let j = s.jps(&grid, (0, 1), (7, 1), &GridSettings::default())?;
+    /// let a = s.search(GridAlgorithm::Astar, &grid, (0, 1), (7, 1), &GridSettings::default())?;
+    /// let j = s.search(GridAlgorithm::Jps, &grid, (0, 1), (7, 1), &GridSettings::default())?;
     /// assert!((a.length - j.length).abs() < 1e-9);
     /// assert_eq!(j.cells.len(), a.cells.len());
     /// # Ok::<(), armplan::Error>(())
     /// ```
-    pub fn jps(
-        &mut self,
-        grid: &OccupancyGrid,
-        start: Cell,
-        goal: Cell,
-        settings: &GridSettings,
-    ) -> Result<GridPath> {
+    pub(crate) fn jps(&mut self, q: &Query<'_>) -> Result<GridPath> {
+        let (grid, s, t, settings) = (q.grid, q.s, q.t, q.settings);
         if settings.connectivity != Connectivity::Eight || settings.corner_cutting {
             return Err(Error::InvalidArgument {
                 what: "JPS settings".into(),
@@ -123,7 +118,6 @@ impl GridSearch {
                 reason: "Jump Point Search here needs 8-connectivity without corner cutting".into(),
             });
         }
-        let (s, t) = self.start_query(grid, start, goal)?;
         let gen = self.gen;
         let pwu = grid.pw();
         let pw = pwu as isize;
@@ -191,7 +185,7 @@ impl GridSearch {
                 }
             }
         }
-        Err(no_path(start, goal))
+        Err(q.no_path())
     }
 
     /// Path of jump points ending at `t`, with the straight and diagonal runs

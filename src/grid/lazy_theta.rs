@@ -20,16 +20,16 @@
 //! the paper's version exceeded on some random maps.
 
 use super::los::los_padded;
-use super::search::{key, no_path, GridSearch};
+use super::search::{key, GridSearch, Query};
 use super::theta::euclid;
-use super::{steps, Cell, GridPath, GridSettings, OccupancyGrid};
+use super::{steps, GridPath};
 use crate::Result;
 
 impl GridSearch {
     /// Lazy Theta* from `start` to `goal`; `cells` holds the turning points.
     ///
     /// ```
-    /// use armplan::grid::{line_of_sight, GridSearch, GridSettings, OccupancyGrid};
+    /// use armplan::grid::{GridAlgorithm, GridSearch, GridSettings, OccupancyGrid, line_of_sight};
     ///
     /// let grid = OccupancyGrid::from_ascii_str(
     ///     "..........\n\
@@ -38,18 +38,12 @@ impl GridSearch {
     ///      ..........\n",
     ///     "<string>",
     /// )?;
-    /// let p = GridSearch::new().lazy_theta_star(&grid, (0, 1), (9, 2), &GridSettings::default())?;
+    /// let p = GridSearch::new().search(GridAlgorithm::LazyTheta, &grid, (0, 1), (9, 2), &GridSettings::default())?;
     /// assert!(p.cells.windows(2).all(|w| line_of_sight(&grid, w[0], w[1])));
     /// # Ok::<(), armplan::Error>(())
     /// ```
-    pub fn lazy_theta_star(
-        &mut self,
-        grid: &OccupancyGrid,
-        start: Cell,
-        goal: Cell,
-        settings: &GridSettings,
-    ) -> Result<GridPath> {
-        let (s, t) = self.start_query(grid, start, goal)?;
+    pub(crate) fn lazy_theta_star(&mut self, q: &Query<'_>) -> Result<GridPath> {
+        let (grid, s, t, settings) = (q.grid, q.s, q.t, q.settings);
         let gen = self.gen;
         let pw = grid.pw();
         let pass = &grid.pass[..];
@@ -105,6 +99,6 @@ impl GridSearch {
                 }
             }
         }
-        Err(no_path(start, goal))
+        Err(q.no_path())
     }
 }

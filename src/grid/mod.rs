@@ -21,12 +21,12 @@
 //!
 //! | method | algorithm |
 //! |---|---|
-//! | [`GridSearch::bfs`] | breadth-first (fewest steps) |
-//! | [`GridSearch::dijkstra`] | Dijkstra |
-//! | [`GridSearch::astar`] | A* (Manhattan / octile / Euclidean), weighted A* |
-//! | [`GridSearch::jps`] | Jump Point Search |
-//! | [`GridSearch::theta_star`] | Theta* (any-angle) |
-//! | [`GridSearch::lazy_theta_star`] | Lazy Theta* (any-angle) |
+//! | [`GridAlgorithm::Bfs`] | breadth-first (fewest steps) |
+//! | [`GridAlgorithm::Dijkstra`] | Dijkstra |
+//! | [`GridAlgorithm::Astar`] | A* (Manhattan / octile / Euclidean), weighted A* |
+//! | [`GridAlgorithm::Jps`] | Jump Point Search |
+//! | [`GridAlgorithm::Theta`] | Theta* (any-angle) |
+//! | [`GridAlgorithm::LazyTheta`] | Lazy Theta* (any-angle) |
 //! | [`NavigationFunction`] | wavefront / distance-transform planning |
 //! | [`DStarLite`] | D* Lite incremental replanning |
 //! | [`simplify_path`] | ray-shooting simplification into straight segments |
@@ -36,7 +36,7 @@
 //! Moving AI scenario file.
 //!
 //! ```
-//! use armplan::grid::{GridSearch, GridSettings, OccupancyGrid};
+//! use armplan::grid::{GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
 //!
 //! let grid = OccupancyGrid::from_ascii_str(
 //!     ".......\n\
@@ -45,7 +45,7 @@
 //!     "<string>",
 //! )?;
 //! let mut search = GridSearch::new();
-//! let path = search.astar(&grid, (0, 1), (6, 1), &GridSettings::default())?;
+//! let path = search.search(GridAlgorithm::Astar, &grid, (0, 1), (6, 1), &GridSettings::default())?;
 //! assert_eq!(path.cells.first(), Some(&(0, 1)));
 //! assert_eq!(path.cells.last(), Some(&(6, 1)));
 //! // Diagonal past the wall's ends, straight along it: 2·√2 + 4.
@@ -104,7 +104,7 @@ pub enum Connectivity {
     Eight,
 }
 
-/// The heuristic of [`GridSearch::astar`].
+/// The heuristic of A* ([`GridAlgorithm::Astar`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Heuristic {
     /// Manhattan for 4-connected grids, octile for 8-connected ones.
@@ -263,13 +263,7 @@ impl OccupancyGrid {
     /// Sets the world placement: metres per cell and the pose `[x, y, yaw]`
     /// of the lower-left corner.
     pub fn with_geometry(mut self, resolution: f64, origin: [f64; 3]) -> Result<Self> {
-        if !(resolution.is_finite() && resolution > 0.0) {
-            return Err(Error::InvalidArgument {
-                what: "resolution".into(),
-                value: resolution.to_string(),
-                reason: "must be a positive number of metres per cell".into(),
-            });
-        }
+        Error::positive("resolution", resolution, "m per cell")?;
         if origin.iter().any(|v| !v.is_finite()) {
             return Err(Error::InvalidArgument {
                 what: "origin".into(),

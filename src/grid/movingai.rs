@@ -202,14 +202,21 @@ pub fn evaluate_file(
         let t0 = Instant::now();
         let res = algorithm.run(&mut ws, &grid, r.start, r.goal, settings, None);
         total_time_s += t0.elapsed().as_secs_f64();
-        let ok = match &res {
+        let ok = match res {
             Ok(p) => {
                 let rel = (p.length - r.optimal_length).abs() / r.optimal_length.max(1.0);
                 worst = worst.max(rel);
                 !r.expects_no_path() && rel <= 1e-5
             }
             Err(Error::NoPath { .. }) => r.expects_no_path(),
-            Err(e) => return Err(row_error(row, e.to_string())),
+            Err(e) => {
+                return Err(e.context(format!(
+                    "{}: line {}: scenario '{}'",
+                    scen.display(),
+                    row.line,
+                    row.text
+                )))
+            }
         };
         agree += usize::from(ok);
     }

@@ -11,12 +11,13 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::{dir_count, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid, DIRS};
+use super::{
+    dir_count, polyline_length, Cell, GridAlgorithm, GridPath, GridSettings, OccupancyGrid, DIRS,
+};
 use crate::Result;
 
-/// Reusable state for [`GridSearch::astar`], [`GridSearch::dijkstra`],
-/// [`GridSearch::bfs`], [`GridSearch::jps`], [`GridSearch::theta_star`] and
-/// [`GridSearch::lazy_theta_star`].
+/// Reusable state of the grid searches ([`GridSearch::search`]: A*,
+/// Dijkstra, BFS, JPS, Theta*, Lazy Theta*).
 #[derive(Debug, Clone, Default)]
 pub struct GridSearch {
     pub(crate) node: Vec<Node>,
@@ -67,25 +68,75 @@ pub(crate) fn key_node(k: Reverse<u128>) -> usize {
     (k.0 & 0xffff_ffff) as usize
 }
 
+/// One opened query ([`GridSearch::open`]): the grid, the padded indices
+/// of its start `s` and goal `t` (both free) and the settings.
+#[derive(Clone, Copy)]
+pub(crate) struct Query<'a> {
+    pub grid: &'a OccupancyGrid,
+    pub start: Cell,
+    pub goal: Cell,
+    pub s: usize,
+    pub t: usize,
+    pub settings: &'a GridSettings,
+}
+
+impl Query<'_> {
+    /// [`crate::Error::NoPath`] from this query's start to its goal.
+    pub fn no_path(&self) -> crate::Error {
+        no_path(self.start, self.goal)
+    }
+}
+
 impl GridSearch {
     /// An empty workspace (arrays grow on first use).
     pub fn new() -> Self {
         Self::default()
     }
 
-    /// Starts a query on `grid`: sizes the arrays and bumps the generation.
-    /// Checks that `start` and `goal` are free cells of `grid`, starts a new
-    /// query (see [`Self::begin`]) and returns their padded indices.
-    pub(crate) fn start_query(
+    /// A path from `start` to `goal` on `grid` by `algo`
+    /// ([`GridAlgorithm::run`] in this workspace).
+    ///
+    /// ```
+    /// use armplan::grid::{GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
+    ///
+    /// let grid = OccupancyGrid::from_ascii_str("...\n.#.\n...\n", "<string>")?;
+    /// let mut ws = GridSearch::new();
+    /// let p = ws.search(GridAlgorithm::Astar, &grid, (0, 1), (2, 1), &GridSettings::default())?;
+    /// assert_eq!(p.length, 4.0); // around the block: no corner cutting
+    /// # Ok::<(), armplan::Error>(())
+    /// ```
+    pub fn search(
         &mut self,
+        algo: GridAlgorithm,
         grid: &OccupancyGrid,
         start: Cell,
         goal: Cell,
-    ) -> Result<(usize, usize)> {
+        settings: &GridSettings,
+    ) -> Result<GridPath> {
+        algo.run(self, grid, start, goal, settings, None)
+    }
+
+    /// Opens a query on `grid`: checks that `start` and `goal` are free
+    /// cells, starts a new search (see [`Self::begin`]) and returns the
+    /// query with their padded indices.
+    pub(crate) fn open<'a>(
+        &mut self,
+        grid: &'a OccupancyGrid,
+        start: Cell,
+        goal: Cell,
+        settings: &'a GridSettings,
+    ) -> Result<Query<'a>> {
         grid.check_free("start", start)?;
         grid.check_free("goal", goal)?;
         self.begin(grid);
-        Ok((grid.pidx(start.0, start.1), grid.pidx(goal.0, goal.1)))
+        Ok(Query {
+            grid,
+            start,
+            goal,
+            s: grid.pidx(start.0, start.1),
+            t: grid.pidx(goal.0, goal.1),
+            settings,
+        })
     }
 
     pub(crate) fn begin(&mut self, grid: &OccupancyGrid) {
@@ -216,14 +267,11 @@ impl GridSearch {
     /// is consistent (weight 1).
     pub(crate) fn best_first<H: Fn(f64, f64) -> f64>(
         &mut self,
-        grid: &OccupancyGrid,
-        start: Cell,
-        goal: Cell,
-        settings: &GridSettings,
+        q: &Query<'_>,
         tie_stack: bool,
         h: H,
     ) -> Result<GridPath> {
-        let (s, t) = self.start_query(grid, start, goal)?;
+        let (grid, s, t, settings) = (q.grid, q.s, q.t, q.settings);
         let pw = grid.pw();
         let pass = &grid.pass[..];
         let (tx, ty) = ((t % pw) as f64, (t / pw) as f64);
@@ -295,7 +343,7 @@ impl GridSearch {
             }
         }
         self.cell_state = state;
-        Err(no_path(start, goal))
+        Err(q.no_path())
     }
 }
 

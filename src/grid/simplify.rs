@@ -12,10 +12,10 @@ use super::{polyline_length, GridPath, OccupancyGrid};
 /// segments (same start and goal, `length` recomputed, `expansions` kept).
 ///
 /// ```
-/// use armplan::grid::{simplify_path, GridSearch, GridSettings, OccupancyGrid};
+/// use armplan::grid::{simplify_path, GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
 ///
 /// let grid = OccupancyGrid::new(20, 20)?;
-/// let p = GridSearch::new().astar(&grid, (0, 0), (19, 7), &GridSettings::default())?;
+/// let p = GridSearch::new().search(GridAlgorithm::Astar, &grid, (0, 0), (19, 7), &GridSettings::default())?;
 /// let s = simplify_path(&grid, &p);
 /// assert_eq!(s.cells, vec![(0, 0), (19, 7)]);
 /// assert!(s.length < p.length);

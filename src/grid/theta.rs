@@ -8,8 +8,8 @@
 //! octile optimum but not guaranteed to be the shortest any-angle path.
 
 use super::los::los_padded;
-use super::search::{key, no_path, GridSearch};
-use super::{steps, Cell, GridPath, GridSettings, OccupancyGrid};
+use super::search::{key, GridSearch, Query};
+use super::{steps, GridPath};
 use crate::Result;
 
 #[inline]
@@ -25,22 +25,16 @@ impl GridSearch {
     /// corner rule) decide which cells are generated.
     ///
     /// ```
-    /// use armplan::grid::{GridSearch, GridSettings, OccupancyGrid};
+    /// use armplan::grid::{GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
     ///
     /// let grid = OccupancyGrid::new(30, 30)?;
-    /// let p = GridSearch::new().theta_star(&grid, (0, 0), (29, 10), &GridSettings::default())?;
+    /// let p = GridSearch::new().search(GridAlgorithm::Theta, &grid, (0, 0), (29, 10), &GridSettings::default())?;
     /// assert_eq!(p.cells, vec![(0, 0), (29, 10)]);
     /// assert!((p.length - (29f64 * 29.0 + 100.0).sqrt()).abs() < 1e-9);
     /// # Ok::<(), armplan::Error>(())
     /// ```
-    pub fn theta_star(
-        &mut self,
-        grid: &OccupancyGrid,
-        start: Cell,
-        goal: Cell,
-        settings: &GridSettings,
-    ) -> Result<GridPath> {
-        let (s, t) = self.start_query(grid, start, goal)?;
+    pub(crate) fn theta_star(&mut self, q: &Query<'_>) -> Result<GridPath> {
+        let (grid, s, t, settings) = (q.grid, q.s, q.t, q.settings);
         let gen = self.gen;
         let pw = grid.pw();
         let pass = &grid.pass[..];
@@ -67,6 +61,6 @@ impl GridSearch {
                 }
             }
         }
-        Err(no_path(start, goal))
+        Err(q.no_path())
     }
 }

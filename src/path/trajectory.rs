@@ -73,16 +73,8 @@ pub fn time_parameterize(
                 reason: format!("the path has {n} joints"),
             });
         }
-        if let Some((i, v)) = lim
-            .iter()
-            .enumerate()
-            .find(|(_, v)| !(v.is_finite() && **v > 0.0))
-        {
-            return Err(crate::Error::InvalidArgument {
-                what: format!("{what} of joint {i}"),
-                value: v.to_string(),
-                reason: "must be a positive finite number".into(),
-            });
+        for (i, &v) in lim.iter().enumerate() {
+            crate::Error::positive(format!("{what} of joint {i}"), v, "")?;
         }
     }
     if path.iter().any(|q| q.len() != n) {

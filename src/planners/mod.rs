@@ -21,7 +21,6 @@
 
 pub mod prm;
 pub mod rrt;
-mod sample;
 mod solve;
 pub mod trace;
 
@@ -351,11 +350,7 @@ pub fn planner_by_name(name: &str, seed: u64) -> Result<Box<dyn Planner>> {
                 ..Default::default()
             },
         ))),
-        other => Err(Error::InvalidArgument {
-            what: "planner".into(),
-            value: other.into(),
-            reason: format!("known planners: {}", PLANNERS.join(", ")),
-        }),
+        other => Err(Error::unknown_name("", "planner", other, PLANNERS)),
     }
 }
 

@@ -75,13 +75,7 @@ pub fn generate_arm(spec: &ArmSpec) -> Result<String> {
             reason: "a generated arm has 2 to 64 joints".into(),
         });
     }
-    if !(spec.reach.is_finite() && spec.reach > 0.0) {
-        return Err(Error::InvalidArgument {
-            what: "reach".into(),
-            value: spec.reach.to_string(),
-            reason: "must be a positive number of metres".into(),
-        });
-    }
+    Error::positive("reach", spec.reach, "m")?;
     let kind = match spec.kind {
         ArmKind::Planar => "planar",
         ArmKind::Spatial => "spatial",

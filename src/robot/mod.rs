@@ -4,12 +4,13 @@
 pub mod generate;
 pub mod kinematics;
 pub mod model;
+mod pose32;
 pub mod spheres;
 pub mod spherize;
 pub mod srdf;
 pub mod urdf;
 
-pub use kinematics::{Pose32, Pose32x8};
+pub use pose32::{Pose32, Pose32x8};
 pub use model::{Chain, Geometry, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
 pub use spheres::{Sphere, SphereModel};
 pub use srdf::Srdf;

@@ -318,13 +318,14 @@ impl Robot {
     /// grippers outside them).
     pub fn with_held_positions(mut self, values: &[(String, f64)]) -> crate::Result<Robot> {
         for (name, value) in values {
-            let j = self
-                .joint_index(name)
-                .ok_or_else(|| crate::Error::InvalidArgument {
-                    what: "held joint".into(),
-                    value: name.clone(),
-                    reason: format!("robot '{}' has no such joint", self.name),
-                })?;
+            let j = self.joint_index(name).ok_or_else(|| {
+                crate::Error::unknown_name(
+                    format!("robot '{}'", self.name),
+                    "held joint",
+                    name,
+                    self.joints.iter().map(|j| j.name.as_str()),
+                )
+            })?;
             if !value.is_finite() {
                 return Err(crate::Error::NonFiniteJoint {
                     joint: name.clone(),

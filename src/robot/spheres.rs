@@ -299,11 +299,7 @@ pub fn bounding_sphere(spheres: &[Sphere]) -> Sphere {
 pub fn read_sphere_file(path: &Path) -> Result<SphereMap> {
     let file = path.display().to_string();
     let text = crate::fileio::read_text(path)?;
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
+    let ext = crate::fileio::extension(path);
     let bad = |m: String| Error::Format {
         file: file.clone(),
         message: m,

@@ -398,18 +398,13 @@ impl Srdf {
         });
         of_group
             .or_else(|| self.group_states.iter().find(|s| s.name == name))
-            .ok_or_else(|| Error::InvalidArgument {
-                what: "named state".into(),
-                value: name.into(),
-                reason: format!(
-                    "{} has no group_state of that name (it has: {})",
-                    self.file,
-                    self.group_states
-                        .iter()
-                        .map(|s| format!("{} ({})", s.name, s.group))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
+            .ok_or_else(|| {
+                Error::unknown_name(
+                    self.file.as_str(),
+                    "named state",
+                    name,
+                    self.group_states.iter().map(|s| s.name.as_str()),
+                )
             })
     }
 

@@ -175,11 +175,7 @@ impl Scene {
     /// (a MoveIt PlanningScene dump).
     pub fn load(path: impl AsRef<Path>) -> Result<Scene> {
         let path = path.as_ref();
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .unwrap_or("")
-            .to_ascii_lowercase();
+        let ext = crate::fileio::extension(path);
         match ext.as_str() {
             "yaml" | "yml" => moveit::load_planning_scene(path),
             "toml" | "json" => load_own(path, &ext),
@@ -193,23 +189,14 @@ impl Scene {
     /// The query named `name`, or the first when `None`.
     pub fn query(&self, name: Option<&str>) -> Result<&Query> {
         match name {
-            Some(n) => {
-                self.queries
-                    .iter()
-                    .find(|q| q.name == n)
-                    .ok_or_else(|| Error::InvalidArgument {
-                        what: "query".into(),
-                        value: n.into(),
-                        reason: format!(
-                            "{} has queries {:?}",
-                            self.file.display(),
-                            self.queries
-                                .iter()
-                                .map(|q| q.name.as_str())
-                                .collect::<Vec<_>>()
-                        ),
-                    })
-            }
+            Some(n) => self.queries.iter().find(|q| q.name == n).ok_or_else(|| {
+                Error::unknown_name(
+                    self.file.display().to_string(),
+                    "query",
+                    n,
+                    self.queries.iter().map(|q| q.name.as_str()),
+                )
+            }),
             None => self.queries.first().ok_or_else(|| Error::InvalidArgument {
                 what: "query".into(),
                 value: "(first)".into(),

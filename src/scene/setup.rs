@@ -32,7 +32,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::collision::{AllowedCollisionMatrix, CollisionChecker, ExactChecker, World};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, ResultExt};
 use crate::robot::srdf::VirtualJointKind;
 use crate::robot::{ChainSpec, Robot, SphereModel, Srdf};
 use crate::scene::moveit::{self, MotionPlanRequest};
@@ -349,10 +349,9 @@ impl Setup {
         // and the query, not later by a planner that knows neither.
         for q in &scene.queries {
             for (which, v) in [("start", &q.start), ("goal", &q.goal)] {
-                robot.check_configuration(v).map_err(|e| Error::Format {
-                    file: scene.file.display().to_string(),
-                    message: format!("query '{}' {which}: {e}", q.name),
-                })?;
+                robot
+                    .check_configuration(v)
+                    .context(|| format!("{}: query '{}' {which}", scene.file.display(), q.name))?;
             }
         }
         Ok(Setup {

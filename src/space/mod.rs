@@ -14,6 +14,9 @@
 
 use rand::RngExt;
 
+mod lanes;
+pub use lanes::Space32;
+
 use crate::error::{Error, Result};
 use crate::robot::{JointKind, Robot};
 
@@ -86,14 +89,7 @@ impl JointSpace {
 
     /// Sets the edge resolution (rad or m, positive).
     pub fn with_resolution(mut self, resolution: f64) -> Result<JointSpace> {
-        if !(resolution.is_finite() && resolution > 0.0) {
-            return Err(Error::InvalidArgument {
-                what: "resolution".into(),
-                value: resolution.to_string(),
-                reason: "must be positive".into(),
-            });
-        }
-        self.resolution = resolution;
+        self.resolution = Error::positive("resolution", resolution, "rad or m")?;
         Ok(self)
     }
 

@@ -21,8 +21,8 @@ use armplan::collision::world::{Obstacle, ObstacleShape};
 use armplan::collision::{CollisionChecker, ExactChecker, StateChecker, World};
 use armplan::graph::{Graph, NamedGraph};
 use armplan::grid::{
-    dijkstra_distances, CellState, Connectivity, DStarLite, GridPath, GridSearch, GridSettings,
-    Heuristic, NavigationFunction, OccupancyGrid,
+    dijkstra_distances, CellState, Connectivity, DStarLite, GridAlgorithm, GridPath, GridSearch,
+    GridSettings, Heuristic, NavigationFunction, OccupancyGrid,
 };
 use armplan::math::pose_rpy;
 use armplan::mesh::TriangleMesh;
@@ -387,8 +387,11 @@ fn grid_planners_equal_brute_force_dijkstra_on_random_maps() {
             }
             let nav = NavigationFunction::compute(&g, t, &st).unwrap();
             let mut results: Vec<(&str, armplan::Result<GridPath>)> = vec![
-                ("dijkstra", ws.dijkstra(&g, s, t, &st)),
-                ("astar", ws.astar(&g, s, t, &st)),
+                (
+                    "dijkstra",
+                    ws.search(GridAlgorithm::Dijkstra, &g, s, t, &st),
+                ),
+                ("astar", ws.search(GridAlgorithm::Astar, &g, s, t, &st)),
                 ("wavefront", nav.descend(&g, s)),
                 ("dstar_lite", DStarLite::new(&g, s, t, &st).unwrap().plan()),
             ];
@@ -397,18 +400,24 @@ fn grid_planners_equal_brute_force_dijkstra_on_random_maps() {
                     heuristic: hz,
                     ..st
                 };
-                results.push(("astar/heuristic", ws.astar(&g, s, t, &sh)));
+                results.push((
+                    "astar/heuristic",
+                    ws.search(GridAlgorithm::Astar, &g, s, t, &sh),
+                ));
             }
             if conn == Connectivity::Four {
-                results.push(("bfs", ws.bfs(&g, s, t, &st)));
+                results.push(("bfs", ws.search(GridAlgorithm::Bfs, &g, s, t, &st)));
                 let sh = GridSettings {
                     heuristic: Heuristic::Manhattan,
                     ..st
                 };
-                results.push(("astar/manhattan", ws.astar(&g, s, t, &sh)));
+                results.push((
+                    "astar/manhattan",
+                    ws.search(GridAlgorithm::Astar, &g, s, t, &sh),
+                ));
             }
             if conn == Connectivity::Eight && !cc {
-                results.push(("jps", ws.jps(&g, s, t, &st)));
+                results.push(("jps", ws.search(GridAlgorithm::Jps, &g, s, t, &st)));
             }
             for (name, r) in results {
                 match r {
@@ -431,7 +440,7 @@ fn grid_planners_equal_brute_force_dijkstra_on_random_maps() {
             }
             // Weighted A*: a legal path within the weight's bound.
             let sw = GridSettings { weight: 2.5, ..st };
-            match ws.astar(&g, s, t, &sw) {
+            match ws.search(GridAlgorithm::Astar, &g, s, t, &sw) {
                 Ok(p) => {
                     path_ok(&g, &p, s, t, &st).unwrap_or_else(|e| panic!("{ctx}: weighted: {e}"));
                     assert!(

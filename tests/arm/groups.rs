@@ -571,10 +571,14 @@ fn named_states_serve_as_query_ends() {
         assert_eq!(q.start[i], v, "{n}");
     }
     assert_eq!(q.goal, s.named_state("extended").unwrap());
-    assert!(matches!(
-        s.named_state("dance"),
-        Err(Error::InvalidArgument { .. })
-    ));
+    match s.named_state("dance") {
+        Err(e @ Error::UnknownName { .. }) => {
+            let m = e.to_string();
+            assert!(m.contains("unknown named state 'dance'"), "{m}");
+            assert!(m.contains("extended"), "lists the known states: {m}");
+        }
+        other => panic!("{other:?}"),
+    }
     // plan --start/--goal NAME on the command line.
     let out = tmp("named.json");
     let o = run(&[

@@ -235,7 +235,7 @@ fn bad_configurations_are_errors() {
     ));
     assert!(matches!(
         panda.jacobian(&[0.0; 7], 99),
-        Err(Error::InvalidArgument { .. })
+        Err(Error::IndexOutOfRange { index: 99, len, .. }) if len == panda.links().len()
     ));
     assert!(matches!(
         panda.end_effector_pose(&[f64::INFINITY; 7]),

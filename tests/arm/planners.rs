@@ -248,10 +248,14 @@ fn bad_problems_are_typed_errors() {
         }
         other => panic!("{other:?}"),
     }
-    assert!(matches!(
-        planner_by_name("rrt-sharp", 1),
-        Err(Error::InvalidArgument { .. })
-    ));
+    match planner_by_name("rrt-sharp", 1) {
+        Err(e @ Error::UnknownName { .. }) => {
+            let m = e.to_string();
+            assert!(m.contains("unknown planner 'rrt-sharp'"), "{m}");
+            assert!(m.contains("(did you mean 'rrt-star'?)"), "{m}");
+        }
+        other => panic!("{:?}", other.err()),
+    }
 }
 
 #[test]

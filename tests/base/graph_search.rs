@@ -115,7 +115,7 @@ fn bad_graph_arguments_are_errors() {
     let mut g = Graph::undirected(2);
     assert!(matches!(
         g.add_edge(0, 5, 1.0),
-        Err(Error::InvalidArgument { .. })
+        Err(Error::IndexOutOfRange { index: 5, .. })
     ));
     assert!(matches!(
         g.add_edge(0, 1, -1.0),
@@ -127,7 +127,7 @@ fn bad_graph_arguments_are_errors() {
     ));
     assert!(matches!(
         g.dijkstra(0, 9),
-        Err(Error::InvalidArgument { .. })
+        Err(Error::IndexOutOfRange { index: 9, .. })
     ));
     assert!(matches!(
         g.weighted_astar(0, 1, |_| 0.0, 0.5),

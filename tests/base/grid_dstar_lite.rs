@@ -4,7 +4,9 @@
 //! connectivities). Also checks that replanning does less work than the
 //! first plan on average.
 
-use armplan::grid::{CellState, Connectivity, DStarLite, GridSearch, GridSettings, OccupancyGrid};
+use armplan::grid::{
+    CellState, Connectivity, DStarLite, GridAlgorithm, GridSearch, GridSettings, OccupancyGrid,
+};
 use armplan::Error;
 
 struct SplitMix(u64);
@@ -27,7 +29,7 @@ fn fresh(
     t: (usize, usize),
     st: &GridSettings,
 ) -> Option<f64> {
-    match GridSearch::new().astar(grid, s, t, st) {
+    match GridSearch::new().search(GridAlgorithm::Astar, grid, s, t, st) {
         Ok(p) => Some(p.length),
         Err(Error::NoPath { .. }) => None,
         Err(e) => panic!("{e}"),

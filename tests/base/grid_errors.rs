@@ -5,7 +5,8 @@ use std::path::PathBuf;
 
 use armplan::grid::movingai::{load_scenarios, parse_scenarios};
 use armplan::grid::{
-    CellState, Connectivity, DStarLite, GridSearch, GridSettings, NavigationFunction, OccupancyGrid,
+    CellState, Connectivity, DStarLite, GridAlgorithm, GridSearch, GridSettings,
+    NavigationFunction, OccupancyGrid,
 };
 use armplan::Error;
 
@@ -177,22 +178,10 @@ fn start_or_goal_outside_or_blocked() {
     let g = small();
     let st = GridSettings::default();
     let mut ws = GridSearch::new();
-    type Planner = fn(
-        &mut GridSearch,
-        &OccupancyGrid,
-        (usize, usize),
-        (usize, usize),
-        &GridSettings,
-    ) -> armplan::Result<armplan::grid::GridPath>;
-    let planners: [Planner; 6] = [
-        GridSearch::astar,
-        GridSearch::dijkstra,
-        GridSearch::bfs,
-        GridSearch::jps,
-        GridSearch::theta_star,
-        GridSearch::lazy_theta_star,
-    ];
-    for p in planners {
+    for algo in GridAlgorithm::ALL {
+        let p = |ws: &mut GridSearch, g: &OccupancyGrid, s, t, st: &GridSettings| {
+            ws.search(algo, g, s, t, st)
+        };
         assert!(matches!(
             p(&mut ws, &g, (9, 0), (0, 0), &st),
             Err(Error::OutOfGrid { what: "start", .. })
@@ -226,11 +215,17 @@ fn start_or_goal_outside_or_blocked() {
     // JPS refuses settings it does not implement; weights below 1 are refused.
     let four = GridSettings::with_connectivity(Connectivity::Four);
     assert!(matches!(
-        ws.jps(&g, (0, 0), (1, 1), &four),
+        ws.search(GridAlgorithm::Jps, &g, (0, 0), (1, 1), &four),
         Err(Error::InvalidArgument { .. })
     ));
     assert!(matches!(
-        ws.weighted_astar(&g, (0, 0), (1, 1), &st, 0.5),
+        ws.search(
+            GridAlgorithm::Astar,
+            &g,
+            (0, 0),
+            (1, 1),
+            &GridSettings { weight: 0.5, ..st }
+        ),
         Err(Error::InvalidArgument { .. })
     ));
     let mut g2 = g.clone();
@@ -247,12 +242,12 @@ fn unreachable_goal_is_no_path() {
     let mut ws = GridSearch::new();
     let (s, t) = ((0, 0), (4, 2));
     for r in [
-        ws.astar(&g, s, t, &st),
-        ws.dijkstra(&g, s, t, &st),
-        ws.bfs(&g, s, t, &st),
-        ws.jps(&g, s, t, &st),
-        ws.theta_star(&g, s, t, &st),
-        ws.lazy_theta_star(&g, s, t, &st),
+        ws.search(GridAlgorithm::Astar, &g, s, t, &st),
+        ws.search(GridAlgorithm::Dijkstra, &g, s, t, &st),
+        ws.search(GridAlgorithm::Bfs, &g, s, t, &st),
+        ws.search(GridAlgorithm::Jps, &g, s, t, &st),
+        ws.search(GridAlgorithm::Theta, &g, s, t, &st),
+        ws.search(GridAlgorithm::LazyTheta, &g, s, t, &st),
         NavigationFunction::compute(&g, t, &st)
             .unwrap()
             .descend(&g, s),
@@ -264,7 +259,9 @@ fn unreachable_goal_is_no_path() {
     }
     // The same workspace still answers a solvable query afterwards.
     assert_eq!(
-        ws.astar(&g, (0, 0), (1, 2), &st).unwrap().length,
+        ws.search(GridAlgorithm::Astar, &g, (0, 0), (1, 2), &st)
+            .unwrap()
+            .length,
         1.0 + std::f64::consts::SQRT_2
     );
 }

@@ -25,7 +25,7 @@ use std::path::PathBuf;
 use crate::common;
 
 use armplan::grid::movingai::{load_scenarios, Scenario};
-use armplan::grid::{GridPath, GridSearch, GridSettings, OccupancyGrid};
+use armplan::grid::{GridAlgorithm, GridPath, GridSearch, GridSettings, OccupancyGrid};
 use armplan::Error;
 
 fn dir() -> PathBuf {
@@ -105,19 +105,22 @@ fn run_chunk(name: &str, chunk: usize, chunks: usize, dijkstra: bool, theta_ever
     let mut ws = GridSearch::new();
     let (mut a_ok, mut j_ok, mut d_ok, mut d_n) = (0, 0, 0, 0);
     for r in rows {
-        let a = ws.astar(&grid, r.start, r.goal, &s);
+        let a = ws.search(GridAlgorithm::Astar, &grid, r.start, r.goal, &s);
         if let Ok(p) = &a {
             check_grid_path(&grid, r, p);
         }
         a_ok += usize::from(agrees(r, &a));
-        let j = ws.jps(&grid, r.start, r.goal, &s);
+        let j = ws.search(GridAlgorithm::Jps, &grid, r.start, r.goal, &s);
         if let Ok(p) = &j {
             check_grid_path(&grid, r, p);
         }
         j_ok += usize::from(agrees(r, &j));
         if dijkstra {
             d_n += 1;
-            d_ok += usize::from(agrees(r, &ws.dijkstra(&grid, r.start, r.goal, &s)));
+            d_ok += usize::from(agrees(
+                r,
+                &ws.search(GridAlgorithm::Dijkstra, &grid, r.start, r.goal, &s),
+            ));
         }
     }
     assert_eq!(a_ok, rows.len(), "{name}: A* agreement");
@@ -128,9 +131,9 @@ fn run_chunk(name: &str, chunk: usize, chunks: usize, dijkstra: bool, theta_ever
     for r in rows.iter().step_by(theta_every) {
         for lazy in [false, true] {
             let t = if lazy {
-                ws.lazy_theta_star(&grid, r.start, r.goal, &s)
+                ws.search(GridAlgorithm::LazyTheta, &grid, r.start, r.goal, &s)
             } else {
-                ws.theta_star(&grid, r.start, r.goal, &s)
+                ws.search(GridAlgorithm::Theta, &grid, r.start, r.goal, &s)
             };
             match t {
                 Ok(p) => {

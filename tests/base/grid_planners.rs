@@ -4,7 +4,7 @@
 
 use armplan::grid::{
     dijkstra_distances, line_of_sight, simplify_path, CellState, Connectivity, DistanceMap,
-    GridSearch, GridSettings, Heuristic, NavigationFunction, OccupancyGrid,
+    GridAlgorithm, GridSearch, GridSettings, Heuristic, NavigationFunction, OccupancyGrid,
 };
 use armplan::Error;
 
@@ -66,9 +66,21 @@ fn four_connected_dijkstra_wavefront_cell_by_cell() {
     assert_eq!(nav.costs(), &want[..]);
     // Every planner agrees on the cell-by-cell answer at (4, 3).
     let mut ws = GridSearch::new();
-    assert_eq!(ws.dijkstra(&grid, (4, 3), (0, 0), &s).unwrap().length, 7.0);
-    assert_eq!(ws.astar(&grid, (4, 3), (0, 0), &s).unwrap().length, 7.0);
-    let b = ws.bfs(&grid, (4, 3), (0, 0), &s).unwrap();
+    assert_eq!(
+        ws.search(GridAlgorithm::Dijkstra, &grid, (4, 3), (0, 0), &s)
+            .unwrap()
+            .length,
+        7.0
+    );
+    assert_eq!(
+        ws.search(GridAlgorithm::Astar, &grid, (4, 3), (0, 0), &s)
+            .unwrap()
+            .length,
+        7.0
+    );
+    let b = ws
+        .search(GridAlgorithm::Bfs, &grid, (4, 3), (0, 0), &s)
+        .unwrap();
     assert_eq!((b.length, b.cells.len()), (7.0, 8));
     assert_eq!(nav.descend(&grid, (4, 3)).unwrap().length, 7.0);
 }
@@ -88,9 +100,12 @@ fn eight_connected_known_answers() {
     // so the path goes up, along the top row and down: 1 + 5 + 1.
     let want = 7.0;
     for p in [
-        ws.astar(&grid, (0, 1), (5, 1), &s).unwrap(),
-        ws.dijkstra(&grid, (0, 1), (5, 1), &s).unwrap(),
-        ws.jps(&grid, (0, 1), (5, 1), &s).unwrap(),
+        ws.search(GridAlgorithm::Astar, &grid, (0, 1), (5, 1), &s)
+            .unwrap(),
+        ws.search(GridAlgorithm::Dijkstra, &grid, (0, 1), (5, 1), &s)
+            .unwrap(),
+        ws.search(GridAlgorithm::Jps, &grid, (0, 1), (5, 1), &s)
+            .unwrap(),
     ] {
         assert!((p.length - want).abs() < 1e-12, "{}", p.length);
         assert_eq!(p.cells.len(), 8);
@@ -108,11 +123,25 @@ fn eight_connected_known_answers() {
     // Weighted A* stays within its factor; heuristics all give the optimum.
     for h in [Heuristic::Octile, Heuristic::Euclidean, Heuristic::Zero] {
         let p = ws
-            .astar(&grid, (0, 0), (5, 2), &GridSettings { heuristic: h, ..s })
+            .search(
+                GridAlgorithm::Astar,
+                &grid,
+                (0, 0),
+                (5, 2),
+                &GridSettings { heuristic: h, ..s },
+            )
             .unwrap();
         assert!((p.length - 7.0).abs() < 1e-12);
     }
-    let w = ws.weighted_astar(&grid, (0, 0), (5, 2), &s, 3.0).unwrap();
+    let w = ws
+        .search(
+            GridAlgorithm::Astar,
+            &grid,
+            (0, 0),
+            (5, 2),
+            &GridSettings { weight: 3.0, ..s },
+        )
+        .unwrap();
     assert!(w.length <= 3.0 * 7.0);
 }
 
@@ -137,15 +166,15 @@ fn random_maps_planners_agree() {
                 );
             }
             let mut results = vec![
-                ws.astar(&grid, s, t, &st),
-                ws.dijkstra(&grid, s, t, &st),
+                ws.search(GridAlgorithm::Astar, &grid, s, t, &st),
+                ws.search(GridAlgorithm::Dijkstra, &grid, s, t, &st),
                 nav.descend(&grid, s),
                 armplan::grid::DStarLite::new(&grid, s, t, &st)
                     .unwrap()
                     .plan(),
             ];
             if conn == Connectivity::Eight {
-                results.push(ws.jps(&grid, s, t, &st));
+                results.push(ws.search(GridAlgorithm::Jps, &grid, s, t, &st));
             }
             for (k, r) in results.into_iter().enumerate() {
                 match r {
@@ -165,13 +194,14 @@ fn random_maps_planners_agree() {
             }
             // Any-angle and simplified paths: never longer, always visible.
             if want.is_finite() {
-                let a = ws.astar(&grid, s, t, &st).unwrap();
+                let a = ws.search(GridAlgorithm::Astar, &grid, s, t, &st).unwrap();
                 let simple = simplify_path(&grid, &a);
                 assert!(simple.length <= a.length + 1e-9);
                 for p in [
                     simple,
-                    ws.theta_star(&grid, s, t, &st).unwrap(),
-                    ws.lazy_theta_star(&grid, s, t, &st).unwrap(),
+                    ws.search(GridAlgorithm::Theta, &grid, s, t, &st).unwrap(),
+                    ws.search(GridAlgorithm::LazyTheta, &grid, s, t, &st)
+                        .unwrap(),
                 ] {
                     assert!(p.cells.windows(2).all(|w| line_of_sight(&grid, w[0], w[1])));
                     if conn == Connectivity::Eight {
@@ -285,7 +315,13 @@ fn simplify_and_line_of_sight() {
     .unwrap();
     let mut ws = GridSearch::new();
     let p = ws
-        .astar(&grid, (0, 3), (9, 3), &GridSettings::default())
+        .search(
+            GridAlgorithm::Astar,
+            &grid,
+            (0, 3),
+            (9, 3),
+            &GridSettings::default(),
+        )
         .unwrap();
     let s = simplify_path(&grid, &p);
     assert!(s.cells.len() >= 3 && s.cells.len() < p.cells.len());
@@ -382,9 +418,11 @@ fn lazy_theta_terminates_with_corner_cutting() {
     };
     let mut ws = GridSearch::new();
     let (s, t) = ((2, 2), (37, 15));
-    let lazy = ws.lazy_theta_star(&grid, s, t, &st).unwrap();
-    let theta = ws.theta_star(&grid, s, t, &st).unwrap();
-    let astar = ws.astar(&grid, s, t, &st).unwrap();
+    let lazy = ws
+        .search(GridAlgorithm::LazyTheta, &grid, s, t, &st)
+        .unwrap();
+    let theta = ws.search(GridAlgorithm::Theta, &grid, s, t, &st).unwrap();
+    let astar = ws.search(GridAlgorithm::Astar, &grid, s, t, &st).unwrap();
     assert_eq!((lazy.cells[0], *lazy.cells.last().unwrap()), (s, t));
     assert!(segments_ok(&grid, &st, &lazy.cells), "{:?}", lazy.cells);
     // The usual bounds: never longer than the 8-connected optimum, and
@@ -411,8 +449,8 @@ fn lazy_theta_terminates_with_corner_cutting() {
         }
         let (s, t) = (random_free(&mut rng, &grid), random_free(&mut rng, &grid));
         match (
-            ws.astar(&grid, s, t, &st),
-            ws.lazy_theta_star(&grid, s, t, &st),
+            ws.search(GridAlgorithm::Astar, &grid, s, t, &st),
+            ws.search(GridAlgorithm::LazyTheta, &grid, s, t, &st),
         ) {
             (Ok(a), Ok(l)) => {
                 assert!(

@@ -342,12 +342,23 @@ fn scene_queries_and_allowed_pairs_are_checked_at_load() {
         "eight.toml",
         &format!("{base}\n[[queries]]\nname = \"eight\"\nstart = [0, 0, 0, 0, 0, 0, 0, 0]\ngoal = [0, 0, 0, -1, 0, 1, 0]\n"),
     );
-    let e = Setup::load(&eight, &SetupOptions::default())
-        .unwrap_err()
-        .to_string();
+    let err = Setup::load(&eight, &SetupOptions::default()).unwrap_err();
+    let e = err.to_string();
     assert!(
         e.contains("eight.toml") && e.contains("query 'eight' start"),
         "{e}"
+    );
+    // The context names file and query; the typed error underneath survives.
+    assert!(matches!(err, Error::Context { .. }), "{err:?}");
+    assert!(
+        matches!(
+            err.root(),
+            Error::WrongJointCount {
+                expected: 7,
+                got: 8
+            }
+        ),
+        "{err:?}"
     );
     // allowed_collisions naming neither a link nor an obstacle.
     let typo = tmp(

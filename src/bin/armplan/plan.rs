@@ -96,13 +96,7 @@ impl Args {
 }
 
 pub fn run(a: Args) -> armplan::Result<()> {
-    if !(a.max_accel.is_finite() && a.max_accel > 0.0) {
-        return Err(armplan::Error::InvalidArgument {
-            what: "--max-accel".into(),
-            value: a.max_accel.to_string(),
-            reason: "must be a positive number".into(),
-        });
-    }
+    armplan::Error::positive("--max-accel", a.max_accel, "rad/s²")?;
     if !(a.time.is_finite() && a.time > 0.0 && a.time <= 1e6) {
         return Err(armplan::Error::InvalidArgument {
             what: "--time".into(),

@@ -316,14 +316,7 @@ impl CollisionChecker {
 
     /// Same checker with another edge resolution (largest joint step, rad).
     pub fn with_resolution(mut self, resolution: f64) -> Result<Self> {
-        if !(resolution.is_finite() && resolution > 0.0) {
-            return Err(Error::InvalidArgument {
-                what: "resolution".into(),
-                value: resolution.to_string(),
-                reason: "must be a positive number of radians".into(),
-            });
-        }
-        self.resolution = resolution;
+        self.resolution = Error::positive("resolution", resolution, "rad")?;
         Ok(self)
     }
 

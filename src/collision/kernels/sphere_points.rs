@@ -237,52 +237,57 @@ impl PointCloud {
     /// pass for a link's bounding sphere.
     #[inline]
     pub fn may_touch(&self, c: [f32; 3], r: f32) -> bool {
-        if self.points.is_empty() {
+        let Some(range) = self.reach(r) else {
             return false;
+        };
+        match self.grid_distance(c) {
+            Some(d) => d - self.grid.h * 0.866_025_4 <= range,
+            None => self.grid.pad < range,
         }
-        let range = r + self.radius;
+    }
+
+    /// How near a point's centre must be for a sphere of radius `r` to
+    /// touch it (`r` + the point radius); `None` for an empty cloud.
+    #[inline]
+    fn reach(&self, r: f32) -> Option<f32> {
+        (!self.points.is_empty()).then_some(r + self.radius)
+    }
+
+    /// The distance grid's value at the cell holding `c` (the distance from
+    /// that cell's centre to the nearest point), or `None` outside the grid
+    /// (where every point is at least `pad` away).
+    #[inline]
+    fn grid_distance(&self, c: [f32; 3]) -> Option<f32> {
         let g = &self.grid;
         let mut idx = [0usize; 3];
         for k in 0..3 {
             let f = (c[k] - g.origin[k]) / g.h;
             if !(f >= 0.0 && (f as usize) < g.dims[k]) {
-                return g.pad < range;
+                return None;
             }
             idx[k] = f as usize;
         }
-        let d = g.dist[idx[0] + g.dims[0] * (idx[1] + g.dims[1] * idx[2])];
-        d - g.h * 0.866_025_4 <= range
+        Some(g.dist[idx[0] + g.dims[0] * (idx[1] + g.dims[1] * idx[2])])
     }
 
     /// `true` when a sphere `(c, r)` touches any point (with the cloud's point radius).
     #[inline]
     pub fn any(&self, c: [f32; 3], r: f32) -> bool {
-        if self.points.is_empty() {
+        let Some(range) = self.reach(r) else {
             return false;
-        }
-        let range = r + self.radius;
-        let g = &self.grid;
-        let mut idx = [0usize; 3];
-        let mut inside = true;
-        for k in 0..3 {
-            let f = (c[k] - g.origin[k]) / g.h;
-            if !(f >= 0.0 && (f as usize) < g.dims[k]) {
-                inside = false;
-                break;
+        };
+        match self.grid_distance(c) {
+            Some(d) => {
+                let band = self.grid.h * 0.866_025_4;
+                if d - band > range {
+                    return false;
+                }
+                if d + band <= range {
+                    return true;
+                }
             }
-            idx[k] = f as usize;
-        }
-        if inside {
-            let d = g.dist[idx[0] + g.dims[0] * (idx[1] + g.dims[1] * idx[2])];
-            let band = g.h * 0.866_025_4;
-            if d - band > range {
-                return false;
-            }
-            if d + band <= range {
-                return true;
-            }
-        } else if g.pad >= range {
-            return false;
+            None if self.grid.pad >= range => return false,
+            None => {}
         }
         self.any_within_tree(c, range)
     }

@@ -2,13 +2,17 @@
 //! sampler over the joint-limit box, steering by at most `range`, and the
 //! edge check, all in f32 (the trees' precision).
 
+use std::time::Instant;
+
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use crate::collision::{CheckScratch, CollisionChecker};
-use crate::planners::sample::sample_box;
+use crate::error::Result;
+use crate::planners::ompl_range;
+use crate::planners::solve;
 use crate::planners::solve::Checks;
 use crate::planners::Problem;
-use crate::space::ConfigSpace;
+use crate::space::Space32;
 
 /// One search's working state. Owns its checker copy, whose counters are the
 /// search's (see [`crate::planners::solve`] for why a copy).
@@ -21,43 +25,40 @@ pub(crate) struct Ctx {
     pub tmp: Vec<f32>,
     /// The last [`Ctx::steer`] result.
     pub q_new: Vec<f32>,
-    /// Metric weights (all 1: the plain Euclidean joint-space metric).
-    pub weights: Vec<f32>,
+    /// The space in f32: box, metric, steering.
+    pub space: Space32,
     /// Longest extension.
     pub range: f32,
-    /// Joint-limit box, lower corner.
-    pub lower: Vec<f32>,
-    /// Joint-limit box, upper corner.
-    pub upper: Vec<f32>,
 }
 
 impl Ctx {
+    /// The opening of a tree planner's `solve` ([`solve::open`]: clock,
+    /// validation, the run's own checker) and its context, extending by at
+    /// most `range` ([`ompl_range`] when `None`).
+    pub fn open(problem: &Problem, range: Option<f64>) -> Result<(Instant, Ctx)> {
+        let (started, checker) = solve::open(problem)?;
+        let range = range.unwrap_or_else(|| ompl_range(&problem.space));
+        Ok((started, Ctx::new(checker, problem, range)))
+    }
+
     /// A context checking with `checker` in `problem`'s space, extending by
     /// at most `range`.
     pub fn new(checker: CollisionChecker, problem: &Problem, range: f64) -> Ctx {
         let scratch = checker.scratch();
         let dof = problem.start.len();
-        let (lower, upper): (Vec<f32>, Vec<f32>) = problem
-            .space
-            .bounds()
-            .iter()
-            .map(|&(a, b)| (a as f32, b as f32))
-            .unzip();
         Ctx {
             checker,
             scratch,
             tmp: vec![0.0; dof],
             q_new: vec![0.0; dof],
-            weights: vec![1.0; dof],
             range: range as f32,
-            lower,
-            upper,
+            space: Space32::of(&problem.space),
         }
     }
 
     /// A uniform sample of the joint-limit box into `out`.
     pub fn sample(&self, rng: &mut Xoshiro256PlusPlus, out: &mut [f32]) {
-        sample_box(rng, &self.lower, &self.upper, out);
+        self.space.sample(rng, out);
     }
 
     /// Whether the straight edge `a → b` is free (counted).
@@ -66,19 +67,10 @@ impl Ctx {
             .is_motion_valid32(a, b, &mut self.scratch, &mut self.tmp)
     }
 
-    /// q_new = from + (to − from)·min(1, range/d); returns whether `to` was reached.
+    /// q_new = from + (to − from)·min(1, range/d) ([`Space32::steer`]);
+    /// returns whether `to` was reached.
     pub fn steer(&mut self, from: &[f32], to: &[f32]) -> bool {
-        let d = crate::nn::distance2(from, to, &self.weights).sqrt();
-        if d <= self.range {
-            self.q_new.copy_from_slice(to);
-            true
-        } else {
-            let t = self.range / d;
-            for k in 0..from.len() {
-                self.q_new[k] = from[k] + t * (to[k] - from[k]);
-            }
-            false
-        }
+        self.space.steer(from, to, self.range, &mut self.q_new)
     }
 
     /// The checks this search made so far.

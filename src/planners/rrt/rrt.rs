@@ -11,7 +11,7 @@ use crate::error::Result;
 use crate::planners::rrt::ctx::Ctx;
 use crate::planners::rrt::tree::Tree;
 use crate::planners::solve;
-use crate::planners::{ompl_range, Planner, Problem, SearchGraph, Solution, Stop, Termination};
+use crate::planners::{Planner, Problem, SearchGraph, Solution, Stop, Termination};
 
 /// Settings of [`Rrt`].
 #[derive(Debug, Clone, PartialEq)]
@@ -54,12 +54,7 @@ impl Planner for Rrt {
     }
 
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
-        let (started, checker) = solve::open(problem)?;
-        let range = self
-            .settings
-            .range
-            .unwrap_or_else(|| ompl_range(&problem.space));
-        let mut ctx = Ctx::new(checker, problem, range);
+        let (started, mut ctx) = Ctx::open(problem, self.settings.range)?;
         let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
         let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.settings.seed);
@@ -76,7 +71,7 @@ impl Planner for Rrt {
             } else {
                 ctx.sample(&mut rng, &mut sample);
             }
-            let near = tree.nearest(&ctx.weights, &sample);
+            let near = tree.nearest(ctx.space.weights(), &sample);
             let from = tree.node(near).to_vec();
             ctx.steer(&from, &sample);
             let q_new = ctx.q_new.clone();
@@ -84,7 +79,7 @@ impl Planner for Rrt {
                 continue;
             }
             let i = tree.push(&q_new, near);
-            let d = crate::nn::distance2(&q_new, &goal, &ctx.weights).sqrt();
+            let d = ctx.space.distance(&q_new, &goal);
             if d <= ctx.range && ctx.edge(&q_new, &goal) {
                 let mut path = tree.path_to(i);
                 if d > 0.0 {

@@ -60,7 +60,7 @@ enum Step {
 }
 
 fn extend(ctx: &mut Ctx, tree: &mut Tree, target: &[f32]) -> Step {
-    let near = tree.nearest(&ctx.weights, target);
+    let near = tree.nearest(ctx.space.weights(), target);
     let from = tree.node(near).to_vec();
     let reached = ctx.steer(&from, target);
     let q_new = ctx.q_new.clone();
@@ -77,7 +77,7 @@ fn extend(ctx: &mut Ctx, tree: &mut Tree, target: &[f32]) -> Step {
 
 /// Greedy CONNECT: repeated extensions from the last node added.
 fn connect(ctx: &mut Ctx, tree: &mut Tree, target: &[f32]) -> Option<usize> {
-    let mut last = tree.nearest(&ctx.weights, target);
+    let mut last = tree.nearest(ctx.space.weights(), target);
     loop {
         let from = tree.node(last).to_vec();
         let reached = ctx.steer(&from, target);

@@ -23,14 +23,12 @@ use rand::{RngExt, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 use crate::error::Result;
-use crate::nn::{distance2, DynamicKdTree};
+use crate::nn::DynamicKdTree;
 use crate::planners::prm::star_k;
 use crate::planners::rrt::ctx::Ctx;
 use crate::planners::rrt::tree::Tree;
 use crate::planners::solve;
-use crate::planners::{
-    ompl_range, Planner, Problem, SearchGraph, SearchRecord, Solution, Stop, Termination,
-};
+use crate::planners::{Planner, Problem, SearchGraph, SearchRecord, Solution, Stop, Termination};
 use crate::space::ConfigSpace;
 
 /// How RRT* picks the near neighbours of a new node.
@@ -143,20 +141,14 @@ impl Planner for RrtStar {
     }
 
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
-        let (started, checker) = solve::open(problem)?;
-        let range = self
-            .settings
-            .range
-            .unwrap_or_else(|| ompl_range(&problem.space));
-        let mut ctx = Ctx::new(checker, problem, range);
+        let (started, mut ctx) = Ctx::open(problem, self.settings.range)?;
         let dof = problem.start.len();
         let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
         let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
-        let dist = |a: &[f32], b: &[f32], w: &[f32]| distance2(a, b, w).sqrt() as f64;
         if let Some(mut s) = solve::direct(problem, &ctx.checker, started, self.settings.try_direct)
         {
             // The straight edge is optimal: one cost sample, its length.
-            s.cost_history = vec![(s.stats.time_s, dist(&start, &goal, &ctx.weights))];
+            s.cost_history = vec![(s.stats.time_s, ctx.space.distance(&start, &goal) as f64)];
             return Ok(s);
         }
         let d = dof.max(1) as f64;
@@ -170,7 +162,7 @@ impl Planner for RrtStar {
             2.0 * (1.0 + 1.0 / d).powf(1.0 / d) * (volume / unit_ball_volume(dof)).powf(1.0 / d);
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.settings.seed);
         let mut tree = StarTree::new(&start);
-        let mut nn = DynamicKdTree::new(dof, &ctx.weights);
+        let mut nn = DynamicKdTree::new(dof, ctx.space.weights());
         nn.push(&start);
         // Nodes with a free edge to the goal: (node, edge length).
         let mut goal_links: Vec<(usize, f64)> = Vec::new();
@@ -196,7 +188,7 @@ impl Planner for RrtStar {
             let from = tree.tree.node(nearest).to_vec();
             ctx.steer(&from, &sample);
             let q_new = ctx.q_new.clone();
-            let d_near = dist(&from, &q_new, &ctx.weights);
+            let d_near = ctx.space.distance(&from, &q_new) as f64;
             if d_near <= 0.0 || !ctx.edge(&from, &q_new) {
                 continue;
             }
@@ -253,7 +245,7 @@ impl Planner for RrtStar {
                 }
             }
             // Goal connection.
-            let d_goal = dist(&q_new, &goal, &ctx.weights);
+            let d_goal = ctx.space.distance(&q_new, &goal) as f64;
             if d_goal <= ctx.range as f64 && (d_goal == 0.0 || ctx.edge(&q_new, &goal)) {
                 goal_links.push((new, d_goal));
             }

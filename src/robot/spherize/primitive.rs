@@ -365,22 +365,13 @@ mod tests {
     use super::*;
     use rand::SeedableRng;
 
-    /// Every layout of every count covers its primitive as a solid: surface
-    /// points (rims and corners included) and interior points.
-    #[test]
-    fn every_layout_covers_its_primitive() {
-        let shapes = [
+    /// One primitive of each kind: a flat disc-like cylinder, a capsule, a
+    /// box, a sphere.
+    fn test_shapes() -> Vec<Shape> {
+        vec![
             Shape::Cylinder {
                 radius: 0.1,
                 length: 0.02,
-            },
-            Shape::Cylinder {
-                radius: 0.05,
-                length: 0.4,
-            },
-            Shape::Cylinder {
-                radius: 0.06,
-                length: 0.12,
             },
             Shape::Capsule {
                 radius: 0.04,
@@ -390,7 +381,17 @@ mod tests {
                 size: [0.3, 0.1, 0.05],
             },
             Shape::Sphere { radius: 0.07 },
-        ];
+        ]
+    }
+
+    /// Every layout of every count covers its primitive as a solid: surface
+    /// points (rims and corners included) and interior points.
+    #[test]
+    fn every_layout_covers_its_primitive() {
+        let mut shapes = test_shapes();
+        for (radius, length) in [(0.05, 0.4), (0.06, 0.12)] {
+            shapes.push(Shape::Cylinder { radius, length });
+        }
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
         let mut layouts = 0;
         for shape in &shapes {
@@ -450,20 +451,7 @@ mod tests {
     /// and equals it up to the probe resolution.
     #[test]
     fn exact_protrusion_matches_probing() {
-        let shapes = [
-            Shape::Cylinder {
-                radius: 0.1,
-                length: 0.02,
-            },
-            Shape::Capsule {
-                radius: 0.04,
-                length: 0.3,
-            },
-            Shape::Box {
-                size: [0.3, 0.1, 0.05],
-            },
-            Shape::Sphere { radius: 0.07 },
-        ];
+        let shapes = test_shapes();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(8);
         let unit = Shape::Sphere { radius: 1.0 };
         for shape in &shapes {

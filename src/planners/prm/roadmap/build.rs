@@ -10,7 +10,6 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use crate::collision::{CheckScratch, CollisionChecker, MotionChecker, StateChecker};
 use crate::error::{Error, Result};
 use crate::nn::{KdTree, Neighbours};
-use crate::planners::sample::sample_box;
 use crate::planners::{Stop, Termination};
 use crate::space::{ConfigSpace, JointSpace};
 use crate::util::splitmix64;
@@ -127,7 +126,7 @@ impl Roadmap {
 
     fn sample_at(&self, i: u64, out: &mut [f32]) {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(splitmix64(self.seed ^ splitmix64(i)));
-        sample_box(&mut rng, &self.lower, &self.upper, out);
+        self.space.sample(&mut rng, out);
     }
 
     /// Adds `count` valid nodes and their edges (one batch). Returns why it
@@ -229,7 +228,8 @@ impl Roadmap {
         nodes.extend_from_slice(fresh);
         let attempts = self.attempts;
         let fired = || stop.reason(attempts);
-        let Some(tree) = KdTree::build_until(&nodes, dof, &self.weights, &|| fired().is_some())
+        let Some(tree) =
+            KdTree::build_until(&nodes, dof, self.space.weights(), &|| fired().is_some())
         else {
             return Some(fired().unwrap_or(Termination::Timeout));
         };

@@ -10,6 +10,7 @@ use crate::graph::UnionFind;
 use crate::nn::{distance2, KdTree};
 
 use super::{Connection, EdgeState, Roadmap, RoadmapWork, NONE};
+use crate::space::Space32;
 
 impl Roadmap {
     /// Writes the roadmap as JSON (format in the module docs), by the
@@ -30,8 +31,8 @@ impl Roadmap {
             attempts: self.attempts,
             lazy: self.lazy,
             connection: self.connection,
-            lower: self.lower.clone(),
-            upper: self.upper.clone(),
+            lower: self.space.lower().to_vec(),
+            upper: self.space.upper().to_vec(),
             nodes: self
                 .nodes
                 .chunks_exact(self.dof.max(1))
@@ -86,17 +87,16 @@ impl Roadmap {
             nodes.extend_from_slice(q);
         }
         let n = f.nodes.len();
+        let space = Space32::from_box(f.lower, f.upper);
         let mut r = Roadmap {
             dof,
             seed: f.seed,
             lazy: f.lazy,
             connection: f.connection,
-            lower: f.lower,
-            upper: f.upper,
-            weights: vec![1.0; dof],
             attempts: f.attempts,
             work: RoadmapWork::default(),
-            tree: KdTree::build(&nodes, dof, &vec![1.0; dof]),
+            tree: KdTree::build(&nodes, dof, space.weights()),
+            space,
             nodes,
             edges: Vec::new(),
             head: vec![NONE; n],
@@ -109,7 +109,7 @@ impl Roadmap {
                     "edges[{i}]: ({a}, {b}) needs two node indices a < b < {n}"
                 )));
             }
-            let len = distance2(r.node(a as usize), r.node(b as usize), &r.weights).sqrt();
+            let len = distance2(r.node(a as usize), r.node(b as usize), r.space.weights()).sqrt();
             let state = if checked {
                 EdgeState::Valid
             } else {

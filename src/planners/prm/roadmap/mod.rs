@@ -57,7 +57,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::graph::UnionFind;
 use crate::nn::KdTree;
-use crate::space::{ConfigSpace, JointSpace};
+use crate::space::{JointSpace, Space32};
 
 pub(crate) use query::{QueryCache, QueryOutcome};
 
@@ -145,9 +145,8 @@ pub struct Roadmap {
     seed: u64,
     lazy: bool,
     connection: Connection,
-    lower: Vec<f32>,
-    upper: Vec<f32>,
-    weights: Vec<f32>,
+    /// The space in f32: the box samples come from, the metric.
+    space: Space32,
     attempts: u64,
     work: RoadmapWork,
     nodes: Vec<f32>,
@@ -168,20 +167,14 @@ const NONE: u32 = u32::MAX;
 impl Roadmap {
     /// An empty roadmap over `space`'s bounds.
     pub fn empty(space: &JointSpace, connection: Connection, lazy: bool, seed: u64) -> Roadmap {
-        let (lower, upper): (Vec<f32>, Vec<f32>) = space
-            .bounds()
-            .iter()
-            .map(|&(a, b)| (a as f32, b as f32))
-            .unzip();
-        let dof = lower.len();
+        let space = Space32::of(space);
+        let tree = KdTree::build(&[], space.dim(), space.weights());
         Roadmap {
-            dof,
+            dof: space.dim(),
             seed,
             lazy,
             connection,
-            lower,
-            upper,
-            weights: vec![1.0; dof],
+            space,
             attempts: 0,
             work: RoadmapWork::default(),
             nodes: Vec::new(),
@@ -189,7 +182,7 @@ impl Roadmap {
             head: Vec::new(),
             next: Vec::new(),
             uf: UnionFind::default(),
-            tree: KdTree::build(&[], dof, &vec![1.0; dof]),
+            tree,
         }
     }
 

@@ -127,7 +127,7 @@ impl Roadmap {
                 }
             }
         }
-        let direct = distance2(&s32, &g32, &self.weights).sqrt();
+        let direct = distance2(&s32, &g32, self.space.weights()).sqrt();
         loop {
             // Union-find (over unchecked edges too: a superset) rules out
             // searches that cannot succeed.
@@ -173,7 +173,7 @@ impl Roadmap {
                     } else if v == sv {
                         direct as f64
                     } else {
-                        distance2(this.node(v), &g32, &this.weights).sqrt() as f64
+                        distance2(this.node(v), &g32, this.space.weights()).sqrt() as f64
                     }
                 },
                 |u| {
