@@ -64,7 +64,7 @@ impl CollisionChecker {
                 self.validity
                     .fetch_add(group.len() as u64, Ordering::Relaxed);
                 let want = (1u32 << group.len()) - 1;
-                let free = want & self.lanes_valid_by::<true>(&lanes, x8);
+                let free = want & self.lanes_valid_by::<true, false>(&lanes, x8);
                 let failed = want & !free;
                 // A failed piece whose midpoint collides ends the search.
                 let colliding = failed != 0 && failed & !self.lanes_valid(&lanes, x8) != 0;

@@ -89,10 +89,10 @@ impl CollisionChecker {
             *lane = (*col).into();
         }
         let lanes = std::mem::take(&mut x8.lanes);
-        let valid = self.lanes_valid(&lanes, x8);
+        // Short groups repeat their last state, so every lane is wanted.
+        let valid = self.lanes_all_valid(&lanes, x8);
         x8.lanes = lanes;
-        let want = (1u32 << ks.len()) - 1;
-        valid & want == want
+        valid
     }
 
     /// Edge check from f64 states with a per-thread scratch.

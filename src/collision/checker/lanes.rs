@@ -62,12 +62,22 @@ impl CollisionChecker {
     /// [`Self::valid_lanes_x8`] without counting.
     #[inline]
     pub(super) fn lanes_valid(&self, q: &[wide::f32x8], s: &mut CheckScratchX8) -> u32 {
-        self.lanes_valid_by::<false>(q, s)
+        self.lanes_valid_by::<false, false>(q, s)
+    }
+
+    /// Whether all 8 configurations are valid (the rake of an edge check):
+    /// [`Self::lanes_valid`]`== 0xff`, but it stops at the first lane found
+    /// in collision instead of going on until every lane is.
+    #[inline]
+    pub(super) fn lanes_all_valid(&self, q: &[wide::f32x8], s: &mut CheckScratchX8) -> bool {
+        self.lanes_valid_by::<false, true>(q, s) == 0xff
     }
 
     /// [`Self::lanes_valid`] with, when `INFLATE`, every sphere of link `l`
-    /// (and its bound) grown by `s.infl[l]` (one amount per lane).
-    pub(super) fn lanes_valid_by<const INFLATE: bool>(
+    /// (and its bound) grown by `s.infl[l]` (one amount per lane). With
+    /// `ALL`, only "all 8 valid" matters: it returns 0 as soon as one lane
+    /// is out (the others unknown), else 0xff.
+    pub(super) fn lanes_valid_by<const INFLATE: bool, const ALL: bool>(
         &self,
         q: &[wide::f32x8],
         s: &mut CheckScratchX8,
@@ -86,7 +96,7 @@ impl CollisionChecker {
                 .to_bitmask();
             }
         }
-        if alive == 0 || self.m.static_blocked {
+        if alive == 0 || self.m.static_blocked || (ALL && alive != 0xff) {
             return 0;
         }
         self.fit_x8(s);
@@ -107,6 +117,8 @@ impl CollisionChecker {
                 self.m.robot.fk32(&s.q1, &mut s.one.frames);
                 if self.collision_free_by::<INFLATE>(&mut s.one) {
                     valid |= 1 << k;
+                } else if ALL {
+                    return 0;
                 }
             }
             return valid;
@@ -146,6 +158,9 @@ impl CollisionChecker {
                         break;
                     }
                     let h = self.m.world.prim_mask_x8(id, &s.spheres[k]) & need;
+                    if ALL && h != 0 {
+                        return 0;
+                    }
                     hit |= h;
                     need &= !h;
                 }
@@ -180,6 +195,9 @@ impl CollisionChecker {
                     let (dx, dy, dz) = (sb.x - sa.x, sb.y - sa.y, sb.z - sa.z);
                     let rr = sb.r + sa.r;
                     let h = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & want;
+                    if ALL && h != 0 {
+                        return 0;
+                    }
                     hit |= h;
                     near &= !h;
                     want &= !h;

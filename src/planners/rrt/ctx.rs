@@ -73,6 +73,16 @@ impl Ctx {
         self.space.steer(from, to, self.range, &mut self.q_new)
     }
 
+    /// One extension: steers from `from` toward `target` into
+    /// [`Ctx::q_new`] and checks the edge `from → q_new`. `None` when it
+    /// collides, else whether `target` was reached. Allocates nothing.
+    pub fn advance(&mut self, from: &[f32], target: &[f32]) -> Option<bool> {
+        let reached = self.space.steer(from, target, self.range, &mut self.q_new);
+        self.checker
+            .is_motion_valid32(from, &self.q_new, &mut self.scratch, &mut self.tmp)
+            .then_some(reached)
+    }
+
     /// The checks this search made so far.
     pub fn checks(&self) -> Checks {
         Checks::of(&self.checker)

@@ -72,15 +72,13 @@ impl Planner for Rrt {
                 ctx.sample(&mut rng, &mut sample);
             }
             let near = tree.nearest(ctx.space.weights(), &sample);
-            let from = tree.node(near).to_vec();
-            ctx.steer(&from, &sample);
-            let q_new = ctx.q_new.clone();
-            if !ctx.edge(&from, &q_new) {
+            if ctx.advance(tree.node(near), &sample).is_none() {
                 continue;
             }
-            let i = tree.push(&q_new, near);
-            let d = ctx.space.distance(&q_new, &goal);
-            if d <= ctx.range && ctx.edge(&q_new, &goal) {
+            let i = tree.push(&ctx.q_new, near);
+            let q_new = tree.node(i);
+            let d = ctx.space.distance(q_new, &goal);
+            if d <= ctx.range && ctx.edge(q_new, &goal) {
                 let mut path = tree.path_to(i);
                 if d > 0.0 {
                     path.push(problem.goal.clone());

@@ -61,13 +61,10 @@ enum Step {
 
 fn extend(ctx: &mut Ctx, tree: &mut Tree, target: &[f32]) -> Step {
     let near = tree.nearest(ctx.space.weights(), target);
-    let from = tree.node(near).to_vec();
-    let reached = ctx.steer(&from, target);
-    let q_new = ctx.q_new.clone();
-    if !ctx.edge(&from, &q_new) {
+    let Some(reached) = ctx.advance(tree.node(near), target) else {
         return Step::Trapped;
-    }
-    let i = tree.push(&q_new, near);
+    };
+    let i = tree.push(&ctx.q_new, near);
     if reached {
         Step::Reached(i)
     } else {
@@ -79,13 +76,8 @@ fn extend(ctx: &mut Ctx, tree: &mut Tree, target: &[f32]) -> Step {
 fn connect(ctx: &mut Ctx, tree: &mut Tree, target: &[f32]) -> Option<usize> {
     let mut last = tree.nearest(ctx.space.weights(), target);
     loop {
-        let from = tree.node(last).to_vec();
-        let reached = ctx.steer(&from, target);
-        let q_new = ctx.q_new.clone();
-        if !ctx.edge(&from, &q_new) {
-            return None;
-        }
-        last = tree.push(&q_new, last);
+        let reached = ctx.advance(tree.node(last), target)?;
+        last = tree.push(&ctx.q_new, last);
         if reached {
             return Some(last);
         }
@@ -162,14 +154,12 @@ impl ConnectRun {
             }
             self.iter += 1;
             self.ctx.sample(&mut self.rng, &mut self.sample);
-            let sample = self.sample.clone();
-            let new = match extend(&mut self.ctx, &mut self.ta, &sample) {
+            let new = match extend(&mut self.ctx, &mut self.ta, &self.sample) {
                 Step::Trapped => None,
                 Step::Reached(i) | Step::Advanced(i) => Some(i),
             };
             if let Some(i) = new {
-                let target = self.ta.node(i).to_vec();
-                if let Some(j) = connect(&mut self.ctx, &mut self.tb, &target) {
+                if let Some(j) = connect(&mut self.ctx, &mut self.tb, self.ta.node(i)) {
                     let mut pa = self.ta.path_to(i);
                     let mut pb = self.tb.path_to(j);
                     pb.pop(); // same configuration as the end of pa
