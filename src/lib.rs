@@ -21,6 +21,7 @@ pub mod error;
 pub mod fileio;
 pub mod graph;
 pub mod grid;
+pub mod ik;
 pub mod math;
 pub mod mesh;
 pub mod nn;

@@ -11,6 +11,7 @@ mod conservative;
 mod continuous;
 mod differential;
 mod groups;
+mod ik;
 mod kinematics;
 mod lanes;
 mod mbm_validity;
