@@ -375,6 +375,24 @@ pub enum Error {
         /// What went wrong.
         message: String,
     },
+
+    // ---------------------------------------------------------------- inverse kinematics
+    /// No joint values put the link at the target within the time budget
+    /// (reported by callers that need one: the library's IK returns an
+    /// empty list).
+    #[error("no solution for link '{link}' at {target} within {time_s} s ({attempts} descents, {rejected} solutions in collision)")]
+    NoIkSolution {
+        /// The target link.
+        link: String,
+        /// The target, as given (`x,y,z[,qx,qy,qz,qw]`).
+        target: String,
+        /// The budget (s).
+        time_s: f64,
+        /// Descents run.
+        attempts: u32,
+        /// Converged descents rejected by the collision checker.
+        rejected: u32,
+    },
 }
 
 impl Error {

@@ -7,6 +7,7 @@ mod common;
 
 mod bench;
 mod cli_check;
+mod cli_ik;
 mod cli_plan;
 mod cli_robot;
 mod graph_cli;

@@ -13,6 +13,7 @@ mod check;
 mod gen_arm;
 mod graph;
 mod grid;
+mod ik;
 mod inspect;
 mod plan;
 mod scene_args;
@@ -33,6 +34,8 @@ struct Cli {
 enum Command {
     /// Plan a collision-free motion (default: the bundled Panda table scene).
     Plan(plan::Args),
+    /// Inverse kinematics: joint values that put a link at a pose.
+    Ik(ik::Args),
     /// Print a robot's joints, limits, links, chain and end-effector pose.
     Inspect(inspect::Args),
     /// Write a URDF serial arm with any number of joints.
@@ -67,6 +70,7 @@ fn main() -> ExitCode {
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.format(&mut cmd).exit());
     let result = match cli.command {
         Some(Command::Plan(a)) => plan::run(a),
+        Some(Command::Ik(a)) => ik::run(a),
         Some(Command::Inspect(a)) => inspect::run(a),
         Some(Command::GenArm(a)) => gen_arm::run(a),
         Some(Command::Check(a)) => check::run(a),
