@@ -174,6 +174,7 @@ fn record_frames(robot: &Robot, points: usize, name: &str) -> (u64, PathBuf) {
             .map(|(i, q)| TrajectoryPoint {
                 t: i as f64 * 0.05,
                 qd: vec![0.0; q.len()],
+                qdd: vec![0.0; q.len()],
                 q,
             })
             .collect(),

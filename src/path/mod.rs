@@ -7,6 +7,7 @@
 //! one with the dense resolution (0.005 rad) and it passes that sampling.
 
 pub mod output;
+pub mod totg;
 pub mod trajectory;
 
 use rand::{RngExt, SeedableRng};
@@ -14,6 +15,7 @@ use rand::{RngExt, SeedableRng};
 use crate::collision::{CollisionChecker, MotionChecker};
 use crate::space::{ConfigSpace, JointSpace};
 
+pub use totg::{BlendedPath, Totg, TotgSettings};
 pub use trajectory::{time_parameterize, Trajectory, TrajectoryPoint};
 
 /// Resolution of the dense re-check of output paths (rad, largest joint step).

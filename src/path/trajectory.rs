@@ -18,6 +18,9 @@ pub struct TrajectoryPoint {
     pub q: Vec<f64>,
     /// Joint velocities.
     pub qd: Vec<f64>,
+    /// Joint accelerations (for the rest-to-rest trapezoids: the constant
+    /// acceleration of the phase that starts at the point; 0 at the end).
+    pub qdd: Vec<f64>,
 }
 
 /// A timed path.
@@ -33,7 +36,7 @@ impl Trajectory {
         self.points.last().map(|p| p.t).unwrap_or(0.0)
     }
 
-    /// CSV: `t,q0..,qd0..` with a header naming the joints.
+    /// CSV: `t,q0..,qd0..,qdd0..` with a header naming the joints.
     pub fn to_csv(&self, joint_names: &[String]) -> String {
         let mut s = String::from("t");
         for n in joint_names {
@@ -42,15 +45,62 @@ impl Trajectory {
         for n in joint_names {
             s.push_str(&format!(",{n}_vel"));
         }
+        for n in joint_names {
+            s.push_str(&format!(",{n}_acc"));
+        }
         s.push('\n');
         for p in &self.points {
             s.push_str(&format!("{}", p.t));
-            for v in p.q.iter().chain(&p.qd) {
+            for v in p.q.iter().chain(&p.qd).chain(&p.qdd) {
                 s.push_str(&format!(",{v}"));
             }
             s.push('\n');
         }
         s
+    }
+
+    /// The trajectory at every `dt` seconds from 0 (and its last point),
+    /// reading it as constant acceleration between consecutive points:
+    /// `q(t) = qⱼ + q̇ⱼτ + ½q̈ⱼτ²` (exact for [`time_parameterize`]'s trapezoids).
+    pub fn resample(&self, dt: f64) -> crate::Result<Trajectory> {
+        let total = self.duration();
+        if !(dt.is_finite() && dt > 0.0) || total / dt > 5e7 {
+            return Err(crate::Error::InvalidArgument {
+                what: "sample period".into(),
+                value: dt.to_string(),
+                reason: format!("must be positive seconds, at most 5e7 points over {total} s"),
+            });
+        }
+        let Some(last) = self.points.last() else {
+            return Ok(self.clone());
+        };
+        let mut points = Vec::new();
+        let mut j = 0;
+        let count = (total / dt).floor() as usize;
+        for k in 0..=count {
+            let t = k as f64 * dt;
+            while j + 1 < self.points.len() && self.points[j + 1].t <= t {
+                j += 1;
+            }
+            let p = &self.points[j];
+            let tau = t - p.t;
+            if j + 1 == self.points.len() {
+                points.push(TrajectoryPoint { t, ..p.clone() });
+                continue;
+            }
+            points.push(TrajectoryPoint {
+                t,
+                q: (0..p.q.len())
+                    .map(|i| p.q[i] + p.qd[i] * tau + 0.5 * p.qdd[i] * tau * tau)
+                    .collect(),
+                qd: (0..p.q.len()).map(|i| p.qd[i] + p.qdd[i] * tau).collect(),
+                qdd: p.qdd.clone(),
+            });
+        }
+        if total - points.last().map(|p| p.t).unwrap_or(0.0) > 1e-9 {
+            points.push(last.clone());
+        }
+        Ok(Trajectory { points })
     }
 }
 
@@ -99,6 +149,7 @@ pub fn time_parameterize(
             t: 0.0,
             q: q.clone(),
             qd: vec![0.0; n],
+            qdd: vec![0.0; n],
         });
     }
     for w in path.windows(2) {
@@ -136,12 +187,14 @@ pub fn time_parameterize(
             t: t0 + t_acc,
             q: at(s_acc),
             qd: vel(sd_peak),
+            qdd: vec![0.0; n],
         });
         if t_flat > 0.0 {
             points.push(TrajectoryPoint {
                 t: t0 + t_acc + t_flat,
                 q: at(1.0 - s_acc),
                 qd: vel(sd_peak),
+                qdd: vec![0.0; n],
             });
         }
         let t_end = t0 + 2.0 * t_acc + t_flat;
@@ -149,8 +202,16 @@ pub fn time_parameterize(
             t: t_end,
             q: b.clone(),
             qd: vec![0.0; n],
+            qdd: vec![0.0; n],
         });
         t0 = t_end;
+    }
+    // Each phase has a constant acceleration: the velocity change over it.
+    for j in 0..points.len().saturating_sub(1) {
+        let dt = points[j + 1].t - points[j].t;
+        points[j].qdd = (0..n)
+            .map(|i| (points[j + 1].qd[i] - points[j].qd[i]) / dt)
+            .collect();
     }
     Ok(Trajectory { points })
 }

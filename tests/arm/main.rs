@@ -22,3 +22,4 @@ mod robot_shipped;
 mod robot_urdf;
 mod rrt_star;
 mod spherize;
+mod totg;
