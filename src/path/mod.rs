@@ -15,7 +15,7 @@ use rand::{RngExt, SeedableRng};
 use crate::collision::{CollisionChecker, MotionChecker};
 use crate::space::{ConfigSpace, JointSpace};
 
-pub use totg::{BlendedPath, Totg, TotgSettings};
+pub use totg::{collision_free_deviations, BlendedPath, Totg, TotgSettings};
 pub use trajectory::{time_parameterize, Trajectory, TrajectoryPoint};
 
 /// Resolution of the dense re-check of output paths (rad, largest joint step).

@@ -656,3 +656,53 @@ impl Totg {
         Ok(Trajectory { points })
     }
 }
+
+/// Arc-angle step of the blend re-check (rad): the chords between
+/// consecutive checked points leave the arc by at most `r(1 − cos(0.005))
+/// ≈ 1.25e-5·r`.
+pub const BLEND_CHECK_STEP: f64 = 0.01;
+
+/// Halvings of a blend's deviation before the waypoint gets none.
+pub const BLEND_SHRINKS: usize = 6;
+
+/// Per kept waypoint of `waypoints` (repeats dropped, as in
+/// [`BlendedPath::new`]), the largest deviation `max_deviation / 2ᵏ`
+/// (`k ≤` [`BLEND_SHRINKS`], else 0: no blend) whose arc `checker` finds
+/// free: each arc is checked as the chain of straight motions between its
+/// points [`BLEND_CHECK_STEP`] rad of arc angle apart (with a certified
+/// checker, each chord is proved free; the arc itself lies within
+/// `1.25e-5·r` of them). The segments between blends are pieces of the
+/// planned path's own segments. Returns the deviations and the number of
+/// blends shrunk.
+pub fn collision_free_deviations(
+    checker: &dyn crate::collision::MotionChecker,
+    waypoints: &[Vec<f64>],
+    max_deviation: f64,
+) -> Result<(Vec<f64>, usize)> {
+    let mut dev = vec![max_deviation.max(0.0); waypoints.len()];
+    let mut shrunk = vec![0usize; waypoints.len()];
+    loop {
+        let path = BlendedPath::new(waypoints, |i| dev[i])?;
+        let mut changed = false;
+        for i in 1..path.waypoints().len().saturating_sub(1) {
+            let pts = path.blend_points(i, BLEND_CHECK_STEP);
+            if pts
+                .windows(2)
+                .all(|w| checker.is_motion_valid(&w[0], &w[1]))
+            {
+                continue;
+            }
+            shrunk[i] += 1;
+            dev[i] = if shrunk[i] > BLEND_SHRINKS {
+                0.0
+            } else {
+                0.5 * dev[i]
+            };
+            changed = true;
+        }
+        if !changed {
+            let count = shrunk.iter().filter(|&&k| k > 0).count();
+            return Ok((dev, count));
+        }
+    }
+}

@@ -643,3 +643,108 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
         multi_dof,
     })
 }
+
+#[derive(Deserialize)]
+struct JointLimitY {
+    #[serde(default)]
+    has_velocity_limits: bool,
+    max_velocity: Option<f64>,
+    #[serde(default)]
+    has_acceleration_limits: bool,
+    max_acceleration: Option<f64>,
+}
+
+#[derive(Deserialize)]
+struct JointLimitsY {
+    default_velocity_scaling_factor: Option<f64>,
+    default_acceleration_scaling_factor: Option<f64>,
+    #[serde(default)]
+    joint_limits: std::collections::BTreeMap<String, JointLimitY>,
+}
+
+/// A MoveIt `joint_limits.yaml` (`moveit_config/config/joint_limits.yaml`):
+/// per joint, the velocity and acceleration limits it sets
+/// (`has_*_limits: true`), and the default scaling factors.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct JointLimitsFile {
+    /// `(joint, max_velocity)` for the joints with `has_velocity_limits: true`.
+    pub velocity: Vec<(String, f64)>,
+    /// `(joint, max_acceleration)` for the joints with `has_acceleration_limits: true`.
+    pub acceleration: Vec<(String, f64)>,
+    /// `default_velocity_scaling_factor`, when given.
+    pub velocity_scaling: Option<f64>,
+    /// `default_acceleration_scaling_factor`, when given.
+    pub acceleration_scaling: Option<f64>,
+}
+
+impl JointLimitsFile {
+    /// Reads the file; every limit must be a positive finite number and
+    /// every scaling factor within (0, 1].
+    pub fn load(path: &Path) -> Result<JointLimitsFile> {
+        let file = path.display().to_string();
+        let text = crate::fileio::read_text(path)?;
+        let y: JointLimitsY = serde_norway::from_str(&text)
+            .map_err(|e| fmt_err(&file, format!("malformed joint_limits.yaml: {e}")))?;
+        let mut out = JointLimitsFile::default();
+        for (what, v) in [
+            (
+                "default_velocity_scaling_factor",
+                y.default_velocity_scaling_factor,
+            ),
+            (
+                "default_acceleration_scaling_factor",
+                y.default_acceleration_scaling_factor,
+            ),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0 && v <= 1.0) {
+                    return Err(fmt_err(
+                        &file,
+                        format!("{what} is {v}: expected a number in (0, 1]"),
+                    ));
+                }
+            }
+        }
+        out.velocity_scaling = y.default_velocity_scaling_factor;
+        out.acceleration_scaling = y.default_acceleration_scaling_factor;
+        for (name, l) in &y.joint_limits {
+            for (has, key, value, list) in [
+                (
+                    l.has_velocity_limits,
+                    "max_velocity",
+                    l.max_velocity,
+                    &mut out.velocity,
+                ),
+                (
+                    l.has_acceleration_limits,
+                    "max_acceleration",
+                    l.max_acceleration,
+                    &mut out.acceleration,
+                ),
+            ] {
+                if !has {
+                    continue;
+                }
+                match value {
+                    Some(v) if v.is_finite() && v > 0.0 => list.push((name.clone(), v)),
+                    Some(v) => return Err(fmt_err(
+                        &file,
+                        format!(
+                            "joint_limits: joint '{name}' {key} is {v}: expected a positive number"
+                        ),
+                    )),
+                    None => {
+                        return Err(fmt_err(
+                            &file,
+                            format!(
+                                "joint_limits: joint '{name}' sets has_{}_limits but no {key}",
+                                &key[4..]
+                            ),
+                        ))
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+}

@@ -10,6 +10,7 @@ mod cli_check;
 mod cli_ik;
 mod cli_plan;
 mod cli_robot;
+mod cli_timing;
 mod graph_cli;
 mod grid_cli;
 mod hostile_cli;

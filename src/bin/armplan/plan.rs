@@ -1,6 +1,11 @@
 //! `armplan plan [SCENE] [--query NAME] [--planner NAME] [--time S] [--seed N]
 //! [--no-simplify] [--out FILE] [--csv FILE] [--rrd FILE | --spawn]
-//! [--robot URDF --srdf FILE --spheres FILE --request REQ.yaml]`.
+//! [--robot URDF --srdf FILE --spheres FILE --request REQ.yaml]
+//! [--timing trapezoid|totg] [--dt S] [--max-deviation RAD]
+//! [--joint-limits joint_limits.yaml] [--velocity-scaling F] [--acceleration-scaling F]`.
+//!
+//! `--out FILE.yaml` (or `.yml`) writes a `moveit_msgs/RobotTrajectory`
+//! instead of the JSON file.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -10,7 +15,7 @@ use armplan::collision::{MotionChecker, StateChecker};
 use armplan::path::output::{TrajectoryFile, TrajectoryStats};
 use armplan::path::{
     certified_checker, first_invalid_segment, path_length, postprocess, smooth_chaikin,
-    time_parameterize, DENSE_RESOLUTION,
+    time_parameterize, Trajectory, DENSE_RESOLUTION,
 };
 use armplan::planners::{planner_by_name, Problem, Stop};
 
@@ -52,9 +57,29 @@ pub struct Args {
     /// Also certify every segment against the exact (parry3d) link geometry.
     #[arg(long)]
     exact_certify: bool,
-    /// Acceleration limit for every joint (rad/s² or m/s²).
+    /// Acceleration limit for every joint (rad/s² or m/s²) that --joint-limits gives none.
     #[arg(long, default_value_t = 2.0)]
     max_accel: f64,
+    /// Time parameterization: totg (time-optimal along a blended path) or
+    /// trapezoid (rest to rest on every segment).
+    #[arg(long, default_value = "totg")]
+    timing: String,
+    /// Sample period of the trajectory (s); default 0.01 for totg, the
+    /// profile breakpoints for trapezoid.
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Largest distance of the blended path from a waypoint (rad; totg).
+    #[arg(long, default_value_t = 0.1)]
+    max_deviation: f64,
+    /// MoveIt joint_limits.yaml: velocity and acceleration limits and default scaling factors.
+    #[arg(long)]
+    joint_limits: Option<PathBuf>,
+    /// Velocity scaling factor in (0, 1] (default: the joint_limits file's, else 1).
+    #[arg(long)]
+    velocity_scaling: Option<f64>,
+    /// Acceleration scaling factor in (0, 1] (default: the joint_limits file's, else 1).
+    #[arg(long)]
+    acceleration_scaling: Option<f64>,
     /// Trajectory JSON output.
     #[arg(long, default_value = "out/trajectory.json")]
     out: PathBuf,
@@ -83,6 +108,12 @@ impl Args {
             smooth: 0,
             exact_certify: false,
             max_accel: 2.0,
+            timing: "totg".into(),
+            dt: None,
+            max_deviation: 0.1,
+            joint_limits: None,
+            velocity_scaling: None,
+            acceleration_scaling: None,
             out: PathBuf::from("out/trajectory.json"),
             csv: None,
             with: Default::default(),
@@ -110,6 +141,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
             reason: "must be positive seconds, at most 1e6".into(),
         });
     }
+    check_timing_args(&a)?;
     a.viz.check_available()?;
     // Output targets are checked before any work (a directory is refused).
     armplan::util::check_output_path(&a.out)?;
@@ -280,14 +312,8 @@ pub fn run(a: Args) -> armplan::Result<()> {
         println!("continuous check: certified (exact geometry)");
         certified_against = "exact";
     }
-    let vmax = setup.robot.velocity_limits();
-    let amax = vec![a.max_accel; vmax.len()];
-    let traj = time_parameterize(&path, &vmax, &amax)?;
-    println!(
-        "duration: {:.3} s (trapezoidal; URDF velocity limits, {} rad/s^2)",
-        traj.duration(),
-        a.max_accel
-    );
+    let (traj, description) = timing(&a, &setup.robot, certified.as_ref(), &path)?;
+    println!("duration: {:.3} s ({description})", traj.duration());
     let stats = TrajectoryStats {
         planning_time_s: sol.stats.time_s,
         simplify_time_s: simplify_s,
@@ -303,7 +329,12 @@ pub fn run(a: Args) -> armplan::Result<()> {
     };
     let names = setup.robot.joint_names();
     let file = TrajectoryFile::new(&names, &traj, planner.name(), a.seed, stats);
-    armplan::util::write_file(&a.out, file.to_json())?;
+    if is_yaml(&a.out) {
+        let msg = armplan::path::output::RobotTrajectory::new(&names, &traj);
+        armplan::util::write_file(&a.out, msg.to_yaml())?;
+    } else {
+        armplan::util::write_file(&a.out, file.to_json())?;
+    }
     println!(
         "trajectory: {} ({} points)",
         a.out.display(),
@@ -327,4 +358,123 @@ pub fn run(a: Args) -> armplan::Result<()> {
         println!("recording: {}", a.viz.describe());
     }
     Ok(())
+}
+
+/// `true` for an output file named `*.yaml` / `*.yml`.
+fn is_yaml(p: &std::path::Path) -> bool {
+    p.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml"))
+}
+
+fn invalid(what: &str, value: impl ToString, reason: &str) -> armplan::Error {
+    armplan::Error::InvalidArgument {
+        what: what.into(),
+        value: value.to_string(),
+        reason: reason.into(),
+    }
+}
+
+/// The timing options, checked before any planning.
+fn check_timing_args(a: &Args) -> armplan::Result<()> {
+    if !["totg", "trapezoid"].contains(&a.timing.as_str()) {
+        return Err(invalid(
+            "--timing",
+            &a.timing,
+            "known timings: totg, trapezoid",
+        ));
+    }
+    if let Some(dt) = a.dt {
+        if !(1e-4..=10.0).contains(&dt) {
+            return Err(invalid("--dt", dt, "must be seconds in [1e-4, 10]"));
+        }
+    }
+    if !(a.max_deviation.is_finite() && (0.0..=10.0).contains(&a.max_deviation)) {
+        return Err(invalid(
+            "--max-deviation",
+            a.max_deviation,
+            "must be in [0, 10] rad",
+        ));
+    }
+    for (what, v) in [
+        ("--velocity-scaling", a.velocity_scaling),
+        ("--acceleration-scaling", a.acceleration_scaling),
+    ] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0 && v <= 1.0) {
+                return Err(invalid(what, v, "must be in (0, 1]"));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Velocity and acceleration limits of the planned joints: the URDF's
+/// velocities and `--max-accel`, overridden per joint by a MoveIt
+/// joint_limits.yaml, times the scaling factors. Returns the limits and
+/// their description for the `duration` line.
+fn limits(a: &Args, robot: &armplan::Robot) -> armplan::Result<(Vec<f64>, Vec<f64>, String)> {
+    let names = robot.joint_names();
+    let mut vmax = robot.velocity_limits();
+    let mut amax = vec![a.max_accel; vmax.len()];
+    let mut source = format!("URDF velocity limits, {} rad/s^2", a.max_accel);
+    let (mut vs, mut as_) = (1.0, 1.0);
+    if let Some(f) = &a.joint_limits {
+        let file = armplan::scene::moveit::JointLimitsFile::load(f)?;
+        for (list, out) in [(&file.velocity, &mut vmax), (&file.acceleration, &mut amax)] {
+            for (n, v) in list {
+                if let Some(i) = names.iter().position(|x| x == n) {
+                    out[i] = *v;
+                }
+            }
+        }
+        vs = file.velocity_scaling.unwrap_or(1.0);
+        as_ = file.acceleration_scaling.unwrap_or(1.0);
+        source = format!(
+            "limits from the URDF and {}, {} rad/s^2 elsewhere",
+            f.display(),
+            a.max_accel
+        );
+    }
+    vs = a.velocity_scaling.unwrap_or(vs);
+    as_ = a.acceleration_scaling.unwrap_or(as_);
+    if vs != 1.0 || as_ != 1.0 {
+        source.push_str(&format!(", scaled {vs} (velocity) {as_} (acceleration)"));
+    }
+    vmax.iter_mut().for_each(|v| *v *= vs);
+    amax.iter_mut().for_each(|v| *v *= as_);
+    Ok((vmax, amax, source))
+}
+
+/// Times the certified `path` as `--timing` asks.
+fn timing(
+    a: &Args,
+    robot: &armplan::Robot,
+    certified: &armplan::collision::CollisionChecker,
+    path: &[Vec<f64>],
+) -> armplan::Result<(Trajectory, String)> {
+    let (vmax, amax, source) = limits(a, robot)?;
+    let trapezoids = time_parameterize(path, &vmax, &amax)?;
+    if a.timing == "trapezoid" {
+        let traj = match a.dt {
+            Some(dt) => trapezoids.resample(dt)?,
+            None => trapezoids,
+        };
+        return Ok((traj, format!("trapezoidal; {source}")));
+    }
+    // The blends leave the certified path: shrink the ones that collide.
+    let (dev, shrunk) = armplan::path::collision_free_deviations(certified, path, a.max_deviation)?;
+    let settings = armplan::path::TotgSettings {
+        max_deviation: a.max_deviation,
+        ..Default::default()
+    };
+    let totg = armplan::path::Totg::best(path, |i| dev[i], &vmax, &amax, &settings)?;
+    let traj = totg.sample(a.dt.unwrap_or(0.01))?;
+    Ok((
+        traj,
+        format!(
+            "time-optimal (TOTG), blends <= {} rad, {shrunk} shrunk to stay collision-free; {source}; trapezoids {:.3} s",
+            a.max_deviation,
+            trapezoids.duration()
+        ),
+    ))
 }
