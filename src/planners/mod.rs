@@ -19,6 +19,7 @@
 //! before `stop` fires is an `Ok(Solution)` without a path and with the
 //! reason it stopped.
 
+pub mod goal;
 pub mod prm;
 pub mod rrt;
 mod sample;
@@ -33,6 +34,7 @@ use crate::collision::CollisionChecker;
 use crate::error::{Error, Result};
 use crate::space::{ConfigSpace, JointSpace};
 
+pub use goal::{solve_goal, Goal, GoalSampler, GoalSolution, IkGoalSampler};
 pub use prm::lazy_prm::LazyPrm;
 pub use prm::prm::Prm;
 pub use prm::prm_star::PrmStar;
@@ -304,6 +306,13 @@ pub trait Planner: Send + Sync {
     /// if it uses the pool it is given (PRM's roadmap construction).
     fn is_parallel(&self) -> bool {
         false
+    }
+    /// Plans from `problem.start` to any configuration of `goal`
+    /// (`problem.goal` is not used). The default plans to each goal
+    /// configuration in turn; RRT-Connect overrides it with one goal tree
+    /// rooted at all of them (see [`goal`]).
+    fn solve_goal(&self, problem: &Problem, goal: &Goal, stop: &Stop) -> Result<GoalSolution> {
+        goal::solve_in_turn(self, problem, goal, stop)
     }
 }
 

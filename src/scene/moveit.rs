@@ -727,12 +727,14 @@ impl JointLimitsFile {
                 }
                 match value {
                     Some(v) if v.is_finite() && v > 0.0 => list.push((name.clone(), v)),
-                    Some(v) => return Err(fmt_err(
-                        &file,
-                        format!(
+                    Some(v) => {
+                        return Err(fmt_err(
+                            &file,
+                            format!(
                             "joint_limits: joint '{name}' {key} is {v}: expected a positive number"
                         ),
-                    )),
+                        ))
+                    }
                     None => {
                         return Err(fmt_err(
                             &file,

@@ -10,6 +10,7 @@ mod collision;
 mod conservative;
 mod continuous;
 mod differential;
+mod goals;
 mod groups;
 mod ik;
 mod kinematics;

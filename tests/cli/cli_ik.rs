@@ -150,3 +150,69 @@ fn bad_arguments_name_the_option() {
         );
     }
 }
+
+#[test]
+fn plan_to_a_goal_pose_ends_within_tolerance() {
+    for (scene, urdf, goal) in [
+        (
+            "panda_table",
+            "robots/panda/panda.urdf",
+            vec![0.7, 0.6, 0.0, -1.6, 0.0, 2.2, 0.785],
+        ),
+        ("ur5_table", "robots/ur5/ur5.urdf", vec![]),
+    ] {
+        let setup = Setup::load(
+            format!("{ROOT}/scenes/{scene}.toml"),
+            &SetupOptions::default(),
+        )
+        .unwrap();
+        let goal = if goal.is_empty() {
+            setup.scene.queries[0].goal.clone()
+        } else {
+            goal
+        };
+        let robot = Robot::from_urdf_file(format!("{ROOT}/{urdf}")).unwrap();
+        let tip = setup.robot.chain().tip;
+        let p = setup.robot.link_pose(&goal, tip).unwrap();
+        let (t, r) = (p.translation.vector, p.rotation.coords);
+        let pose = format!("{},{},{},{},{},{},{}", t.x, t.y, t.z, r.x, r.y, r.z, r.w);
+        let out_file = std::env::temp_dir().join(format!(
+            "armplan-goalpose-{}-{scene}.json",
+            std::process::id()
+        ));
+        let o = command()
+            .args([
+                "plan",
+                &format!("scenes/{scene}.toml"),
+                "--goal-pose",
+                &pose,
+                "--tolerance",
+                "1e-4,1e-3",
+                "--out",
+                out_file.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let tip_name = &setup.robot.links()[tip].name;
+        assert!(
+            out.lines().any(|l| l.starts_with(&format!(
+                "goal: pose of {tip_name} reached at goal configuration "
+            ))),
+            "{out}"
+        );
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
+        let last: Vec<f64> = v["points"].as_array().unwrap().last().unwrap()["q"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let end = robot.link_pose(&last, tip).unwrap();
+        assert!((end.translation.vector - t).norm() <= 1e-4);
+        assert!(end.rotation.angle_to(&p.rotation) <= 1e-3);
+        assert!(setup.checker.is_valid(&last));
+    }
+}

@@ -33,7 +33,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Plan a collision-free motion (default: the bundled Panda table scene).
-    Plan(plan::Args),
+    Plan(Box<plan::Args>),
     /// Inverse kinematics: joint values that put a link at a pose.
     Ik(ik::Args),
     /// Print a robot's joints, limits, links, chain and end-effector pose.
@@ -69,7 +69,7 @@ fn main() -> ExitCode {
     let matches = cmd.get_matches_mut();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.format(&mut cmd).exit());
     let result = match cli.command {
-        Some(Command::Plan(a)) => plan::run(a),
+        Some(Command::Plan(a)) => plan::run(*a),
         Some(Command::Ik(a)) => ik::run(a),
         Some(Command::Inspect(a)) => inspect::run(a),
         Some(Command::GenArm(a)) => gen_arm::run(a),

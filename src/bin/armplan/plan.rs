@@ -36,6 +36,17 @@ pub struct Args {
     /// Goal: the SRDF named state NAME instead of the query's goal.
     #[arg(long, value_name = "NAME")]
     goal: Option<String>,
+    /// Goal: a pose of the tip link, `x,y,z` or `x,y,z,qx,qy,qz,qw` (world
+    /// frame), reached through IK solutions (a goal region) instead of the
+    /// query's goal configuration.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "goal")]
+    goal_pose: Option<String>,
+    /// Link that must reach --goal-pose (default: the chain's or group's tip).
+    #[arg(long, requires = "goal_pose")]
+    tip: Option<String>,
+    /// Tolerances of --goal-pose, `m,rad`: position distance and rotation angle.
+    #[arg(long, default_value = "1e-5,1e-4")]
+    tolerance: String,
     /// Planner: rrt-connect, rrt, rrt-star, prm, prm-star, lazy-prm, parallel-rrt-connect.
     #[arg(long, default_value = "rrt-connect")]
     planner: String,
@@ -100,6 +111,9 @@ impl Args {
             query: None,
             start: None,
             goal: None,
+            goal_pose: None,
+            tip: None,
+            tolerance: "1e-5,1e-4".into(),
             planner: "rrt-connect".into(),
             time: 5.0,
             seed: 1,
@@ -156,7 +170,10 @@ pub fn run(a: Args) -> armplan::Result<()> {
     let setup = a.with.setup(&scene_path)?;
     let mut query = match a.with.request_query(&setup)? {
         Some(q) => q,
-        None if setup.scene.queries.is_empty() && a.start.is_some() && a.goal.is_some() => {
+        None if setup.scene.queries.is_empty()
+            && a.start.is_some()
+            && (a.goal.is_some() || a.goal_pose.is_some()) =>
+        {
             armplan::scene::Query {
                 name: "named".into(),
                 start: Vec::new(),
@@ -187,12 +204,53 @@ pub fn run(a: Args) -> armplan::Result<()> {
             ),
         });
     }
-    let problem = Problem::new(
+    let goal_target = match &a.goal_pose {
+        Some(pose) => {
+            let (tol_p, tol_o) = crate::ik::parse_tolerance(&a.tolerance, "--tolerance")?;
+            let link = match &a.tip {
+                Some(name) => setup.robot.require_link(name, "goal-pose tip")?,
+                None => setup.robot.chain().tip,
+            };
+            let target = crate::ik::parse_pose(pose, "--goal-pose", link)?;
+            let settings = armplan::ik::IkSettings {
+                position_tolerance: tol_p,
+                orientation_tolerance: tol_o,
+                seed: a.seed,
+                time_limit: Duration::from_millis(5),
+                ..Default::default()
+            };
+            // The query's goal only fills the problem; the region replaces it.
+            if query.goal.is_empty() {
+                query.goal = query.start.clone();
+            }
+            Some((target, settings))
+        }
+        None => None,
+    };
+    let mut problem = Problem::new(
         setup.checker.clone(),
         query.start.clone(),
         query.goal.clone(),
     );
-    let sol = match planner.solve(&problem, &Stop::after(Duration::from_secs_f64(a.time))) {
+    let stop = Stop::after(Duration::from_secs_f64(a.time));
+    let planned = match &goal_target {
+        Some((target, settings)) => {
+            let sampler = armplan::planners::IkGoalSampler::new(
+                setup.checker.clone(),
+                *target,
+                settings.clone(),
+            );
+            let goal = armplan::planners::Goal::Sampler(Arc::new(sampler));
+            planner.solve_goal(&problem, &goal, &stop).map(|g| {
+                if let Some(q) = &g.goal {
+                    problem.goal.clone_from(q);
+                }
+                (g.solution.clone(), Some(g))
+            })
+        }
+        None => planner.solve(&problem, &stop).map(|s| (s, None)),
+    };
+    let sol = match planned {
         Err(armplan::Error::InCollision { which, contacts }) => {
             if let Some(h) = crate::scene_args::acm_hint(&setup, &contacts) {
                 eprintln!("hint: {h}");
@@ -201,6 +259,7 @@ pub fn run(a: Args) -> armplan::Result<()> {
         }
         r => r?,
     };
+    let (sol, reached) = sol;
     println!("planner: {} (seed {})", planner.name(), a.seed);
     println!("scene: {}  query: {}", scene_path.display(), query.name);
     println!(
@@ -233,6 +292,17 @@ pub fn run(a: Args) -> armplan::Result<()> {
         sol.stats.validity_checks,
         sol.stats.motion_checks
     );
+    if let (Some(g), Some((target, _))) = (&reached, &goal_target) {
+        let (dp, dr) = armplan::ik::target_error(&setup.robot, target, &problem.goal)?;
+        println!(
+            "goal: pose of {} reached at goal configuration {} of {} (position error {:.2e} m, angle {:.2e} rad)",
+            setup.robot.links()[target.link].name,
+            g.goal_index.unwrap_or(0),
+            g.goals_known,
+            dp,
+            dr
+        );
+    }
     // Simplify and repair with the certified checker: every edge it keeps
     // is proved free at every configuration along it.
     let t_simplify = Instant::now();

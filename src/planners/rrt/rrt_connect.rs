@@ -13,10 +13,13 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 use crate::collision::CollisionChecker;
 use crate::error::Result;
+use crate::planners::goal::{initial_goals, unreached};
 use crate::planners::rrt::ctx::Ctx;
 use crate::planners::rrt::tree::Tree;
 use crate::planners::solve;
-use crate::planners::{default_range, Planner, Problem, SearchGraph, Solution, Stop, Termination};
+use crate::planners::{
+    default_range, Goal, GoalSolution, Planner, Problem, SearchGraph, Solution, Stop, Termination,
+};
 
 /// Settings of [`RrtConnect`].
 #[derive(Debug, Clone, PartialEq)]
@@ -190,9 +193,132 @@ impl ConnectRun {
     }
 }
 
+/// Iterations between two draws of a goal sampler during the search.
+const GOAL_DRAW_EVERY: u64 = 32;
+
+impl RrtConnect {
+    /// RRT-Connect to a goal region: the goal tree is a forest rooted at
+    /// every goal configuration known, and a sampler is drawn from every
+    /// [`GOAL_DRAW_EVERY`] iterations while the search runs, each new
+    /// configuration becoming one more root. The straight edges from the
+    /// start to the first goals are tried first (`try_direct`).
+    fn solve_goal_region(
+        &self,
+        problem: &Problem,
+        goal: &Goal,
+        stop: &Stop,
+    ) -> Result<GoalSolution> {
+        let (mut goals, mut draws) = initial_goals(problem, goal, stop)?;
+        let Some(first) = goals.first().cloned() else {
+            problem
+                .checker
+                .robot()
+                .check_configuration(&problem.start)?;
+            return Ok(unreached(None, stop, 0));
+        };
+        let p0 = Problem {
+            goal: first,
+            ..problem.clone()
+        };
+        let (started, checker) = solve::open(&p0)?;
+        if self.settings.try_direct {
+            for (i, g) in goals.iter().enumerate() {
+                let pi = Problem {
+                    goal: g.clone(),
+                    ..p0.clone()
+                };
+                if let Some(s) = solve::direct(&pi, &checker, started, true) {
+                    return Ok(GoalSolution {
+                        solution: s,
+                        goal: Some(g.clone()),
+                        goal_index: Some(i),
+                        goals_known: goals.len(),
+                    });
+                }
+            }
+        }
+        let to32 = |q: &[f64]| q.iter().map(|&v| v as f32).collect::<Vec<f32>>();
+        let range = self
+            .settings
+            .range
+            .unwrap_or_else(|| default_range(&p0.space));
+        let mut ctx = Ctx::new(checker, &p0, range);
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.settings.seed);
+        let mut ta = Tree::new(&to32(&p0.start));
+        let mut tb = Tree::new(&to32(&goals[0]));
+        // Root node of each goal configuration, in the goal tree.
+        let mut roots = vec![0usize];
+        for g in &goals[1..] {
+            roots.push(tb.push_root(&to32(g)));
+        }
+        let mut a_is_start = true;
+        let mut sample = vec![0.0f32; p0.start.len()];
+        let mut iter = 0u64;
+        let (path, reached, termination) = loop {
+            if let Some(t) = stop.reason(iter) {
+                break (None, None, t);
+            }
+            iter += 1;
+            if let (Goal::Sampler(s), 0) = (goal, iter % GOAL_DRAW_EVERY) {
+                if let Some(q) = s.sample(draws) {
+                    let goal_tree = if a_is_start { &mut tb } else { &mut ta };
+                    roots.push(goal_tree.push_root(&to32(&q)));
+                    goals.push(q);
+                }
+                draws += 1;
+            }
+            ctx.sample(&mut rng, &mut sample);
+            let target = sample.clone();
+            let new = match extend(&mut ctx, &mut ta, &target) {
+                Step::Trapped => None,
+                Step::Reached(i) | Step::Advanced(i) => Some(i),
+            };
+            if let Some(i) = new {
+                let target = ta.node(i).to_vec();
+                if let Some(j) = connect(&mut ctx, &mut tb, &target) {
+                    let (start_tree, goal_tree, si, gj) = if a_is_start {
+                        (&ta, &tb, i, j)
+                    } else {
+                        (&tb, &ta, j, i)
+                    };
+                    let mut pa = start_tree.path_to(si);
+                    let mut pb = goal_tree.path_to(gj);
+                    pb.pop(); // same configuration as the end of pa
+                    pb.reverse();
+                    pa.extend(pb);
+                    let root = goal_tree.root_of(gj);
+                    let k = roots.iter().position(|&r| r == root).unwrap_or(0);
+                    if let Some(f) = pa.first_mut() {
+                        f.clone_from(&p0.start);
+                    }
+                    if let Some(l) = pa.last_mut() {
+                        l.clone_from(&goals[k]);
+                    }
+                    break (Some(pa), Some(k), Termination::Exact);
+                }
+            }
+            std::mem::swap(&mut ta, &mut tb);
+            a_is_start = !a_is_start;
+        };
+        let stats = solve::stats(started, iter, ta.len() + tb.len(), ctx.checks());
+        let trees = if a_is_start { [ta, tb] } else { [tb, ta] };
+        let solution = solve::searched(path, termination, stats, SearchGraph::Trees(trees.into()));
+        Ok(GoalSolution {
+            goal: reached.map(|k| goals[k].clone()),
+            goal_index: reached,
+            goals_known: goals.len(),
+            solution,
+        })
+    }
+}
+
 impl Planner for RrtConnect {
     fn name(&self) -> &'static str {
         "rrt-connect"
+    }
+
+    fn solve_goal(&self, problem: &Problem, goal: &Goal, stop: &Stop) -> Result<GoalSolution> {
+        self.solve_goal_region(problem, goal, stop)
     }
 
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {

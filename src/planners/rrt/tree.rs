@@ -48,6 +48,22 @@ impl Tree {
         self.parent.len() - 1
     }
 
+    /// Adds another root (a forest: a goal tree with several goals); returns its index.
+    pub fn push_root(&mut self, q: &[f32]) -> usize {
+        self.q.extend_from_slice(q);
+        self.parent.push(u32::MAX);
+        self.parent.len() - 1
+    }
+
+    /// The root above node `i`.
+    pub fn root_of(&self, i: usize) -> usize {
+        let mut k = i;
+        while self.parent[k] != u32::MAX {
+            k = self.parent[k] as usize;
+        }
+        k
+    }
+
     /// Nearest node to `q`.
     #[inline]
     pub fn nearest(&self, weights: &[f32], q: &[f32]) -> usize {
