@@ -417,9 +417,224 @@ struct JointConstraintY {
 }
 
 #[derive(Deserialize)]
+struct HeaderY {
+    #[serde(default)]
+    frame_id: String,
+}
+
+#[derive(Deserialize)]
+struct RegionY {
+    #[serde(default)]
+    primitives: Vec<PrimitiveY>,
+    #[serde(default)]
+    primitive_poses: Vec<PoseY>,
+}
+
+#[derive(Deserialize)]
+struct PositionConstraintY {
+    header: Option<HeaderY>,
+    link_name: String,
+    target_point_offset: Option<V3>,
+    constraint_region: RegionY,
+}
+
+#[derive(Deserialize)]
+struct OrientationConstraintY {
+    header: Option<HeaderY>,
+    link_name: String,
+    orientation: Q4,
+    absolute_x_axis_tolerance: f64,
+    absolute_y_axis_tolerance: f64,
+    absolute_z_axis_tolerance: f64,
+}
+
+#[derive(Deserialize)]
 struct GoalY {
     #[serde(default)]
     joint_constraints: Vec<JointConstraintY>,
+    #[serde(default)]
+    position_constraints: Vec<PositionConstraintY>,
+    #[serde(default)]
+    orientation_constraints: Vec<OrientationConstraintY>,
+}
+
+/// The region of a `position_constraints` entry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PositionRegion {
+    /// A ball of this radius (m) about the primitive pose's position.
+    Sphere(f64),
+    /// A box with these full edge lengths (m), oriented by the primitive pose.
+    Box([f64; 3]),
+}
+
+/// A goal given as MoveIt `position_constraints` and
+/// `orientation_constraints` on one link (the first goal's first of each).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PoseGoal {
+    /// The constrained link (`link_name`).
+    pub link: String,
+    /// Centre and orientation of the region (the primitive pose, world frame).
+    pub region_pose: Isometry3<f64>,
+    /// The region.
+    pub region: PositionRegion,
+    /// Target orientation and its absolute x, y, z axis tolerances (rad),
+    /// when an orientation constraint is given.
+    pub orientation: Option<(nalgebra::UnitQuaternion<f64>, [f64; 3])>,
+}
+
+impl PoseGoal {
+    /// The largest distance from the region's centre that stays inside it
+    /// (the radius, or the inscribed ball of the box): an IK position
+    /// tolerance that keeps solutions within the region.
+    pub fn position_tolerance(&self) -> f64 {
+        match self.region {
+            PositionRegion::Sphere(r) => r,
+            PositionRegion::Box(d) => 0.5 * d[0].min(d[1]).min(d[2]),
+        }
+    }
+
+    /// The smallest axis tolerance: a rotation of at most this angle has
+    /// every rotation-vector component within every axis tolerance.
+    pub fn orientation_tolerance(&self) -> Option<f64> {
+        self.orientation.map(|(_, t)| t[0].min(t[1]).min(t[2]))
+    }
+}
+
+/// The frames a request's constraints may be given in: the planning frame
+/// (empty, `world`, or the robot's root link).
+fn check_frame(file: &str, what: &str, h: &Option<HeaderY>, robot: &Robot) -> Result<()> {
+    let Some(h) = h else { return Ok(()) };
+    let root = &robot.links()[robot.root()].name;
+    if h.frame_id.is_empty() || h.frame_id == "world" || &h.frame_id == root {
+        Ok(())
+    } else {
+        Err(fmt_err(
+            file,
+            format!(
+                "{what}: header.frame_id '{}' (only the planning frame is supported: empty, 'world' or '{root}')",
+                h.frame_id
+            ),
+        ))
+    }
+}
+
+/// Reads the pose goal of `goal`, if it has position constraints.
+fn pose_goal(file: &str, goal: &GoalY, robot: &Robot) -> Result<Option<PoseGoal>> {
+    let Some(pc) = goal.position_constraints.first() else {
+        if !goal.orientation_constraints.is_empty() {
+            return Err(fmt_err(
+                file,
+                "orientation_constraints without position_constraints are not supported".into(),
+            ));
+        }
+        return Ok(None);
+    };
+    if goal.position_constraints.len() > 1 || goal.orientation_constraints.len() > 1 {
+        return Err(fmt_err(
+            file,
+            "more than one position or orientation constraint per goal is not supported".into(),
+        ));
+    }
+    check_frame(file, "position_constraints", &pc.header, robot)?;
+    robot.require_link(&pc.link_name, "position constraint")?;
+    if let Some(o) = &pc.target_point_offset {
+        if o.arr().iter().any(|v| *v != 0.0) {
+            return Err(fmt_err(
+                file,
+                format!(
+                    "position_constraints: target_point_offset {:?} is not supported (only 0)",
+                    o.arr()
+                ),
+            ));
+        }
+    }
+    let r = &pc.constraint_region;
+    let (Some(prim), Some(pose), 1, 1) = (
+        r.primitives.first(),
+        r.primitive_poses.first(),
+        r.primitives.len(),
+        r.primitive_poses.len(),
+    ) else {
+        return Err(fmt_err(
+            file,
+            format!(
+                "position_constraints: constraint_region needs one primitive and one primitive pose (has {} and {})",
+                r.primitives.len(),
+                r.primitive_poses.len()
+            ),
+        ));
+    };
+    let region_pose = pose_of(file, "constraint_region", pose)?;
+    let dims = &prim.dimensions;
+    let positive = |d: &[f64]| d.iter().all(|v| v.is_finite() && *v > 0.0);
+    let code = match &prim.kind {
+        PrimType::Code(c) => *c,
+        PrimType::Name(n) if n.eq_ignore_ascii_case("box") => 1,
+        PrimType::Name(n) if n.eq_ignore_ascii_case("sphere") => 2,
+        PrimType::Name(_) => 0,
+    };
+    let region = match code {
+        2 => {
+            if dims.len() != 1 || !positive(dims) {
+                return Err(fmt_err(file, format!("position_constraints: sphere dimensions {dims:?} (expected one positive radius)")));
+            }
+            PositionRegion::Sphere(dims[0])
+        }
+        1 => {
+            if dims.len() != 3 || !positive(dims) {
+                return Err(fmt_err(file, format!("position_constraints: box dimensions {dims:?} (expected three positive edge lengths)")));
+            }
+            PositionRegion::Box([dims[0], dims[1], dims[2]])
+        }
+        _ => {
+            return Err(fmt_err(
+                file,
+                "position_constraints: constraint_region primitive must be a BOX (1) or SPHERE (2)"
+                    .into(),
+            ))
+        }
+    };
+    let orientation = match goal.orientation_constraints.first() {
+        None => None,
+        Some(oc) => {
+            check_frame(file, "orientation_constraints", &oc.header, robot)?;
+            if oc.link_name != pc.link_name {
+                return Err(fmt_err(
+                    file,
+                    format!(
+                        "orientation constraint on '{}' but position constraint on '{}' (one link only)",
+                        oc.link_name, pc.link_name
+                    ),
+                ));
+            }
+            let t = [
+                oc.absolute_x_axis_tolerance,
+                oc.absolute_y_axis_tolerance,
+                oc.absolute_z_axis_tolerance,
+            ];
+            if !positive(&t) {
+                return Err(fmt_err(file, format!("orientation_constraints: axis tolerances {t:?} (expected positive numbers)")));
+            }
+            let q = oc.orientation.arr();
+            let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if !(q.iter().all(|v| v.is_finite()) && (n - 1.0).abs() < 1e-3) {
+                return Err(fmt_err(
+                    file,
+                    format!("orientation_constraints: orientation {q:?} is not a unit quaternion"),
+                ));
+            }
+            let uq = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                q[3], q[0], q[1], q[2],
+            ));
+            Some((uq, t))
+        }
+    };
+    Ok(Some(PoseGoal {
+        link: pc.link_name.clone(),
+        region_pose,
+        region,
+        orientation,
+    }))
 }
 
 #[derive(Deserialize)]
@@ -445,6 +660,10 @@ pub struct MotionPlanRequest {
     /// `multi_dof_joint_state`: the pose of each named multi-DoF joint (a
     /// virtual joint's base pose).
     pub multi_dof: Vec<(String, Isometry3<f64>)>,
+    /// The goal as position (and orientation) constraints, when the first
+    /// goal gives them instead of joint constraints; `query.goal` then
+    /// holds the start (a placeholder).
+    pub pose_goal: Option<PoseGoal>,
 }
 
 fn read_request(path: &Path) -> Result<RequestY> {
@@ -539,6 +758,13 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
             c.position,
         )?;
     }
+    let pose = pose_goal(&file, goal, robot)?;
+    if pose.is_some() && !goal.joint_constraints.is_empty() {
+        return Err(fmt_err(
+            &file,
+            "a goal with both joint and position constraints is not supported".into(),
+        ));
+    }
     let names = robot.joint_names();
     let group = robot
         .group_name()
@@ -556,7 +782,7 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
         .filter(|c| !names.contains(&c.joint_name))
         .map(|c| c.joint_name.clone())
         .collect();
-    if !missing.is_empty() || !extra.is_empty() {
+    if pose.is_none() && (!missing.is_empty() || !extra.is_empty()) {
         return Err(Error::GroupJointMismatch {
             file,
             what: "goal joint_constraints".into(),
@@ -584,7 +810,7 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
             .iter()
             .find(|c| &c.joint_name == n)
             .map(|c| c.position)
-            .unwrap_or(f64::NAN);
+            .unwrap_or(if pose.is_some() { s } else { f64::NAN });
         start.push(s);
         goal_q.push(g);
     }
@@ -641,6 +867,7 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
         held,
         ignored,
         multi_dof,
+        pose_goal: pose,
     })
 }
 

@@ -170,3 +170,68 @@ fn sampler_clone(s: &IkGoalSampler, setup: &Setup) -> IkGoalSampler {
         },
     )
 }
+
+#[test]
+fn moveit_pose_constraints_are_read_and_bad_ones_named() {
+    use armplan::scene::moveit::{load_motion_plan_request, PositionRegion};
+    let robot = armplan::Robot::from_urdf_file(format!("{ROOT}/robots/panda/panda.urdf")).unwrap();
+    let file = format!("{ROOT}/scenes/moveit/panda_pose_request.yaml");
+    let r = load_motion_plan_request(std::path::Path::new(&file), &robot).unwrap();
+    let g = r.pose_goal.unwrap();
+    assert_eq!(g.link, "panda_hand");
+    assert_eq!(g.region, PositionRegion::Sphere(0.005));
+    assert_eq!(g.position_tolerance(), 0.005);
+    assert_eq!(g.orientation_tolerance(), Some(0.01));
+    assert!(
+        (g.region_pose.translation.vector - nalgebra::Vector3::new(0.530442, 0.446785, 0.280940))
+            .norm()
+            < 1e-12
+    );
+    assert_eq!(r.query.goal, r.query.start);
+    let text = std::fs::read_to_string(&file).unwrap();
+    let dir = std::env::temp_dir();
+    for (i, (from, to, needle)) in [
+        (
+            "{type: 2, dimensions: [0.005]}",
+            "{type: 1, dimensions: [0.1, 0.1]}",
+            "box dimensions",
+        ),
+        (
+            "{type: 2, dimensions: [0.005]}",
+            "{type: 3, dimensions: [0.1, 0.1]}",
+            "BOX (1) or SPHERE (2)",
+        ),
+        (
+            "frame_id: panda_link0}\n        link_name: panda_hand\n        target",
+            "frame_id: camera}\n        link_name: panda_hand\n        target",
+            "'camera'",
+        ),
+        (
+            "link_name: panda_hand\n        target_point_offset",
+            "link_name: no_such_link\n        target_point_offset",
+            "no_such_link",
+        ),
+        (
+            "absolute_y_axis_tolerance: 0.01",
+            "absolute_y_axis_tolerance: -1",
+            "axis tolerances",
+        ),
+        (
+            "target_point_offset: {x: 0, y: 0, z: 0}",
+            "target_point_offset: {x: 0.1, y: 0, z: 0}",
+            "target_point_offset",
+        ),
+    ]
+    .iter()
+    .enumerate()
+    {
+        assert!(text.contains(from), "{from}");
+        let p = dir.join(format!("armplan-pose-req-{}-{i}.yaml", std::process::id()));
+        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+        let e = load_motion_plan_request(&p, &robot)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(needle), "{needle}: {e}");
+        std::fs::remove_file(&p).ok();
+    }
+}

@@ -216,3 +216,43 @@ fn plan_to_a_goal_pose_ends_within_tolerance() {
         assert!(setup.checker.is_valid(&last));
     }
 }
+
+#[test]
+fn a_moveit_request_with_position_and_orientation_constraints_plans() {
+    let out_file =
+        std::env::temp_dir().join(format!("armplan-posereq-{}.json", std::process::id()));
+    let o = command()
+        .args([
+            "plan",
+            "scenes/panda_table.toml",
+            "--request",
+            "scenes/moveit/panda_pose_request.yaml",
+            "--out",
+            out_file.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        out.lines()
+            .any(|l| l.starts_with("goal: pose of panda_hand reached")),
+        "{out}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out_file).unwrap()).unwrap();
+    let last: Vec<f64> = v["points"].as_array().unwrap().last().unwrap()["q"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let robot = Robot::from_urdf_file(format!("{ROOT}/robots/panda/panda.urdf")).unwrap();
+    let p = robot
+        .link_pose(&last, robot.link_index("panda_hand").unwrap())
+        .unwrap();
+    assert!((p.translation.vector - Vector3::new(0.530442, 0.446785, 0.280940)).norm() <= 0.005);
+    let want =
+        UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(0.0, 0.939304, 0.343085, 0.0));
+    assert!(p.rotation.angle_to(&want) <= 0.01);
+}

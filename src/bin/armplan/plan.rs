@@ -204,29 +204,52 @@ pub fn run(a: Args) -> armplan::Result<()> {
             ),
         });
     }
-    let goal_target = match &a.goal_pose {
-        Some(pose) => {
+    let request_goal = setup.request.as_ref().and_then(|r| r.pose_goal.clone());
+    let goal_target = match (&a.goal_pose, &request_goal) {
+        (Some(pose), _) => {
             let (tol_p, tol_o) = crate::ik::parse_tolerance(&a.tolerance, "--tolerance")?;
             let link = match &a.tip {
                 Some(name) => setup.robot.require_link(name, "goal-pose tip")?,
                 None => setup.robot.chain().tip,
             };
             let target = crate::ik::parse_pose(pose, "--goal-pose", link)?;
-            let settings = armplan::ik::IkSettings {
-                position_tolerance: tol_p,
-                orientation_tolerance: tol_o,
-                seed: a.seed,
-                time_limit: Duration::from_millis(5),
-                ..Default::default()
-            };
-            // The query's goal only fills the problem; the region replaces it.
-            if query.goal.is_empty() {
-                query.goal = query.start.clone();
-            }
-            Some((target, settings))
+            Some((target, tol_p, tol_o))
         }
-        None => None,
+        (None, Some(g)) if a.goal.is_none() => {
+            // The request's position (+ orientation) constraints: IK inside the region.
+            let link = setup.robot.require_link(&g.link, "position constraint")?;
+            let target = match g.orientation {
+                Some((rot, _)) => armplan::ik::IkTarget::pose(
+                    link,
+                    nalgebra::Isometry3::from_parts(g.region_pose.translation, rot),
+                ),
+                None => armplan::ik::IkTarget::position(
+                    link,
+                    nalgebra::Point3::from(g.region_pose.translation.vector),
+                ),
+            };
+            Some((
+                target,
+                g.position_tolerance(),
+                g.orientation_tolerance().unwrap_or(1.0),
+            ))
+        }
+        _ => None,
     };
+    let goal_target = goal_target.map(|(target, tol_p, tol_o)| {
+        let settings = armplan::ik::IkSettings {
+            position_tolerance: tol_p,
+            orientation_tolerance: tol_o,
+            seed: a.seed,
+            time_limit: Duration::from_millis(5),
+            ..Default::default()
+        };
+        // The query's goal only fills the problem; the region replaces it.
+        if query.goal.is_empty() {
+            query.goal = query.start.clone();
+        }
+        (target, settings)
+    });
     let mut problem = Problem::new(
         setup.checker.clone(),
         query.start.clone(),
