@@ -6,6 +6,7 @@
 //! result is proved collision-free at every configuration along it; pass
 //! one with the dense resolution (0.005 rad) and it passes that sampling.
 
+pub mod jerk;
 pub mod output;
 pub mod totg;
 pub mod trajectory;
@@ -15,6 +16,7 @@ use rand::{RngExt, SeedableRng};
 use crate::collision::{CollisionChecker, MotionChecker};
 use crate::space::{ConfigSpace, JointSpace};
 
+pub use jerk::JerkLimited;
 pub use totg::{collision_free_deviations, BlendedPath, Totg, TotgSettings};
 pub use trajectory::{time_parameterize, Trajectory, TrajectoryPoint};
 

@@ -236,3 +236,65 @@ fn resampled_trapezoids_keep_their_limits() {
     assert!((tr.duration() - trap.duration()).abs() < 1e-12);
     check(&tr, &path, &v, &a, 0.0, 1e-3);
 }
+
+#[test]
+#[allow(clippy::needless_range_loop)] // joint i of several vectors at once
+fn jerk_limited_profiles_respect_all_three_limits() {
+    use armplan::path::JerkLimited;
+    let mut r = rng(17);
+    for case in 0..30 {
+        let n = r.random_range(1..7usize);
+        let m = r.random_range(2..6usize);
+        let mut path: Vec<Vec<f64>> = (0..m)
+            .map(|_| (0..n).map(|_| r.random_range(-2.0..2.0)).collect())
+            .collect();
+        if case % 5 == 0 {
+            // Short segments: no cruise, no constant acceleration.
+            path = vec![vec![0.0; n], vec![1e-3; n], vec![0.05; n]];
+        }
+        let v: Vec<f64> = (0..n).map(|_| r.random_range(0.5..3.0)).collect();
+        let a: Vec<f64> = (0..n).map(|_| r.random_range(0.5..10.0)).collect();
+        let j: Vec<f64> = (0..n).map(|_| r.random_range(1.0..100.0)).collect();
+        let jl = JerkLimited::new(&path, &v, &a, &j).unwrap();
+        let dt = 1e-3;
+        let traj = jl.sample(dt).unwrap();
+        check(&traj, &path, &v, &a, 0.0, dt);
+        // Exact jerk at every sample, and by differences of the accelerations.
+        let mut t = 0.0;
+        while t <= jl.duration() {
+            let [_, _, _, jerk] = jl.state(t);
+            for i in 0..n {
+                assert!(
+                    jerk[i].abs() <= j[i] * (1.0 + 1e-9),
+                    "jerk {} > {}",
+                    jerk[i],
+                    j[i]
+                );
+            }
+            t += dt;
+        }
+        for w in traj.points.windows(2) {
+            let h = w[1].t - w[0].t;
+            for i in 0..n {
+                let fd = (w[1].qdd[i] - w[0].qdd[i]) / h;
+                assert!(
+                    fd.abs() <= j[i] * (1.0 + 1e-3),
+                    "case {case}: finite-difference jerk {fd} > {}",
+                    j[i]
+                );
+            }
+        }
+        // Slower than the trapezoids (jerk costs time), never faster.
+        let trap = time_parameterize(&path, &v, &a).unwrap().duration();
+        assert!(jl.duration() >= trap * (1.0 - 1e-9), "case {case}");
+    }
+    // Known answer: 1 rad, v = a = j = 1: T_j = 1, T_a = 2, T_v = 1 - 2 < 0, so no cruise;
+    // L = 1 < 2a³/j² = 2: T_j = (1/2)^(1/3), duration 4·T_j.
+    let jl = JerkLimited::new(&[vec![0.0], vec![1.0]], &[1.0], &[1.0], &[1.0]).unwrap();
+    assert!((jl.duration() - 4.0 * 0.5f64.cbrt()).abs() < 1e-12);
+    assert!((jl.state(jl.duration() / 2.0)[0][0] - 0.5).abs() < 1e-12);
+    // Long: 10 rad, v = 1, a = 1, j = 1: T_j = 1, T_a = 2, T_v = 8: 12 s.
+    let jl = JerkLimited::new(&[vec![0.0], vec![10.0]], &[1.0], &[1.0], &[1.0]).unwrap();
+    assert!((jl.duration() - 12.0).abs() < 1e-12);
+    assert!(JerkLimited::new(&[vec![0.0], vec![1.0]], &[1.0], &[1.0], &[0.0]).is_err());
+}

@@ -237,9 +237,58 @@ fn bad_timing_options_name_the_option() {
         ("--max-deviation", "-1"),
         ("--velocity-scaling", "1.5"),
         ("--acceleration-scaling", "0"),
+        ("--max-jerk", "0"),
     ] {
         let (ok, _, err) = armplan(&["plan", flag, value, "--out", &tmp("bad.json")]);
         assert!(!ok, "{flag} {value}");
         assert!(err.contains(flag), "{flag}: {err}");
+    }
+}
+
+#[test]
+fn jerk_timing_bounds_the_jerk_and_reports_totg_beside() {
+    let out_file = tmp("jerk.json");
+    let (ok, out, err) = armplan(&[
+        "plan",
+        "--timing",
+        "jerk",
+        "--max-jerk",
+        "5",
+        "--dt",
+        "0.001",
+        "--out",
+        &out_file,
+        "--seed",
+        "2",
+    ]);
+    assert!(ok, "{err}");
+    let (d, line) = duration_line(&out);
+    assert!(
+        line.contains("jerk-limited S-curves per segment") && line.contains("; TOTG "),
+        "{line}"
+    );
+    let totg: f64 = line
+        .rsplit("TOTG ")
+        .next()
+        .unwrap()
+        .trim_end_matches(" s)")
+        .parse()
+        .unwrap();
+    assert!(totg < d, "{line}");
+    let pts = points(&out_file);
+    let v = armplan::Robot::from_urdf_file(format!("{ROOT}/robots/panda/panda.urdf"))
+        .unwrap()
+        .velocity_limits();
+    check_limits(&pts, &v, &[2.0; 7]);
+    for w in pts.windows(2) {
+        let h = w[1].0 - w[0].0;
+        for i in 0..7 {
+            let jerk = (w[1].3[i] - w[0].3[i]) / h;
+            assert!(
+                jerk.abs() <= 5.0 * (1.0 + 1e-3),
+                "jerk {jerk} at t = {}",
+                w[0].0
+            );
+        }
     }
 }

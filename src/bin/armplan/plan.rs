@@ -1,7 +1,7 @@
 //! `armplan plan [SCENE] [--query NAME] [--planner NAME] [--time S] [--seed N]
 //! [--no-simplify] [--out FILE] [--csv FILE] [--rrd FILE | --spawn]
 //! [--robot URDF --srdf FILE --spheres FILE --request REQ.yaml]
-//! [--timing trapezoid|totg] [--dt S] [--max-deviation RAD]
+//! [--timing totg|trapezoid|jerk] [--max-jerk J] [--dt S] [--max-deviation RAD]
 //! [--joint-limits joint_limits.yaml] [--velocity-scaling F] [--acceleration-scaling F]`.
 //!
 //! `--out FILE.yaml` (or `.yml`) writes a `moveit_msgs/RobotTrajectory`
@@ -71,14 +71,18 @@ pub struct Args {
     /// Acceleration limit for every joint (rad/s² or m/s²) that --joint-limits gives none.
     #[arg(long, default_value_t = 2.0)]
     max_accel: f64,
-    /// Time parameterization: totg (time-optimal along a blended path) or
-    /// trapezoid (rest to rest on every segment).
+    /// Time parameterization: totg (time-optimal along a blended path),
+    /// trapezoid (rest to rest on every segment) or jerk (jerk-limited
+    /// S-curves, rest to rest on every segment).
     #[arg(long, default_value = "totg")]
     timing: String,
     /// Sample period of the trajectory (s); default 0.01 for totg, the
     /// profile breakpoints for trapezoid.
     #[arg(long)]
     dt: Option<f64>,
+    /// Jerk limit for every joint (rad/s³ or m/s³; --timing jerk).
+    #[arg(long, default_value_t = 10.0)]
+    max_jerk: f64,
     /// Largest distance of the blended path from a waypoint (rad; totg).
     #[arg(long, default_value_t = 0.1)]
     max_deviation: f64,
@@ -124,6 +128,7 @@ impl Args {
             max_accel: 2.0,
             timing: "totg".into(),
             dt: None,
+            max_jerk: 10.0,
             max_deviation: 0.1,
             joint_limits: None,
             velocity_scaling: None,
@@ -469,11 +474,18 @@ fn invalid(what: &str, value: impl ToString, reason: &str) -> armplan::Error {
 
 /// The timing options, checked before any planning.
 fn check_timing_args(a: &Args) -> armplan::Result<()> {
-    if !["totg", "trapezoid"].contains(&a.timing.as_str()) {
+    if !["totg", "trapezoid", "jerk"].contains(&a.timing.as_str()) {
         return Err(invalid(
             "--timing",
             &a.timing,
-            "known timings: totg, trapezoid",
+            "known timings: totg, trapezoid, jerk",
+        ));
+    }
+    if !(a.max_jerk.is_finite() && a.max_jerk > 0.0) {
+        return Err(invalid(
+            "--max-jerk",
+            a.max_jerk,
+            "must be a positive number",
         ));
     }
     if let Some(dt) = a.dt {
@@ -562,6 +574,18 @@ fn timing(
     };
     let totg = armplan::path::Totg::best(path, |i| dev[i], &vmax, &amax, &settings)?;
     let traj = totg.sample(a.dt.unwrap_or(0.01))?;
+    if a.timing == "jerk" {
+        let jmax = vec![a.max_jerk; vmax.len()];
+        let jerk = armplan::path::JerkLimited::new(path, &vmax, &amax, &jmax)?;
+        return Ok((
+            jerk.sample(a.dt.unwrap_or(0.01))?,
+            format!(
+                "jerk-limited S-curves per segment, rest to rest, {} rad/s^3; {source}; TOTG {:.3} s",
+                a.max_jerk,
+                totg.duration()
+            ),
+        ));
+    }
     Ok((
         traj,
         format!(
