@@ -7,8 +7,10 @@ mod common;
 
 mod bench;
 mod cli_check;
+mod cli_ik;
 mod cli_plan;
 mod cli_robot;
+mod cli_timing;
 mod graph_cli;
 mod grid_cli;
 mod hostile_cli;
