@@ -26,6 +26,7 @@ pub mod mesh;
 pub mod nn;
 pub mod path;
 pub mod planners;
+pub mod polygon;
 pub mod robot;
 pub mod scene;
 pub mod space;

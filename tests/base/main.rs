@@ -11,3 +11,4 @@ mod grid_errors;
 mod grid_movingai;
 mod grid_planners;
 mod nn;
+mod polygon;

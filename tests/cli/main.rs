@@ -13,3 +13,4 @@ mod graph_cli;
 mod grid_cli;
 mod hostile_cli;
 mod hostile_robot;
+mod polygon_cli;

@@ -367,7 +367,7 @@ fn write_json(
 
 /// `--png` must be a writable file target ending in `.png` (the only
 /// format drawn), checked before the search.
-fn check_png_path(out: &Path) -> Result<()> {
+pub(crate) fn check_png_path(out: &Path) -> Result<()> {
     armplan::util::check_output_path(out)?;
     let png = out
         .extension()
@@ -442,6 +442,11 @@ fn write_png(out: &Path, grid: &OccupancyGrid, p: &GridPath, explored: &[bool]) 
             }
         }
     }
+    encode_png(out, &img)
+}
+
+/// Encodes an image as PNG and writes it by the one rule for output files.
+pub(crate) fn encode_png(out: &Path, img: &image::RgbImage) -> Result<()> {
     let mut bytes = Vec::new();
     img.write_to(
         &mut std::io::Cursor::new(&mut bytes),

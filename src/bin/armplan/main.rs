@@ -15,6 +15,7 @@ mod graph;
 mod grid;
 mod inspect;
 mod plan;
+mod polygon;
 mod scene_args;
 mod spherize;
 mod view;
@@ -45,6 +46,8 @@ enum Command {
     Spherize(spherize::Args),
     /// Plan on a 2D occupancy grid, or run a Moving AI scenario file.
     Grid(grid::Args),
+    /// Plan among polygonal obstacles (visibility graph, …); grid maps are converted exactly.
+    Polygon(polygon::Args),
     /// Cheapest path between two nodes of a graph file.
     Graph(graph::Args),
     /// Run a benchmark suite (records), or summarize records (`bench report DIR`).
@@ -73,6 +76,7 @@ fn main() -> ExitCode {
         Some(Command::Acm(a)) => acm::run(a),
         Some(Command::Spherize(a)) => spherize::run(a),
         Some(Command::Grid(a)) => grid::run(a),
+        Some(Command::Polygon(a)) => polygon::run(a),
         Some(Command::Graph(a)) => graph::run(a),
         Some(Command::Bench(a)) => bench::run(a),
         Some(Command::View(a)) => view::run(a),

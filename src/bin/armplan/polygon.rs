@@ -1,0 +1,170 @@
+//! `armplan polygon` — plan among polygonal obstacles.
+//!
+//! `armplan polygon MAP --start X,Y --goal X,Y [--algo visibility|reduced-visibility]
+//! [--radius R] [--png path.png]`
+//!
+//! MAP is a polygon map (`.toml` / `.json`) or any map `armplan grid` reads;
+//! a grid map's blocked cells become polygons exactly (cell `(x, y)` is the
+//! square `[x, x+1] × [y, y+1]`) and `--start` / `--goal` are cells standing
+//! for their centres; lengths are then in cells. Prints `length: …`,
+//! `nodes: …`, `edges: …` and `time: … ms`.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use armplan::grid::OccupancyGrid;
+use armplan::polygon::{Point, PolygonAlgorithm, PolygonMap, PolygonPath, ARC_SEGMENTS};
+use armplan::{Error, Result};
+
+fn algo_parser() -> impl clap::builder::TypedValueParser<Value = PolygonAlgorithm> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(
+        PolygonAlgorithm::ALL.map(|a| PossibleValue::new(a.name()).help(a.description())),
+    )
+    .try_map(|name| PolygonAlgorithm::from_name(&name))
+}
+
+/// Arguments of `armplan polygon`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The map: a polygon map (`.toml`, `.json`) or a grid map (`.map`, `.yaml`, `.pgm`, `.png`, ASCII).
+    map_file: PathBuf,
+    /// Start `X,Y`: a point of a polygon map, a cell (column,row) of a grid map.
+    #[arg(long, allow_hyphen_values = true)]
+    start: String,
+    /// Goal `X,Y`, as --start.
+    #[arg(long, allow_hyphen_values = true)]
+    goal: String,
+    /// Planner.
+    #[arg(long, value_parser = algo_parser(), default_value = "visibility")]
+    algo: PolygonAlgorithm,
+    /// Radius of the disc robot (map units; cells for a grid map): obstacles grow by it.
+    #[arg(long, default_value_t = 0.0)]
+    radius: f64,
+    /// Draw the obstacles, the roadmap and the path into a PNG.
+    #[arg(long)]
+    png: Option<PathBuf>,
+}
+
+pub fn run(a: Args) -> Result<()> {
+    if let Some(png) = &a.png {
+        crate::grid::check_png_path(png)?;
+    }
+    let ext = a
+        .map_file
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let (map, start, goal) = if ext == "toml" || ext == "json" {
+        let map = PolygonMap::from_file(&a.map_file)?;
+        (map, point(&a.start, "--start")?, point(&a.goal, "--goal")?)
+    } else {
+        let grid = OccupancyGrid::from_file(&a.map_file)?;
+        let start = cell(&a.start, "start", &grid)?;
+        let goal = cell(&a.goal, "goal", &grid)?;
+        (PolygonMap::from_grid(&grid), start, goal)
+    };
+    let map = map.grown(a.radius, ARC_SEGMENTS)?;
+    let t0 = Instant::now();
+    let plan = a.algo.run(&map, start, goal)?;
+    let dt = t0.elapsed().as_secs_f64();
+    println!("length: {}", plan.path.length);
+    println!("nodes: {}", plan.nodes.len());
+    println!("edges: {}", plan.edges.len());
+    println!("time: {:.3} ms", dt * 1e3);
+    if let Some(png) = &a.png {
+        write_png(png, &map, &plan.edges, &plan.path)?;
+    }
+    Ok(())
+}
+
+fn point(s: &str, what: &str) -> Result<Point> {
+    let v = crate::parse_list(s, what)?;
+    if v.len() != 2 {
+        return Err(Error::InvalidArgument {
+            what: what.into(),
+            value: s.into(),
+            reason: "expected X,Y".into(),
+        });
+    }
+    Ok((v[0], v[1]))
+}
+
+/// A grid cell `X,Y`, free, as its centre.
+fn cell(s: &str, what: &'static str, grid: &OccupancyGrid) -> Result<Point> {
+    let v = crate::parse_list(s, &format!("--{what}"))?;
+    if v.len() != 2 || v.iter().any(|c| c.fract() != 0.0 || !c.is_finite()) {
+        return Err(Error::InvalidArgument {
+            what: format!("--{what}"),
+            value: s.into(),
+            reason: "expected a cell X,Y of whole numbers on a grid map".into(),
+        });
+    }
+    let (x, y) = (v[0] as i64, v[1] as i64);
+    grid.check_inside(what, x, y)?;
+    grid.check_free(what, (x as usize, y as usize))?;
+    Ok((x as f64 + 0.5, y as f64 + 0.5))
+}
+
+fn write_png(
+    out: &Path,
+    map: &PolygonMap,
+    edges: &[(Point, Point)],
+    path: &PolygonPath,
+) -> Result<()> {
+    let [x0, y0, x1, y1] = map.bounds();
+    let r = map.radius();
+    let (bx0, by0, bx1, by1) = (x0 - r, y0 - r, x1 + r, y1 + r);
+    let scale = (800.0 / (bx1 - bx0).max(by1 - by0)).clamp(1.0, 64.0);
+    let (w, h) = (
+        ((bx1 - bx0) * scale).ceil().max(1.0) as u32,
+        ((by1 - by0) * scale).ceil().max(1.0) as u32,
+    );
+    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
+    let to_px = |p: Point| ((p.0 - bx0) * scale, (p.1 - by0) * scale);
+    // Obstacles: every pixel whose centre is inside one.
+    for py in 0..h {
+        for px in 0..w {
+            let p = (
+                bx0 + (px as f64 + 0.5) / scale,
+                by0 + (py as f64 + 0.5) / scale,
+            );
+            if !map.is_free(p) {
+                img.put_pixel(px, py, image::Rgb([60, 60, 60]));
+            }
+        }
+    }
+    let line = |a: Point, b: Point, c: [u8; 3], thick: i64, img: &mut image::RgbImage| {
+        let (pa, pb) = (to_px(a), to_px(b));
+        let n = ((pb.0 - pa.0).abs().max((pb.1 - pa.1).abs()) * 2.0)
+            .ceil()
+            .max(1.0) as usize;
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            let (x, y) = (pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1));
+            for oy in -thick..=thick {
+                for ox in -thick..=thick {
+                    let (qx, qy) = (x as i64 + ox, y as i64 + oy);
+                    if qx >= 0 && qy >= 0 && (qx as u32) < w && (qy as u32) < h {
+                        img.put_pixel(qx as u32, qy as u32, image::Rgb(c));
+                    }
+                }
+            }
+        }
+    };
+    for &(a, b) in edges {
+        line(a, b, [150, 190, 255], 0, &mut img);
+    }
+    for wnd in path.points.windows(2) {
+        line(wnd[0], wnd[1], [220, 30, 30], 1, &mut img);
+    }
+    for (p, c) in [path.points.first(), path.points.last()]
+        .into_iter()
+        .flatten()
+        .zip([[0, 170, 0], [0, 90, 230]])
+    {
+        line(*p, *p, c, 3, &mut img);
+    }
+    crate::grid::encode_png(out, &img)
+}

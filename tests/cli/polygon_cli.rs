@@ -1,0 +1,143 @@
+//! `armplan polygon` contract: `length:` / `nodes:` / `edges:` / `time:`
+//! lines on polygon files and grid maps, `--radius`, `--png`, and errors on
+//! stderr with a non-zero exit.
+
+use crate::common::armplan;
+
+fn field<'a>(stdout: &'a str, prefix: &str) -> &'a str {
+    stdout
+        .lines()
+        .find_map(|l| l.strip_prefix(prefix))
+        .unwrap_or_else(|| panic!("no '{prefix}' line in:\n{stdout}"))
+}
+
+fn temp(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("armplan-polygon-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+const SQUARE: &str = "bounds = [0, 0, 10, 10]\n[[obstacle]]\nname = \"block\"\n\
+                      points = [[4, 4], [6, 4], [6, 6], [4, 6]]\n";
+
+#[test]
+fn polygon_file_prints_the_known_length() {
+    let map = temp("square.toml", SQUARE);
+    let png = temp("square.png", "");
+    for algo in ["visibility", "reduced-visibility"] {
+        let (ok, out, err) = armplan(&[
+            "polygon", &map, "--start", "2,5", "--goal", "8,5", "--algo", algo, "--png", &png,
+        ]);
+        assert!(ok, "{err}");
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(lines.len(), 4, "{out}");
+        assert!(lines[0].starts_with("length: ") && lines[3].starts_with("time: "));
+        let len: f64 = field(&out, "length: ").parse().unwrap();
+        // Two diagonals of √5 and the side of 2.
+        assert!((len - (2.0 * 5f64.sqrt() + 2.0)).abs() < 1e-12, "{len}");
+        assert_eq!(field(&out, "nodes: "), "4");
+        let img = image::open(&png).unwrap();
+        assert!(img.width() >= 100);
+    }
+    // A disc of radius 1: longer, still round the block.
+    let (ok, out, err) = armplan(&[
+        "polygon", &map, "--start", "1,5", "--goal", "9,5", "--radius", "1",
+    ]);
+    assert!(ok, "{err}");
+    let len: f64 = field(&out, "length: ").parse().unwrap();
+    let exact = 6.0 + 2.0 * ((1f64 / 3.0).atan() + (0.1f64).sqrt().asin()) + 2.0;
+    assert!(
+        len >= exact - 1e-9 && len < exact + 0.01,
+        "{len} vs {exact}"
+    );
+}
+
+#[test]
+fn grid_map_is_converted_and_beats_theta() {
+    let args = [
+        "scenes/maps/office.txt",
+        "--start",
+        "2,2",
+        "--goal",
+        "37,15",
+    ];
+    let (ok, grid_out, err) = armplan(&[&["grid"][..], &args, &["--algo", "theta"]].concat());
+    assert!(ok, "{err}");
+    let theta: f64 = field(&grid_out, "length: ").parse().unwrap();
+    let mut lengths = Vec::new();
+    for algo in ["visibility", "reduced-visibility"] {
+        let (ok, out, err) = armplan(&[&["polygon"][..], &args, &["--algo", algo]].concat());
+        assert!(ok, "{err}");
+        lengths.push(field(&out, "length: ").parse::<f64>().unwrap());
+    }
+    assert!((lengths[0] - lengths[1]).abs() < 1e-9, "{lengths:?}");
+    assert!(lengths[0] <= theta + 1e-9, "{lengths:?} vs Theta* {theta}");
+}
+
+#[test]
+fn polygon_errors_exit_non_zero() {
+    let map = temp("square-err.toml", SQUARE);
+    let bad = temp(
+        "bad.toml",
+        "bounds = [0, 0, 10, 10]\n[[obstacle]]\npoints = [[1, 1]]\n",
+    );
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["polygon", &map, "--start", "5,5", "--goal", "8,5"],
+            "inside obstacle 'block'",
+        ),
+        (
+            vec!["polygon", &map, "--start", "2,5", "--goal", "11,5"],
+            "outside the map's box",
+        ),
+        (
+            vec![
+                "polygon", &map, "--start", "2,5", "--goal", "8,5", "--radius", "-1",
+            ],
+            "radius",
+        ),
+        (
+            vec!["polygon", &map, "--start", "2", "--goal", "8,5"],
+            "expected X,Y",
+        ),
+        (
+            vec![
+                "polygon", &map, "--start", "2,5", "--goal", "8,5", "--algo", "rrt",
+            ],
+            "rrt",
+        ),
+        (
+            vec!["polygon", &bad, "--start", "2,5", "--goal", "8,5"],
+            "at least 3 points",
+        ),
+        (
+            vec![
+                "polygon",
+                "scenes/maps/office.txt",
+                "--start",
+                "0,0",
+                "--goal",
+                "37,15",
+            ],
+            "start cell (0, 0) is not free",
+        ),
+        (
+            vec![
+                "polygon",
+                "scenes/maps/office.txt",
+                "--start",
+                "2.5,2",
+                "--goal",
+                "37,15",
+            ],
+            "whole numbers",
+        ),
+    ];
+    for (args, want) in cases {
+        let (ok, out, err) = armplan(&args);
+        assert!(!ok, "{args:?}: {out}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+}
