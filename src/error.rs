@@ -375,6 +375,18 @@ pub enum Error {
         /// What went wrong.
         message: String,
     },
+
+    // ---- local grid planners
+    /// A local or sensor-based grid planner stopped short of the goal by its
+    /// own rule (a potential field's local minimum, a Bug algorithm's proof
+    /// that the goal is unreachable, a step limit).
+    #[error("{algorithm} did not reach the goal: {outcome}")]
+    NotReached {
+        /// The planner's name (`potential`, `bug2`, …).
+        algorithm: &'static str,
+        /// How it ended, as `result:` prints it.
+        outcome: String,
+    },
 }
 
 impl Error {

@@ -1,6 +1,7 @@
 //! The grid planners by name: one enum for the command line, the Moving AI
 //! runner and anything else that picks a planner at run time.
 
+use super::local::{LocalRun, LocalSettings, Outcome};
 use super::{
     Cell, DStarLite, GridPath, GridSearch, GridSettings, NavigationFunction, OccupancyGrid,
 };
@@ -37,11 +38,16 @@ pub enum GridAlgorithm {
     Dt,
     /// The first [`DStarLite::plan`].
     DstarLite,
+    /// [`super::potential_descent`]: may stop at a local minimum.
+    Potential,
+    /// The navigation function (wavefront, [`NavigationFunction`]) walked
+    /// as a local planner: the minimum-free comparison for `Potential`.
+    Nav,
 }
 
 impl GridAlgorithm {
     /// Every algorithm, in the order the command line lists them.
-    pub const ALL: [GridAlgorithm; 8] = [
+    pub const ALL: [GridAlgorithm; 10] = [
         GridAlgorithm::Astar,
         GridAlgorithm::Dijkstra,
         GridAlgorithm::Bfs,
@@ -50,6 +56,8 @@ impl GridAlgorithm {
         GridAlgorithm::LazyTheta,
         GridAlgorithm::Dt,
         GridAlgorithm::DstarLite,
+        GridAlgorithm::Potential,
+        GridAlgorithm::Nav,
     ];
 
     /// The name [`GridAlgorithm::from_name`] reads (`astar`, `lazy-theta`, …).
@@ -63,6 +71,8 @@ impl GridAlgorithm {
             GridAlgorithm::LazyTheta => "lazy-theta",
             GridAlgorithm::Dt => "dt",
             GridAlgorithm::DstarLite => "dstar-lite",
+            GridAlgorithm::Potential => "potential",
+            GridAlgorithm::Nav => "nav",
         }
     }
 
@@ -81,6 +91,10 @@ impl GridAlgorithm {
                 "Distance-transform (wavefront) navigation function + steepest descent"
             }
             GridAlgorithm::DstarLite => "D* Lite (first plan of the incremental planner)",
+            GridAlgorithm::Potential => {
+                "Potential field (attractive + repulsive) descent; reports local minima"
+            }
+            GridAlgorithm::Nav => "Navigation function (wavefront) descent: no local minima",
         }
     }
 
@@ -132,6 +146,16 @@ impl GridAlgorithm {
                 return nav.descend(grid, start);
             }
             GridAlgorithm::DstarLite => return DStarLite::new(grid, start, goal, s)?.plan(),
+            _ => {
+                let run = self.run_local(grid, start, goal, s, &LocalSettings::default())?;
+                return match run.outcome {
+                    Outcome::Reached => Ok(run.path),
+                    o => Err(Error::NotReached {
+                        algorithm: self.name(),
+                        outcome: o.to_string(),
+                    }),
+                };
+            }
         };
         if let (Some(explored), Ok(_)) = (explored, &path) {
             for y in 0..grid.height() {
@@ -141,5 +165,44 @@ impl GridAlgorithm {
             }
         }
         path
+    }
+
+    /// Whether this is a local planner (one that walks a robot and may stop
+    /// short of the goal by its own rule): those [`GridAlgorithm::run_local`]
+    /// reports in full.
+    pub fn is_local(self) -> bool {
+        matches!(self, GridAlgorithm::Potential | GridAlgorithm::Nav)
+    }
+
+    /// Runs a local planner with its settings `ls`: how it ended, the walk,
+    /// hit and leave points, trials. A search algorithm
+    /// ([`GridAlgorithm::is_local`] false) runs as [`GridAlgorithm::run`]
+    /// and is `Reached` when it finds a path.
+    pub fn run_local(
+        self,
+        grid: &OccupancyGrid,
+        start: Cell,
+        goal: Cell,
+        s: &GridSettings,
+        ls: &LocalSettings,
+    ) -> Result<LocalRun> {
+        ls.validate()?;
+        match self {
+            GridAlgorithm::Potential => super::potential_descent(grid, start, goal, s, ls),
+            GridAlgorithm::Nav => {
+                grid.check_free("start", start)?;
+                let nav = NavigationFunction::compute(grid, goal, s)?;
+                let p = nav.descend(grid, start)?;
+                let mut run = LocalRun::walk(Outcome::Reached, p.cells, p.expansions);
+                run.path.length = p.length;
+                Ok(run)
+            }
+            _ => {
+                let p = self.run(&mut GridSearch::new(), grid, start, goal, s, None)?;
+                let mut run = LocalRun::walk(Outcome::Reached, p.cells, p.expansions);
+                run.path.length = p.length;
+                Ok(run)
+            }
+        }
     }
 }

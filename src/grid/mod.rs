@@ -29,6 +29,7 @@
 //! | [`GridSearch::lazy_theta_star`] | Lazy Theta* (any-angle) |
 //! | [`NavigationFunction`] | wavefront / distance-transform planning |
 //! | [`DStarLite`] | D* Lite incremental replanning |
+//! | [`potential_descent`] | potential field descent, local minima reported |
 //! | [`simplify_path`] | ray-shooting simplification into straight segments |
 //!
 //! [`GridAlgorithm`] names the planners (`astar`, `jps`, `dstar-lite`, …) and
@@ -62,8 +63,10 @@ mod edt;
 mod io;
 mod jps;
 mod lazy_theta;
+mod local;
 mod los;
 pub mod movingai;
+mod potential;
 mod search;
 mod simplify;
 mod theta;
@@ -73,7 +76,9 @@ pub use algorithm::GridAlgorithm;
 pub use dijkstra::dijkstra_distances;
 pub use dstar_lite::DStarLite;
 pub use edt::{squared_distance_transform_1d, DistanceMap};
+pub use local::{LocalRun, LocalSettings, Outcome, Trial};
 pub use los::line_of_sight;
+pub use potential::{potential_descent, potential_field};
 pub use search::GridSearch;
 pub use simplify::simplify_path;
 pub use wavefront::NavigationFunction;

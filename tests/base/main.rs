@@ -8,6 +8,7 @@ mod common;
 mod graph_search;
 mod grid_dstar_lite;
 mod grid_errors;
+mod grid_local;
 mod grid_movingai;
 mod grid_planners;
 mod nn;

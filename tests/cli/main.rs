@@ -11,6 +11,7 @@ mod cli_plan;
 mod cli_robot;
 mod graph_cli;
 mod grid_cli;
+mod grid_local_cli;
 mod hostile_cli;
 mod hostile_robot;
 mod polygon_cli;

@@ -21,7 +21,7 @@ use std::time::Instant;
 use armplan::grid::movingai::{evaluate_file, Evaluation};
 use armplan::grid::{
     Cell, CellState, Connectivity, DStarLite, GridAlgorithm, GridPath, GridSearch, GridSettings,
-    OccupancyGrid,
+    LocalSettings, OccupancyGrid, Outcome,
 };
 use armplan::{Error, Result};
 
@@ -79,6 +79,24 @@ pub struct Args {
     /// but found occupied when the base comes near; repeat for more.
     #[arg(long, value_name = "X,Y", requires = "start")]
     block: Vec<String>,
+    /// Real-time search (`lrta`, `rtaa`): states expanded per lookahead search.
+    #[arg(long, default_value_t = 1)]
+    lookahead: usize,
+    /// Real-time search: trials from the start, keeping what was learned.
+    #[arg(long, default_value_t = 1)]
+    trials: usize,
+    /// Sensor-based planners: range of the simulated range sensor, in cells.
+    #[arg(long, default_value_t = 5.0)]
+    sensor_range: f64,
+    /// Sensor-based planners: angle between the sensor's rays, in degrees.
+    #[arg(long, default_value_t = 5.0)]
+    sensor_resolution: f64,
+    /// Potential field: repulsive gain η (0: attraction only).
+    #[arg(long, default_value_t = 20.0)]
+    repulsive_gain: f64,
+    /// Potential field: influence distance Q* of the repulsion, in cells.
+    #[arg(long, default_value_t = 3.0)]
+    influence: f64,
     #[command(flatten)]
     viz: crate::viz_args::VizArgs,
 }
@@ -120,6 +138,9 @@ pub fn run(a: Args) -> Result<()> {
         .iter()
         .map(|b| parse_point(b, "--block", &grid, false))
         .collect::<Result<Vec<Cell>>>()?;
+    if a.algo.is_local() {
+        return run_local(&a, &grid, start, goal, &settings);
+    }
     let t0 = Instant::now();
     let mut explored = vec![false; grid.width() * grid.height()];
     let path = a.algo.run(
@@ -152,6 +173,73 @@ pub fn run(a: Args) -> Result<()> {
         Some(w)
     };
     record(&a, &grid, &path, &explored, walk.as_ref())
+}
+
+/// A local planner's report: `result: …` (or one `trial i: …` line per
+/// trial), then `length:` / `expansions:` / `time:` when it reached the
+/// goal; otherwise `walked:` and a non-zero exit.
+fn run_local(
+    a: &Args,
+    grid: &OccupancyGrid,
+    start: Cell,
+    goal: Cell,
+    settings: &GridSettings,
+) -> Result<()> {
+    let ls = LocalSettings {
+        sensor_range: a.sensor_range,
+        sensor_resolution_deg: a.sensor_resolution,
+        lookahead: a.lookahead,
+        trials: a.trials,
+        repulsive_gain: a.repulsive_gain,
+        influence: a.influence,
+        ..LocalSettings::default()
+    };
+    let t0 = Instant::now();
+    let run = a.algo.run_local(grid, start, goal, settings, &ls)?;
+    let dt = t0.elapsed().as_secs_f64();
+    if run.trials.is_empty() {
+        println!("result: {}", run.outcome);
+    }
+    for (i, t) in run.trials.iter().enumerate() {
+        println!(
+            "trial {}: length {} ({} steps)",
+            i + 1,
+            fmt_len(t.length),
+            t.steps
+        );
+    }
+    let cells = |v: &[Cell]| {
+        v.iter()
+            .map(|c| format!("{},{}", c.0, c.1))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    if !run.hits.is_empty() {
+        println!("hits: {}", cells(&run.hits));
+        println!("leaves: {}", cells(&run.leaves));
+    }
+    if let Some(png) = &a.png {
+        write_png(
+            png,
+            grid,
+            &run.path,
+            &vec![false; grid.width() * grid.height()],
+        )?;
+    }
+    if run.outcome != Outcome::Reached {
+        println!("walked: {}", fmt_len(run.path.length));
+        return Err(Error::NotReached {
+            algorithm: a.algo.name(),
+            outcome: run.outcome.to_string(),
+        });
+    }
+    println!("length: {}", fmt_len(run.path.length));
+    println!("expansions: {}", run.path.expansions);
+    println!("time: {:.3} ms", dt * 1e3);
+    if let Some(out) = &a.out {
+        write_json(out, grid, &run.path, a.algo, dt)?;
+    }
+    Ok(())
 }
 
 /// One step of the D* Lite walk: where the base is, its plan, what it sensed.

@@ -1,0 +1,57 @@
+//! `armplan grid --algo potential|nav|bug1|bug2|distbug|wander|lrta|rtaa|rd`
+//! contract: the `result:` line (and `trial i:` lines for the real-time
+//! searches), `length:` when the goal is reached, exit 1 when it is not.
+
+use crate::common::armplan;
+
+const CUP: &str = "...............\n\
+                   ...............\n\
+                   .......####....\n\
+                   ..........#....\n\
+                   ..........#....\n\
+                   ..........#....\n\
+                   .......####....\n\
+                   ...............\n\
+                   ...............\n";
+
+pub fn temp_map(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("armplan-local-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+fn field<'a>(stdout: &'a str, prefix: &str) -> &'a str {
+    stdout
+        .lines()
+        .find_map(|l| l.strip_prefix(prefix))
+        .unwrap_or_else(|| panic!("no '{prefix}' line in:\n{stdout}"))
+}
+
+#[test]
+fn potential_field_stuck_nav_reached() {
+    let map = temp_map("cup.txt", CUP);
+    let args = ["grid", &map, "--start", "1,4", "--goal", "13,4"];
+    let (ok, out, err) =
+        armplan(&[&args[..], &["--algo", "potential", "--repulsive-gain", "0"]].concat());
+    assert!(!ok, "{out}");
+    assert_eq!(
+        out.lines().next(),
+        Some("result: stuck (local minimum at 9,4)"),
+        "{out}"
+    );
+    assert_eq!(field(&out, "walked: "), "8");
+    assert!(err.contains("potential did not reach the goal"), "{err}");
+    let (ok, out, err) = armplan(&[&args[..], &["--algo", "nav"]].concat());
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "result: reached", "{out}");
+    assert!(
+        lines[1].starts_with("length: ") && lines[3].starts_with("time: "),
+        "{out}"
+    );
+    let (ok, astar, _) = armplan(&[&args[..], &["--algo", "astar"]].concat());
+    assert!(ok);
+    assert_eq!(field(&out, "length: "), field(&astar, "length: "));
+}
