@@ -43,11 +43,19 @@ pub enum GridAlgorithm {
     /// The navigation function (wavefront, [`NavigationFunction`]) walked
     /// as a local planner: the minimum-free comparison for `Potential`.
     Nav,
+    /// [`super::bug1`].
+    Bug1,
+    /// [`super::bug2`].
+    Bug2,
+    /// [`super::distbug`].
+    DistBug,
+    /// [`super::wander`] (wandering standpoint).
+    Wander,
 }
 
 impl GridAlgorithm {
     /// Every algorithm, in the order the command line lists them.
-    pub const ALL: [GridAlgorithm; 10] = [
+    pub const ALL: [GridAlgorithm; 14] = [
         GridAlgorithm::Astar,
         GridAlgorithm::Dijkstra,
         GridAlgorithm::Bfs,
@@ -58,6 +66,10 @@ impl GridAlgorithm {
         GridAlgorithm::DstarLite,
         GridAlgorithm::Potential,
         GridAlgorithm::Nav,
+        GridAlgorithm::Bug1,
+        GridAlgorithm::Bug2,
+        GridAlgorithm::DistBug,
+        GridAlgorithm::Wander,
     ];
 
     /// The name [`GridAlgorithm::from_name`] reads (`astar`, `lazy-theta`, …).
@@ -73,6 +85,10 @@ impl GridAlgorithm {
             GridAlgorithm::DstarLite => "dstar-lite",
             GridAlgorithm::Potential => "potential",
             GridAlgorithm::Nav => "nav",
+            GridAlgorithm::Bug1 => "bug1",
+            GridAlgorithm::Bug2 => "bug2",
+            GridAlgorithm::DistBug => "distbug",
+            GridAlgorithm::Wander => "wander",
         }
     }
 
@@ -95,6 +111,16 @@ impl GridAlgorithm {
                 "Potential field (attractive + repulsive) descent; reports local minima"
             }
             GridAlgorithm::Nav => "Navigation function (wavefront) descent: no local minima",
+            GridAlgorithm::Bug1 => {
+                "Bug1: circle each obstacle, leave at its point nearest the goal"
+            }
+            GridAlgorithm::Bug2 => "Bug2: follow obstacles until back on the start-goal line",
+            GridAlgorithm::DistBug => {
+                "DistBug (Kamon & Rivlin): leave by the range sensor's free distance"
+            }
+            GridAlgorithm::Wander => {
+                "Wandering standpoint: follow until the goal direction is clear"
+            }
         }
     }
 
@@ -171,7 +197,15 @@ impl GridAlgorithm {
     /// short of the goal by its own rule): those [`GridAlgorithm::run_local`]
     /// reports in full.
     pub fn is_local(self) -> bool {
-        matches!(self, GridAlgorithm::Potential | GridAlgorithm::Nav)
+        matches!(
+            self,
+            GridAlgorithm::Potential
+                | GridAlgorithm::Nav
+                | GridAlgorithm::Bug1
+                | GridAlgorithm::Bug2
+                | GridAlgorithm::DistBug
+                | GridAlgorithm::Wander
+        )
     }
 
     /// Runs a local planner with its settings `ls`: how it ended, the walk,
@@ -189,6 +223,10 @@ impl GridAlgorithm {
         ls.validate()?;
         match self {
             GridAlgorithm::Potential => super::potential_descent(grid, start, goal, s, ls),
+            GridAlgorithm::Bug1 => super::bug1(grid, start, goal, ls),
+            GridAlgorithm::Bug2 => super::bug2(grid, start, goal, ls),
+            GridAlgorithm::DistBug => super::distbug(grid, start, goal, ls),
+            GridAlgorithm::Wander => super::wander(grid, start, goal, ls),
             GridAlgorithm::Nav => {
                 grid.check_free("start", start)?;
                 let nav = NavigationFunction::compute(grid, goal, s)?;

@@ -174,7 +174,6 @@ impl LocalSettings {
     }
 
     /// The step limit for a grid of `cells` cells.
-    #[allow(dead_code)]
     pub(crate) fn step_limit(&self, cells: usize) -> usize {
         if self.max_steps > 0 {
             self.max_steps

@@ -30,6 +30,7 @@
 //! | [`NavigationFunction`] | wavefront / distance-transform planning |
 //! | [`DStarLite`] | D* Lite incremental replanning |
 //! | [`potential_descent`] | potential field descent, local minima reported |
+//! | [`bug1`], [`bug2`], [`distbug`], [`wander`] | sensor-based Bug family on a [`RangeSensor`] |
 //! | [`simplify_path`] | ray-shooting simplification into straight segments |
 //!
 //! [`GridAlgorithm`] names the planners (`astar`, `jps`, `dstar-lite`, …) and
@@ -57,7 +58,11 @@
 mod algorithm;
 mod astar;
 mod bfs;
+mod boundary;
+mod bug1;
+mod bug2;
 mod dijkstra;
+mod distbug;
 mod dstar_lite;
 mod edt;
 mod io;
@@ -68,19 +73,26 @@ mod los;
 pub mod movingai;
 mod potential;
 mod search;
+mod sensor;
 mod simplify;
 mod theta;
+mod wander;
 mod wavefront;
 
 pub use algorithm::GridAlgorithm;
+pub use bug1::bug1;
+pub use bug2::bug2;
 pub use dijkstra::dijkstra_distances;
+pub use distbug::distbug;
 pub use dstar_lite::DStarLite;
 pub use edt::{squared_distance_transform_1d, DistanceMap};
 pub use local::{LocalRun, LocalSettings, Outcome, Trial};
 pub use los::line_of_sight;
 pub use potential::{potential_descent, potential_field};
 pub use search::GridSearch;
+pub use sensor::RangeSensor;
 pub use simplify::simplify_path;
+pub use wander::wander;
 pub use wavefront::NavigationFunction;
 
 use crate::{Error, Result};

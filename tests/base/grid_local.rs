@@ -94,3 +94,197 @@ fn potential_field_reaches_on_an_open_map() {
     let e = potential_descent(&g, (0, 0), (9, 5), &GridSettings::default(), &bad).unwrap_err();
     assert!(e.to_string().contains("influence"), "{e}");
 }
+
+/// A wall three cells high between start (0, 2) and goal (8, 2).
+const WALL: &str = ".........\n\
+                    ....#....\n\
+                    ....#....\n\
+                    ....#....\n\
+                    .........\n";
+
+/// A closed box whose inside is an E-shaped pocket; the goal (8, 4) is in it.
+const E_BOX: &str = "...............\n\
+                     .#########.....\n\
+                     .#.......#.....\n\
+                     .#.#######.....\n\
+                     .#.......#.....\n\
+                     .#.#######.....\n\
+                     .#.......#.....\n\
+                     .#########.....\n\
+                     ...............\n";
+
+const MAZE: &str = "...........\n\
+                    .#####.###.\n\
+                    .#...#...#.\n\
+                    .#.#.###.#.\n\
+                    ...#.....#.\n\
+                    ####.#####.\n\
+                    .....#.....\n\
+                    .###.#.###.\n\
+                    ...#...#...\n";
+
+const BUGS: [GridAlgorithm; 4] = [
+    GridAlgorithm::Bug1,
+    GridAlgorithm::Bug2,
+    GridAlgorithm::DistBug,
+    GridAlgorithm::Wander,
+];
+
+fn local(
+    a: GridAlgorithm,
+    g: &OccupancyGrid,
+    s: (usize, usize),
+    t: (usize, usize),
+) -> armplan::grid::LocalRun {
+    a.run_local(g, s, t, &GridSettings::default(), &LocalSettings::default())
+        .unwrap()
+}
+
+#[test]
+fn bug_family_known_walks_round_one_wall() {
+    // Worked by hand (4-connected moves, wall on the left hand, headings
+    // tried left, straight, right, back):
+    // * Bug1: 3 steps to the hit (3,2); once round the wall, 12; back the
+    //   shorter way (a tie: forward) to (5,2), the nearest cell, 6; 3 on: 24.
+    // * Bug2: 3 to (3,2); down and round the wall's foot to the m-line at
+    //   (5,2): (3,3) (3,4) (4,4) (5,4) (5,3) (5,2), 6; 3 on: 12.
+    // * DistBug: at (4,4) the sensor sees the goal 4.47 away (range 5):
+    //   leave; greedy (5,4) (6,4) (7,4) (7,3) (8,3) (8,2): 3 + 3 + 6 = 12.
+    // * Wander: both avoidance angles equal, turn left (up), leave at (4,0)
+    //   where the way is clear: 3 + 3 + 6 = 12.
+    let g = grid(WALL);
+    let want: [(f64, (usize, usize)); 4] = [
+        (24.0, (5, 2)),
+        (12.0, (5, 2)),
+        (12.0, (4, 4)),
+        (12.0, (4, 0)),
+    ];
+    for (a, (len, leave)) in BUGS.into_iter().zip(want) {
+        let r = local(a, &g, (0, 2), (8, 2));
+        assert_eq!(r.outcome, Outcome::Reached, "{a:?}");
+        assert_eq!(r.path.length, len, "{a:?}: {:?}", r.path.cells);
+        assert_eq!(r.hits, vec![(3, 2)], "{a:?}");
+        assert_eq!(r.leaves, vec![leave], "{a:?}");
+        // Every move is one 4-neighbour step.
+        for w in r.path.cells.windows(2) {
+            assert_eq!(w[0].0.abs_diff(w[1].0) + w[0].1.abs_diff(w[1].1), 1);
+        }
+    }
+}
+
+#[test]
+fn goal_inside_the_e_box_is_unreachable_maze_is_reached() {
+    let g = grid(E_BOX);
+    for a in BUGS {
+        let r = local(a, &g, (12, 4), (8, 4));
+        assert!(
+            matches!(r.outcome, Outcome::Unreachable { .. }),
+            "{a:?}: {:?}",
+            r.outcome
+        );
+        assert_eq!(r.hits.first(), Some(&(10, 4)), "{a:?}");
+        let e = a
+            .run(
+                &mut GridSearch::new(),
+                &g,
+                (12, 4),
+                (8, 4),
+                &GridSettings::default(),
+                None,
+            )
+            .unwrap_err();
+        assert!(
+            e.to_string()
+                .ends_with("did not reach the goal: unreachable"),
+            "{e}"
+        );
+    }
+    let g = grid(MAZE);
+    for a in [
+        GridAlgorithm::Bug1,
+        GridAlgorithm::Bug2,
+        GridAlgorithm::DistBug,
+    ] {
+        for (s, t) in [((0, 0), (10, 8)), ((2, 2), (8, 8)), ((10, 8), (0, 8))] {
+            let r = local(a, &g, s, t);
+            assert_eq!(r.outcome, Outcome::Reached, "{a:?} {s:?} {t:?}");
+            assert_eq!(r.path.cells.last(), Some(&t));
+        }
+    }
+}
+
+/// Whether `t` is reachable from `s` by 4-neighbour moves.
+fn reachable4(g: &OccupancyGrid, s: (usize, usize), t: (usize, usize)) -> bool {
+    let settings = GridSettings::with_connectivity(armplan::grid::Connectivity::Four);
+    GridSearch::new().bfs(g, s, t, &settings).is_ok()
+}
+
+#[test]
+fn bug1_bug2_distbug_terminate_with_the_right_answer_on_random_maps() {
+    let mut rng = crate::common::rng(1997);
+    use rand::RngExt;
+    let mut counts = [0usize; 2];
+    for _ in 0..300 {
+        let (w, h) = (rng.random_range(3..14), rng.random_range(3..14));
+        let cells = (0..w * h)
+            .map(|_| {
+                if rng.random_bool(0.3) {
+                    armplan::grid::CellState::Occupied
+                } else {
+                    armplan::grid::CellState::Free
+                }
+            })
+            .collect();
+        let g = OccupancyGrid::from_cells(w, h, cells).unwrap();
+        let free: Vec<(usize, usize)> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| g.is_free(x, y))
+            .collect();
+        if free.len() < 2 {
+            continue;
+        }
+        let s = free[rng.random_range(0..free.len())];
+        let t = free[rng.random_range(0..free.len())];
+        let want = reachable4(&g, s, t);
+        counts[usize::from(want)] += 1;
+        for a in [
+            GridAlgorithm::Bug1,
+            GridAlgorithm::Bug2,
+            GridAlgorithm::DistBug,
+        ] {
+            let r = local(a, &g, s, t);
+            let got = match r.outcome {
+                Outcome::Reached => true,
+                Outcome::Unreachable { .. } => false,
+                o => panic!("{a:?} {g:?} {s:?} {t:?}: {o:?}"),
+            };
+            assert_eq!(
+                got, want,
+                "{a:?} on {g:?} from {s:?} to {t:?}: {:?}",
+                r.outcome
+            );
+        }
+    }
+    assert!(counts[0] > 30 && counts[1] > 100, "{counts:?}");
+}
+
+#[test]
+fn range_sensor_known_distances() {
+    use armplan::grid::RangeSensor;
+    let g = grid(WALL);
+    let s = RangeSensor {
+        range: 5.0,
+        resolution_deg: 90.0,
+    };
+    // From (0,2) east: the wall's face x = 4 is 3.5 from the centre.
+    assert_eq!(s.cast(&g, (0, 2), 0.0), 3.5);
+    // West: the grid's edge, 0.5 away. North (y down the rows: −π/2) from
+    // (4,0)... is the edge too; south from (4,4): 0.5.
+    assert_eq!(s.cast(&g, (0, 2), std::f64::consts::PI), 0.5);
+    assert_eq!(s.cast(&g, (4, 4), std::f64::consts::FRAC_PI_2), 0.5);
+    // Up from (4,4): the wall's foot, 0.5 away; capped at the range on row 0.
+    assert_eq!(s.cast(&g, (4, 4), -std::f64::consts::FRAC_PI_2), 0.5);
+    assert_eq!(s.cast(&g, (0, 0), 0.0), 5.0);
+    assert_eq!(s.scan(&g, (0, 2)).len(), 4);
+    assert_eq!(s.toward(&g, (0, 0), (2, 0)), 2.0);
+}

@@ -55,3 +55,63 @@ fn potential_field_stuck_nav_reached() {
     assert!(ok);
     assert_eq!(field(&out, "length: "), field(&astar, "length: "));
 }
+
+const WALL: &str = ".........\n....#....\n....#....\n....#....\n.........\n";
+
+const E_BOX: &str = "...............\n\
+                     .#########.....\n\
+                     .#.......#.....\n\
+                     .#.#######.....\n\
+                     .#.......#.....\n\
+                     .#.#######.....\n\
+                     .#.......#.....\n\
+                     .#########.....\n\
+                     ...............\n";
+
+#[test]
+fn bug_family_reached_and_unreachable() {
+    let wall = temp_map("wall.txt", WALL);
+    let e = temp_map("e.txt", E_BOX);
+    for (algo, len) in [
+        ("bug1", "24"),
+        ("bug2", "12"),
+        ("distbug", "12"),
+        ("wander", "12"),
+    ] {
+        let (ok, out, err) = armplan(&[
+            "grid", &wall, "--start", "0,2", "--goal", "8,2", "--algo", algo,
+        ]);
+        assert!(ok, "{algo}: {err}");
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(lines[0], "result: reached", "{out}");
+        assert_eq!(lines[1], "hits: 3,2", "{out}");
+        assert_eq!(field(&out, "length: "), len, "{algo}");
+        let (ok, out, err) = armplan(&[
+            "grid", &e, "--start", "12,4", "--goal", "8,4", "--algo", algo,
+        ]);
+        assert!(!ok, "{algo}: {out}");
+        assert_eq!(
+            out.lines().next(),
+            Some("result: unreachable"),
+            "{algo}: {out}"
+        );
+        assert!(
+            err.contains(&format!("{algo} did not reach the goal: unreachable")),
+            "{err}"
+        );
+    }
+    // Sensor settings are checked.
+    let (ok, _, err) = armplan(&[
+        "grid",
+        &wall,
+        "--start",
+        "0,2",
+        "--goal",
+        "8,2",
+        "--algo",
+        "distbug",
+        "--sensor-range",
+        "0",
+    ]);
+    assert!(!ok && err.contains("sensor range"), "{err}");
+}
