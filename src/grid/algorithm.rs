@@ -51,11 +51,15 @@ pub enum GridAlgorithm {
     DistBug,
     /// [`super::wander`] (wandering standpoint).
     Wander,
+    /// [`super::lrta_star`].
+    Lrta,
+    /// [`super::rtaa_star`].
+    Rtaa,
 }
 
 impl GridAlgorithm {
     /// Every algorithm, in the order the command line lists them.
-    pub const ALL: [GridAlgorithm; 14] = [
+    pub const ALL: [GridAlgorithm; 16] = [
         GridAlgorithm::Astar,
         GridAlgorithm::Dijkstra,
         GridAlgorithm::Bfs,
@@ -70,6 +74,8 @@ impl GridAlgorithm {
         GridAlgorithm::Bug2,
         GridAlgorithm::DistBug,
         GridAlgorithm::Wander,
+        GridAlgorithm::Lrta,
+        GridAlgorithm::Rtaa,
     ];
 
     /// The name [`GridAlgorithm::from_name`] reads (`astar`, `lazy-theta`, …).
@@ -89,6 +95,8 @@ impl GridAlgorithm {
             GridAlgorithm::Bug2 => "bug2",
             GridAlgorithm::DistBug => "distbug",
             GridAlgorithm::Wander => "wander",
+            GridAlgorithm::Lrta => "lrta",
+            GridAlgorithm::Rtaa => "rtaa",
         }
     }
 
@@ -120,6 +128,10 @@ impl GridAlgorithm {
             }
             GridAlgorithm::Wander => {
                 "Wandering standpoint: follow until the goal direction is clear"
+            }
+            GridAlgorithm::Lrta => "LRTA* (LSS-LRTA*): real-time search, --lookahead K --trials N",
+            GridAlgorithm::Rtaa => {
+                "RTAA* (Koenig & Likhachev): real-time search, --lookahead K --trials N"
             }
         }
     }
@@ -205,6 +217,8 @@ impl GridAlgorithm {
                 | GridAlgorithm::Bug2
                 | GridAlgorithm::DistBug
                 | GridAlgorithm::Wander
+                | GridAlgorithm::Lrta
+                | GridAlgorithm::Rtaa
         )
     }
 
@@ -227,6 +241,8 @@ impl GridAlgorithm {
             GridAlgorithm::Bug2 => super::bug2(grid, start, goal, ls),
             GridAlgorithm::DistBug => super::distbug(grid, start, goal, ls),
             GridAlgorithm::Wander => super::wander(grid, start, goal, ls),
+            GridAlgorithm::Lrta => super::lrta_star(grid, start, goal, s, ls),
+            GridAlgorithm::Rtaa => super::rtaa_star(grid, start, goal, s, ls),
             GridAlgorithm::Nav => {
                 grid.check_free("start", start)?;
                 let nav = NavigationFunction::compute(grid, goal, s)?;

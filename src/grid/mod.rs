@@ -31,6 +31,7 @@
 //! | [`DStarLite`] | D* Lite incremental replanning |
 //! | [`potential_descent`] | potential field descent, local minima reported |
 //! | [`bug1`], [`bug2`], [`distbug`], [`wander`] | sensor-based Bug family on a [`RangeSensor`] |
+//! | [`lrta_star`], [`rtaa_star`] | real-time search with lookahead, learning over trials |
 //! | [`simplify_path`] | ray-shooting simplification into straight segments |
 //!
 //! [`GridAlgorithm`] names the planners (`astar`, `jps`, `dstar-lite`, …) and
@@ -70,8 +71,11 @@ mod jps;
 mod lazy_theta;
 mod local;
 mod los;
+mod lrta;
 pub mod movingai;
 mod potential;
+mod realtime;
+mod rtaa;
 mod search;
 mod sensor;
 mod simplify;
@@ -88,7 +92,9 @@ pub use dstar_lite::DStarLite;
 pub use edt::{squared_distance_transform_1d, DistanceMap};
 pub use local::{LocalRun, LocalSettings, Outcome, Trial};
 pub use los::line_of_sight;
+pub use lrta::lrta_star;
 pub use potential::{potential_descent, potential_field};
+pub use rtaa::rtaa_star;
 pub use search::GridSearch;
 pub use sensor::RangeSensor;
 pub use simplify::simplify_path;

@@ -288,3 +288,156 @@ fn range_sensor_known_distances() {
     assert_eq!(s.scan(&g, (0, 2)).len(), 4);
     assert_eq!(s.toward(&g, (0, 0), (2, 0)), 2.0);
 }
+
+fn realtime(
+    a: GridAlgorithm,
+    g: &OccupancyGrid,
+    s: (usize, usize),
+    t: (usize, usize),
+    lookahead: usize,
+    trials: usize,
+) -> armplan::grid::LocalRun {
+    let ls = LocalSettings {
+        lookahead,
+        trials,
+        ..LocalSettings::default()
+    };
+    a.run_local(g, s, t, &GridSettings::default(), &ls).unwrap()
+}
+
+#[test]
+fn real_time_search_known_answers() {
+    // Open map: the octile heuristic is exact, so the first trial is
+    // already optimal, 4 + 5·√2, one expansion per step with lookahead 1.
+    let g = OccupancyGrid::new(10, 10).unwrap();
+    for a in [GridAlgorithm::Lrta, GridAlgorithm::Rtaa] {
+        let r = realtime(a, &g, (0, 0), (9, 5), 1, 3);
+        assert_eq!(r.trials.len(), 3);
+        for t in &r.trials {
+            assert!(
+                (t.length - (4.0 + 5.0 * 2f64.sqrt())).abs() < 1e-9,
+                "{a:?} {t:?}"
+            );
+            assert_eq!(t.steps, 9);
+            assert_eq!(t.expansions, 9);
+        }
+    }
+    // The cup: with a short lookahead the first trial walks in and has to
+    // learn its way out, so it is longer than optimal; with a lookahead
+    // that reaches the goal (50 expansions), A* inside it is optimal at
+    // once. The trials converge to the optimum.
+    let g = grid(CUP);
+    let opt = GridSearch::new()
+        .astar(&g, (1, 4), (13, 4), &GridSettings::default())
+        .unwrap()
+        .length;
+    for a in [GridAlgorithm::Lrta, GridAlgorithm::Rtaa] {
+        for k in [1, 5, 50] {
+            let r = realtime(a, &g, (1, 4), (13, 4), k, 60);
+            let first = r.trials[0].length;
+            if k == 50 {
+                assert!((first - opt).abs() < 1e-9, "{a:?}: {first}");
+            } else {
+                assert!(first > opt + 1e-9, "{a:?} k={k}: {first}");
+            }
+            let last = r.trials.last().unwrap();
+            assert!(
+                (last.length - opt).abs() < 1e-9,
+                "{a:?} k={k}: {last:?} vs {opt}"
+            );
+            assert_eq!(r.path.length, last.length);
+            assert_eq!(r.path.cells.first(), Some(&(1, 4)));
+            assert_eq!(r.path.cells.last(), Some(&(13, 4)));
+        }
+    }
+    // No path: an error, not a walk forever.
+    let g = grid("..#..\n..#..\n");
+    let e = GridAlgorithm::Rtaa
+        .run_local(
+            &g,
+            (0, 0),
+            (4, 0),
+            &GridSettings::default(),
+            &LocalSettings::default(),
+        )
+        .unwrap_err();
+    assert!(matches!(e, Error::NoPath { .. }), "{e}");
+    let bad = LocalSettings {
+        lookahead: 0,
+        ..LocalSettings::default()
+    };
+    assert!(GridAlgorithm::Lrta
+        .run_local(&g, (0, 0), (1, 0), &GridSettings::default(), &bad)
+        .is_err());
+}
+
+#[test]
+fn real_time_search_converges_to_the_optimum_on_random_maps() {
+    use rand::RngExt;
+    let mut rng = crate::common::rng(2006);
+    for case in 0..40 {
+        let (w, h) = (rng.random_range(4..12), rng.random_range(4..12));
+        let cells = (0..w * h)
+            .map(|_| {
+                if rng.random_bool(0.25) {
+                    armplan::grid::CellState::Occupied
+                } else {
+                    armplan::grid::CellState::Free
+                }
+            })
+            .collect();
+        let g = OccupancyGrid::from_cells(w, h, cells).unwrap();
+        let free: Vec<(usize, usize)> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| g.is_free(x, y))
+            .collect();
+        let s = free[rng.random_range(0..free.len())];
+        let t = free[rng.random_range(0..free.len())];
+        let Ok(opt) = GridSearch::new().dijkstra(&g, s, t, &GridSettings::default()) else {
+            continue;
+        };
+        let a = [GridAlgorithm::Lrta, GridAlgorithm::Rtaa][case % 2];
+        let k = [1, 3, 10][case % 3];
+        let r = realtime(a, &g, s, t, k, 300);
+        // Admissible h: no trial is shorter than optimal; the last ones are optimal.
+        for tr in &r.trials {
+            assert!(tr.length >= opt.length - 1e-9);
+        }
+        let n = r.trials.len();
+        for tr in &r.trials[n - 2..] {
+            assert!(
+                (tr.length - opt.length).abs() < 1e-9,
+                "{a:?} k={k} {s:?}->{t:?}: {tr:?} vs {}",
+                opt.length
+            );
+        }
+    }
+}
+
+#[test]
+fn real_time_search_converges_to_the_moving_ai_optimum() {
+    let Some(d) = crate::common::need_shared() else {
+        return;
+    };
+    let dir = d.join("benchmarks/movingai");
+    let rows = armplan::grid::movingai::load_scenarios(dir.join("maze512-1-0.map.scen")).unwrap();
+    let g = OccupancyGrid::from_file(rows[0].map_path_in(&dir)).unwrap();
+    let rows: Vec<_> = rows
+        .iter()
+        .filter(|r| (10.0..=30.0).contains(&r.optimal_length))
+        .take(8)
+        .collect();
+    assert_eq!(rows.len(), 8);
+    let mut learned = 0;
+    for (i, r) in rows.iter().enumerate() {
+        let a = [GridAlgorithm::Lrta, GridAlgorithm::Rtaa][i % 2];
+        let run = realtime(a, &g, r.start, r.goal, 1 + 3 * (i % 3), 500);
+        let ok = |l: f64| (l - r.optimal_length).abs() <= 1e-5 * r.optimal_length;
+        learned += usize::from(!ok(run.trials[0].length));
+        let last = run.trials.last().unwrap().length;
+        assert!(ok(last), "{a:?} row {i}: {last} vs {}", r.optimal_length);
+    }
+    // Several first trials were not optimal (3 of 8 when written): the
+    // optimum was learned, not found at once.
+    assert!(learned >= 2, "{learned}");
+}

@@ -115,3 +115,38 @@ fn bug_family_reached_and_unreachable() {
     ]);
     assert!(!ok && err.contains("sensor range"), "{err}");
 }
+
+#[test]
+fn real_time_search_prints_one_line_per_trial() {
+    let map = temp_map("cup-rt.txt", CUP);
+    let args = ["grid", &map, "--start", "1,4", "--goal", "13,4"];
+    let (ok, astar, _) = armplan(&[&args[..], &["--algo", "astar"]].concat());
+    assert!(ok);
+    let opt: f64 = field(&astar, "length: ").parse().unwrap();
+    for algo in ["lrta", "rtaa"] {
+        let (ok, out, err) = armplan(
+            &[
+                &args[..],
+                &["--algo", algo, "--lookahead", "2", "--trials", "40"],
+            ]
+            .concat(),
+        );
+        assert!(ok, "{algo}: {err}");
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(lines.len(), 43, "{out}");
+        for (i, l) in lines[..40].iter().enumerate() {
+            assert!(l.starts_with(&format!("trial {}: length ", i + 1)), "{l}");
+            assert!(l.ends_with(" steps)"), "{l}");
+        }
+        assert!(lines[40].starts_with("length: ") && lines[42].starts_with("time: "));
+        // Converged: the last trial and `length:` are the optimum (up to
+        // the order of the additions).
+        let len: f64 = field(&out, "length: ").parse().unwrap();
+        assert!((len - opt).abs() < 1e-9, "{algo}: {out}");
+        let last = lines[39].strip_prefix("trial 40: length ").unwrap();
+        let last: f64 = last.split(' ').next().unwrap().parse().unwrap();
+        assert_eq!(last, len);
+    }
+    let (ok, _, err) = armplan(&[&args[..], &["--algo", "rtaa", "--trials", "0"]].concat());
+    assert!(!ok && err.contains("trials"), "{err}");
+}
