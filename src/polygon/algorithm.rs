@@ -1,6 +1,6 @@
 //! The polygon-map planners by name, for `armplan polygon --algo`.
 
-use super::{Point, PolygonMap, PolygonPath, VisibilityGraph};
+use super::{CellDecomposition, Point, PolygonMap, PolygonPath, VisibilityGraph};
 use crate::{Error, Result};
 
 /// What [`PolygonAlgorithm::run`] returns: the path and the roadmap it
@@ -13,6 +13,8 @@ pub struct PolygonPlan {
     pub nodes: Vec<Point>,
     /// The roadmap's edges, each once, as end points.
     pub edges: Vec<(Point, Point)>,
+    /// Cell outlines, for the cell decomposition (empty otherwise).
+    pub cells: Vec<Vec<Point>>,
 }
 
 /// A polygon-map planner, as `armplan polygon --algo NAME` names it.
@@ -22,13 +24,16 @@ pub enum PolygonAlgorithm {
     Visibility,
     /// [`VisibilityGraph`], tangent edges only.
     ReducedVisibility,
+    /// [`CellDecomposition`].
+    Cells,
 }
 
 impl PolygonAlgorithm {
     /// Every algorithm, in the order the command line lists them.
-    pub const ALL: [PolygonAlgorithm; 2] = [
+    pub const ALL: [PolygonAlgorithm; 3] = [
         PolygonAlgorithm::Visibility,
         PolygonAlgorithm::ReducedVisibility,
+        PolygonAlgorithm::Cells,
     ];
 
     /// The name [`PolygonAlgorithm::from_name`] reads.
@@ -36,6 +41,7 @@ impl PolygonAlgorithm {
         match self {
             PolygonAlgorithm::Visibility => "visibility",
             PolygonAlgorithm::ReducedVisibility => "reduced-visibility",
+            PolygonAlgorithm::Cells => "cells",
         }
     }
 
@@ -45,6 +51,9 @@ impl PolygonAlgorithm {
             PolygonAlgorithm::Visibility => "Visibility graph: exact Euclidean shortest path",
             PolygonAlgorithm::ReducedVisibility => {
                 "Reduced visibility graph (tangent edges only): same length, fewer edges"
+            }
+            PolygonAlgorithm::Cells => {
+                "Trapezoidal cell decomposition, path through shared-side midpoints"
             }
         }
     }
@@ -64,12 +73,23 @@ impl PolygonAlgorithm {
 
     /// Plans from `start` to `goal` on `map` (already grown for the robot).
     pub fn run(self, map: &PolygonMap, start: Point, goal: Point) -> Result<PolygonPlan> {
+        if self == PolygonAlgorithm::Cells {
+            let cd = CellDecomposition::build(map);
+            let path = cd.query(map, start, goal)?;
+            return Ok(PolygonPlan {
+                path,
+                nodes: cd.portals(),
+                edges: cd.edges(),
+                cells: cd.outlines(),
+            });
+        }
         let vg = VisibilityGraph::build(map, self == PolygonAlgorithm::ReducedVisibility);
         let path = vg.query(start, goal)?;
         Ok(PolygonPlan {
             path,
             nodes: vg.nodes().to_vec(),
             edges: vg.edges(),
+            cells: Vec::new(),
         })
     }
 }

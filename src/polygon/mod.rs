@@ -27,10 +27,12 @@
 //! |---|---|
 //! | [`VisibilityGraph`] (full) | visibility graph, exact Euclidean shortest paths (Lozano-Pérez & Wesley 1979) |
 //! | [`VisibilityGraph`] (reduced) | only edges tangent at both ends (supporting and separating lines) |
+//! | [`CellDecomposition`] | trapezoidal (vertical) decomposition, path through shared-side midpoints |
 //!
 //! [`PolygonAlgorithm`] names them for the command line.
 
 mod algorithm;
+mod cells;
 mod from_grid;
 pub mod geometry;
 mod grow;
@@ -38,6 +40,7 @@ mod io;
 mod visibility;
 
 pub use algorithm::{PolygonAlgorithm, PolygonPlan};
+pub use cells::CellDecomposition;
 pub use grow::ARC_SEGMENTS;
 pub use visibility::VisibilityGraph;
 

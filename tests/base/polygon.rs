@@ -128,7 +128,10 @@ fn grid_map_known_length() {
     let g = OccupancyGrid::from_ascii_str(".....\n.##..\n.....\n", "<g>").unwrap();
     let m = PolygonMap::from_grid(&g);
     let want = 0.5f64.sqrt() + 2.0 + 2.5f64.sqrt();
-    for algo in PolygonAlgorithm::ALL {
+    for algo in [
+        PolygonAlgorithm::Visibility,
+        PolygonAlgorithm::ReducedVisibility,
+    ] {
         let p = algo.run(&m, (0.5, 1.5), (4.5, 1.5)).unwrap().path;
         assert!((p.length - want).abs() < 1e-12, "{algo:?}: {}", p.length);
     }
@@ -411,4 +414,65 @@ fn grown_grid_paths_keep_the_radius_and_agree() {
             }
         }
     }
+}
+
+#[test]
+fn cell_decomposition_known_path() {
+    // Four trapezoids round the square: left and right full height, below
+    // and above it. Portals at (4, 2), (6, 2), (4, 8), (6, 8); from (2, 5)
+    // through (4, 2) and (6, 2) to (8, 5): 2·√13 + 2.
+    let map = PolygonMap::from_toml_str(SQUARE, "<square>").unwrap();
+    let cd = armplan::polygon::CellDecomposition::build(&map);
+    assert_eq!(cd.cell_count(), 4);
+    let mut portals = cd.portals();
+    portals.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    assert_eq!(
+        portals,
+        vec![(4.0, 2.0), (4.0, 8.0), (6.0, 2.0), (6.0, 8.0)]
+    );
+    let p = cd.query(&map, (2.0, 5.0), (8.0, 5.0)).unwrap();
+    assert!(
+        (p.length - (2.0 * 13f64.sqrt() + 2.0)).abs() < 1e-12,
+        "{}",
+        p.length
+    );
+    assert_eq!(p.points.len(), 4);
+    // Same cell: straight.
+    let p = cd.query(&map, (1.0, 1.0), (3.0, 9.0)).unwrap();
+    assert!((p.length - 68f64.sqrt()).abs() < 1e-12);
+}
+
+#[test]
+fn cell_decomposition_paths_are_free_and_connect_like_the_grid() {
+    let mut rng = common::rng(1991);
+    let four = GridSettings::with_connectivity(armplan::grid::Connectivity::Four);
+    let mut found = 0;
+    for round in 0..60 {
+        let g = random_grid(&mut rng, 14, 10, 0.3);
+        let radius = if round % 3 == 2 { 0.25 } else { 0.0 };
+        let m = PolygonMap::from_grid(&g).grown(radius, 16).unwrap();
+        let cd = armplan::polygon::CellDecomposition::build(&m);
+        let vg = VisibilityGraph::build(&m, true);
+        for _ in 0..4 {
+            let (s, t) = (random_free(&mut rng, &g), random_free(&mut rng, &g));
+            if !(m.is_free(centre(s)) && m.is_free(centre(t))) {
+                continue;
+            }
+            let c = cd.query(&m, centre(s), centre(t));
+            if radius == 0.0 {
+                // Free cells connect through shared sides only: 4-connectivity.
+                let bfs = GridSearch::new().bfs(&g, s, t, &four).is_ok();
+                assert_eq!(c.is_ok(), bfs, "{g:?} {s:?} {t:?}");
+            }
+            if let Ok(p) = c {
+                found += 1;
+                for w in p.points.windows(2) {
+                    assert!(m.segment_free(w[0], w[1]), "{:?}", w);
+                }
+                let v = vg.query(centre(s), centre(t)).unwrap();
+                assert!(p.length >= v.length - 1e-9, "{} < {}", p.length, v.length);
+            }
+        }
+    }
+    assert!(found > 60, "{found}");
 }

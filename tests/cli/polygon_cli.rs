@@ -41,6 +41,14 @@ fn polygon_file_prints_the_known_length() {
         let img = image::open(&png).unwrap();
         assert!(img.width() >= 100);
     }
+    // The cell decomposition: through the portals (4, 2) and (6, 2), 2·√13 + 2.
+    let (ok, out, err) = armplan(&[
+        "polygon", &map, "--start", "2,5", "--goal", "8,5", "--algo", "cells", "--png", &png,
+    ]);
+    assert!(ok, "{err}");
+    let len: f64 = field(&out, "length: ").parse().unwrap();
+    assert!((len - (2.0 * 13f64.sqrt() + 2.0)).abs() < 1e-12, "{len}");
+    assert_eq!(field(&out, "nodes: "), "4");
     // A disc of radius 1: longer, still round the block.
     let (ok, out, err) = armplan(&[
         "polygon", &map, "--start", "1,5", "--goal", "9,5", "--radius", "1",

@@ -1,6 +1,6 @@
 //! `armplan polygon` — plan among polygonal obstacles.
 //!
-//! `armplan polygon MAP --start X,Y --goal X,Y [--algo visibility|reduced-visibility]
+//! `armplan polygon MAP --start X,Y --goal X,Y [--algo visibility|reduced-visibility|cells]
 //! [--radius R] [--png path.png]`
 //!
 //! MAP is a polygon map (`.toml` / `.json`) or any map `armplan grid` reads;
@@ -13,7 +13,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use armplan::grid::OccupancyGrid;
-use armplan::polygon::{Point, PolygonAlgorithm, PolygonMap, PolygonPath, ARC_SEGMENTS};
+use armplan::polygon::{
+    Point, PolygonAlgorithm, PolygonMap, PolygonPath, PolygonPlan, ARC_SEGMENTS,
+};
 use armplan::{Error, Result};
 
 fn algo_parser() -> impl clap::builder::TypedValueParser<Value = PolygonAlgorithm> {
@@ -74,7 +76,7 @@ pub fn run(a: Args) -> Result<()> {
     println!("edges: {}", plan.edges.len());
     println!("time: {:.3} ms", dt * 1e3);
     if let Some(png) = &a.png {
-        write_png(png, &map, &plan.edges, &plan.path)?;
+        write_png(png, &map, &plan, &plan.path)?;
     }
     Ok(())
 }
@@ -107,12 +109,7 @@ fn cell(s: &str, what: &'static str, grid: &OccupancyGrid) -> Result<Point> {
     Ok((x as f64 + 0.5, y as f64 + 0.5))
 }
 
-fn write_png(
-    out: &Path,
-    map: &PolygonMap,
-    edges: &[(Point, Point)],
-    path: &PolygonPath,
-) -> Result<()> {
+fn write_png(out: &Path, map: &PolygonMap, plan: &PolygonPlan, path: &PolygonPath) -> Result<()> {
     let [x0, y0, x1, y1] = map.bounds();
     let r = map.radius();
     let (bx0, by0, bx1, by1) = (x0 - r, y0 - r, x1 + r, y1 + r);
@@ -153,7 +150,18 @@ fn write_png(
             }
         }
     };
-    for &(a, b) in edges {
+    for cell in &plan.cells {
+        for k in 0..cell.len() {
+            line(
+                cell[k],
+                cell[(k + 1) % cell.len()],
+                [190, 230, 190],
+                0,
+                &mut img,
+            );
+        }
+    }
+    for &(a, b) in &plan.edges {
         line(a, b, [150, 190, 255], 0, &mut img);
     }
     for wnd in path.points.windows(2) {
