@@ -1,6 +1,6 @@
 //! The polygon-map planners by name, for `armplan polygon --algo`.
 
-use super::{CellDecomposition, Point, PolygonMap, PolygonPath, VisibilityGraph};
+use super::{CellDecomposition, Point, PolygonMap, PolygonPath, VisibilityGraph, VoronoiRoadmap};
 use crate::{Error, Result};
 
 /// What [`PolygonAlgorithm::run`] returns: the path and the roadmap it
@@ -24,15 +24,18 @@ pub enum PolygonAlgorithm {
     Visibility,
     /// [`VisibilityGraph`], tangent edges only.
     ReducedVisibility,
+    /// [`VoronoiRoadmap`] with its default spacing.
+    Voronoi,
     /// [`CellDecomposition`].
     Cells,
 }
 
 impl PolygonAlgorithm {
     /// Every algorithm, in the order the command line lists them.
-    pub const ALL: [PolygonAlgorithm; 3] = [
+    pub const ALL: [PolygonAlgorithm; 4] = [
         PolygonAlgorithm::Visibility,
         PolygonAlgorithm::ReducedVisibility,
+        PolygonAlgorithm::Voronoi,
         PolygonAlgorithm::Cells,
     ];
 
@@ -41,6 +44,7 @@ impl PolygonAlgorithm {
         match self {
             PolygonAlgorithm::Visibility => "visibility",
             PolygonAlgorithm::ReducedVisibility => "reduced-visibility",
+            PolygonAlgorithm::Voronoi => "voronoi",
             PolygonAlgorithm::Cells => "cells",
         }
     }
@@ -52,6 +56,7 @@ impl PolygonAlgorithm {
             PolygonAlgorithm::ReducedVisibility => {
                 "Reduced visibility graph (tangent edges only): same length, fewer edges"
             }
+            PolygonAlgorithm::Voronoi => "Voronoi roadmap: paths of maximum clearance",
             PolygonAlgorithm::Cells => {
                 "Trapezoidal cell decomposition, path through shared-side midpoints"
             }
@@ -73,6 +78,16 @@ impl PolygonAlgorithm {
 
     /// Plans from `start` to `goal` on `map` (already grown for the robot).
     pub fn run(self, map: &PolygonMap, start: Point, goal: Point) -> Result<PolygonPlan> {
+        if self == PolygonAlgorithm::Voronoi {
+            let vr = VoronoiRoadmap::build(map, VoronoiRoadmap::default_spacing(map))?;
+            let path = vr.query(start, goal)?;
+            return Ok(PolygonPlan {
+                path,
+                nodes: vr.nodes().to_vec(),
+                edges: vr.edges(),
+                cells: Vec::new(),
+            });
+        }
         if self == PolygonAlgorithm::Cells {
             let cd = CellDecomposition::build(map);
             let path = cd.query(map, start, goal)?;

@@ -27,6 +27,7 @@
 //! |---|---|
 //! | [`VisibilityGraph`] (full) | visibility graph, exact Euclidean shortest paths (Lozano-Pérez & Wesley 1979) |
 //! | [`VisibilityGraph`] (reduced) | only edges tangent at both ends (supporting and separating lines) |
+//! | [`VoronoiRoadmap`] | generalized Voronoi diagram (maximum clearance) from sampled boundaries |
 //! | [`CellDecomposition`] | trapezoidal (vertical) decomposition, path through shared-side midpoints |
 //!
 //! [`PolygonAlgorithm`] names them for the command line.
@@ -38,11 +39,13 @@ pub mod geometry;
 mod grow;
 mod io;
 mod visibility;
+mod voronoi;
 
 pub use algorithm::{PolygonAlgorithm, PolygonPlan};
 pub use cells::CellDecomposition;
 pub use grow::ARC_SEGMENTS;
 pub use visibility::VisibilityGraph;
+pub use voronoi::VoronoiRoadmap;
 
 use crate::{Error, Result};
 

@@ -476,3 +476,113 @@ fn cell_decomposition_paths_are_free_and_connect_like_the_grid() {
     }
     assert!(found > 60, "{found}");
 }
+
+/// Distance from `p` to the boundary of the free space of a map from a
+/// file with convex obstacles (boundary segments: the rings and the box).
+fn clearance(map: &PolygonMap, p: (f64, f64)) -> f64 {
+    let seg = |a: (f64, f64), b: (f64, f64)| {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let t = (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+        (a.0 + t * dx - p.0).hypot(a.1 + t * dy - p.1)
+    };
+    let [x0, y0, x1, y1] = map.bounds();
+    let mut d = (p.0 - x0).min(x1 - p.0).min(p.1 - y0).min(y1 - p.1);
+    for o in map.obstacles() {
+        for (a, b) in o.edges() {
+            d = d.min(seg(a, b));
+        }
+    }
+    d
+}
+
+#[test]
+fn voronoi_path_keeps_the_gap_centre() {
+    // A wall at x ∈ [9, 11] with a gap y ∈ [3, 7]: every path from (8, 1)
+    // to (12, 9) crosses the gap, where no point is more than 2 from the
+    // wall. The Voronoi path crosses on the centre line y = 5 (clearance 2,
+    // up to the sample spacing); the shortest path, the straight line,
+    // grazes the corners (9, 3) and (11, 7).
+    let map = PolygonMap::from_toml_str(
+        "bounds = [0, 0, 20, 10]\n\
+         [[obstacle]]\npoints = [[9, 0], [11, 0], [11, 3], [9, 3]]\n\
+         [[obstacle]]\npoints = [[9, 7], [11, 7], [11, 10], [9, 10]]\n",
+        "<gap>",
+    )
+    .unwrap();
+    let spacing = armplan::polygon::VoronoiRoadmap::default_spacing(&map);
+    assert_eq!(spacing, 0.1);
+    let vr = armplan::polygon::VoronoiRoadmap::build(&map, spacing).unwrap();
+    let p = vr.query((8.0, 1.0), (12.0, 9.0)).unwrap();
+    let mut in_gap = 0;
+    for w in p.points.windows(2) {
+        assert!(map.segment_free(w[0], w[1]));
+        for k in 0..=20 {
+            let f = k as f64 / 20.0;
+            let q = (
+                w[0].0 + f * (w[1].0 - w[0].0),
+                w[0].1 + f * (w[1].1 - w[0].1),
+            );
+            if (9.0..=11.0).contains(&q.0) {
+                in_gap += 1;
+                assert!(
+                    clearance(&map, q) >= 2.0 - spacing,
+                    "{q:?}: {}",
+                    clearance(&map, q)
+                );
+            }
+        }
+    }
+    assert!(in_gap > 0);
+    // Vertex clearances are the distances to the nearest samples.
+    for (&v, &c) in vr.nodes().iter().zip(vr.clearances()) {
+        assert!((c - clearance(&map, v)).abs() <= spacing, "{v:?}: {c}");
+    }
+    let shortest = VisibilityGraph::build(&map, true)
+        .query((8.0, 1.0), (12.0, 9.0))
+        .unwrap();
+    let graze = shortest
+        .points
+        .windows(2)
+        .flat_map(|w| {
+            (0..=40).map(move |k| {
+                let f = k as f64 / 40.0;
+                (
+                    w[0].0 + f * (w[1].0 - w[0].0),
+                    w[0].1 + f * (w[1].1 - w[0].1),
+                )
+            })
+        })
+        .map(|q| clearance(&map, q))
+        .fold(f64::INFINITY, f64::min);
+    assert!(graze < 1e-9);
+    assert!(p.length > shortest.length);
+    assert!(armplan::polygon::VoronoiRoadmap::build(&map, 0.0).is_err());
+}
+
+#[test]
+fn voronoi_paths_are_free_on_random_grids() {
+    let mut rng = common::rng(1985);
+    let four = GridSettings::with_connectivity(armplan::grid::Connectivity::Four);
+    let mut found = 0;
+    for _ in 0..30 {
+        let g = random_grid(&mut rng, 16, 12, 0.25);
+        let m = PolygonMap::from_grid(&g);
+        let vr = armplan::polygon::VoronoiRoadmap::build(&m, 0.2).unwrap();
+        for _ in 0..4 {
+            let (s, t) = (random_free(&mut rng, &g), random_free(&mut rng, &g));
+            let v = vr.query(centre(s), centre(t));
+            let bfs = GridSearch::new().bfs(&g, s, t, &four).is_ok();
+            if let Ok(p) = &v {
+                for w in p.points.windows(2) {
+                    assert!(m.segment_free(w[0], w[1]), "{w:?}");
+                }
+                assert!(vis(&m, true, centre(s), centre(t)).is_some());
+            }
+            // With samples 0.2 apart even corridors one cell wide keep their
+            // centre line: the roadmap connects what 4-connectivity does.
+            assert_eq!(v.is_ok(), bfs, "{g:?} {s:?} {t:?}");
+            found += usize::from(bfs);
+        }
+    }
+    assert!(found > 40, "{found}");
+}

@@ -49,6 +49,14 @@ fn polygon_file_prints_the_known_length() {
     let len: f64 = field(&out, "length: ").parse().unwrap();
     assert!((len - (2.0 * 13f64.sqrt() + 2.0)).abs() < 1e-12, "{len}");
     assert_eq!(field(&out, "nodes: "), "4");
+    // The Voronoi roadmap: round the block at a distance, longer than the
+    // shortest path.
+    let (ok, out, err) = armplan(&[
+        "polygon", &map, "--start", "2,5", "--goal", "8,5", "--algo", "voronoi", "--png", &png,
+    ]);
+    assert!(ok, "{err}");
+    let len: f64 = field(&out, "length: ").parse().unwrap();
+    assert!(len > 2.0 * 5f64.sqrt() + 2.0 + 1.0 && len < 20.0, "{len}");
     // A disc of radius 1: longer, still round the block.
     let (ok, out, err) = armplan(&[
         "polygon", &map, "--start", "1,5", "--goal", "9,5", "--radius", "1",

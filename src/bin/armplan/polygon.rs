@@ -1,6 +1,6 @@
 //! `armplan polygon` — plan among polygonal obstacles.
 //!
-//! `armplan polygon MAP --start X,Y --goal X,Y [--algo visibility|reduced-visibility|cells]
+//! `armplan polygon MAP --start X,Y --goal X,Y [--algo visibility|reduced-visibility|voronoi|cells]
 //! [--radius R] [--png path.png]`
 //!
 //! MAP is a polygon map (`.toml` / `.json`) or any map `armplan grid` reads;
