@@ -55,11 +55,13 @@ pub enum GridAlgorithm {
     Lrta,
     /// [`super::rtaa_star`].
     Rtaa,
+    /// [`super::reaction_diffusion`] (FitzHugh–Nagumo wave).
+    Rd,
 }
 
 impl GridAlgorithm {
     /// Every algorithm, in the order the command line lists them.
-    pub const ALL: [GridAlgorithm; 16] = [
+    pub const ALL: [GridAlgorithm; 17] = [
         GridAlgorithm::Astar,
         GridAlgorithm::Dijkstra,
         GridAlgorithm::Bfs,
@@ -76,6 +78,7 @@ impl GridAlgorithm {
         GridAlgorithm::Wander,
         GridAlgorithm::Lrta,
         GridAlgorithm::Rtaa,
+        GridAlgorithm::Rd,
     ];
 
     /// The name [`GridAlgorithm::from_name`] reads (`astar`, `lazy-theta`, …).
@@ -97,6 +100,7 @@ impl GridAlgorithm {
             GridAlgorithm::Wander => "wander",
             GridAlgorithm::Lrta => "lrta",
             GridAlgorithm::Rtaa => "rtaa",
+            GridAlgorithm::Rd => "rd",
         }
     }
 
@@ -132,6 +136,9 @@ impl GridAlgorithm {
             GridAlgorithm::Lrta => "LRTA* (LSS-LRTA*): real-time search, --lookahead K --trials N",
             GridAlgorithm::Rtaa => {
                 "RTAA* (Koenig & Likhachev): real-time search, --lookahead K --trials N"
+            }
+            GridAlgorithm::Rd => {
+                "Reaction-diffusion (FitzHugh-Nagumo wave), path down its arrival times"
             }
         }
     }
@@ -184,6 +191,15 @@ impl GridAlgorithm {
                 return nav.descend(grid, start);
             }
             GridAlgorithm::DstarLite => return DStarLite::new(grid, start, goal, s)?.plan(),
+            GridAlgorithm::Rd => {
+                let r = super::reaction_diffusion(grid, start, goal, s, &Default::default())?;
+                if let Some(explored) = explored {
+                    for (e, a) in explored.iter_mut().zip(&r.arrival) {
+                        *e = a.is_finite();
+                    }
+                }
+                return Ok(r.path);
+            }
             _ => {
                 let run = self.run_local(grid, start, goal, s, &LocalSettings::default())?;
                 return match run.outcome {

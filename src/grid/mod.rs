@@ -32,6 +32,7 @@
 //! | [`potential_descent`] | potential field descent, local minima reported |
 //! | [`bug1`], [`bug2`], [`distbug`], [`wander`] | sensor-based Bug family on a [`RangeSensor`] |
 //! | [`lrta_star`], [`rtaa_star`] | real-time search with lookahead, learning over trials |
+//! | [`reaction_diffusion`] | FitzHugh–Nagumo autowave, path down its arrival times |
 //! | [`simplify_path`] | ray-shooting simplification into straight segments |
 //!
 //! [`GridAlgorithm`] names the planners (`astar`, `jps`, `dstar-lite`, …) and
@@ -74,6 +75,7 @@ mod los;
 mod lrta;
 pub mod movingai;
 mod potential;
+mod reaction_diffusion;
 mod realtime;
 mod rtaa;
 mod search;
@@ -94,6 +96,7 @@ pub use local::{LocalRun, LocalSettings, Outcome, Trial};
 pub use los::line_of_sight;
 pub use lrta::lrta_star;
 pub use potential::{potential_descent, potential_field};
+pub use reaction_diffusion::{reaction_diffusion, RdRun, RdSettings};
 pub use rtaa::rtaa_star;
 pub use search::GridSearch;
 pub use sensor::RangeSensor;

@@ -441,3 +441,41 @@ fn real_time_search_converges_to_the_moving_ai_optimum() {
     // optimum was learned, not found at once.
     assert!(learned >= 2, "{learned}");
 }
+
+#[test]
+fn reaction_diffusion_wave_finds_near_optimal_paths() {
+    use armplan::grid::{reaction_diffusion, RdSettings};
+    let s = GridSettings::default();
+    let rd = RdSettings::default();
+    let office =
+        OccupancyGrid::from_file(format!("{}/scenes/maps/office.txt", crate::common::ROOT))
+            .unwrap();
+    let open = OccupancyGrid::new(30, 20).unwrap();
+    for (g, a, b) in [
+        (&open, (2, 2), (27, 15)),
+        (&office, (2, 2), (37, 15)),
+        (&grid(MAZE), (0, 0), (10, 8)),
+        (&grid(CUP), (1, 4), (13, 4)),
+    ] {
+        let opt = GridSearch::new().astar(g, a, b, &s).unwrap().length;
+        let run = reaction_diffusion(g, a, b, &s, &rd).unwrap();
+        let p = &run.path;
+        assert_eq!((p.cells[0], *p.cells.last().unwrap()), (a, b));
+        for w in p.cells.windows(2) {
+            assert!(w[0].0.abs_diff(w[1].0) <= 1 && w[0].1.abs_diff(w[1].1) <= 1);
+            assert!(g.is_free(w[1].0, w[1].1));
+        }
+        // The documented factor: within 10 % of the optimum.
+        assert!(
+            p.length >= opt - 1e-9 && p.length <= 1.1 * opt,
+            "{} vs {opt}",
+            p.length
+        );
+        // Arrival times grow along the path (the wave came that way).
+        let t = |c: (usize, usize)| run.arrival[c.1 * g.width() + c.0];
+        assert!(p.cells.windows(2).all(|w| t(w[1]) >= t(w[0])));
+    }
+    // A goal the wave cannot reach.
+    let e = reaction_diffusion(&grid(E_BOX), (12, 4), (8, 4), &s, &rd).unwrap_err();
+    assert!(matches!(e, Error::NoPath { .. }), "{e}");
+}

@@ -150,3 +150,31 @@ fn real_time_search_prints_one_line_per_trial() {
     let (ok, _, err) = armplan(&[&args[..], &["--algo", "rtaa", "--trials", "0"]].concat());
     assert!(!ok && err.contains("trials"), "{err}");
 }
+
+#[test]
+fn reaction_diffusion_prints_like_the_searches() {
+    let (ok, out, err) = armplan(&[
+        "grid",
+        "scenes/maps/office.txt",
+        "--start",
+        "2,2",
+        "--goal",
+        "37,15",
+        "--algo",
+        "rd",
+    ]);
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 3, "{out}");
+    let len: f64 = field(&out, "length: ").parse().unwrap();
+    let (_, astar, _) = armplan(&[
+        "grid",
+        "scenes/maps/office.txt",
+        "--start",
+        "2,2",
+        "--goal",
+        "37,15",
+    ]);
+    let opt: f64 = field(&astar, "length: ").parse().unwrap();
+    assert!(len >= opt - 1e-9 && len <= 1.1 * opt, "{len} vs {opt}");
+}
