@@ -1,6 +1,7 @@
 //! The grid planners by name: one enum for the command line, the Moving AI
 //! runner and anything else that picks a planner at run time.
 
+use super::local::{LocalRun, LocalSettings, Outcome};
 use super::search::Query;
 use super::{
     Cell, DStarLite, GridPath, GridSearch, GridSettings, NavigationFunction, OccupancyGrid,
@@ -40,11 +41,30 @@ pub enum GridAlgorithm {
     Dt,
     /// The first [`DStarLite::plan`].
     DstarLite,
+    /// [`super::potential_descent`]: may stop at a local minimum.
+    Potential,
+    /// The navigation function (wavefront, [`NavigationFunction`]) walked
+    /// as a local planner: the minimum-free comparison for `Potential`.
+    Nav,
+    /// [`super::bug1`].
+    Bug1,
+    /// [`super::bug2`].
+    Bug2,
+    /// [`super::distbug`].
+    DistBug,
+    /// [`super::wander`] (wandering standpoint).
+    Wander,
+    /// [`super::lrta_star`].
+    Lrta,
+    /// [`super::rtaa_star`].
+    Rtaa,
+    /// [`super::reaction_diffusion`] (FitzHugh–Nagumo wave).
+    Rd,
 }
 
 impl GridAlgorithm {
     /// Every algorithm, in the order the command line lists them.
-    pub const ALL: [GridAlgorithm; 8] = [
+    pub const ALL: [GridAlgorithm; 17] = [
         GridAlgorithm::Astar,
         GridAlgorithm::Dijkstra,
         GridAlgorithm::Bfs,
@@ -53,6 +73,15 @@ impl GridAlgorithm {
         GridAlgorithm::LazyTheta,
         GridAlgorithm::Dt,
         GridAlgorithm::DstarLite,
+        GridAlgorithm::Potential,
+        GridAlgorithm::Nav,
+        GridAlgorithm::Bug1,
+        GridAlgorithm::Bug2,
+        GridAlgorithm::DistBug,
+        GridAlgorithm::Wander,
+        GridAlgorithm::Lrta,
+        GridAlgorithm::Rtaa,
+        GridAlgorithm::Rd,
     ];
 
     /// The name [`GridAlgorithm::from_name`] reads (`astar`, `lazy-theta`, …).
@@ -66,6 +95,15 @@ impl GridAlgorithm {
             GridAlgorithm::LazyTheta => "lazy-theta",
             GridAlgorithm::Dt => "dt",
             GridAlgorithm::DstarLite => "dstar-lite",
+            GridAlgorithm::Potential => "potential",
+            GridAlgorithm::Nav => "nav",
+            GridAlgorithm::Bug1 => "bug1",
+            GridAlgorithm::Bug2 => "bug2",
+            GridAlgorithm::DistBug => "distbug",
+            GridAlgorithm::Wander => "wander",
+            GridAlgorithm::Lrta => "lrta",
+            GridAlgorithm::Rtaa => "rtaa",
+            GridAlgorithm::Rd => "rd",
         }
     }
 
@@ -84,6 +122,27 @@ impl GridAlgorithm {
                 "Distance-transform (wavefront) navigation function + steepest descent"
             }
             GridAlgorithm::DstarLite => "D* Lite (first plan of the incremental planner)",
+            GridAlgorithm::Potential => {
+                "Potential field (attractive + repulsive) descent; reports local minima"
+            }
+            GridAlgorithm::Nav => "Navigation function (wavefront) descent: no local minima",
+            GridAlgorithm::Bug1 => {
+                "Bug1: circle each obstacle, leave at its point nearest the goal"
+            }
+            GridAlgorithm::Bug2 => "Bug2: follow obstacles until back on the start-goal line",
+            GridAlgorithm::DistBug => {
+                "DistBug (Kamon & Rivlin): leave by the range sensor's free distance"
+            }
+            GridAlgorithm::Wander => {
+                "Wandering standpoint: follow until the goal direction is clear"
+            }
+            GridAlgorithm::Lrta => "LRTA* (LSS-LRTA*): real-time search, --lookahead K --trials N",
+            GridAlgorithm::Rtaa => {
+                "RTAA* (Koenig & Likhachev): real-time search, --lookahead K --trials N"
+            }
+            GridAlgorithm::Rd => {
+                "Reaction-diffusion (FitzHugh-Nagumo wave), path down its arrival times"
+            }
         }
     }
 
@@ -133,6 +192,25 @@ impl GridAlgorithm {
                 return nav.descend(grid, start);
             }
             GridAlgorithm::DstarLite => return DStarLite::new(grid, start, goal, s)?.plan(),
+            GridAlgorithm::Rd => {
+                let r = super::reaction_diffusion(grid, start, goal, s, &Default::default())?;
+                if let Some(explored) = explored {
+                    for (e, a) in explored.iter_mut().zip(&r.arrival) {
+                        *e = a.is_finite();
+                    }
+                }
+                return Ok(r.path);
+            }
+            _ => {
+                let run = self.run_local(grid, start, goal, s, &LocalSettings::default())?;
+                return match run.outcome {
+                    Outcome::Reached => Ok(run.path),
+                    o => Err(Error::NotReached {
+                        algorithm: self.name(),
+                        outcome: o.to_string(),
+                    }),
+                };
+            }
         };
         let query = ws.open(grid, start, goal, s)?;
         let path = search(ws, &query);
@@ -144,5 +222,60 @@ impl GridAlgorithm {
             }
         }
         path
+    }
+
+    /// Whether this is a local planner (one that walks a robot and may stop
+    /// short of the goal by its own rule): those [`GridAlgorithm::run_local`]
+    /// reports in full.
+    pub fn is_local(self) -> bool {
+        matches!(
+            self,
+            GridAlgorithm::Potential
+                | GridAlgorithm::Nav
+                | GridAlgorithm::Bug1
+                | GridAlgorithm::Bug2
+                | GridAlgorithm::DistBug
+                | GridAlgorithm::Wander
+                | GridAlgorithm::Lrta
+                | GridAlgorithm::Rtaa
+        )
+    }
+
+    /// Runs a local planner with its settings `ls`: how it ended, the walk,
+    /// hit and leave points, trials. A search algorithm
+    /// ([`GridAlgorithm::is_local`] false) runs as [`GridAlgorithm::run`]
+    /// and is `Reached` when it finds a path.
+    pub fn run_local(
+        self,
+        grid: &OccupancyGrid,
+        start: Cell,
+        goal: Cell,
+        s: &GridSettings,
+        ls: &LocalSettings,
+    ) -> Result<LocalRun> {
+        ls.validate()?;
+        match self {
+            GridAlgorithm::Potential => super::potential_descent(grid, start, goal, s, ls),
+            GridAlgorithm::Bug1 => super::bug1(grid, start, goal, ls),
+            GridAlgorithm::Bug2 => super::bug2(grid, start, goal, ls),
+            GridAlgorithm::DistBug => super::distbug(grid, start, goal, ls),
+            GridAlgorithm::Wander => super::wander(grid, start, goal, ls),
+            GridAlgorithm::Lrta => super::lrta_star(grid, start, goal, s, ls),
+            GridAlgorithm::Rtaa => super::rtaa_star(grid, start, goal, s, ls),
+            GridAlgorithm::Nav => {
+                grid.check_free("start", start)?;
+                let nav = NavigationFunction::compute(grid, goal, s)?;
+                let p = nav.descend(grid, start)?;
+                let mut run = LocalRun::walk(Outcome::Reached, p.cells, p.expansions);
+                run.path.length = p.length;
+                Ok(run)
+            }
+            _ => {
+                let p = self.run(&mut GridSearch::new(), grid, start, goal, s, None)?;
+                let mut run = LocalRun::walk(Outcome::Reached, p.cells, p.expansions);
+                run.path.length = p.length;
+                Ok(run)
+            }
+        }
     }
 }

@@ -13,5 +13,7 @@ mod cli_robot;
 mod cli_timing;
 mod graph_cli;
 mod grid_cli;
+mod grid_local_cli;
 mod hostile_cli;
 mod hostile_robot;
+mod polygon_cli;

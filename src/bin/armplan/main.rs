@@ -16,6 +16,7 @@ mod grid;
 mod ik;
 mod inspect;
 mod plan;
+mod polygon;
 mod scene_args;
 mod spherize;
 mod view;
@@ -48,6 +49,8 @@ enum Command {
     Spherize(spherize::Args),
     /// Plan on a 2D occupancy grid, or run a Moving AI scenario file.
     Grid(grid::Args),
+    /// Plan among polygonal obstacles (visibility graph, …); grid maps are converted exactly.
+    Polygon(polygon::Args),
     /// Cheapest path between two nodes of a graph file.
     Graph(graph::Args),
     /// Run a benchmark suite (records), or summarize records (`bench report DIR`).
@@ -77,6 +80,7 @@ fn main() -> ExitCode {
         Some(Command::Acm(a)) => acm::run(a),
         Some(Command::Spherize(a)) => spherize::run(a),
         Some(Command::Grid(a)) => grid::run(a),
+        Some(Command::Polygon(a)) => polygon::run(a),
         Some(Command::Graph(a)) => graph::run(a),
         Some(Command::Bench(a)) => bench::run(a),
         Some(Command::View(a)) => view::run(a),

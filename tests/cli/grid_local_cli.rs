@@ -1,0 +1,180 @@
+//! `armplan grid --algo potential|nav|bug1|bug2|distbug|wander|lrta|rtaa|rd`
+//! contract: the `result:` line (and `trial i:` lines for the real-time
+//! searches), `length:` when the goal is reached, exit 1 when it is not.
+
+use crate::common::armplan;
+
+const CUP: &str = "...............\n\
+                   ...............\n\
+                   .......####....\n\
+                   ..........#....\n\
+                   ..........#....\n\
+                   ..........#....\n\
+                   .......####....\n\
+                   ...............\n\
+                   ...............\n";
+
+pub fn temp_map(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("armplan-local-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+fn field<'a>(stdout: &'a str, prefix: &str) -> &'a str {
+    stdout
+        .lines()
+        .find_map(|l| l.strip_prefix(prefix))
+        .unwrap_or_else(|| panic!("no '{prefix}' line in:\n{stdout}"))
+}
+
+#[test]
+fn potential_field_stuck_nav_reached() {
+    let map = temp_map("cup.txt", CUP);
+    let args = ["grid", &map, "--start", "1,4", "--goal", "13,4"];
+    let (ok, out, err) =
+        armplan(&[&args[..], &["--algo", "potential", "--repulsive-gain", "0"]].concat());
+    assert!(!ok, "{out}");
+    assert_eq!(
+        out.lines().next(),
+        Some("result: stuck (local minimum at 9,4)"),
+        "{out}"
+    );
+    assert_eq!(field(&out, "walked: "), "8");
+    assert!(err.contains("potential did not reach the goal"), "{err}");
+    let (ok, out, err) = armplan(&[&args[..], &["--algo", "nav"]].concat());
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "result: reached", "{out}");
+    assert!(
+        lines[1].starts_with("length: ") && lines[3].starts_with("time: "),
+        "{out}"
+    );
+    let (ok, astar, _) = armplan(&[&args[..], &["--algo", "astar"]].concat());
+    assert!(ok);
+    assert_eq!(field(&out, "length: "), field(&astar, "length: "));
+}
+
+const WALL: &str = ".........\n....#....\n....#....\n....#....\n.........\n";
+
+const E_BOX: &str = "...............\n\
+                     .#########.....\n\
+                     .#.......#.....\n\
+                     .#.#######.....\n\
+                     .#.......#.....\n\
+                     .#.#######.....\n\
+                     .#.......#.....\n\
+                     .#########.....\n\
+                     ...............\n";
+
+#[test]
+fn bug_family_reached_and_unreachable() {
+    let wall = temp_map("wall.txt", WALL);
+    let e = temp_map("e.txt", E_BOX);
+    for (algo, len) in [
+        ("bug1", "24"),
+        ("bug2", "12"),
+        ("distbug", "12"),
+        ("wander", "12"),
+    ] {
+        let (ok, out, err) = armplan(&[
+            "grid", &wall, "--start", "0,2", "--goal", "8,2", "--algo", algo,
+        ]);
+        assert!(ok, "{algo}: {err}");
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(lines[0], "result: reached", "{out}");
+        assert_eq!(lines[1], "hits: 3,2", "{out}");
+        assert_eq!(field(&out, "length: "), len, "{algo}");
+        let (ok, out, err) = armplan(&[
+            "grid", &e, "--start", "12,4", "--goal", "8,4", "--algo", algo,
+        ]);
+        assert!(!ok, "{algo}: {out}");
+        assert_eq!(
+            out.lines().next(),
+            Some("result: unreachable"),
+            "{algo}: {out}"
+        );
+        assert!(
+            err.contains(&format!("{algo} did not reach the goal: unreachable")),
+            "{err}"
+        );
+    }
+    // Sensor settings are checked.
+    let (ok, _, err) = armplan(&[
+        "grid",
+        &wall,
+        "--start",
+        "0,2",
+        "--goal",
+        "8,2",
+        "--algo",
+        "distbug",
+        "--sensor-range",
+        "0",
+    ]);
+    assert!(!ok && err.contains("sensor range"), "{err}");
+}
+
+#[test]
+fn real_time_search_prints_one_line_per_trial() {
+    let map = temp_map("cup-rt.txt", CUP);
+    let args = ["grid", &map, "--start", "1,4", "--goal", "13,4"];
+    let (ok, astar, _) = armplan(&[&args[..], &["--algo", "astar"]].concat());
+    assert!(ok);
+    let opt: f64 = field(&astar, "length: ").parse().unwrap();
+    for algo in ["lrta", "rtaa"] {
+        let (ok, out, err) = armplan(
+            &[
+                &args[..],
+                &["--algo", algo, "--lookahead", "2", "--trials", "40"],
+            ]
+            .concat(),
+        );
+        assert!(ok, "{algo}: {err}");
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(lines.len(), 43, "{out}");
+        for (i, l) in lines[..40].iter().enumerate() {
+            assert!(l.starts_with(&format!("trial {}: length ", i + 1)), "{l}");
+            assert!(l.ends_with(" steps)"), "{l}");
+        }
+        assert!(lines[40].starts_with("length: ") && lines[42].starts_with("time: "));
+        // Converged: the last trial and `length:` are the optimum (up to
+        // the order of the additions).
+        let len: f64 = field(&out, "length: ").parse().unwrap();
+        assert!((len - opt).abs() < 1e-9, "{algo}: {out}");
+        let last = lines[39].strip_prefix("trial 40: length ").unwrap();
+        let last: f64 = last.split(' ').next().unwrap().parse().unwrap();
+        assert_eq!(last, len);
+    }
+    let (ok, _, err) = armplan(&[&args[..], &["--algo", "rtaa", "--trials", "0"]].concat());
+    assert!(!ok && err.contains("trials"), "{err}");
+}
+
+#[test]
+fn reaction_diffusion_prints_like_the_searches() {
+    let (ok, out, err) = armplan(&[
+        "grid",
+        "scenes/maps/office.txt",
+        "--start",
+        "2,2",
+        "--goal",
+        "37,15",
+        "--algo",
+        "rd",
+    ]);
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 3, "{out}");
+    let len: f64 = field(&out, "length: ").parse().unwrap();
+    let (_, astar, _) = armplan(&[
+        "grid",
+        "scenes/maps/office.txt",
+        "--start",
+        "2,2",
+        "--goal",
+        "37,15",
+    ]);
+    let opt: f64 = field(&astar, "length: ").parse().unwrap();
+    assert!(len >= opt - 1e-9 && len <= 1.1 * opt, "{len} vs {opt}");
+}
