@@ -28,16 +28,16 @@ impl CollisionChecker {
         if self.edges == EdgeCheck::Certified {
             return self.certify_motion32(a, b, s).is_free();
         }
-        if !self.is_valid32(b, s) {
-            return false;
-        }
         let n = motion_steps(a, b, self.resolution);
         if n <= 1 || q.len() != a.len() || b.len() != a.len() {
-            return true;
+            return self.is_valid32(b, s);
         }
+        // The far end (k = n) rides in the first 8-lane group with the
+        // coarsest interior states.
         let x8 = s.x8.get_or_insert_with(|| Box::new(self.scratch_x8()));
         let mut group = [0usize; 8];
-        let mut g = 0;
+        group[0] = n;
+        let mut g = 1;
         for k in BisectionOrder::new(n) {
             group[g] = k;
             g += 1;
@@ -71,14 +71,22 @@ impl CollisionChecker {
             return ks.iter().all(|&k| {
                 let t = k as f32 / n as f32;
                 for j in 0..d {
-                    q[j] = a[j] + t * (b[j] - a[j]);
+                    q[j] = if k == n { b[j] } else { a[j] + t * (b[j] - a[j]) };
                 }
                 self.m.robot.fk32(q, &mut x8.one.frames);
                 self.within_limits32(q) && self.collision_free(&mut x8.one)
             });
         }
         for lane in 0..8 {
-            let t = ks[lane.min(ks.len() - 1)] as f32 / n as f32;
+            let k = ks[lane.min(ks.len() - 1)];
+            if k == n {
+                // The far end itself, not a + 1·(b − a) (which may round).
+                for j in 0..d {
+                    cols[j][lane] = b[j];
+                }
+                continue;
+            }
+            let t = k as f32 / n as f32;
             // The scalar interpolation, term for term.
             for j in 0..d {
                 q[j] = a[j] + t * (b[j] - a[j]);
