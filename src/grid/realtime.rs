@@ -140,7 +140,7 @@ pub(crate) fn run(
     grid.check_free("goal", goal)?;
     // The map is known: refuse an unreachable goal up front (the agent
     // would otherwise raise h without bound and walk forever).
-    super::GridSearch::new().bfs(grid, start, goal, s)?;
+    super::GridSearch::new().search(super::GridAlgorithm::Bfs, grid, start, goal, s)?;
     let mut learner = Learner::new(grid, goal, s);
     let limit = ls.step_limit(grid.width() * grid.height());
     let s0 = grid.pidx(start.0, start.1);

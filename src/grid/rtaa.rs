@@ -33,8 +33,9 @@ pub(crate) fn update(l: &mut Learner<'_>, bar: usize) {
 /// let grid = OccupancyGrid::from_ascii_str(".....\n.###.\n.....\n", "<string>")?;
 /// let ls = LocalSettings { lookahead: 4, trials: 20, ..LocalSettings::default() };
 /// let run = rtaa_star(&grid, (0, 1), (4, 1), &GridSettings::default(), &ls)?;
-/// // The last trial takes an optimal path: 2·√2 + 2.
-/// assert!((run.path.length - (2.0 + 2.0 * 2f64.sqrt())).abs() < 1e-9);
+/// // The last trial takes an optimal path: no corner cutting (the default),
+/// // so up, four cells along the top row and down: 6.
+/// assert!((run.path.length - 6.0).abs() < 1e-9);
 /// # Ok::<(), armplan::Error>(())
 /// ```
 pub fn rtaa_star(

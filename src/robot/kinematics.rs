@@ -22,7 +22,6 @@ use crate::robot::model::{JointKind, Robot, ValueSource};
 use crate::robot::pose32::axpy4;
 pub use crate::robot::pose32::{Pose32, Pose32x8};
 
-
 /// How a step moves its child frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Motion {
@@ -204,7 +203,6 @@ fn apply_motion(frame: &Pose32, motion: Motion, v: f32) -> Pose32 {
         }
     }
 }
-
 
 /// [`apply_motion`] on 8 lanes, operation for operation.
 #[inline(always)]

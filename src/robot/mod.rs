@@ -10,8 +10,8 @@ pub mod spherize;
 pub mod srdf;
 pub mod urdf;
 
-pub use pose32::{Pose32, Pose32x8};
 pub use model::{Chain, Geometry, Joint, JointKind, Limits, Link, Mimic, Robot, Shape};
+pub use pose32::{Pose32, Pose32x8};
 pub use spheres::{Sphere, SphereModel};
 pub use srdf::Srdf;
 pub use urdf::ChainSpec;

@@ -129,12 +129,18 @@ fn self_collision_and_acm() {
 }
 
 #[test]
-fn edges_check_far_end_first_then_bisect() {
+fn edges_check_far_end_in_the_first_group_then_bisect() {
     let c = checker(vec![ball("ball", [0.0, 0.9, 0.1], 0.05)]);
     // 0 -> pi/2 sweeps link2 through the ball at +y: invalid; the end itself is in collision too.
     let before = c.validity_checks();
     assert!(!c.is_motion_valid(&[0.0, 0.0], &[FRAC_PI_2, 0.0]));
-    assert_eq!(c.validity_checks() - before, 1, "far end first");
+    // The far end rides in the first 8-lane group, with the coarsest
+    // interior states: found colliding by that one group, nothing after it.
+    assert_eq!(
+        c.validity_checks() - before,
+        8,
+        "far end in the first group"
+    );
     // 0 -> -pi/2 is free: every interior state at 0.02 rad was tested.
     let before = c.validity_checks();
     assert!(c.is_motion_valid(&[0.0, 0.0], &[-FRAC_PI_2, 0.0]));

@@ -53,7 +53,9 @@ fn potential_field_stuck_in_the_cup_navigation_function_not() {
         .run_local(&g, (1, 4), (13, 4), &s, &ls)
         .unwrap();
     assert_eq!(nav.outcome, Outcome::Reached);
-    let opt = GridSearch::new().astar(&g, (1, 4), (13, 4), &s).unwrap();
+    let opt = GridSearch::new()
+        .search(GridAlgorithm::Astar, &g, (1, 4), (13, 4), &s)
+        .unwrap();
     assert!((nav.path.length - opt.length).abs() < 1e-9);
     // Through `run`, the local minimum is an error naming the planner.
     let e = GridAlgorithm::Potential
@@ -216,7 +218,9 @@ fn goal_inside_the_e_box_is_unreachable_maze_is_reached() {
 /// Whether `t` is reachable from `s` by 4-neighbour moves.
 fn reachable4(g: &OccupancyGrid, s: (usize, usize), t: (usize, usize)) -> bool {
     let settings = GridSettings::with_connectivity(armplan::grid::Connectivity::Four);
-    GridSearch::new().bfs(g, s, t, &settings).is_ok()
+    GridSearch::new()
+        .search(GridAlgorithm::Bfs, g, s, t, &settings)
+        .is_ok()
 }
 
 #[test]
@@ -328,7 +332,13 @@ fn real_time_search_known_answers() {
     // once. The trials converge to the optimum.
     let g = grid(CUP);
     let opt = GridSearch::new()
-        .astar(&g, (1, 4), (13, 4), &GridSettings::default())
+        .search(
+            GridAlgorithm::Astar,
+            &g,
+            (1, 4),
+            (13, 4),
+            &GridSettings::default(),
+        )
         .unwrap()
         .length;
     for a in [GridAlgorithm::Lrta, GridAlgorithm::Rtaa] {
@@ -393,7 +403,9 @@ fn real_time_search_converges_to_the_optimum_on_random_maps() {
             .collect();
         let s = free[rng.random_range(0..free.len())];
         let t = free[rng.random_range(0..free.len())];
-        let Ok(opt) = GridSearch::new().dijkstra(&g, s, t, &GridSettings::default()) else {
+        let Ok(opt) =
+            GridSearch::new().search(GridAlgorithm::Dijkstra, &g, s, t, &GridSettings::default())
+        else {
             continue;
         };
         let a = [GridAlgorithm::Lrta, GridAlgorithm::Rtaa][case % 2];
@@ -457,7 +469,10 @@ fn reaction_diffusion_wave_finds_near_optimal_paths() {
         (&grid(MAZE), (0, 0), (10, 8)),
         (&grid(CUP), (1, 4), (13, 4)),
     ] {
-        let opt = GridSearch::new().astar(g, a, b, &s).unwrap().length;
+        let opt = GridSearch::new()
+            .search(GridAlgorithm::Astar, g, a, b, &s)
+            .unwrap()
+            .length;
         let run = reaction_diffusion(g, a, b, &s, &rd).unwrap();
         let p = &run.path;
         assert_eq!((p.cells[0], *p.cells.last().unwrap()), (a, b));

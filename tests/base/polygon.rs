@@ -3,7 +3,7 @@
 //! worked out by hand, agreement with a brute-force search over every cell
 //! corner, and the bound by Theta* on the same grid.
 
-use armplan::grid::{CellState, GridSearch, GridSettings, OccupancyGrid};
+use armplan::grid::{CellState, GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
 use armplan::polygon::{PolygonAlgorithm, PolygonMap, VisibilityGraph, ARC_SEGMENTS};
 use armplan::Error;
 use rand::RngExt;
@@ -353,7 +353,8 @@ fn visibility_never_longer_than_theta_star() {
         assert!(reduced.edge_count() <= full.edge_count());
         for _ in 0..5 {
             let (s, t) = (random_free(&mut rng, &g), random_free(&mut rng, &g));
-            let theta = GridSearch::new().theta_star(&g, s, t, &GridSettings::default());
+            let theta =
+                GridSearch::new().search(GridAlgorithm::Theta, &g, s, t, &GridSettings::default());
             let a = full.query(centre(s), centre(t)).map(|p| p.length);
             let b = reduced.query(centre(s), centre(t)).map(|p| p.length);
             match (&a, &b) {
@@ -461,7 +462,9 @@ fn cell_decomposition_paths_are_free_and_connect_like_the_grid() {
             let c = cd.query(&m, centre(s), centre(t));
             if radius == 0.0 {
                 // Free cells connect through shared sides only: 4-connectivity.
-                let bfs = GridSearch::new().bfs(&g, s, t, &four).is_ok();
+                let bfs = GridSearch::new()
+                    .search(GridAlgorithm::Bfs, &g, s, t, &four)
+                    .is_ok();
                 assert_eq!(c.is_ok(), bfs, "{g:?} {s:?} {t:?}");
             }
             if let Ok(p) = c {
@@ -571,7 +574,9 @@ fn voronoi_paths_are_free_on_random_grids() {
         for _ in 0..4 {
             let (s, t) = (random_free(&mut rng, &g), random_free(&mut rng, &g));
             let v = vr.query(centre(s), centre(t));
-            let bfs = GridSearch::new().bfs(&g, s, t, &four).is_ok();
+            let bfs = GridSearch::new()
+                .search(GridAlgorithm::Bfs, &g, s, t, &four)
+                .is_ok();
             if let Ok(p) = &v {
                 for w in p.points.windows(2) {
                     assert!(m.segment_free(w[0], w[1]), "{w:?}");

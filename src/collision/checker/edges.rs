@@ -1,4 +1,4 @@
-//! Edge (motion) checks of the sphere checker: the far end, then the
+//! Edge (motion) checks of the sphere checker: the far end and the
 //! interior states in bisection order, 8 at a time.
 
 use std::sync::atomic::Ordering;
@@ -10,7 +10,7 @@ use super::{motion_steps, CheckScratch, CheckScratchX8, CollisionChecker, EdgeCh
 impl CollisionChecker {
     /// Edge check in f32. With [`EdgeCheck::Certified`] it is
     /// [`Self::certify_motion32`] (free at every configuration). Otherwise
-    /// (discrete): `b` first, then the interior states at the
+    /// (discrete): `b` (in the first group), then the interior states at the
     /// resolution, coarse to fine (states whose index has the most factors of
     /// two first, a bisection order without a queue), 8 states at a time
     /// through the 8-lane checker (the "rake" of vectorized planners): the
@@ -71,7 +71,11 @@ impl CollisionChecker {
             return ks.iter().all(|&k| {
                 let t = k as f32 / n as f32;
                 for j in 0..d {
-                    q[j] = if k == n { b[j] } else { a[j] + t * (b[j] - a[j]) };
+                    q[j] = if k == n {
+                        b[j]
+                    } else {
+                        a[j] + t * (b[j] - a[j])
+                    };
                 }
                 self.m.robot.fk32(q, &mut x8.one.frames);
                 self.within_limits32(q) && self.collision_free(&mut x8.one)

@@ -6,7 +6,8 @@
 //! new node, step after step, until it reaches it (a path) or is blocked.
 //! Before the loop the direct edge start → goal is tried. Nodes live in flat
 //! f32 arenas with parent indices; nearest neighbours are a linear scan;
-//! edges are checked far end first, then coarse to fine.
+//! edges are checked 8 states at a time, the far end in the first group,
+//! then coarse to fine.
 
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
