@@ -122,6 +122,24 @@ pub(crate) struct Walk {
 }
 
 impl Walk {
+    /// The walk of a sensor-based planner from `start` to `goal`: checks
+    /// the settings and both cells, and takes the step limit of `ls` for
+    /// this grid. The one preamble of the Bug family and the wanderer.
+    pub fn open(
+        grid: &OccupancyGrid,
+        start: Cell,
+        goal: Cell,
+        ls: &super::LocalSettings,
+    ) -> crate::Result<Self> {
+        ls.validate()?;
+        grid.check_free("start", start)?;
+        grid.check_free("goal", goal)?;
+        Ok(Walk::new(
+            start,
+            ls.step_limit(grid.width() * grid.height()),
+        ))
+    }
+
     pub fn new(start: Cell, limit: usize) -> Self {
         Walk {
             cells: vec![start],
@@ -141,17 +159,39 @@ impl Walk {
         self.cells.len() <= self.limit
     }
 
-    pub fn finish(self, outcome: super::Outcome) -> super::LocalRun {
-        let mut run = super::LocalRun::walk(outcome, self.cells, 0);
-        run.hits = self.hits;
-        run.leaves = self.leaves;
+    pub fn finish(&mut self, outcome: super::Outcome) -> super::LocalRun {
+        let mut run = super::LocalRun::walk(outcome, std::mem::take(&mut self.cells), 0);
+        run.hits = std::mem::take(&mut self.hits);
+        run.leaves = std::mem::take(&mut self.leaves);
         run
     }
 
     /// Ends at the step limit.
-    pub fn limit(self) -> super::LocalRun {
+    pub fn limit(&mut self) -> super::LocalRun {
         let at = self.at();
         self.finish(super::Outcome::StepLimit { at })
+    }
+
+    /// One boundary-following step of `f`, taken on the walk. `fresh`
+    /// says whether the follower's new state was not seen before on this
+    /// boundary. `Some(run)` when the walk ends here: the follower cannot
+    /// move or repeats a state (it went round the whole boundary:
+    /// unreachable), the step limit, or the goal (reached).
+    pub fn follow(
+        &mut self,
+        grid: &OccupancyGrid,
+        f: &mut Follower,
+        goal: Cell,
+        fresh: impl FnOnce(&Follower) -> bool,
+    ) -> Option<super::LocalRun> {
+        if !f.step(grid) || !fresh(f) {
+            let at = self.at();
+            return Some(self.finish(super::Outcome::Unreachable { at }));
+        }
+        if !self.push(f.at) {
+            return Some(self.limit());
+        }
+        (f.at == goal).then(|| self.finish(super::Outcome::Reached))
     }
 }
 

@@ -22,10 +22,7 @@ use crate::Result;
 
 /// Bug1 from `start` to `goal`; moves are 4-connected, one cell a step.
 pub fn bug1(grid: &OccupancyGrid, start: Cell, goal: Cell, ls: &LocalSettings) -> Result<LocalRun> {
-    ls.validate()?;
-    grid.check_free("start", start)?;
-    grid.check_free("goal", goal)?;
-    let mut w = Walk::new(start, ls.step_limit(grid.width() * grid.height()));
+    let mut w = Walk::open(grid, start, goal, ls)?;
     let walls = Walls::new(grid);
     // A hit without motion: at L the way to the goal ran into another obstacle.
     let mut pending: Option<usize> = None;

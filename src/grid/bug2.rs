@@ -18,15 +18,12 @@ use crate::Result;
 
 /// Bug2 from `start` to `goal`; moves are 4-connected, one cell a step.
 pub fn bug2(grid: &OccupancyGrid, start: Cell, goal: Cell, ls: &LocalSettings) -> Result<LocalRun> {
-    ls.validate()?;
-    grid.check_free("start", start)?;
-    grid.check_free("goal", goal)?;
+    let mut w = Walk::open(grid, start, goal, ls)?;
     let m = line4(start, goal);
     let mut index = HashMap::new();
     for (i, &c) in m.iter().enumerate() {
         index.entry(c).or_insert(i);
     }
-    let mut w = Walk::new(start, ls.step_limit(grid.width() * grid.height()));
     let walls = Walls::new(grid);
     let heading = |a: Cell, b: Cell| {
         let d = (b.0 as i64 - a.0 as i64, b.1 as i64 - a.1 as i64);
@@ -53,15 +50,8 @@ pub fn bug2(grid: &OccupancyGrid, start: Cell, goal: Cell, ls: &LocalSettings) -
         let mut f = Follower::new(hit, blocked, Hand::Left);
         let mut seen = HashSet::new();
         loop {
-            if !f.step(grid) || !seen.insert(f) {
-                let at = w.at();
-                return Ok(w.finish(Outcome::Unreachable { at }));
-            }
-            if !w.push(f.at) {
-                return Ok(w.limit());
-            }
-            if f.at == goal {
-                return Ok(w.finish(Outcome::Reached));
+            if let Some(end) = w.follow(grid, &mut f, goal, |f| seen.insert(*f)) {
+                return Ok(end);
             }
             if let Some(&j) = index.get(&f.at) {
                 // Leave where the m-line goes on free, or into another

@@ -6,7 +6,7 @@
 //! hitting an obstacle at
 //! H, follow its boundary (left hand), keeping `d_min`, the least distance to
 //! the goal T seen since H, and reading the range sensor's free distance `F`
-//! toward T ([`RangeSensor::toward`]). Leave as soon as the step toward T is
+//! toward T ([`RangeSensor::toward`](super::RangeSensor::toward)). Leave as soon as the step toward T is
 //! free and either T is in sight (`d(x, T) ≤ F`) or
 //!
 //! `d(x, T) − F ≤ d_min − Step`  (Step = 1 cell),
@@ -24,7 +24,6 @@ use std::collections::HashSet;
 use super::boundary::{dist, line4, Follower, Hand, Walk, Walls, DIR4};
 use super::local::{LocalRun, LocalSettings, Outcome};
 use super::sensor::free;
-use super::sensor::RangeSensor;
 use super::{Cell, OccupancyGrid};
 use crate::Result;
 
@@ -36,14 +35,8 @@ pub fn distbug(
     goal: Cell,
     ls: &LocalSettings,
 ) -> Result<LocalRun> {
-    ls.validate()?;
-    grid.check_free("start", start)?;
-    grid.check_free("goal", goal)?;
-    let sensor = RangeSensor {
-        range: ls.sensor_range,
-        resolution_deg: ls.sensor_resolution_deg,
-    };
-    let mut w = Walk::new(start, ls.step_limit(grid.width() * grid.height()));
+    let mut w = Walk::open(grid, start, goal, ls)?;
+    let sensor = ls.sensor();
     let walls = Walls::new(grid);
     let mut pending: Option<usize> = None;
     loop {
@@ -73,17 +66,10 @@ pub fn distbug(
         let mut f = Follower::new(hit, blocked, Hand::Left);
         let mut seen = HashSet::new();
         loop {
-            if !f.step(grid) || !seen.insert(f) {
-                let at = w.at();
-                return Ok(w.finish(Outcome::Unreachable { at }));
-            }
-            if !w.push(f.at) {
-                return Ok(w.limit());
+            if let Some(end) = w.follow(grid, &mut f, goal, |f| seen.insert(*f)) {
+                return Ok(end);
             }
             let x = f.at;
-            if x == goal {
-                return Ok(w.finish(Outcome::Reached));
-            }
             let d = dist(x, goal);
             d_min = d_min.min(d);
             let free_range = sensor.toward(grid, x, goal);

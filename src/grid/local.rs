@@ -136,6 +136,14 @@ impl Default for LocalSettings {
 }
 
 impl LocalSettings {
+    /// The range sensor these settings describe.
+    pub fn sensor(&self) -> super::sensor::RangeSensor {
+        super::sensor::RangeSensor {
+            range: self.sensor_range,
+            resolution_deg: self.sensor_resolution_deg,
+        }
+    }
+
     /// Checks every field: [`Error::InvalidArgument`] naming it.
     pub fn validate(&self) -> Result<()> {
         let bad = |what: &str, v: f64, reason: &str| Error::InvalidArgument {

@@ -19,7 +19,6 @@ use std::collections::HashSet;
 
 use super::boundary::{dist, toward, Follower, Hand, Walk};
 use super::local::{LocalRun, LocalSettings, Outcome};
-use super::sensor::RangeSensor;
 use super::{Cell, OccupancyGrid};
 use crate::Result;
 
@@ -31,14 +30,8 @@ pub fn wander(
     goal: Cell,
     ls: &LocalSettings,
 ) -> Result<LocalRun> {
-    ls.validate()?;
-    grid.check_free("start", start)?;
-    grid.check_free("goal", goal)?;
-    let sensor = RangeSensor {
-        range: ls.sensor_range,
-        resolution_deg: ls.sensor_resolution_deg,
-    };
-    let mut w = Walk::new(start, ls.step_limit(grid.width() * grid.height()));
+    let mut w = Walk::open(grid, start, goal, ls)?;
+    let sensor = ls.sensor();
     // (cell, heading, hand) while following; (cell, 4, _) while heading for the goal.
     let mut seen: HashSet<(Cell, usize, Hand)> = HashSet::new();
     loop {
@@ -82,17 +75,12 @@ pub fn wander(
         };
         let mut f = Follower::new(hit, blocked, hand);
         loop {
-            if !f.step(grid) || !seen.insert((f.at, f.heading, f.hand)) {
-                let at = w.at();
-                return Ok(w.finish(Outcome::Unreachable { at }));
-            }
-            if !w.push(f.at) {
-                return Ok(w.limit());
+            if let Some(end) = w.follow(grid, &mut f, goal, |f| {
+                seen.insert((f.at, f.heading, f.hand))
+            }) {
+                return Ok(end);
             }
             let x = f.at;
-            if x == goal {
-                return Ok(w.finish(Outcome::Reached));
-            }
             let d = dist(x, goal);
             let clear_to = sensor.range.min(d);
             if toward(grid, x, goal).1.is_some() && sensor.toward(grid, x, goal) >= clear_to {

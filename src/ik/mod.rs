@@ -158,11 +158,7 @@ fn bad(what: &str, value: impl ToString, reason: impl Into<String>) -> Error {
 }
 
 fn check_positive(what: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(bad(what, v, "must be a positive finite number"))
-    }
+    Error::positive(what, v, "").map(|_| ())
 }
 
 impl<'r> IkSolver<'r> {

@@ -123,35 +123,13 @@ pub struct JerkLimited {
     duration: f64,
 }
 
-fn check_limits(what: &str, lim: &[f64], n: usize) -> Result<()> {
-    if lim.len() != n {
-        return Err(Error::InvalidArgument {
-            what: what.into(),
-            value: format!("{} values", lim.len()),
-            reason: format!("the path has {n} joints"),
-        });
-    }
-    if let Some((i, v)) = lim
-        .iter()
-        .enumerate()
-        .find(|(_, v)| !(v.is_finite() && **v > 0.0))
-    {
-        return Err(Error::InvalidArgument {
-            what: format!("{what} of joint {i}"),
-            value: v.to_string(),
-            reason: "must be a positive finite number".into(),
-        });
-    }
-    Ok(())
-}
-
 impl JerkLimited {
     /// S-curves along `path` with per-joint velocity, acceleration and jerk limits.
     pub fn new(path: &[Vec<f64>], vmax: &[f64], amax: &[f64], jmax: &[f64]) -> Result<JerkLimited> {
         let n = path.first().map(|q| q.len()).unwrap_or(0);
-        check_limits("velocity limit", vmax, n)?;
-        check_limits("acceleration limit", amax, n)?;
-        check_limits("jerk limit", jmax, n)?;
+        super::trajectory::check_joint_limits("velocity limit", vmax, n)?;
+        super::trajectory::check_joint_limits("acceleration limit", amax, n)?;
+        super::trajectory::check_joint_limits("jerk limit", jmax, n)?;
         if path
             .iter()
             .any(|q| q.len() != n || q.iter().any(|v| !v.is_finite()))

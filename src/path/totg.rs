@@ -420,26 +420,8 @@ impl Totg {
         settings: &TotgSettings,
     ) -> Result<Totg> {
         let n = path.dim;
-        for (what, lim) in [("velocity limit", vmax), ("acceleration limit", amax)] {
-            if lim.len() != n {
-                return Err(Error::InvalidArgument {
-                    what: what.into(),
-                    value: format!("{} values", lim.len()),
-                    reason: format!("the path has {n} joints"),
-                });
-            }
-            if let Some((i, v)) = lim
-                .iter()
-                .enumerate()
-                .find(|(_, v)| !(v.is_finite() && **v > 0.0))
-            {
-                return Err(Error::InvalidArgument {
-                    what: format!("{what} of joint {i}"),
-                    value: v.to_string(),
-                    reason: "must be a positive finite number".into(),
-                });
-            }
-        }
+        super::trajectory::check_joint_limits("velocity limit", vmax, n)?;
+        super::trajectory::check_joint_limits("acceleration limit", amax, n)?;
         for (what, v) in [
             ("line_step", settings.line_step),
             ("arc_step", settings.arc_step),

@@ -104,6 +104,24 @@ impl Trajectory {
     }
 }
 
+/// Per-joint limits `lim` (`what`: "velocity limit", …) for a path of `n`
+/// joints: one value per joint ([`crate::Error::InvalidArgument`] otherwise),
+/// each positive and finite ([`crate::Error::NotPositive`] naming the joint's
+/// index). The one check of every time parameterization.
+pub(crate) fn check_joint_limits(what: &str, lim: &[f64], n: usize) -> crate::Result<()> {
+    if lim.len() != n {
+        return Err(crate::Error::InvalidArgument {
+            what: what.into(),
+            value: format!("{} values", lim.len()),
+            reason: format!("the path has {n} joints"),
+        });
+    }
+    for (i, &v) in lim.iter().enumerate() {
+        crate::Error::positive(format!("{what} of joint {i}"), v, "")?;
+    }
+    Ok(())
+}
+
 /// Times `path` with per-joint velocity limits `vmax` and acceleration limits `amax`.
 ///
 /// Every limit must be a positive finite number: a URDF joint without a
@@ -115,18 +133,8 @@ pub fn time_parameterize(
     amax: &[f64],
 ) -> crate::Result<Trajectory> {
     let n = path.first().map(|q| q.len()).unwrap_or(0);
-    for (what, lim) in [("velocity limit", vmax), ("acceleration limit", amax)] {
-        if lim.len() != n {
-            return Err(crate::Error::InvalidArgument {
-                what: what.into(),
-                value: format!("{} values", lim.len()),
-                reason: format!("the path has {n} joints"),
-            });
-        }
-        for (i, &v) in lim.iter().enumerate() {
-            crate::Error::positive(format!("{what} of joint {i}"), v, "")?;
-        }
-    }
+    check_joint_limits("velocity limit", vmax, n)?;
+    check_joint_limits("acceleration limit", amax, n)?;
     if path.iter().any(|q| q.len() != n) {
         return Err(crate::Error::InvalidArgument {
             what: "path".into(),

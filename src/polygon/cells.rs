@@ -19,7 +19,7 @@
 use super::geometry::dist;
 use super::{Point, PolygonMap, PolygonPath};
 use crate::graph::UnionFind;
-use crate::{Error, Result};
+use crate::Result;
 
 /// A non-vertical line piece: an obstacle edge or the box's bottom / top.
 #[derive(Debug, Clone, Copy)]
@@ -249,10 +249,7 @@ impl CellDecomposition {
     pub fn query(&self, map: &PolygonMap, start: Point, goal: Point) -> Result<PolygonPath> {
         map.check_free("start", start)?;
         map.check_free("goal", goal)?;
-        let no_path = || Error::NoPath {
-            from: format!("point ({}, {})", start.0, start.1),
-            to: format!("point ({}, {})", goal.0, goal.1),
-        };
+        let no_path = || super::no_path(start, goal);
         let (Some(cs), Some(cg)) = (self.locate(start), self.locate(goal)) else {
             return Err(no_path());
         };

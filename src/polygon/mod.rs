@@ -217,6 +217,66 @@ pub struct PolygonPath {
     pub expansions: usize,
 }
 
+/// [`Error::NoPath`] between two points of a polygon map.
+pub(crate) fn no_path(start: Point, goal: Point) -> Error {
+    Error::NoPath {
+        from: format!("point ({}, {})", start.0, start.1),
+        to: format!("point ({}, {})", goal.0, goal.1),
+    }
+}
+
+/// The shortest path from `start` to `goal` over a roadmap of `nodes` with
+/// adjacency `adj` (each edge listed from both ends, with its length), the
+/// start joined to the nodes of `from_start` and the goal to those of
+/// `to_goal` (node, length), and straight to the goal when `direct` (its
+/// length) is given: A* ([`crate::graph::astar_indexed`]) with the
+/// Euclidean distance to the goal as heuristic; [`Error::NoPath`] when the
+/// roadmap does not connect them. The one query of the visibility graph
+/// and the Voronoi roadmap.
+pub(crate) fn roadmap_query(
+    nodes: &[Point],
+    adj: &[Vec<(usize, f64)>],
+    (start, goal): (Point, Point),
+    from_start: &[(usize, f64)],
+    to_goal: &[(usize, f64)],
+    direct: Option<f64>,
+) -> Result<PolygonPath> {
+    let n = nodes.len();
+    let (s, t) = (n, n + 1);
+    let mut first = from_start.to_vec();
+    first.extend(direct.map(|c| (t, c)));
+    let mut last = vec![None; n];
+    for &(k, c) in to_goal {
+        last[k] = Some(c);
+    }
+    let pt = |u: usize| match u {
+        u if u == s => start,
+        u if u == t => goal,
+        u => nodes[u],
+    };
+    let r = crate::graph::astar_indexed(
+        n + 2,
+        s,
+        |u| {
+            let base: &[(usize, f64)] = match u {
+                u if u == s => &first,
+                u if u < n => &adj[u],
+                _ => &[],
+            };
+            let extra = if u < n { last[u].map(|c| (t, c)) } else { None };
+            base.iter().copied().chain(extra)
+        },
+        |u| geometry::dist(pt(u), goal),
+        |u| u == t,
+    )
+    .ok_or_else(|| no_path(start, goal))?;
+    Ok(PolygonPath {
+        points: r.path.iter().map(|&u| pt(u)).collect(),
+        length: r.cost,
+        expansions: r.expansions,
+    })
+}
+
 /// Euclidean length of a polyline.
 pub fn polyline_length(points: &[Point]) -> f64 {
     points.windows(2).map(|w| geometry::dist(w[0], w[1])).sum()

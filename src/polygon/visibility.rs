@@ -21,8 +21,8 @@
 use std::collections::HashMap;
 
 use super::geometry::{dist, orient};
-use super::{Point, PolygonMap, PolygonPath};
-use crate::{Error, Result};
+use super::{roadmap_query, Point, PolygonMap, PolygonPath};
+use crate::Result;
 
 /// A visibility graph of a [`PolygonMap`], built once and queried for any
 /// start and goal.
@@ -154,7 +154,6 @@ impl VisibilityGraph {
         self.map.check_free("start", start)?;
         self.map.check_free("goal", goal)?;
         let n = self.nodes.len();
-        let (s, t) = (n, n + 1);
         if start == goal {
             return Ok(PolygonPath {
                 points: vec![start],
@@ -168,62 +167,17 @@ impl VisibilityGraph {
                 .map(|k| (k, dist(p, self.nodes[k])))
                 .collect()
         };
-        let mut from_start = sees(start);
-        if self.map.segment_free(start, goal) {
-            from_start.push((t, dist(start, goal)));
-        }
-        let mut to_goal = vec![None; n];
-        for (k, c) in sees(goal) {
-            to_goal[k] = Some(c);
-        }
-        let empty: Vec<(usize, f64)> = Vec::new();
-        let r = crate::graph::astar_indexed(
-            n + 2,
-            s,
-            |u| {
-                let base: &[(usize, f64)] = if u == s {
-                    &from_start
-                } else if u < n {
-                    &self.adj[u]
-                } else {
-                    &empty
-                };
-                let extra = if u < n {
-                    to_goal[u].map(|c| (t, c))
-                } else {
-                    None
-                };
-                base.iter().copied().chain(extra)
-            },
-            |u| {
-                let p = if u == s {
-                    start
-                } else if u == t {
-                    goal
-                } else {
-                    self.nodes[u]
-                };
-                dist(p, goal)
-            },
-            |u| u == t,
+        let direct = self
+            .map
+            .segment_free(start, goal)
+            .then(|| dist(start, goal));
+        roadmap_query(
+            &self.nodes,
+            &self.adj,
+            (start, goal),
+            &sees(start),
+            &sees(goal),
+            direct,
         )
-        .ok_or_else(|| Error::NoPath {
-            from: format!("point ({}, {})", start.0, start.1),
-            to: format!("point ({}, {})", goal.0, goal.1),
-        })?;
-        let points = r
-            .path
-            .iter()
-            .map(|&u| match u {
-                u if u == s => start,
-                u if u == t => goal,
-                u => self.nodes[u],
-            })
-            .collect();
-        Ok(PolygonPath {
-            points,
-            length: r.cost,
-            expansions: r.expansions,
-        })
     }
 }

@@ -23,7 +23,7 @@ use spade::handles::VoronoiVertex;
 use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation};
 
 use super::geometry::dist;
-use super::{Point, PolygonMap, PolygonPath};
+use super::{roadmap_query, Point, PolygonMap, PolygonPath};
 use crate::{Error, Result};
 
 /// A boundary sample: where it lies and which ring edge it came from.
@@ -209,49 +209,13 @@ impl VoronoiRoadmap {
     pub fn query(&self, start: Point, goal: Point) -> Result<PolygonPath> {
         self.map.check_free("start", start)?;
         self.map.check_free("goal", goal)?;
-        let no_path = || Error::NoPath {
-            from: format!("point ({}, {})", start.0, start.1),
-            to: format!("point ({}, {})", goal.0, goal.1),
-        };
-        let n = self.nodes.len();
-        let (s, t) = (n, n + 1);
-        let from_start = self.retract(start);
-        let mut to_goal = vec![None; n];
-        for (k, c) in self.retract(goal) {
-            to_goal[k] = Some(c);
-        }
-        let pt = |u: usize| match u {
-            u if u == s => start,
-            u if u == t => goal,
-            u => self.nodes[u],
-        };
-        let empty = Vec::new();
-        let r = crate::graph::astar_indexed(
-            n + 2,
-            s,
-            |u| {
-                let base: &[(usize, f64)] = if u == s {
-                    &from_start
-                } else if u < n {
-                    &self.adj[u]
-                } else {
-                    &empty
-                };
-                let extra = if u < n {
-                    to_goal[u].map(|c| (t, c))
-                } else {
-                    None
-                };
-                base.iter().copied().chain(extra)
-            },
-            |u| dist(pt(u), goal),
-            |u| u == t,
+        roadmap_query(
+            &self.nodes,
+            &self.adj,
+            (start, goal),
+            &self.retract(start),
+            &self.retract(goal),
+            None,
         )
-        .ok_or_else(no_path)?;
-        Ok(PolygonPath {
-            points: r.path.iter().map(|&u| pt(u)).collect(),
-            length: r.cost,
-            expansions: r.expansions,
-        })
     }
 }
