@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 use nalgebra::Isometry3;
 use parry3d::math::{Pose, Rotation, Vector};
-use parry3d::shape::{Ball, Capsule, Cuboid, Cylinder, Shape, TriMesh};
+use parry3d::shape::{Ball, Capsule, Cuboid, Cylinder, Shape, SupportMap, TriMesh};
 
 use crate::error::{Error, Result};
 use crate::mesh::TriangleMesh;
@@ -98,17 +98,169 @@ pub fn parry_trimesh(mesh: &TriangleMesh, file: &str) -> Result<Arc<TriMesh>> {
 }
 
 /// `true` when two placed parry shapes touch or overlap.
+///
+/// parry's answer, except that an "intersecting" between two convex
+/// (support-mapped) shapes is refuted when [`separation_lower_bound`] finds
+/// a separating plane: parry 0.31's f32 GJK reports some pairs a few
+/// millimetres apart as intersecting (cylinder–cuboid, seen at 6.5 mm), and
+/// a plane that separates them by more than 1 µm is a proof that they do
+/// not.
 pub fn intersects(a: &(Arc<dyn Shape>, Pose), b: &(Arc<dyn Shape>, Pose)) -> bool {
-    parry3d::query::intersection_test(&a.1, a.0.as_ref(), &b.1, b.0.as_ref())
+    let parry = parry3d::query::intersection_test(&a.1, a.0.as_ref(), &b.1, b.0.as_ref())
         .map(|r| r.intersecting)
-        .unwrap_or(true)
+        .unwrap_or(true);
+    parry && !separated(a, b)
 }
 
-/// Distance between two placed parry shapes (0 when they touch or overlap).
+/// Whether a plane separates two placed convex shapes by more than 1 µm:
+/// the best candidate of [`separation_lower_bound`], then a pattern search
+/// over the normal (steps from 0.5 down to 1e-4 along ± each axis, kept
+/// where the gap grows). The gap is concave in the normal, so the search
+/// climbs towards the largest gap, which is the distance of separated
+/// shapes. Run only where parry says "intersecting".
+fn separated(a: &(Arc<dyn Shape>, Pose), b: &(Arc<dyn Shape>, Pose)) -> bool {
+    const MIN_GAP: f32 = 1e-6;
+    let (Some(sa), Some(sb)) = (a.0.as_support_map(), b.0.as_support_map()) else {
+        return false;
+    };
+    let Some((mut gap, mut n)) = best_candidate(a, b, closest_direction(a, b)) else {
+        return false;
+    };
+    let mut step = 0.5f32;
+    while gap <= MIN_GAP && step > 1e-4 {
+        let mut improved = false;
+        for axis in [
+            Vector::X,
+            Vector::Y,
+            Vector::Z,
+            -Vector::X,
+            -Vector::Y,
+            -Vector::Z,
+        ] {
+            let m = (n + step * axis).normalize_or_zero();
+            if m == Vector::ZERO {
+                continue;
+            }
+            let g = support_gap(sa, &a.1, sb, &b.1, m);
+            if g > gap {
+                (gap, n, improved) = (g, m, true);
+            }
+        }
+        if !improved {
+            step *= 0.5;
+        }
+    }
+    gap > MIN_GAP
+}
+
+/// The direction from `a`'s closest point to `b`'s as parry's GJK finds
+/// them, when it finds them apart.
+fn closest_direction(a: &(Arc<dyn Shape>, Pose), b: &(Arc<dyn Shape>, Pose)) -> Option<Vector> {
+    match parry3d::query::closest_points(&a.1, a.0.as_ref(), &b.1, b.0.as_ref(), f32::MAX) {
+        Ok(parry3d::query::ClosestPoints::WithinMargin(pa, pb)) => Some(pb - pa),
+        _ => None,
+    }
+}
+
+/// Distance between two placed parry shapes (0 when they touch or overlap),
+/// never more than the true distance for convex shapes.
+///
+/// parry's GJK distance is the length between two points of the shapes, so
+/// it can only err upwards, and in f32 it does: by up to 10 mm at 3 cm
+/// (cylinder–cuboid, 200,000 random poses, against a brute-force bound).
+/// A certifier must not overestimate clearance, so for two convex
+/// (support-mapped) shapes the answer is [`separation_lower_bound`] seeded
+/// with parry's closest points: the gap between two support planes, which
+/// is at most the distance whatever the direction. Other shapes (meshes)
+/// keep parry's distance.
 pub fn distance(a: &(Arc<dyn Shape>, Pose), b: &(Arc<dyn Shape>, Pose)) -> f32 {
+    if a.0.as_support_map().is_some() && b.0.as_support_map().is_some() {
+        return separation_lower_bound(a, b, closest_direction(a, b)).map_or(0.0, |g| g.max(0.0));
+    }
     parry3d::query::distance(&a.1, a.0.as_ref(), &b.1, b.0.as_ref())
         .map(|r| r.distance)
         .unwrap_or(0.0)
+}
+
+/// The gap between the support planes of `a` and `b` with unit normal `n`
+/// (pointing from `a` to `b`): `min over b of n·x − max over a of n·x`.
+/// Positive only when the plane separates them, and then at most their
+/// distance (the separating-axis bound).
+fn support_gap(sa: &dyn SupportMap, pa: &Pose, sb: &dyn SupportMap, pb: &Pose, n: Vector) -> f32 {
+    let far_a = sa.support_point(pa, n);
+    let near_b = sb.support_point(pb, -n);
+    n.dot(near_b) - n.dot(far_a)
+}
+
+/// The best support-plane gap ([`support_gap`]) of two placed convex shapes
+/// over candidate normals: `hint` (parry's closest-point direction), the
+/// centre-to-centre direction, each shape's local axes and their cross
+/// products (the separating axes of boxes, cylinder and capsule axes), each
+/// refined by a few steps that point the normal along the vector between
+/// the two support points. `None` when either shape is not support-mapped.
+/// A lower bound on the distance: every candidate's gap is one.
+pub fn separation_lower_bound(
+    a: &(Arc<dyn Shape>, Pose),
+    b: &(Arc<dyn Shape>, Pose),
+    hint: Option<Vector>,
+) -> Option<f32> {
+    best_candidate(a, b, hint).map(|(gap, _)| gap)
+}
+
+/// [`separation_lower_bound`] and the normal that gives it.
+fn best_candidate(
+    a: &(Arc<dyn Shape>, Pose),
+    b: &(Arc<dyn Shape>, Pose),
+    hint: Option<Vector>,
+) -> Option<(f32, Vector)> {
+    let (sa, sb) = (a.0.as_support_map()?, b.0.as_support_map()?);
+    let (pa, pb) = (&a.1, &b.1);
+    let axes = |p: &Pose| {
+        [
+            p.rotation * Vector::X,
+            p.rotation * Vector::Y,
+            p.rotation * Vector::Z,
+        ]
+    };
+    let (ua, ub) = (axes(pa), axes(pb));
+    let centre = pb.translation - pa.translation;
+    let mut candidates: Vec<Vector> = Vec::with_capacity(20);
+    candidates.extend(hint);
+    candidates.push(centre);
+    candidates.extend(ua);
+    candidates.extend(ub);
+    for x in ua {
+        for y in ub {
+            candidates.push(x.cross(y));
+        }
+    }
+    let mut best = (f32::NEG_INFINITY, Vector::X);
+    for c in candidates {
+        let len = c.length();
+        if len.is_nan() || len <= 1e-6 {
+            continue;
+        }
+        // Orient the normal from a towards b.
+        let mut n = if c.dot(centre) < 0.0 {
+            -c / len
+        } else {
+            c / len
+        };
+        for _ in 0..8 {
+            let gap = support_gap(sa, pa, sb, pb, n);
+            if gap > best.0 {
+                best = (gap, n);
+            }
+            // Refine: the normal along the vector between the support points.
+            let d = sb.support_point(pb, -n) - sa.support_point(pa, n);
+            let l = d.length();
+            if l.is_nan() || l <= 1e-9 || gap <= 0.0 {
+                break;
+            }
+            n = d / l;
+        }
+    }
+    Some(best)
 }
 
 /// Composes an nalgebra isometry in front of a parry pose.
