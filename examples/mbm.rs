@@ -8,6 +8,13 @@
 //! discrete 0.005-rad re-check instead, for before/after figures. Either
 //! way a problem counts as solved only when the final path is certified.
 //!
+//! Output: the per-set table, then VAMP's summary table over all solved
+//! problems (planning, simplification and total time; planning iterations
+//! and time per iteration: mean, std, min, 25/50/75/95th percentile, max),
+//! then one line other tools parse, in exactly this form:
+//!
+//! `mbm: solved 699/699 planning_median_us 173.0 planning_p95_us 4200.0 simplify_median_us 990.0`
+//!
 //! `cargo run --release --example mbm [-- SEED [RANGE]]`
 
 #[allow(dead_code)]
@@ -18,6 +25,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use armplan::bench::report::{mbm_line, median, percentile};
 use armplan::path::{certified_checker, path_certified, postprocess, DENSE_RESOLUTION};
 use armplan::planners::{Planner, Problem, RrtConnect, RrtConnectSettings, Stop};
 use armplan::scene::{moveit, Setup, SetupOptions};
@@ -32,15 +40,27 @@ const SETS: [&str; 7] = [
     "table_under_pick",
 ];
 
+/// Median, mean and 95th percentile (nearest rank) of `v` (sorted here).
 fn stats(v: &mut [f64]) -> (f64, f64, f64) {
     v.sort_by(f64::total_cmp);
-    if v.is_empty() {
-        return (f64::NAN, f64::NAN, f64::NAN);
-    }
-    let med = v[v.len() / 2];
     let mean = v.iter().sum::<f64>() / v.len() as f64;
-    let p95 = v[((v.len() as f64 * 0.95).ceil() as usize).min(v.len()) - 1];
-    (med, mean, p95)
+    let p95 = percentile(v, 95.0).unwrap_or(f64::NAN);
+    (median(v).unwrap_or(f64::NAN), mean, p95)
+}
+
+/// One row of VAMP's summary table: mean, std, min, 25 %, 50 %, 75 %, 95 %, max.
+fn summary_row(name: &str, v: &mut [f64]) {
+    v.sort_by(f64::total_cmp);
+    let n = v.len().max(1) as f64;
+    let mean = v.iter().sum::<f64>() / n;
+    let std = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt();
+    let min = v.first().copied().unwrap_or(f64::NAN);
+    let max = v.last().copied().unwrap_or(f64::NAN);
+    let [p25, p75, p95] = [25.0, 75.0, 95.0].map(|p| percentile(v, p).unwrap_or(f64::NAN));
+    let p50 = median(v).unwrap_or(f64::NAN);
+    println!(
+        "| {name} | {mean:.1} | {std:.1} | {min:.1} | {p25:.1} | {p50:.1} | {p75:.1} | {p95:.1} | {max:.1} |"
+    );
 }
 
 fn main() {
@@ -66,6 +86,7 @@ fn main() {
         ..Default::default()
     };
     let (mut all_plan, mut all_simp) = (Vec::new(), Vec::new());
+    let (mut all_iters, mut all_per_iter) = (Vec::new(), Vec::new());
     let (mut total_valid, mut total_solved) = (0, 0);
     println!("| set | solved / valid | plan median (µs) | plan mean (µs) | plan p95 (µs) | simplify median (µs) |");
     println!("|---|---|---|---|---|---|");
@@ -122,6 +143,9 @@ fn main() {
                     solved += 1;
                     plan_t.push(plan_s * 1e6);
                     simp_t.push(simp_s * 1e6);
+                    let iters = sol.stats.iterations.max(1) as f64;
+                    all_iters.push(iters);
+                    all_per_iter.push(plan_s * 1e6 / iters);
                 }
             }
         }
@@ -133,7 +157,24 @@ fn main() {
         let (sm, _, _) = stats(&mut simp_t);
         println!("| {set} | {solved} / {valid} | {m:.0} | {a:.0} | {p:.0} | {sm:.0} |");
     }
+    let mut all_total: Vec<f64> = all_plan.iter().zip(&all_simp).map(|(p, s)| p + s).collect();
     let (m, a, p) = stats(&mut all_plan);
     let (sm, _, _) = stats(&mut all_simp);
     println!("| **all** | {total_solved} / {total_valid} | {m:.0} | {a:.0} | {p:.0} | {sm:.0} |");
+    println!();
+    println!("| all {total_solved} solved | mean | std | min | 25% | 50% | 75% | 95% | max |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    summary_row("planning (µs)", &mut all_plan);
+    summary_row("simplification (µs)", &mut all_simp);
+    summary_row("total (µs)", &mut all_total);
+    summary_row("planning iterations", &mut all_iters);
+    summary_row("µs per iteration", &mut all_per_iter);
+    println!(
+        "solved / valid / total: {total_solved} / {total_valid} / {}",
+        SETS.len() * 100
+    );
+    println!(
+        "{}",
+        mbm_line(total_solved, total_valid, &mut all_plan, &mut all_simp)
+    );
 }

@@ -79,6 +79,29 @@ pub fn percentile(v: &mut [f64], p: f64) -> Option<f64> {
     Some(v[rank.clamp(1, v.len()) - 1])
 }
 
+/// The one-line MotionBenchMaker summary that `examples/mbm.rs` prints last
+/// and other tools parse, in exactly this form (times in µs, one decimal):
+///
+/// `mbm: solved 699/699 planning_median_us 34.1 planning_p95_us 320.5 simplify_median_us 55.0`
+///
+/// `planning_us` and `simplify_us` hold one time per solved problem (sorted
+/// here); medians as [`median`], the 95th percentile as [`percentile`];
+/// `NaN` when nothing was solved.
+pub fn mbm_line(
+    solved: usize,
+    valid: usize,
+    planning_us: &mut [f64],
+    simplify_us: &mut [f64],
+) -> String {
+    let med = |v: &mut [f64]| median(v).unwrap_or(f64::NAN);
+    let p95 = percentile(planning_us, 95.0).unwrap_or(f64::NAN);
+    format!(
+        "mbm: solved {solved}/{valid} planning_median_us {:.1} planning_p95_us {p95:.1} simplify_median_us {:.1}",
+        med(planning_us),
+        med(simplify_us)
+    )
+}
+
 fn planner_rank(name: &str) -> usize {
     PLANNERS
         .iter()
@@ -239,4 +262,23 @@ pub fn markdown(records: &[Record]) -> String {
         out.push_str(&table(&rows, true));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mbm_line_has_the_parsed_form() {
+        let mut plan = vec![40.0, 30.0, 34.1, 320.54, 20.0];
+        let mut simp = vec![55.0, 60.0, 50.0, 54.0, 56.0];
+        assert_eq!(
+            mbm_line(5, 5, &mut plan, &mut simp),
+            "mbm: solved 5/5 planning_median_us 34.1 planning_p95_us 320.5 simplify_median_us 55.0"
+        );
+        assert_eq!(
+            mbm_line(0, 3, &mut [], &mut []),
+            "mbm: solved 0/3 planning_median_us NaN planning_p95_us NaN simplify_median_us NaN"
+        );
+    }
 }

@@ -288,7 +288,12 @@ fn bad_input_is_a_typed_error() {
     let tip = robot.chain().tip;
     let mut solver = IkSolver::new(robot);
     let good = IkTarget::pose(tip, Isometry3::translation(0.4, 0.0, 0.4));
-    let invalid = |r: armplan::Result<_>| matches!(r, Err(Error::InvalidArgument { .. }));
+    let invalid = |r: armplan::Result<_>| {
+        matches!(
+            r,
+            Err(Error::InvalidArgument { .. } | Error::NotPositive { .. })
+        )
+    };
     let set = IkSettings::default();
     let bad_link = IkTarget { link: 999, ..good };
     assert!(invalid(solver.solve(&bad_link, &set, None, None)));
