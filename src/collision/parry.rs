@@ -112,22 +112,31 @@ pub fn intersects(a: &(Arc<dyn Shape>, Pose), b: &(Arc<dyn Shape>, Pose)) -> boo
     parry && !separated(a, b)
 }
 
-/// Whether a plane separates two placed convex shapes by more than 1 µm:
-/// the best candidate of [`separation_lower_bound`], then a pattern search
-/// over the normal (steps from 0.5 down to 1e-4 along ± each axis, kept
-/// where the gap grows). The gap is concave in the normal, so the search
-/// climbs towards the largest gap, which is the distance of separated
-/// shapes. Run only where parry says "intersecting".
+/// Whether a plane separates two placed convex shapes by more than 1 µm
+/// ([`best_separation`] climbing until it finds one). Run only where parry
+/// says "intersecting".
 fn separated(a: &(Arc<dyn Shape>, Pose), b: &(Arc<dyn Shape>, Pose)) -> bool {
     const MIN_GAP: f32 = 1e-6;
-    let (Some(sa), Some(sb)) = (a.0.as_support_map(), b.0.as_support_map()) else {
-        return false;
-    };
-    let Some((mut gap, mut n)) = best_candidate(a, b, closest_direction(a, b)) else {
-        return false;
-    };
+    best_separation(a, b, closest_direction(a, b), MIN_GAP * 2.0).is_some_and(|g| g > MIN_GAP)
+}
+
+/// The largest support-plane gap found for two placed convex shapes: the
+/// best candidate of [`separation_lower_bound`], then, until the gap
+/// reaches `enough`, a pattern search over the normal (steps from 0.5 down
+/// to 1e-4 along ± each axis, kept where the gap grows). The gap is concave
+/// in the normal, so the search climbs towards the largest gap, which is
+/// the distance of separated shapes; every gap it returns is a lower bound
+/// on the distance. `None` when either shape is not support-mapped.
+fn best_separation(
+    a: &(Arc<dyn Shape>, Pose),
+    b: &(Arc<dyn Shape>, Pose),
+    hint: Option<Vector>,
+    enough: f32,
+) -> Option<f32> {
+    let (sa, sb) = (a.0.as_support_map()?, b.0.as_support_map()?);
+    let (mut gap, mut n) = best_candidate(a, b, hint)?;
     let mut step = 0.5f32;
-    while gap <= MIN_GAP && step > 1e-4 {
+    while gap < enough && step > 1e-4 {
         let mut improved = false;
         for axis in [
             Vector::X,
@@ -150,7 +159,7 @@ fn separated(a: &(Arc<dyn Shape>, Pose), b: &(Arc<dyn Shape>, Pose)) -> bool {
             step *= 0.5;
         }
     }
-    gap > MIN_GAP
+    Some(gap)
 }
 
 /// The direction from `a`'s closest point to `b`'s as parry's GJK finds
@@ -169,13 +178,19 @@ fn closest_direction(a: &(Arc<dyn Shape>, Pose), b: &(Arc<dyn Shape>, Pose)) -> 
 /// it can only err upwards, and in f32 it does: by up to 10 mm at 3 cm
 /// (cylinder–cuboid, 200,000 random poses, against a brute-force bound).
 /// A certifier must not overestimate clearance, so for two convex
-/// (support-mapped) shapes the answer is [`separation_lower_bound`] seeded
-/// with parry's closest points: the gap between two support planes, which
-/// is at most the distance whatever the direction. Other shapes (meshes)
+/// (support-mapped) shapes the answer is a support-plane gap
+/// ([`separation_lower_bound`] seeded with parry's closest points, refined
+/// by a search over the plane's normal where it is looser than 1 %), which
+/// is at most the distance whatever the normal. Other shapes (meshes)
 /// keep parry's distance.
 pub fn distance(a: &(Arc<dyn Shape>, Pose), b: &(Arc<dyn Shape>, Pose)) -> f32 {
     if a.0.as_support_map().is_some() && b.0.as_support_map().is_some() {
-        return separation_lower_bound(a, b, closest_direction(a, b)).map_or(0.0, |g| g.max(0.0));
+        // Climb until the bound is within 1 % (or 0.1 mm) of parry's upper
+        // bound, the length between its closest points.
+        let hint = closest_direction(a, b);
+        let upper = hint.map_or(0.0, |d| d.length());
+        let enough = upper - (0.01 * upper).max(1e-4);
+        return best_separation(a, b, hint, enough).map_or(0.0, |g| g.max(0.0));
     }
     parry3d::query::distance(&a.1, a.0.as_ref(), &b.1, b.0.as_ref())
         .map(|r| r.distance)
