@@ -643,6 +643,22 @@ struct RequestY {
     #[serde(default)]
     goal_constraints: Vec<GoalY>,
     group_name: Option<String>,
+    max_velocity_scaling_factor: Option<f64>,
+    max_acceleration_scaling_factor: Option<f64>,
+}
+
+/// A request's scaling factor: MoveIt reads 0 (and an absent field) as "the
+/// default"; otherwise it must be in (0, 1].
+fn request_scaling(file: &str, field: &str, v: Option<f64>) -> Result<Option<f64>> {
+    match v {
+        None => Ok(None),
+        Some(0.0) => Ok(None),
+        Some(x) if x > 0.0 && x <= 1.0 => Ok(Some(x)),
+        Some(x) => Err(fmt_err(
+            file,
+            format!("{field}: {x} (expected a factor in (0, 1], or 0 for the default)"),
+        )),
+    }
 }
 
 /// A `MotionPlanRequest` read for one robot.
@@ -664,6 +680,11 @@ pub struct MotionPlanRequest {
     /// goal gives them instead of joint constraints; `query.goal` then
     /// holds the start (a placeholder).
     pub pose_goal: Option<PoseGoal>,
+    /// `max_velocity_scaling_factor` in (0, 1]; `None` when absent or 0
+    /// (MoveIt's "default").
+    pub velocity_scaling: Option<f64>,
+    /// `max_acceleration_scaling_factor`, read as the velocity one.
+    pub acceleration_scaling: Option<f64>,
 }
 
 fn read_request(path: &Path) -> Result<RequestY> {
@@ -857,6 +878,16 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
         .and_then(|s| s.to_str())
         .unwrap_or("request")
         .to_string();
+    let velocity_scaling = request_scaling(
+        &file,
+        "max_velocity_scaling_factor",
+        r.max_velocity_scaling_factor,
+    )?;
+    let acceleration_scaling = request_scaling(
+        &file,
+        "max_acceleration_scaling_factor",
+        r.max_acceleration_scaling_factor,
+    )?;
     Ok(MotionPlanRequest {
         query: Query {
             name: stem,
@@ -868,6 +899,8 @@ pub fn load_motion_plan_request(path: &Path, robot: &Robot) -> Result<MotionPlan
         ignored,
         multi_dof,
         pose_goal: pose,
+        velocity_scaling,
+        acceleration_scaling,
     })
 }
 

@@ -292,3 +292,72 @@ fn jerk_timing_bounds_the_jerk_and_reports_totg_beside() {
         }
     }
 }
+
+/// A MoveIt request's `max_velocity_scaling_factor` /
+/// `max_acceleration_scaling_factor` scale the limits (0 is MoveIt's
+/// "default"); `--velocity-scaling` overrides the request; a factor
+/// outside (0, 1] is refused, naming the field and the value.
+#[test]
+fn request_scaling_factors_scale_the_limits() {
+    let base =
+        std::fs::read_to_string(format!("{ROOT}/scenes/moveit/panda_pose_request.yaml")).unwrap();
+    let request = |name: &str, v: &str, a: &str| {
+        let f = tmp(name);
+        std::fs::write(
+            &f,
+            format!(
+                "{base}\nmax_velocity_scaling_factor: {v}\nmax_acceleration_scaling_factor: {a}\n"
+            ),
+        )
+        .unwrap();
+        f
+    };
+    let out_file = tmp("req-scaled.json");
+    let plan = |req: &str, extra: &[&str]| {
+        let mut args = vec![
+            "plan",
+            "scenes/panda_table.toml",
+            "--request",
+            req,
+            "--dt",
+            "0.001",
+            "--out",
+            &out_file,
+        ];
+        args.extend_from_slice(extra);
+        armplan(&args)
+    };
+    let (ok, out, err) = plan(&request("req-default.yaml", "0", "0"), &[]);
+    assert!(ok, "{err}");
+    let (_, line) = duration_line(&out);
+    assert!(!line.contains("scaled"), "{line}");
+    let (ok, out, err) = plan(&request("req-half.yaml", "0.5", "0.25"), &[]);
+    assert!(ok, "{err}");
+    let (_, line) = duration_line(&out);
+    assert!(
+        line.contains("scaled 0.5 (velocity) 0.25 (acceleration)"),
+        "{line}"
+    );
+    let v: Vec<f64> = armplan::Robot::from_urdf_file(format!("{ROOT}/robots/panda/panda.urdf"))
+        .unwrap()
+        .velocity_limits()
+        .iter()
+        .map(|x| x * 0.5)
+        .collect();
+    check_limits(&points(&out_file), &v, &[2.0 * 0.25; 7]);
+    let (ok, out, err) = plan(
+        &request("req-override.yaml", "0.5", "0.25"),
+        &["--velocity-scaling", "1", "--acceleration-scaling", "0.5"],
+    );
+    assert!(ok, "{err}");
+    let (_, line) = duration_line(&out);
+    assert!(
+        line.contains("scaled 1 (velocity) 0.5 (acceleration)"),
+        "{line}"
+    );
+    let (ok, _, err) = plan(&request("req-bad.yaml", "1.5", "0"), &[]);
+    assert!(
+        !ok && err.contains("max_velocity_scaling_factor") && err.contains("1.5"),
+        "{err}"
+    );
+}

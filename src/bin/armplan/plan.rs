@@ -404,7 +404,10 @@ pub fn run(a: Args) -> armplan::Result<()> {
         println!("continuous check: certified (exact geometry)");
         certified_against = "exact";
     }
-    let (traj, description) = timing(&a, &setup.robot, certified.as_ref(), &path)?;
+    let request_scaling = setup.request.as_ref().map_or((None, None), |r| {
+        (r.velocity_scaling, r.acceleration_scaling)
+    });
+    let (traj, description) = timing(&a, &setup.robot, request_scaling, certified.as_ref(), &path)?;
     println!("duration: {:.3} s ({description})", traj.duration());
     let stats = TrajectoryStats {
         planning_time_s: sol.stats.time_s,
@@ -509,9 +512,16 @@ fn check_timing_args(a: &Args) -> armplan::Result<()> {
 
 /// Velocity and acceleration limits of the planned joints: the URDF's
 /// velocities and `--max-accel`, overridden per joint by a MoveIt
-/// joint_limits.yaml, times the scaling factors. Returns the limits and
-/// their description for the `duration` line.
-fn limits(a: &Args, robot: &armplan::Robot) -> armplan::Result<(Vec<f64>, Vec<f64>, String)> {
+/// joint_limits.yaml, times the scaling factors: `--velocity-scaling` /
+/// `--acceleration-scaling`, else the MoveIt request's
+/// `max_*_scaling_factor` (`request`), else the joint_limits file's
+/// defaults, else 1. Returns the limits and their description for the
+/// `duration` line.
+fn limits(
+    a: &Args,
+    robot: &armplan::Robot,
+    request: (Option<f64>, Option<f64>),
+) -> armplan::Result<(Vec<f64>, Vec<f64>, String)> {
     let names = robot.joint_names();
     let mut vmax = robot.velocity_limits();
     let mut amax = vec![a.max_accel; vmax.len()];
@@ -534,8 +544,8 @@ fn limits(a: &Args, robot: &armplan::Robot) -> armplan::Result<(Vec<f64>, Vec<f6
             a.max_accel
         );
     }
-    vs = a.velocity_scaling.unwrap_or(vs);
-    as_ = a.acceleration_scaling.unwrap_or(as_);
+    vs = a.velocity_scaling.or(request.0).unwrap_or(vs);
+    as_ = a.acceleration_scaling.or(request.1).unwrap_or(as_);
     if vs != 1.0 || as_ != 1.0 {
         source.push_str(&format!(", scaled {vs} (velocity) {as_} (acceleration)"));
     }
@@ -548,10 +558,11 @@ fn limits(a: &Args, robot: &armplan::Robot) -> armplan::Result<(Vec<f64>, Vec<f6
 fn timing(
     a: &Args,
     robot: &armplan::Robot,
+    request_scaling: (Option<f64>, Option<f64>),
     certified: &armplan::collision::CollisionChecker,
     path: &[Vec<f64>],
 ) -> armplan::Result<(Trajectory, String)> {
-    let (vmax, amax, source) = limits(a, robot)?;
+    let (vmax, amax, source) = limits(a, robot, request_scaling)?;
     let trapezoids = time_parameterize(path, &vmax, &amax)?;
     if a.timing == "trapezoid" {
         let traj = match a.dt {
