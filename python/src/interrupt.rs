@@ -1,25 +1,28 @@
 //! Long calls without the GIL that Ctrl-C stops.
 //!
 //! Python runs signal handlers on its main thread only, and only when that
-//! thread asks (`PyErr_CheckSignals`, which needs the GIL). So a long call
-//! made from the main thread runs its work on the rayon pool while the main
-//! thread waits without the GIL, waking every 20 ms to check for signals;
-//! on a `KeyboardInterrupt` (or any exception a handler raises) it sets the
-//! work's cancel flag (the planners' `Stop`), waits for the work to return,
-//! and raises. Calls from other threads, where no signal can arrive, run
-//! the work in place without the GIL.
+//! thread asks (`PyErr_CheckSignals`, with the GIL). A long call made from
+//! the main thread therefore arranges for SIGINT itself:
+//!
+//! * Unix: for the length of the call, SIGINT's handler is one that sets
+//!   the work's cancel flag (the planners' `Stop`), so the work returns
+//!   within an iteration; the work runs in place without the GIL (no thread
+//!   hand-off: a short plan costs the same from Python as from Rust). When
+//!   it returns, Python's handler is put back and, if SIGINT came, the
+//!   signal is raised again, so Python's own handling (a
+//!   `KeyboardInterrupt`, or the program's handler) follows as usual. A
+//!   SIGINT that is ignored (`SIG_IGN`) stays ignored.
+//! * Elsewhere: the work runs on the rayon pool while the main thread waits
+//!   without the GIL, checking for signals every 20 ms.
+//!
+//! Calls from other threads, where Python delivers no signal, run the work
+//! in place without the GIL.
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Condvar, Mutex, OnceLock};
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, OnceLock};
 use std::thread::ThreadId;
-use std::time::Duration;
 
-use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
-
-/// How often the waiting main thread checks for signals.
-const POLL: Duration = Duration::from_millis(20);
 
 static MAIN: OnceLock<Option<ThreadId>> = OnceLock::new();
 
@@ -47,11 +50,6 @@ fn on_main_thread(py: Python<'_>) -> bool {
     }
 }
 
-struct Slot<T> {
-    value: Mutex<Option<std::thread::Result<T>>>,
-    ready: Condvar,
-}
-
 /// Runs `work` without the GIL, stoppable by Ctrl-C through `cancel` (see
 /// the module docs). `work` must return soon after `cancel` is set.
 pub fn run<T, F>(py: Python<'_>, cancel: &Arc<AtomicBool>, work: F) -> PyResult<T>
@@ -62,41 +60,179 @@ where
     if !on_main_thread(py) {
         return Ok(py.detach(work));
     }
-    let slot = Arc::new(Slot {
-        value: Mutex::new(None),
-        ready: Condvar::new(),
-    });
-    let s = slot.clone();
-    rayon::spawn(move || {
-        let r = catch_unwind(AssertUnwindSafe(work));
-        let mut v = s.value.lock().unwrap_or_else(|p| p.into_inner());
-        *v = Some(r);
-        s.ready.notify_one();
-    });
-    let wait = |timeout: Option<Duration>| {
-        let g = slot.value.lock().unwrap_or_else(|p| p.into_inner());
-        let mut g = match timeout {
-            Some(t) => {
-                slot.ready
-                    .wait_timeout_while(g, t, |v| v.is_none())
-                    .unwrap_or_else(|p| p.into_inner())
-                    .0
-            }
-            None => slot
-                .ready
-                .wait_while(g, |v| v.is_none())
-                .unwrap_or_else(|p| p.into_inner()),
-        };
-        g.take()
-    };
-    loop {
-        if let Some(r) = py.detach(|| wait(Some(POLL))) {
-            return r.map_err(|_| PyRuntimeError::new_err("armplan: the work panicked"));
+    #[cfg(unix)]
+    {
+        let guard = sigint::Guard::install(cancel);
+        let out = py.detach(work);
+        if guard.restore() {
+            sigint::raise_again();
+            py.check_signals()?;
         }
-        if let Err(e) = py.check_signals() {
-            cancel.store(true, Ordering::Relaxed);
-            let _ = py.detach(|| wait(None));
-            return Err(e);
+        Ok(out)
+    }
+    #[cfg(not(unix))]
+    pooled::run_pooled(py, cancel, work)
+}
+
+/// The main thread's wait for work on the rayon pool (not Unix).
+#[cfg(not(unix))]
+mod pooled {
+    use std::panic::{catch_unwind, AssertUnwindSafe};
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::{Arc, Condvar, Mutex};
+    use std::time::Duration;
+
+    use pyo3::exceptions::PyRuntimeError;
+    use pyo3::prelude::*;
+
+    /// How often the waiting main thread checks for signals.
+    const POLL: Duration = Duration::from_millis(20);
+
+    struct Slot<T> {
+        value: Mutex<Option<std::thread::Result<T>>>,
+        ready: Condvar,
+    }
+
+    /// [`run`] on the main thread without a SIGINT handler of our own.
+    pub fn run_pooled<T, F>(py: Python<'_>, cancel: &Arc<AtomicBool>, work: F) -> PyResult<T>
+    where
+        T: Send + 'static,
+        F: FnOnce() -> T + Send + 'static,
+    {
+        let slot = Arc::new(Slot {
+            value: Mutex::new(None),
+            ready: Condvar::new(),
+        });
+        let s = slot.clone();
+        rayon::spawn(move || {
+            let r = catch_unwind(AssertUnwindSafe(work));
+            let mut v = s.value.lock().unwrap_or_else(|p| p.into_inner());
+            *v = Some(r);
+            s.ready.notify_one();
+        });
+        let wait = |timeout: Option<Duration>| {
+            let g = slot.value.lock().unwrap_or_else(|p| p.into_inner());
+            let mut g = match timeout {
+                Some(t) => {
+                    slot.ready
+                        .wait_timeout_while(g, t, |v| v.is_none())
+                        .unwrap_or_else(|p| p.into_inner())
+                        .0
+                }
+                None => slot
+                    .ready
+                    .wait_while(g, |v| v.is_none())
+                    .unwrap_or_else(|p| p.into_inner()),
+            };
+            g.take()
+        };
+        loop {
+            if let Some(r) = py.detach(|| wait(Some(POLL))) {
+                return r.map_err(|_| PyRuntimeError::new_err("armplan: the work panicked"));
+            }
+            if let Err(e) = py.check_signals() {
+                cancel.store(true, Ordering::Relaxed);
+                let _ = py.detach(|| wait(None));
+                return Err(e);
+            }
+        }
+    }
+}
+
+/// The temporary SIGINT handler of a main-thread call (Unix).
+#[cfg(unix)]
+mod sigint {
+    use std::ptr::null_mut;
+    use std::sync::atomic::{AtomicBool, AtomicPtr, Ordering};
+    use std::sync::Arc;
+
+    /// The cancel flag of the running main-thread call (null when none).
+    static TARGET: AtomicPtr<AtomicBool> = AtomicPtr::new(null_mut());
+    /// Set when SIGINT arrived during the call.
+    static HIT: AtomicBool = AtomicBool::new(false);
+
+    extern "C" fn on_sigint(_: libc::c_int) {
+        // Async-signal-safe: two atomic stores.
+        HIT.store(true, Ordering::SeqCst);
+        let p = TARGET.load(Ordering::SeqCst);
+        if !p.is_null() {
+            // SAFETY: `p` points into the `Arc` that the installed `Guard`
+            // keeps alive until it clears `TARGET`.
+            unsafe { (*p).store(true, Ordering::SeqCst) };
+        }
+    }
+
+    /// Our handler in place of the previous one, until `restore` or drop.
+    pub struct Guard {
+        old: Option<libc::sigaction>,
+        _flag: Arc<AtomicBool>,
+    }
+
+    impl Guard {
+        pub fn install(flag: &Arc<AtomicBool>) -> Guard {
+            // SAFETY: plain sigaction calls with valid, zero-initialized
+            // structures; the handler only touches atomics.
+            unsafe {
+                let mut old: libc::sigaction = std::mem::zeroed();
+                if libc::sigaction(libc::SIGINT, std::ptr::null(), &mut old) != 0
+                    || old.sa_sigaction == libc::SIG_IGN
+                {
+                    return Guard {
+                        old: None,
+                        _flag: flag.clone(),
+                    };
+                }
+                HIT.store(false, Ordering::SeqCst);
+                TARGET.store(Arc::as_ptr(flag) as *mut AtomicBool, Ordering::SeqCst);
+                let mut new: libc::sigaction = std::mem::zeroed();
+                new.sa_sigaction = on_sigint as *const () as libc::sighandler_t;
+                libc::sigemptyset(&mut new.sa_mask);
+                new.sa_flags = libc::SA_RESTART;
+                if libc::sigaction(libc::SIGINT, &new, &mut old) != 0 {
+                    TARGET.store(null_mut(), Ordering::SeqCst);
+                    return Guard {
+                        old: None,
+                        _flag: flag.clone(),
+                    };
+                }
+                Guard {
+                    old: Some(old),
+                    _flag: flag.clone(),
+                }
+            }
+        }
+
+        /// Puts the previous handler back; `true` when SIGINT came meanwhile.
+        pub fn restore(mut self) -> bool {
+            self.put_back()
+        }
+
+        fn put_back(&mut self) -> bool {
+            let Some(old) = self.old.take() else {
+                return false;
+            };
+            // SAFETY: restores the handler read at install.
+            unsafe {
+                libc::sigaction(libc::SIGINT, &old, std::ptr::null_mut());
+            }
+            TARGET.store(null_mut(), Ordering::SeqCst);
+            HIT.swap(false, Ordering::SeqCst)
+        }
+    }
+
+    impl Drop for Guard {
+        fn drop(&mut self) {
+            if self.put_back() {
+                raise_again();
+            }
+        }
+    }
+
+    /// Delivers SIGINT again, now to the restored (Python's) handler.
+    pub fn raise_again() {
+        // SAFETY: raise(3) with a valid signal number.
+        unsafe {
+            libc::raise(libc::SIGINT);
         }
     }
 }

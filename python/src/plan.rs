@@ -131,9 +131,13 @@ pub fn plan_impl(
     let stop = Stop::after(limit).with_cancel(cancel.clone());
     let path = postprocess(checker, &certified, &problem.space, &raw, attempts, o.seed, &stop)
         .map_err(|seg| {
-            PlanFail::NoPlan(format!(
-                "path segment {seg} is not certified collision-free (continuous check, sphere model) and could not be repaired"
-            ))
+            PlanFail::NoPlan(if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                "cancelled during post-processing (the path found is not certified yet)".into()
+            } else {
+                format!(
+                    "path segment {seg} is not certified collision-free (continuous check, sphere model) and could not be repaired"
+                )
+            })
         })?;
     let path = if o.smooth > 0 {
         armplan::path::smooth_chaikin(&certified, &problem.space, &path, o.smooth)

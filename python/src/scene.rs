@@ -185,6 +185,19 @@ impl Scene {
         Ok(self.queries[i].clone_ref(py))
     }
 
+    /// The start and goal of a MoveIt MotionPlanRequest YAML over this
+    /// scene's planned joints. Unlike `Scene.load(request=)`, its start
+    /// state's values for the other joints are not applied (the robot keeps
+    /// holding them where the scene does), as `examples/mbm.rs` reads the
+    /// MotionBenchMaker problems.
+    fn read_request(&self, py: Python<'_>, path: PathBuf) -> PyResult<Query> {
+        let robot = &self.setup.robot;
+        let req = py
+            .detach(|| armplan::scene::moveit::load_motion_plan_request(&path, robot))
+            .py()?;
+        Ok(Query::of(&req.query))
+    }
+
     /// What loading had to tell (ignored start-state joints, SRDF gaps disabled).
     #[getter]
     fn warnings(&self) -> Vec<String> {

@@ -1,6 +1,7 @@
 """Thread safety, GIL release and Ctrl-C."""
 
-import _thread
+import os
+import signal
 import threading
 import time
 
@@ -91,9 +92,15 @@ def test_batch_check_releases_the_gil(scene):
     assert during > 10_000, (during, dt)
 
 
+def ctrl_c():
+    """A real SIGINT to this process, as Ctrl-C sends."""
+    os.kill(os.getpid(), signal.SIGINT)
+
+
+@pytest.mark.skipif(not hasattr(signal, "SIGINT") or os.name != "posix", reason="POSIX signals")
 def test_ctrl_c_stops_planning(scene):
     q = scene.queries[0]
-    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer = threading.Timer(0.3, ctrl_c)
     t0 = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
@@ -106,10 +113,33 @@ def test_ctrl_c_stops_planning(scene):
     assert len(p.path) >= 2
 
 
+@pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
 def test_ctrl_c_stops_a_roadmap(scene):
-    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer = threading.Timer(0.3, ctrl_c)
     t0 = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
         armplan.Roadmap.build(scene.checker, nodes=10_000_000)
     assert time.perf_counter() - t0 < 3.0
+
+
+@pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
+def test_python_sigint_handler_is_back_after_planning(scene):
+    # The program's own handler still gets SIGINT after a plan, and one
+    # that comes during a plan reaches it too (once the plan returns).
+    q = scene.queries[0]
+    seen = []
+    old = signal.signal(signal.SIGINT, lambda *_: seen.append(time.perf_counter()))
+    try:
+        timer = threading.Timer(0.2, ctrl_c)
+        timer.start()
+        # The handler does not raise: the stopped plan ends as cancelled.
+        with pytest.raises(armplan.PlanningError, match="cancelled"):
+            armplan.plan(scene.checker, q.start, q.goal, planner="rrt-star", time_limit=5.0)
+        timer.join()
+        assert len(seen) == 1
+        ctrl_c()
+        time.sleep(0.05)
+        assert len(seen) == 2
+    finally:
+        signal.signal(signal.SIGINT, old)
