@@ -5,22 +5,49 @@ numpy float64 unless said otherwise; ``dof`` is the number of planned joints.
 """
 
 import os
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+import pathlib
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
-PathLike = Union[str, "os.PathLike[str]"]
-ArrayF = npt.NDArray[np.float64]
+_PathLike = Union[str, "os.PathLike[str]"]
+_ArrayF = npt.NDArray[np.float64]
 #: A pose: a (4, 4) homogeneous matrix, a position (3,), position + roll-pitch-yaw (6,)
 #: or position + quaternion x y z w (7,); None is the identity.
-PoseLike = Optional[npt.ArrayLike]
+_PoseLike = Optional[npt.ArrayLike]
+
+__all__ = [
+    "Checker",
+    "DEFAULT_SCENE",
+    "Grid",
+    "PARALLEL_MIN",
+    "PLANNERS",
+    "Plan",
+    "PlanningError",
+    "Query",
+    "Roadmap",
+    "Robot",
+    "Scene",
+    "Solution",
+    "Trajectory",
+    "World",
+    "__version__",
+    "_time_plan_rust",
+    "_time_valid_batch_rust",
+    "bench_run",
+    "grid_algorithms",
+    "load_scenarios",
+    "plan",
+    "postprocess_path",
+    "solve",
+]
 
 __version__: str
 #: Planner names accepted by ``plan(planner=...)``.
 PLANNERS: List[str]
 #: The repository's bundled scene (the Panda on a table), as built.
-DEFAULT_SCENE: str
+DEFAULT_SCENE: pathlib.Path
 #: Batches of at least this many configurations are checked on the rayon pool.
 PARALLEL_MIN: int
 
@@ -28,14 +55,15 @@ class PlanningError(Exception):
     """The start or goal is in collision or outside the joint limits, or no
     path was found before the time limit (the message says which)."""
 
+@final
 class Robot:
     """A robot from a URDF: planned joints (default chain, base/tip chain or
     SRDF group), limits, forward kinematics, Jacobians."""
 
     @staticmethod
     def from_urdf(
-        path: PathLike,
-        srdf: Optional[PathLike] = None,
+        path: _PathLike,
+        srdf: Optional[_PathLike] = None,
         group: Optional[str] = None,
         base_link: Optional[str] = None,
         tip_link: Optional[str] = None,
@@ -54,10 +82,10 @@ class Robot:
     @property
     def link_names(self) -> List[str]: ...
     @property
-    def limits(self) -> ArrayF:
+    def limits(self) -> _ArrayF:
         """Position limits, shape (dof, 2): lower, upper (rad or m)."""
     @property
-    def velocity_limits(self) -> ArrayF:
+    def velocity_limits(self) -> _ArrayF:
         """Velocity limits, shape (dof,) (rad/s or m/s)."""
     @property
     def group(self) -> Optional[str]: ...
@@ -68,63 +96,65 @@ class Robot:
     def base_link(self) -> str: ...
     @property
     def srdf(self) -> Optional[str]: ...
-    def named_state(self, name: str) -> ArrayF:
+    def named_state(self, name: str) -> _ArrayF:
         """SRDF group_state ``name`` over the planned joints, shape (dof,)."""
-    def fk(self, q: npt.ArrayLike) -> Dict[str, ArrayF]:
+    def fk(self, q: npt.ArrayLike) -> Dict[str, _ArrayF]:
         """World pose of every link at ``q`` (dof,): {link: (4, 4)} (m)."""
-    def fk_many(self, Q: npt.ArrayLike) -> Dict[str, ArrayF]:
+    def fk_many(self, q: npt.ArrayLike) -> Dict[str, _ArrayF]:
         """Poses for a batch ``Q`` (N, dof): {link: (N, 4, 4)} (m)."""
-    def link_pose(self, q: npt.ArrayLike, link: Optional[str] = None) -> ArrayF:
+    def link_pose(self, q: npt.ArrayLike, link: Optional[str] = None) -> _ArrayF:
         """One link's (4, 4) world pose (default: the tip)."""
-    def jacobian(self, q: npt.ArrayLike, link: Optional[str] = None) -> ArrayF:
+    def jacobian(self, q: npt.ArrayLike, link: Optional[str] = None) -> _ArrayF:
         """Geometric Jacobian (6, dof) of ``link``'s origin (default: the tip)
         in the world frame: rows 0-2 linear (m/s), 3-5 angular (rad/s)."""
 
+@final
 class World:
     """Named obstacles; sizes in metres; cylinders and capsules along z."""
 
-    def __init__(self) -> None: ...
-    def add_box(self, name: str, size: npt.ArrayLike, pose: PoseLike = None) -> None:
+    def __new__(cls) -> "World": ...
+    def add_box(self, name: str, size: npt.ArrayLike, pose: _PoseLike = None) -> None:
         """A box with full edge lengths ``size`` (3,) (m)."""
-    def add_sphere(self, name: str, radius: float, pose: PoseLike = None) -> None: ...
-    def add_cylinder(self, name: str, radius: float, length: float, pose: PoseLike = None) -> None:
+    def add_sphere(self, name: str, radius: float, pose: _PoseLike = None) -> None: ...
+    def add_cylinder(self, name: str, radius: float, length: float, pose: _PoseLike = None) -> None:
         """A solid cylinder along z, full ``length`` (m)."""
-    def add_capsule(self, name: str, radius: float, length: float, pose: PoseLike = None) -> None:
+    def add_capsule(self, name: str, radius: float, length: float, pose: _PoseLike = None) -> None:
         """A capsule along z; ``length`` of its cylindrical part (m)."""
     def add_mesh(
         self,
         name: str,
-        path: Optional[PathLike] = None,
+        path: Optional[_PathLike] = None,
         vertices: Optional[npt.ArrayLike] = None,
         faces: Optional[npt.ArrayLike] = None,
         scale: Union[float, npt.ArrayLike, None] = None,
-        pose: PoseLike = None,
+        pose: _PoseLike = None,
     ) -> None:
         """A mesh file (STL/OBJ/COLLADA) or ``vertices`` (N, 3) + ``faces`` (M, 3)."""
     def add_point_cloud(
-        self, name: str, points: npt.ArrayLike, radius: float, pose: PoseLike = None
+        self, name: str, points: npt.ArrayLike, radius: float, pose: _PoseLike = None
     ) -> None:
         """Points (N, 3) (m), each a ball of ``radius`` (m)."""
     @property
     def names(self) -> List[str]: ...
-    def pose(self, name: str) -> ArrayF:
+    def pose(self, name: str) -> _ArrayF:
         """Obstacle ``name``'s (4, 4) pose."""
     def __len__(self) -> int: ...
-    def __contains__(self, name: str) -> bool: ...
+    def __contains__(self, name: str, /) -> bool: ...
 
+@final
 class Checker:
     """Sphere-model collision checker: joint limits, robot vs world and itself."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         robot: Robot,
         world: Optional[World] = None,
-        srdf: Optional[PathLike] = None,
-        spheres: Optional[PathLike] = None,
+        srdf: Optional[_PathLike] = None,
+        spheres: Optional[_PathLike] = None,
         padding: float = 0.0,
         strict_acm: bool = False,
         resolution: Optional[float] = None,
-    ) -> None:
+    ) -> "Checker":
         """``srdf`` (default: the robot's) disables its link pairs; ``spheres``
         a sphere file (default: the URDF's spheres or NAME.spheres.toml beside
         it); ``padding`` grows every sphere (m); ``resolution`` is the edge
@@ -143,7 +173,7 @@ class Checker:
     def validity_checks(self) -> int: ...
     def is_valid(self, q: npt.ArrayLike) -> bool:
         """Within the limits and collision-free at ``q`` (dof,)."""
-    def is_valid_many(self, Q: npt.ArrayLike, parallel: bool = True) -> npt.NDArray[np.bool_]:
+    def is_valid_many(self, q: npt.ArrayLike, parallel: bool = True) -> npt.NDArray[np.bool_]:
         """Validity of each row of ``Q`` (N, dof): bool (N,); 8 configurations
         at once, no GIL, rayon-parallel when ``parallel`` and N >= 4096."""
     def contacts(self, q: npt.ArrayLike) -> List[Tuple[str, str]]:
@@ -154,27 +184,29 @@ class Checker:
     def path_certified(self, path: npt.ArrayLike) -> bool:
         """Every waypoint valid and every segment of ``path`` (K, dof) certified."""
 
+@final
 class Query:
     """A start -> goal pair of a scene."""
 
     @property
     def name(self) -> str: ...
     @property
-    def start(self) -> ArrayF: ...
+    def start(self) -> _ArrayF: ...
     @property
-    def goal(self) -> ArrayF: ...
+    def goal(self) -> _ArrayF: ...
 
+@final
 class Scene:
     """A loaded scene: robot, obstacles, checker, queries."""
 
     @staticmethod
     def load(
-        path: PathLike,
-        request: Optional[PathLike] = None,
-        robot: Optional[PathLike] = None,
-        srdf: Optional[PathLike] = None,
+        path: _PathLike,
+        request: Optional[_PathLike] = None,
+        robot: Optional[_PathLike] = None,
+        srdf: Optional[_PathLike] = None,
         group: Optional[str] = None,
-        spheres: Optional[PathLike] = None,
+        spheres: Optional[_PathLike] = None,
         strict_acm: bool = False,
     ) -> "Scene":
         """Our .toml/.json scene, or a MoveIt PlanningScene .yaml (with
@@ -195,34 +227,36 @@ class Scene:
     @property
     def warnings(self) -> List[str]: ...
     def query(self, name: Optional[str] = None) -> Query: ...
-    def read_request(self, path: PathLike) -> Query:
+    def read_request(self, path: _PathLike) -> Query:
         """A MotionPlanRequest's start and goal (its other joint values not applied)."""
-    def named_state(self, name: str) -> ArrayF: ...
+    def named_state(self, name: str) -> _ArrayF: ...
 
+@final
 class Trajectory:
     """Samples of a timed path (trapezoidal profile per segment, rest to rest)."""
 
     @property
-    def t(self) -> ArrayF:
+    def t(self) -> _ArrayF:
         """Times (M,) (s)."""
     @property
-    def q(self) -> ArrayF:
+    def q(self) -> _ArrayF:
         """Positions (M, dof)."""
     @property
-    def qd(self) -> ArrayF:
+    def qd(self) -> _ArrayF:
         """Velocities (M, dof) (rad/s or m/s)."""
     @property
     def duration(self) -> float: ...
     def __len__(self) -> int: ...
 
+@final
 class Plan:
     """The result of :func:`plan`."""
 
     @property
-    def path(self) -> ArrayF:
+    def path(self) -> _ArrayF:
         """Final path (K, dof), every segment certified collision-free."""
     @property
-    def raw_path(self) -> ArrayF:
+    def raw_path(self) -> _ArrayF:
         """The planner's own path."""
     @property
     def trajectory(self) -> Trajectory: ...
@@ -242,11 +276,12 @@ class Plan:
     def to_json(self) -> str:
         """The trajectory file ``armplan plan`` writes."""
 
+@final
 class Solution:
     """The result of :func:`solve` (the planner alone)."""
 
     @property
-    def path(self) -> Optional[ArrayF]: ...
+    def path(self) -> Optional[_ArrayF]: ...
     @property
     def termination(self) -> str: ...
     @property
@@ -255,6 +290,7 @@ class Solution:
     def stats(self) -> Dict[str, Any]:
         """time_s, iterations, nodes, validity_checks, motion_checks."""
 
+@final
 class Roadmap:
     """A PRM roadmap of one checker's free space."""
 
@@ -268,12 +304,12 @@ class Roadmap:
         k: Optional[int] = None,
     ) -> "Roadmap": ...
     @staticmethod
-    def load(path: PathLike, checker: Checker) -> "Roadmap": ...
-    def save(self, path: PathLike) -> None: ...
-    def query(self, start: npt.ArrayLike, goal: npt.ArrayLike) -> Optional[ArrayF]:
+    def load(path: _PathLike, checker: Checker) -> "Roadmap": ...
+    def save(self, path: _PathLike) -> None: ...
+    def query(self, start: npt.ArrayLike, goal: npt.ArrayLike) -> Optional[_ArrayF]:
         """Shortest roadmap path (K, dof) or None when not connected."""
     @property
-    def nodes(self) -> ArrayF: ...
+    def nodes(self) -> _ArrayF: ...
     @property
     def edge_count(self) -> int: ...
     @property
@@ -282,12 +318,13 @@ class Roadmap:
     def lazy(self) -> bool: ...
     def __len__(self) -> int: ...
 
+@final
 class Grid:
     """A 2D occupancy grid; cell (x, y) = (column, row); occupancy[y, x] True = blocked."""
 
-    def __init__(self, occupancy: npt.ArrayLike) -> None: ...
+    def __new__(cls, occupancy: npt.ArrayLike) -> "Grid": ...
     @staticmethod
-    def load(path: PathLike) -> "Grid": ...
+    def load(path: _PathLike) -> "Grid": ...
     @property
     def occupancy(self) -> npt.NDArray[np.bool_]: ...
     @property
@@ -340,17 +377,17 @@ def postprocess_path(
     shortcuts: int = 100,
     seed: int = 1,
     time_limit: float = 10.0,
-) -> ArrayF:
+) -> _ArrayF:
     """Shortcut, then repair until every segment is certified (``armplan.postprocess``)."""
 
 def grid_algorithms() -> List[str]: ...
-def load_scenarios(path: PathLike) -> List[Dict[str, Any]]: ...
+def load_scenarios(path: _PathLike) -> List[Dict[str, Any]]: ...
 def bench_run(
-    suite_path: PathLike,
+    suite_path: _PathLike,
     runs: Optional[int] = None,
     threads: Optional[int] = None,
     planners: Optional[Sequence[str]] = None,
-    data: Optional[PathLike] = None,
+    data: Optional[_PathLike] = None,
     group: Optional[str] = None,
     shard: Optional[str] = None,
 ) -> List[str]: ...

@@ -52,11 +52,11 @@ def main() -> None:
         f"{s['path_length']:.4f} rad, simplification {s['simplify_time_s']:.6f} s"
     )
     # A second opinion from Python: every state 0.005 rad apart, in one batch.
-    dense = [plan.path[:1]]
+    pieces = [plan.path[:1]]
     for a_, b_ in zip(plan.path[:-1], plan.path[1:]):
         n = max(1, int(np.ceil(np.max(np.abs(b_ - a_)) / 0.005)))
-        dense.append(a_ + (np.arange(1, n + 1)[:, None] / n) * (b_ - a_))
-    dense = np.concatenate(dense)
+        pieces.append(a_ + (np.arange(1, n + 1)[:, None] / n) * (b_ - a_))
+    dense = np.concatenate(pieces)
     ok = checker.is_valid_many(dense).all()
     print(f"dense re-check (0.005 rad, {len(dense)} states): {'valid' if ok else 'INVALID'}")
     print(f"continuous check: {'certified' if checker.path_certified(plan.path) else 'NOT certified'} (sphere model)")
