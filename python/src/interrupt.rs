@@ -63,6 +63,9 @@ where
     #[cfg(unix)]
     {
         let guard = sigint::Guard::install(cancel);
+        // A SIGINT that came just before the handler was swapped is pending
+        // in Python: handle it now rather than after the work.
+        py.check_signals()?;
         let out = py.detach(work);
         if guard.restore() {
             sigint::raise_again();

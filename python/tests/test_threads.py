@@ -119,7 +119,8 @@ def test_ctrl_c_stops_a_roadmap(scene):
     t0 = time.perf_counter()
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        armplan.Roadmap.build(scene.checker, nodes=10_000_000)
+        # Lazy (no edge checks): about 10 s uninterrupted on this machine.
+        armplan.Roadmap.build(scene.checker, nodes=2_000_000, lazy=True)
     assert time.perf_counter() - t0 < 3.0
 
 
