@@ -6,7 +6,7 @@ call.
 
 Per problem, as examples/mbm.rs does: load the scene (spherized Panda,
 group panda_arm) and the request's start and goal; skip a problem whose
-start or goal is invalid; plan (10 s limit); shortcut 100 times and repair
+start or goal is invalid (checked before the clock starts); plan (10 s limit); shortcut 100 times and repair
 until every edge is certified; count it solved when the final path is
 certified.
 
@@ -50,7 +50,7 @@ def main() -> None:
     if not mbm.is_dir():
         raise SystemExit(f"error: {mbm} is missing (set ARMPLAN_DATA)")
     opts = dict(robot=mbm / "panda_spherized.urdf", srdf=mbm / "panda.srdf", group="panda_arm")
-    all_plan, all_simp = [], []
+    all_plan, all_simp, inner_t = [], [], []
     total_valid = total_solved = 0
     print("post-processing: certified (python)")
     print("| set | solved / valid | plan median (µs) | plan mean (µs) | plan p95 (µs) | simplify median (µs) |")
@@ -63,13 +63,16 @@ def main() -> None:
             scene = armplan.Scene.load(d / f"scene{i:04}.yaml", **opts)
             q = scene.read_request(d / f"request{i:04}.yaml")
             c = scene.checker
-            t = time.perf_counter()
-            try:
-                sol = armplan.solve(c, q.start, q.goal, time_limit=10.0, seed=seed)
-            except armplan.PlanningError:
-                continue  # start or goal invalid: not a valid problem
-            plan_s = time.perf_counter() - t
+            start, goal = q.start, q.goal
+            # Valid problems only: the checks of Problem::validate (limits,
+            # every contact), which examples/mbm.rs runs before the clock.
+            if c.contacts(start) or c.contacts(goal) or not (c.is_valid(start) and c.is_valid(goal)):
+                continue
             valid += 1
+            t = time.perf_counter()
+            sol = armplan.solve(c, start, goal, time_limit=10.0, seed=seed)
+            plan_s = time.perf_counter() - t
+            inner_t.append(sol.stats["time_s"] * 1e6)
             if not sol.success:
                 continue
             t = time.perf_counter()
@@ -92,6 +95,7 @@ def main() -> None:
     m, a, p = stats(all_plan)
     sm = stats(all_simp)[0]
     print(f"| **all** | {total_solved} / {total_valid} | {m:.0f} | {a:.0f} | {p:.0f} | {sm:.0f} |")
+    print(f"planner's own time (Solution.stats['time_s']), median over valid problems: {stats(inner_t)[0]:.0f} µs")
 
 
 if __name__ == "__main__":
