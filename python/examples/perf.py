@@ -31,21 +31,25 @@ def best(f, reps):
     return min(out)
 
 
-def batch(name, checker, n=100_000, reps=7):
+def batch(name, checker, n=100_000, reps=15):
     rng = np.random.default_rng(1)
     lim = checker.robot.limits
     q = rng.uniform(lim[:, 0], lim[:, 1], size=(n, checker.dof))
     valid = checker.is_valid_many(q)
-    rust = min(_armplan._time_valid_batch_rust(checker, q, reps=1) for _ in range(reps))
-    py1 = best(lambda: checker.is_valid_many(q, parallel=False), reps)
-    par = best(lambda: checker.is_valid_many(q), reps)
+    # Interleaved, best of `reps` each: other load on the machine hits all three alike.
+    rust, py1, par = [], [], []
+    for _ in range(reps):
+        rust.append(_armplan._time_valid_batch_rust(checker, q, reps=1))
+        py1.append(best(lambda: checker.is_valid_many(q, parallel=False), 1))
+        par.append(best(lambda: checker.is_valid_many(q), 1))
+    rust, py1, par = min(rust), min(py1), min(par)
     print(
         f"| {name} | {valid.mean() * 100:.0f} % | {rust / n * 1e9:.0f} | {py1 / n * 1e9:.0f} "
         f"({(py1 / rust - 1) * 100:+.1f} %) | {par / n * 1e9:.0f} ({rust / par:.2f}x) |"
     )
 
 
-def overhead(name, checker, start, goal, n, rounds=7):
+def overhead(name, checker, start, goal, n, rounds=9):
     rust, py = [], []
     for _ in range(rounds):
         rust.append(_armplan._time_plan_rust(checker, start, goal, reps=n))
@@ -59,7 +63,7 @@ def overhead(name, checker, start, goal, n, rounds=7):
 
 def main() -> None:
     scene = armplan.Scene.load(ROOT / "scenes" / "panda_table.toml")
-    print("is_valid_many, 100,000 uniform configurations (ns per configuration, best of 7):")
+    print("is_valid_many, 100,000 uniform configurations (ns per configuration, best of 15, interleaved):")
     print()
     print("| scene | valid | Rust valid_batch32, 1 thread | is_valid_many(parallel=False) | is_valid_many (rayon, all cores) |")
     print("|---|---|---|---|---|")
@@ -74,7 +78,7 @@ def main() -> None:
     else:
         print(f"skipped: {mbm} is absent (MBM scene)")
     print()
-    print("plan() from Python vs the same pipeline from Rust (µs per call, median of 7 rounds):")
+    print("plan() from Python vs the same pipeline from Rust (µs per call, median of 9 interleaved rounds):")
     print()
     print("| query | Rust | Python | overhead |")
     print("|---|---|---|---|")

@@ -4,12 +4,13 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use armplan::collision::checker::CheckScratchX8;
 use armplan::collision::{AllowedCollisionMatrix, CollisionChecker, MotionChecker, StateChecker};
 use armplan::robot::{SphereModel, Srdf};
-use numpy::{IntoPyArray, PyArray1};
+use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::convert::{config, configs32, path};
+use crate::convert::{config, configs, f64_array, path, shape_str};
 use crate::errors::{value_error, OrPy};
 use crate::robot::Robot;
 use crate::world::World;
@@ -21,25 +22,59 @@ pub const PARALLEL_MIN: usize = 4096;
 /// Configurations per rayon task of a parallel batch.
 const CHUNK: usize = 1024;
 
-/// Validity of `n` configurations (`qs`: `n × dof` f32 values) on the 8-lane
-/// path; with `parallel` and `n ≥ PARALLEL_MIN`, chunks of 1024 on the
-/// rayon pool, each task with its own checker copy and scratch.
-pub fn valid_many(checker: &CollisionChecker, qs: &[f32], n: usize, parallel: bool) -> Vec<bool> {
+/// Configurations converted to f32 at a time: the block and its lanes stay
+/// in the L1/L2 cache, so the conversion costs no extra pass over memory.
+const BLOCK: usize = 512;
+
+/// [`CollisionChecker::valid_batch32`] over `qs` (f64, `n × dof`, C order),
+/// converted to f32 block by block; `true` in the second place when a value
+/// is not finite (its configuration reads invalid).
+fn check_blocks(
+    c: &CollisionChecker,
+    s: &mut CheckScratchX8,
+    buf: &mut Vec<f32>,
+    qs: &[f64],
+    out: &mut [bool],
+    dof: usize,
+) -> bool {
+    let mut bad = false;
+    for (q, o) in qs.chunks(BLOCK * dof).zip(out.chunks_mut(BLOCK)) {
+        buf.clear();
+        buf.extend(q.iter().map(|&x| {
+            bad |= !x.is_finite();
+            x as f32
+        }));
+        c.valid_batch32(buf, o, s);
+    }
+    bad
+}
+
+/// Validity of `n` configurations (`qs`: `n × dof` f64 values) on the
+/// 8-lane path; with `parallel` and `n ≥ PARALLEL_MIN`, chunks of 1024 on
+/// the rayon pool, each task with its own checker copy and scratch. The
+/// flag is `true` when some value is not finite.
+pub fn valid_many(
+    checker: &CollisionChecker,
+    qs: &[f64],
+    n: usize,
+    parallel: bool,
+) -> (Vec<bool>, bool) {
     let dof = checker.robot().dof().max(1);
     let mut out = vec![false; n];
-    if parallel && n >= PARALLEL_MIN {
+    let bad = if parallel && n >= PARALLEL_MIN {
         use rayon::prelude::*;
         out.par_chunks_mut(CHUNK)
             .zip(qs.par_chunks(CHUNK * dof))
-            .for_each_init(
-                || (checker.clone(), checker.scratch_x8()),
-                |(c, s), (o, q)| c.valid_batch32(q, o, s),
-            );
+            .map_init(
+                || (checker.clone(), checker.scratch_x8(), Vec::new()),
+                |(c, s, buf), (o, q)| check_blocks(c, s, buf, q, o, dof),
+            )
+            .reduce(|| false, |a, b| a || b)
     } else {
         let mut s = checker.scratch_x8();
-        checker.valid_batch32(qs, &mut out, &mut s);
-    }
-    out
+        check_blocks(checker, &mut s, &mut Vec::new(), qs, &mut out, dof)
+    };
+    (out, bad)
 }
 
 /// The sphere-model collision checker of a robot in a world: joint limits,
@@ -199,9 +234,33 @@ impl Checker {
         q: &Bound<'py, PyAny>,
         parallel: bool,
     ) -> PyResult<Bound<'py, PyArray1<bool>>> {
-        let (qs, n) = configs32(q, self.n_joints(), "Q")?;
+        let dof = self.n_joints();
+        let a = f64_array(q, "Q", &format!("an (N, {dof}) array"))?;
+        let shape = a.shape().to_vec();
+        if shape.len() != 2 || shape[1] != dof {
+            return Err(value_error(format!(
+                "Q must have shape (N, {dof}), one configuration per row; got shape {}",
+                shape_str(&shape)
+            )));
+        }
+        let r = a
+            .try_readonly()
+            .map_err(|e| value_error(format!("Q: {e}")))?;
+        let copy: Vec<f64>;
+        let qs: &[f64] = match r.as_slice() {
+            Ok(s) => s,
+            Err(_) => {
+                copy = r.as_array().iter().copied().collect();
+                &copy
+            }
+        };
         let c = &self.checker;
-        let out = py.detach(|| valid_many(c, &qs, n, parallel));
+        // The array is read in place, without the GIL (the read-only borrow
+        // is held meanwhile).
+        let (out, bad) = py.detach(|| valid_many(c, qs, shape[0], parallel));
+        if bad {
+            configs(q, dof, "Q")?; // names the first value that is not finite
+        }
         Ok(out.into_pyarray(py))
     }
 
