@@ -21,6 +21,12 @@ def test_empty_grid_known_length():
         if algo in ("theta", "lazy-theta"):
             # Any-angle: the straight line.
             assert length == pytest.approx(math.hypot(9, 3)), algo
+        elif algo in ("bug1", "bug2", "distbug", "wander"):
+            # The sensor-based walkers move 4-connected: 9 + 3 cells.
+            assert length == pytest.approx(12.0), algo
+        elif algo == "rd":
+            # Reaction-diffusion: approximate, within its documented 10 %.
+            assert 6 + 3 * math.sqrt(2) - 1e-9 <= length <= 1.1 * (6 + 3 * math.sqrt(2)), algo
         else:
             assert length == pytest.approx(6 + 3 * math.sqrt(2)), algo
     _, four = grid.plan(occ, (0, 0), (9, 3), connectivity=4)
