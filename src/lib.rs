@@ -63,8 +63,12 @@ pub mod docs {
     pub struct Fuzzing;
     #[doc = include_str!("../docs/grid.md")]
     pub struct Grid;
+    #[doc = include_str!("../docs/ik.md")]
+    pub struct Ik;
     #[doc = include_str!("../docs/planners.md")]
     pub struct Planners;
+    #[doc = include_str!("../docs/python.md")]
+    pub struct Python;
     #[doc = include_str!("../docs/robots.md")]
     pub struct Robots;
     #[doc = include_str!("../docs/spherize.md")]
