@@ -49,6 +49,31 @@ impl std::fmt::Display for Outcome {
     }
 }
 
+/// What a potential-field descent does at a local minimum
+/// ([`super::potential_descent`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Escape {
+    /// Stop there and report it ([`Outcome::Stuck`]): the plain field.
+    #[default]
+    None,
+    /// A random walk of `steps` legal moves from the minimum (seeded by
+    /// `seed`), then descend again; at most `tries` walks in a run (the
+    /// escape of Barraquand & Latombe's randomized path planner, IJRR
+    /// 10(6), 1991). Still [`Outcome::Stuck`] when the tries run out.
+    RandomWalk {
+        /// Moves per walk.
+        steps: usize,
+        /// Walks per run.
+        tries: usize,
+        /// Seed of the walks.
+        seed: u64,
+    },
+    /// Finish on the navigation function (the wavefront,
+    /// [`super::NavigationFunction`]), whose only minimum is the goal:
+    /// reaches the goal whenever it is reachable.
+    Navigation,
+}
+
 /// One trial of a real-time search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Trial {
@@ -74,6 +99,8 @@ pub struct LocalRun {
     pub leaves: Vec<Cell>,
     /// Real-time searches: one entry per trial.
     pub trials: Vec<Trial>,
+    /// Potential field with an [`Escape`]: the local minima it escaped from.
+    pub escapes: Vec<Cell>,
 }
 
 impl LocalRun {
@@ -88,6 +115,7 @@ impl LocalRun {
             hits: Vec::new(),
             leaves: Vec::new(),
             trials: Vec::new(),
+            escapes: Vec::new(),
         }
     }
 }
@@ -117,6 +145,8 @@ pub struct LocalSettings {
     /// Largest number of moves in one run or trial (default: 0, meaning
     /// 16 × the number of cells, at least 10 000).
     pub max_steps: usize,
+    /// Potential field: what to do at a local minimum (default: report it).
+    pub escape: Escape,
 }
 
 impl Default for LocalSettings {
@@ -131,6 +161,7 @@ impl Default for LocalSettings {
             lookahead: 1,
             trials: 1,
             max_steps: 0,
+            escape: Escape::None,
         }
     }
 }
@@ -171,6 +202,13 @@ impl LocalSettings {
         let r = self.sensor_resolution_deg;
         if !(r.is_finite() && r > 0.0 && r <= 90.0) {
             return Err(bad("sensor resolution", r, "must be in (0, 90] degrees"));
+        }
+        if let Escape::RandomWalk { steps: 0, .. } = self.escape {
+            return Err(Error::InvalidArgument {
+                what: "random-walk escape steps".into(),
+                value: "0".into(),
+                reason: "a walk needs at least one move".into(),
+            });
         }
         if self.lookahead == 0 {
             return Err(bad("lookahead", 0.0, "must be at least 1"));

@@ -92,7 +92,7 @@ pub use dijkstra::dijkstra_distances;
 pub use distbug::distbug;
 pub use dstar_lite::DStarLite;
 pub use edt::{squared_distance_transform_1d, DistanceMap};
-pub use local::{LocalRun, LocalSettings, Outcome, Trial};
+pub use local::{Escape, LocalRun, LocalSettings, Outcome, Trial};
 pub use los::line_of_sight;
 pub use lrta::lrta_star;
 pub use potential::{potential_descent, potential_field};

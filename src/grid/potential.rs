@@ -17,9 +17,16 @@
 //! step, so a run ends within the number of free cells. The navigation
 //! function ([`super::NavigationFunction`], the wavefront) has no local
 //! minimum other than the goal: `--algo nav` is the comparison.
+//!
+//! With an [`Escape`] ([`LocalSettings::escape`]) the descent does not stop
+//! at a minimum: a seeded random walk leaves it and the descent resumes
+//! (Barraquand & Latombe's randomized path planner), or the robot finishes
+//! on the navigation function; [`LocalRun::escapes`] lists the minima left.
 
-use super::local::{LocalRun, LocalSettings, Outcome};
-use super::{move_ok, Cell, DistanceMap, GridSettings, OccupancyGrid, DIRS};
+use rand::{RngExt, SeedableRng};
+
+use super::local::{Escape, LocalRun, LocalSettings, Outcome};
+use super::{move_ok, Cell, DistanceMap, GridSettings, NavigationFunction, OccupancyGrid, DIRS};
 use crate::Result;
 
 /// The potential of every cell (row-major; infinite on blocked cells).
@@ -81,32 +88,86 @@ pub fn potential_descent(
     let w = grid.width();
     let pw = grid.pw();
     let ndir = super::dir_count(s.connectivity);
+    // The legal neighbours of a cell.
+    let neighbours = |at: Cell| {
+        let p = grid.pidx(at.0, at.1);
+        DIRS.iter()
+            .take(ndir)
+            .filter(move |&&(dx, dy, _)| move_ok(&grid.pass, pw, p, dx, dy, s.corner_cutting))
+            .map(move |&(dx, dy, _)| {
+                (
+                    (at.0 as i64 + dx as i64) as usize,
+                    (at.1 as i64 + dy as i64) as usize,
+                )
+            })
+    };
+    let limit = ls.step_limit(grid.width() * grid.height());
     let mut cells = vec![start];
+    let mut escapes = Vec::new();
+    let mut walks = 0;
+    let mut rng = match ls.escape {
+        Escape::RandomWalk { seed, .. } => {
+            Some(rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed))
+        }
+        _ => None,
+    };
+    let end = |outcome, cells, escapes| {
+        let mut run = LocalRun::walk(outcome, cells, 0);
+        run.escapes = escapes;
+        Ok(run)
+    };
     let mut at = start;
     while at != goal {
-        let here = u[at.1 * w + at.0];
-        let p = grid.pidx(at.0, at.1);
-        let mut best: Option<(f64, Cell)> = None;
-        for &(dx, dy, _) in DIRS.iter().take(ndir) {
-            if !move_ok(&grid.pass, pw, p, dx, dy, s.corner_cutting) {
-                continue;
-            }
-            let n = (
-                (at.0 as i64 + dx as i64) as usize,
-                (at.1 as i64 + dy as i64) as usize,
-            );
-            let un = u[n.1 * w + n.0];
-            if best.is_none_or(|b| un < b.0) {
-                best = Some((un, n));
-            }
+        if cells.len() > limit {
+            return end(Outcome::StepLimit { at }, cells, escapes);
         }
-        match best {
-            Some((un, n)) if un < here => {
-                at = n;
-                cells.push(n);
+        let here = u[at.1 * w + at.0];
+        let best = neighbours(at).map(|n| (u[n.1 * w + n.0], n)).fold(
+            None,
+            |b: Option<(f64, Cell)>, c| match b {
+                Some(b) if b.0 <= c.0 => Some(b),
+                _ => Some(c),
+            },
+        );
+        if let Some((_, n)) = best.filter(|b| b.0 < here) {
+            at = n;
+            cells.push(n);
+            continue;
+        }
+        // A local minimum.
+        match ls.escape {
+            Escape::None => return end(Outcome::Stuck { at }, cells, escapes),
+            Escape::Navigation => {
+                escapes.push(at);
+                let nav = NavigationFunction::compute(grid, goal, s)?;
+                return match nav.descend(grid, at) {
+                    Ok(p) => {
+                        cells.extend_from_slice(&p.cells[1..]);
+                        end(Outcome::Reached, cells, escapes)
+                    }
+                    Err(_) => end(Outcome::Unreachable { at }, cells, escapes),
+                };
             }
-            _ => return Ok(LocalRun::walk(Outcome::Stuck { at }, cells, 0)),
+            Escape::RandomWalk { steps, tries, .. } => {
+                if walks == tries {
+                    return end(Outcome::Stuck { at }, cells, escapes);
+                }
+                walks += 1;
+                escapes.push(at);
+                let rng = rng.as_mut().expect("seeded for the walk");
+                for _ in 0..steps {
+                    let options: Vec<Cell> = neighbours(at).collect();
+                    if options.is_empty() {
+                        break;
+                    }
+                    at = options[rng.random_range(0..options.len())];
+                    cells.push(at);
+                    if at == goal {
+                        break;
+                    }
+                }
+            }
         }
     }
-    Ok(LocalRun::walk(Outcome::Reached, cells, 0))
+    end(Outcome::Reached, cells, escapes)
 }

@@ -4,8 +4,8 @@
 //! and their termination and convergence properties.
 
 use armplan::grid::{
-    potential_descent, GridAlgorithm, GridSearch, GridSettings, LocalSettings, OccupancyGrid,
-    Outcome,
+    potential_descent, Escape, GridAlgorithm, GridSearch, GridSettings, LocalSettings,
+    OccupancyGrid, Outcome,
 };
 use armplan::Error;
 
@@ -71,6 +71,81 @@ fn potential_field_stuck_in_the_cup_navigation_function_not() {
         ),
         "{e}"
     );
+}
+
+/// Every move of a walk is one legal 8-connected step between free cells.
+fn legal_walk(g: &OccupancyGrid, cells: &[(usize, usize)]) {
+    for w in cells.windows(2) {
+        let (dx, dy) = (w[1].0.abs_diff(w[0].0), w[1].1.abs_diff(w[0].1));
+        assert!(
+            dx <= 1 && dy <= 1 && dx + dy > 0,
+            "{:?} -> {:?}",
+            w[0],
+            w[1]
+        );
+        assert!(g.is_free(w[1].0, w[1].1), "{:?}", w[1]);
+    }
+}
+
+#[test]
+fn potential_field_escapes_the_cup() {
+    let g = grid(CUP);
+    let s = GridSettings::default();
+    let attract = |escape| LocalSettings {
+        repulsive_gain: 0.0,
+        escape,
+        ..LocalSettings::default()
+    };
+    // Finishing on the navigation function: from the minimum (9, 4), by
+    // the wavefront, to the goal.
+    let run = potential_descent(&g, (1, 4), (13, 4), &s, &attract(Escape::Navigation)).unwrap();
+    assert_eq!(run.outcome, Outcome::Reached);
+    assert_eq!(run.escapes, [(9, 4)]);
+    assert_eq!(run.path.cells[8], (9, 4));
+    assert_eq!(run.path.cells.last(), Some(&(13, 4)));
+    legal_walk(&g, &run.path.cells);
+    // Random walks: the same seed, the same walk; the goal reached after
+    // at least one escape from the cup's minimum.
+    let walk = Escape::RandomWalk {
+        steps: 20,
+        tries: 200,
+        seed: 7,
+    };
+    let a = potential_descent(&g, (1, 4), (13, 4), &s, &attract(walk)).unwrap();
+    let b = potential_descent(&g, (1, 4), (13, 4), &s, &attract(walk)).unwrap();
+    assert_eq!(a, b);
+    assert_eq!(a.outcome, Outcome::Reached, "{:?}", a.escapes);
+    assert_eq!(a.escapes[0], (9, 4));
+    legal_walk(&g, &a.path.cells);
+    // No tries left: stuck where the last walk ended up.
+    let none = Escape::RandomWalk {
+        steps: 1,
+        tries: 0,
+        seed: 7,
+    };
+    let run = potential_descent(&g, (1, 4), (13, 4), &s, &attract(none)).unwrap();
+    assert_eq!(run.outcome, Outcome::Stuck { at: (9, 4) });
+    // A walk of no moves is refused.
+    let zero = Escape::RandomWalk {
+        steps: 0,
+        tries: 5,
+        seed: 7,
+    };
+    assert!(matches!(
+        potential_descent(&g, (1, 4), (13, 4), &s, &attract(zero)),
+        Err(Error::InvalidArgument { .. })
+    ));
+    // An enclosed goal: the navigation function says unreachable.
+    let boxed = grid(".......\n..###..\n..#.#..\n..###..\n.......\n");
+    let run = potential_descent(&boxed, (0, 2), (3, 2), &s, &attract(Escape::Navigation));
+    match run {
+        Ok(r) => assert!(
+            matches!(r.outcome, Outcome::Unreachable { .. }),
+            "{:?}",
+            r.outcome
+        ),
+        Err(e) => panic!("{e}"),
+    }
 }
 
 #[test]

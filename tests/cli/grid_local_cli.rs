@@ -56,6 +56,44 @@ fn potential_field_stuck_nav_reached() {
     assert_eq!(field(&out, "length: "), field(&astar, "length: "));
 }
 
+#[test]
+fn potential_field_escapes_print_where_they_left() {
+    let map = temp_map("cup-escape.txt", CUP);
+    let args = [
+        "grid",
+        &map,
+        "--start",
+        "1,4",
+        "--goal",
+        "13,4",
+        "--algo",
+        "potential",
+        "--repulsive-gain",
+        "0",
+    ];
+    let (ok, out, err) = armplan(&[&args[..], &["--escape", "nav"]].concat());
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "escapes: 9,4", "{out}");
+    assert_eq!(lines[1], "result: reached", "{out}");
+    assert!(lines[2].starts_with("length: "), "{out}");
+    let walk = [
+        &args[..],
+        &["--escape", "walk", "--walk-tries", "200", "--seed", "7"],
+    ]
+    .concat();
+    let (ok, out, err) = armplan(&walk);
+    assert!(ok, "{err}");
+    assert!(
+        out.lines().next().unwrap().starts_with("escapes: 9,4"),
+        "{out}"
+    );
+    let (_, again, _) = armplan(&walk);
+    assert_eq!(field(&out, "length: "), field(&again, "length: "));
+    let (ok, _, err) = armplan(&[&args[..], &["--escape", "jump"]].concat());
+    assert!(!ok && err.contains("jump"), "{err}");
+}
+
 const WALL: &str = ".........\n....#....\n....#....\n....#....\n.........\n";
 
 const E_BOX: &str = "...............\n\

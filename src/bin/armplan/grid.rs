@@ -20,8 +20,8 @@ use std::time::Instant;
 
 use armplan::grid::movingai::{evaluate_file, Evaluation};
 use armplan::grid::{
-    Cell, CellState, Connectivity, DStarLite, GridAlgorithm, GridPath, GridSearch, GridSettings,
-    LocalSettings, OccupancyGrid, Outcome,
+    Cell, CellState, Connectivity, DStarLite, Escape, GridAlgorithm, GridPath, GridSearch,
+    GridSettings, LocalSettings, OccupancyGrid, Outcome,
 };
 use armplan::{Error, Result};
 
@@ -97,6 +97,20 @@ pub struct Args {
     /// Potential field: influence distance Q* of the repulsion, in cells.
     #[arg(long, default_value_t = 3.0)]
     influence: f64,
+    /// Potential field at a local minimum: `none` (stop and report it),
+    /// `walk` (random walks, then descend again) or `nav` (finish on the
+    /// navigation function).
+    #[arg(long, default_value = "none", value_parser = ["none", "walk", "nav"])]
+    escape: String,
+    /// `--escape walk`: moves per random walk.
+    #[arg(long, default_value_t = 20)]
+    walk_steps: usize,
+    /// `--escape walk`: random walks per run.
+    #[arg(long, default_value_t = 50)]
+    walk_tries: usize,
+    /// `--escape walk`: seed of the walks.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
     #[command(flatten)]
     viz: crate::viz_args::VizArgs,
 }
@@ -192,11 +206,28 @@ fn run_local(
         trials: a.trials,
         repulsive_gain: a.repulsive_gain,
         influence: a.influence,
+        escape: match a.escape.as_str() {
+            "walk" => Escape::RandomWalk {
+                steps: a.walk_steps,
+                tries: a.walk_tries,
+                seed: a.seed,
+            },
+            "nav" => Escape::Navigation,
+            _ => Escape::None,
+        },
         ..LocalSettings::default()
     };
     let t0 = Instant::now();
     let run = a.algo.run_local(grid, start, goal, settings, &ls)?;
     let dt = t0.elapsed().as_secs_f64();
+    if !run.escapes.is_empty() {
+        let at: Vec<String> = run
+            .escapes
+            .iter()
+            .map(|c| format!("{},{}", c.0, c.1))
+            .collect();
+        println!("escapes: {}", at.join(" "));
+    }
     if run.trials.is_empty() {
         println!("result: {}", run.outcome);
     }
