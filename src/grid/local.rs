@@ -147,6 +147,10 @@ pub struct LocalSettings {
     pub max_steps: usize,
     /// Potential field: what to do at a local minimum (default: report it).
     pub escape: Escape,
+    /// Real-time search: `None` (default) when the map is known; `Some(r)`
+    /// when the robot sees only cells within `r` cells (≥ 1.5) of where it
+    /// has been and assumes the rest free ([`super::lrta_star`]).
+    pub reveal: Option<f64>,
 }
 
 impl Default for LocalSettings {
@@ -162,6 +166,7 @@ impl Default for LocalSettings {
             trials: 1,
             max_steps: 0,
             escape: Escape::None,
+            reveal: None,
         }
     }
 }
@@ -202,6 +207,15 @@ impl LocalSettings {
         let r = self.sensor_resolution_deg;
         if !(r.is_finite() && r > 0.0 && r <= 90.0) {
             return Err(bad("sensor resolution", r, "must be in (0, 90] degrees"));
+        }
+        if let Some(r) = self.reveal {
+            if !(r.is_finite() && r >= 1.5) {
+                return Err(bad(
+                    "sensing radius",
+                    r,
+                    "must be at least 1.5 cells (every neighbour seen before a move)",
+                ));
+            }
         }
         if let Escape::RandomWalk { steps: 0, .. } = self.escape {
             return Err(Error::InvalidArgument {

@@ -28,7 +28,7 @@ pub(crate) fn update(l: &mut Learner<'_>) {
     }
     // The frontier: states reached but not expanded.
     for &s in &l.la.closed {
-        for (v, _) in moves(l.grid, &l.settings, s) {
+        for (v, _) in moves(&l.grid, &l.settings, s) {
             if l.la.stamp[v] == gen {
                 heap.push(key(l.h[v], 0.0, v));
             }
@@ -41,7 +41,7 @@ pub(crate) fn update(l: &mut Learner<'_>) {
             continue; // stale
         }
         // Moves are symmetric: the predecessors of u are its neighbours.
-        for (s, c) in moves(l.grid, &l.settings, u) {
+        for (s, c) in moves(&l.grid, &l.settings, u) {
             if l.la.stamp[s] == gen + 1 && l.h[s] > c + hu {
                 l.h[s] = c + hu;
                 heap.push(key(l.h[s], 0.0, s));

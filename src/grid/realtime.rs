@@ -12,13 +12,25 @@
 //! both rules keep it so, which is why repeated trials converge to an
 //! optimal path (R. E. Korf, "Real-time heuristic search", Artificial
 //! Intelligence 42, 1990).
+//!
+//! **Unknown maps** ([`LocalSettings::reveal`]`= Some(r)`): the robot knows
+//! only the cells within distance `r` (cells, centre to centre) of the
+//! cells it has stood on, and plans under the freespace assumption (every
+//! cell it has not seen is free), as in Koenig & Likhachev's experiments.
+//! It senses after every move and stops following the lookahead's path as
+//! soon as the next move is blocked in what it knows; what it has seen is
+//! kept across trials with `h`, which stays admissible (discovered
+//! obstacles only lengthen paths), so the trials still converge to an
+//! optimal path of the true map. `r` must be at least 1.5 so that every
+//! neighbour of the robot (and the corners a diagonal move passes) is seen
+//! before it moves.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::local::{LocalRun, LocalSettings, Outcome, Trial};
 use super::search::{key, key_node, no_path};
-use super::{moves, octile, Cell, Connectivity, GridPath, GridSettings, OccupancyGrid};
+use super::{moves, octile, Cell, CellState, Connectivity, GridPath, GridSettings, OccupancyGrid};
 use crate::Result;
 
 /// How the expanded states' `h` is updated after a lookahead.
@@ -43,7 +55,9 @@ pub(crate) struct Lookahead {
 
 /// The learned heuristic and the lookahead's workspace.
 pub(crate) struct Learner<'a> {
-    pub grid: &'a OccupancyGrid,
+    /// The map as the robot knows it: the true map, or (on unknown maps)
+    /// what it has sensed, unseen cells free.
+    pub grid: std::borrow::Cow<'a, OccupancyGrid>,
     pub settings: GridSettings,
     pub goal: usize,
     pub h: Vec<f64>,
@@ -68,7 +82,7 @@ impl<'a> Learner<'a> {
             })
             .collect();
         Learner {
-            grid,
+            grid: std::borrow::Cow::Borrowed(grid),
             settings: *settings,
             goal: t,
             h,
@@ -109,7 +123,7 @@ impl<'a> Learner<'a> {
             la.closed.push(u);
             expansions += 1;
             let gu = la.g[u];
-            for (v, c) in moves(self.grid, &self.settings, u) {
+            for (v, c) in moves(&self.grid, &self.settings, u) {
                 if la.stamp[v] == la.gen + 1 {
                     continue;
                 }
@@ -123,6 +137,24 @@ impl<'a> Learner<'a> {
             }
         }
         None
+    }
+}
+
+/// Copies into `known` the true state of every cell of `truth` within
+/// distance `r` of `at`.
+fn sense(truth: &OccupancyGrid, known: &mut OccupancyGrid, at: Cell, r: f64) {
+    let k = r.floor() as i64;
+    for dy in -k..=k {
+        for dx in -k..=k {
+            let (x, y) = (at.0 as i64 + dx, at.1 as i64 + dy);
+            if ((dx * dx + dy * dy) as f64) <= r * r && truth.contains(x, y) {
+                let (x, y) = (x as usize, y as usize);
+                if truth.state(x, y) != Some(CellState::Free) {
+                    // Inside the grid: `set` cannot fail.
+                    let _ = known.set(x, y, CellState::Occupied);
+                }
+            }
+        }
     }
 }
 
@@ -142,6 +174,11 @@ pub(crate) fn run(
     // would otherwise raise h without bound and walk forever).
     super::GridSearch::new().search(super::GridAlgorithm::Bfs, grid, start, goal, s)?;
     let mut learner = Learner::new(grid, goal, s);
+    if let Some(r) = ls.reveal {
+        let free = OccupancyGrid::new(grid.width(), grid.height())?;
+        learner.grid = std::borrow::Cow::Owned(free);
+        sense(grid, learner.grid.to_mut(), start, r);
+    }
     let limit = ls.step_limit(grid.width() * grid.height());
     let s0 = grid.pidx(start.0, start.1);
     let mut trials = Vec::new();
@@ -174,11 +211,18 @@ pub(crate) fn run(
             leg.reverse();
             for w in leg.windows(2) {
                 let (a, b) = (grid.pcell(w[0]), grid.pcell(w[1]));
+                if ls.reveal.is_some() && !moves(&learner.grid, s, w[0]).any(|(v, _)| v == w[1]) {
+                    // Sensed blocked since the lookahead: plan again from here.
+                    break;
+                }
                 length += super::boundary::dist(a, b);
                 cells.push(b);
                 steps += 1;
+                at = w[1];
+                if let Some(r) = ls.reveal {
+                    sense(grid, learner.grid.to_mut(), b, r);
+                }
             }
-            at = bar;
             if steps > limit {
                 outcome = Outcome::StepLimit { at: grid.pcell(at) };
                 break;

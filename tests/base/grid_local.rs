@@ -501,6 +501,72 @@ fn real_time_search_converges_to_the_optimum_on_random_maps() {
     }
 }
 
+/// On maps revealed by the sensor (freespace assumption): every move of
+/// every trial is legal on the true map, no trial is shorter than the
+/// optimum, and the trials still converge to it; the same run twice gives
+/// the same walk. A radius below 1.5 is refused.
+#[test]
+fn real_time_search_on_revealed_maps_converges_too() {
+    use rand::RngExt;
+    let mut rng = crate::common::rng(2007);
+    let mut tested = 0;
+    for case in 0..40 {
+        let (w, h) = (rng.random_range(5..14), rng.random_range(5..14));
+        let cells = (0..w * h)
+            .map(|_| {
+                if rng.random_bool(0.3) {
+                    armplan::grid::CellState::Occupied
+                } else {
+                    armplan::grid::CellState::Free
+                }
+            })
+            .collect();
+        let g = OccupancyGrid::from_cells(w, h, cells).unwrap();
+        let free: Vec<(usize, usize)> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|&(x, y)| g.is_free(x, y))
+            .collect();
+        let (s, t) = (
+            free[rng.random_range(0..free.len())],
+            free[rng.random_range(0..free.len())],
+        );
+        let settings = GridSettings::default();
+        let Ok(opt) = GridSearch::new().search(GridAlgorithm::Dijkstra, &g, s, t, &settings) else {
+            continue;
+        };
+        tested += 1;
+        let a = [GridAlgorithm::Lrta, GridAlgorithm::Rtaa][case % 2];
+        let ls = LocalSettings {
+            lookahead: [1, 4, 16][case % 3],
+            trials: 300,
+            reveal: Some([1.5, 2.0, 4.0][case % 3]),
+            ..LocalSettings::default()
+        };
+        let run = a.run_local(&g, s, t, &settings, &ls).unwrap();
+        assert_eq!(run.outcome, Outcome::Reached);
+        assert_eq!(run, a.run_local(&g, s, t, &settings, &ls).unwrap());
+        legal_walk(&g, &run.path.cells);
+        for tr in &run.trials {
+            assert!(tr.length >= opt.length - 1e-9);
+        }
+        let n = run.trials.len();
+        assert!(
+            (run.trials[n - 1].length - opt.length).abs() < 1e-9,
+            "{a:?} {s:?}->{t:?}: {:?} vs {}",
+            run.trials[n - 1],
+            opt.length
+        );
+    }
+    assert!(tested > 20, "{tested}");
+    let bad = LocalSettings {
+        reveal: Some(1.0),
+        ..LocalSettings::default()
+    };
+    assert!(GridAlgorithm::Rtaa
+        .run_local(&grid(CUP), (1, 4), (13, 4), &GridSettings::default(), &bad)
+        .is_err());
+}
+
 #[test]
 fn real_time_search_converges_to_the_moving_ai_optimum() {
     let Some(d) = crate::common::need_shared() else {

@@ -187,6 +187,29 @@ fn real_time_search_prints_one_line_per_trial() {
     }
     let (ok, _, err) = armplan(&[&args[..], &["--algo", "rtaa", "--trials", "0"]].concat());
     assert!(!ok && err.contains("trials"), "{err}");
+    // On the unknown map (--reveal): the same lines, converged to the optimum.
+    let (ok, out, err) = armplan(
+        &[
+            &args[..],
+            &[
+                "--algo",
+                "lrta",
+                "--lookahead",
+                "2",
+                "--trials",
+                "60",
+                "--reveal",
+                "2",
+            ],
+        ]
+        .concat(),
+    );
+    assert!(ok, "{err}");
+    assert!(out.starts_with("trial 1: length "), "{out}");
+    let len: f64 = field(&out, "length: ").parse().unwrap();
+    assert!((len - opt).abs() < 1e-9, "{out}");
+    let (ok, _, err) = armplan(&[&args[..], &["--algo", "lrta", "--reveal", "1"]].concat());
+    assert!(!ok && err.contains("sensing radius"), "{err}");
 }
 
 #[test]

@@ -111,6 +111,11 @@ pub struct Args {
     /// `--escape walk`: seed of the walks.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Real-time search on an unknown map: the robot sees the cells within
+    /// this many cells (at least 1.5) of where it has been and assumes the
+    /// rest free.
+    #[arg(long)]
+    reveal: Option<f64>,
     #[command(flatten)]
     viz: crate::viz_args::VizArgs,
 }
@@ -215,6 +220,7 @@ fn run_local(
             "nav" => Escape::Navigation,
             _ => Escape::None,
         },
+        reveal: a.reveal,
         ..LocalSettings::default()
     };
     let t0 = Instant::now();
