@@ -65,6 +65,8 @@ pub mod docs {
     pub struct Grid;
     #[doc = include_str!("../docs/planners.md")]
     pub struct Planners;
+    #[doc = include_str!("../docs/polygon.md")]
+    pub struct Polygon;
     #[doc = include_str!("../docs/robots.md")]
     pub struct Robots;
     #[doc = include_str!("../docs/spherize.md")]

@@ -10,7 +10,10 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use armplan::collision::world::{Obstacle, ObstacleShape, World};
-use armplan::grid::{CellState, DStarLite, GridAlgorithm, GridSearch, GridSettings, OccupancyGrid};
+use armplan::grid::{
+    potential_field, reaction_diffusion, CellState, DStarLite, GridAlgorithm, GridSearch,
+    GridSettings, LocalSettings, OccupancyGrid, Outcome, RdSettings,
+};
 use armplan::math::pose_rpy;
 use armplan::mesh::TriangleMesh;
 use armplan::path::trajectory::{Trajectory, TrajectoryPoint};
@@ -18,8 +21,11 @@ use armplan::path::{postprocess, time_parameterize, DENSE_RESOLUTION};
 use armplan::planners::{
     Planner, Prm, PrmSettings, Problem, RrtConnect, RrtStar, RrtStarSettings, SearchKind, Stop,
 };
+use armplan::polygon::{PolygonAlgorithm, PolygonMap, ARC_SEGMENTS};
 use armplan::scene::{Setup, SetupOptions};
-use armplan::viz::{read_recording, BenchSummary, DStarStep, Recorder, PLAN_TIME, TIME};
+use armplan::viz::{
+    read_recording, BenchSummary, DStarStep, GridField, Recorder, PLAN_TIME, TIME, TRIAL,
+};
 use armplan::Robot;
 
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
@@ -418,6 +424,319 @@ fn grid_map_search_and_dstar_steps() {
         assert_eq!(s.entity(p).unwrap().frames("replan_step"), 2, "{p}");
     }
     std::fs::remove_file(&file).ok();
+}
+
+/// Whether `path` holds line strips (`LineStrips3D:strips`).
+fn has_strips(s: &armplan::viz::RecordingSummary, path: &str) -> bool {
+    s.entity(path)
+        .is_some_and(|e| e.components.iter().any(|c| c == "LineStrips3D:strips"))
+}
+
+#[test]
+fn polygon_maps_roadmaps_cells_and_paths() {
+    // A block in a 10 × 10 box, grown by 0.5 for a disc robot.
+    let map = PolygonMap::from_toml_str(
+        "bounds = [0, 0, 10, 10]\n[[obstacle]]\npoints = [[4, 4], [6, 4], [6, 6], [4, 6]]\n",
+        "<string>",
+    )
+    .unwrap();
+    let grown = map.grown(0.5, ARC_SEGMENTS).unwrap();
+    for algo in PolygonAlgorithm::ALL {
+        let plan = algo.run(&grown, (1.0, 5.0), (9.0, 5.0)).unwrap();
+        let file = tmp(&format!("polygon-{}", algo.name()));
+        let rec = Recorder::save(&file).unwrap();
+        rec.log_polygon_map(&map, Some(&grown)).unwrap();
+        rec.log_polygon_plan(&plan).unwrap();
+        rec.finish().unwrap();
+        let s = read_recording(&file).unwrap();
+        for p in [
+            "polygon/bounds",
+            "polygon/obstacles",
+            "polygon/grown",
+            "polygon/grown_bounds",
+            "polygon/roadmap/edges",
+            "polygon/path",
+        ] {
+            assert!(
+                has_strips(&s, p),
+                "{}: {p} in {:?}",
+                algo.name(),
+                s.entities.keys()
+            );
+            assert_eq!(s.entity(p).unwrap().static_rows, 1, "{p}");
+        }
+        for p in ["polygon/start", "polygon/goal", "polygon/roadmap/nodes"] {
+            assert!(s.entity(p).is_some(), "{}: {p}", algo.name());
+        }
+        // Trapezoids only for the cell decomposition.
+        assert_eq!(
+            has_strips(&s, "polygon/cells"),
+            algo == PolygonAlgorithm::Cells,
+            "{}",
+            algo.name()
+        );
+        std::fs::remove_file(&file).ok();
+    }
+    // A map as read, no growth: no grown layer.
+    let plan = PolygonAlgorithm::Visibility
+        .run(&map, (1.0, 5.0), (9.0, 5.0))
+        .unwrap();
+    let file = tmp("polygon-plain");
+    let rec = Recorder::save(&file).unwrap();
+    rec.log_polygon_map(&map, None).unwrap();
+    rec.log_polygon_plan(&plan).unwrap();
+    rec.finish().unwrap();
+    let s = read_recording(&file).unwrap();
+    assert!(has_strips(&s, "polygon/obstacles") && s.entity("polygon/grown").is_none());
+    std::fs::remove_file(&file).ok();
+}
+
+/// A cup open to the left, the goal behind its bottom: the plain field is
+/// caught inside.
+const CUP: &str = "...............\n\
+                   ...............\n\
+                   .......####....\n\
+                   ..........#....\n\
+                   ..........#....\n\
+                   ..........#....\n\
+                   .......####....\n\
+                   ...............\n\
+                   ...............\n";
+
+#[test]
+fn grid_fields_walks_hits_and_trials() {
+    let grid = OccupancyGrid::from_ascii_str(CUP, "<string>").unwrap();
+    let s = GridSettings::default();
+    let (start, goal) = ((1, 4), (13, 4));
+    let file = tmp("grid-local");
+    let rec = Recorder::save(&file).unwrap();
+    rec.log_grid(&grid).unwrap();
+    // The potential field and its stuck descent.
+    let ls = LocalSettings {
+        repulsive_gain: 0.0,
+        ..LocalSettings::default()
+    };
+    let u = potential_field(&grid, goal, &ls).unwrap();
+    rec.log_grid_field(&grid, GridField::Potential, &u).unwrap();
+    let run = GridAlgorithm::Potential
+        .run_local(&grid, start, goal, &s, &ls)
+        .unwrap();
+    assert_eq!(run.outcome, Outcome::Stuck { at: (9, 4) });
+    rec.log_local_run(&grid, goal, &run).unwrap();
+    // The wave's arrival times.
+    let rd = reaction_diffusion(&grid, start, goal, &s, &RdSettings::default()).unwrap();
+    rec.log_grid_field(&grid, GridField::Wave, &rd.arrival)
+        .unwrap();
+    // One value per cell, or an error.
+    let err = rec
+        .log_grid_field(&grid, GridField::Navigation, &u[1..])
+        .unwrap_err();
+    assert!(
+        matches!(err, armplan::Error::InvalidArgument { .. }),
+        "{err}"
+    );
+    rec.finish().unwrap();
+    let r = read_recording(&file).unwrap();
+    for p in ["grid/field/potential", "grid/field/wave"] {
+        let e = r.entity(p).unwrap();
+        assert!(e.components.iter().any(|c| c.starts_with("GridMap")), "{p}");
+        assert_eq!(e.static_rows, 1);
+    }
+    assert!(r.entity("grid/field/navigation").is_none());
+    assert!(has_strips(&r, "grid/walk"));
+    assert!(r.entity("grid/stop").is_some() && r.entity("grid/goal").is_some());
+    assert!(r.entity("grid/hits").is_none(), "no hits for the field");
+    std::fs::remove_file(&file).ok();
+
+    // Bug2 round a wall: one hit, one leave.
+    let wall = OccupancyGrid::from_ascii_str(
+        ".........\n....#....\n....#....\n....#....\n.........\n",
+        "<string>",
+    )
+    .unwrap();
+    let run = GridAlgorithm::Bug2
+        .run_local(&wall, (0, 2), (8, 2), &s, &LocalSettings::default())
+        .unwrap();
+    assert_eq!((run.hits.len(), run.leaves.len()), (1, 1));
+    let file = tmp("grid-bug");
+    let rec = Recorder::save(&file).unwrap();
+    rec.log_local_run(&wall, (8, 2), &run).unwrap();
+    rec.finish().unwrap();
+    let r = read_recording(&file).unwrap();
+    for p in [
+        "grid/walk",
+        "grid/hits",
+        "grid/leaves",
+        "grid/start",
+        "grid/goal",
+    ] {
+        assert!(r.entity(p).is_some(), "{p}");
+    }
+    assert!(r.entity("grid/stop").is_none(), "reached");
+    std::fs::remove_file(&file).ok();
+
+    // RTAA*: one frame per trial on `trial`.
+    let ls = LocalSettings {
+        lookahead: 2,
+        trials: 5,
+        ..LocalSettings::default()
+    };
+    let run = GridAlgorithm::Rtaa
+        .run_local(&grid, start, goal, &s, &ls)
+        .unwrap();
+    assert_eq!(run.trials.len(), 5);
+    for t in &run.trials {
+        assert_eq!(t.cells.len(), t.steps + 1);
+        assert_eq!((t.cells[0], *t.cells.last().unwrap()), (start, goal));
+    }
+    let file = tmp("grid-rtaa");
+    let rec = Recorder::save(&file).unwrap();
+    rec.log_local_run(&grid, goal, &run).unwrap();
+    rec.finish().unwrap();
+    let r = read_recording(&file).unwrap();
+    for p in ["grid/trial/path", "grid/trial/length"] {
+        let e = r.entity(p).unwrap();
+        assert_eq!(e.frames(TRIAL), 5, "{p}");
+        assert_eq!(
+            e.times[TRIAL],
+            (1..=5).collect::<std::collections::BTreeSet<i64>>(),
+            "{p}"
+        );
+    }
+    assert!(has_strips(&r, "grid/trial/path"));
+    std::fs::remove_file(&file).ok();
+}
+
+#[test]
+fn cli_polygon_and_local_grid_recordings() {
+    let dir = std::env::temp_dir().join(format!("armplan-viz-{}-maps", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cup = dir.join("cup.txt");
+    std::fs::write(&cup, CUP).unwrap();
+    let cup = cup.to_str().unwrap();
+
+    let poly = tmp("cli-polygon");
+    let (ok, stdout, err) = common::armplan(&[
+        "polygon",
+        "scenes/maps/office.txt",
+        "--start",
+        "2,2",
+        "--goal",
+        "37,15",
+        "--algo",
+        "cells",
+        "--radius",
+        "0.4",
+        "--rrd",
+        poly.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        stdout.lines().next().unwrap().starts_with("length: "),
+        "{stdout}"
+    );
+    assert_eq!(
+        stdout.lines().last(),
+        Some(format!("recording: {}", poly.display()).as_str())
+    );
+    let s = read_recording(&poly).unwrap();
+    for p in [
+        "polygon/obstacles",
+        "polygon/grown",
+        "polygon/cells",
+        "polygon/path",
+    ] {
+        assert!(has_strips(&s, p), "{p}");
+    }
+
+    // The field's recording is written although the run fails (exit 1).
+    let field = tmp("cli-potential");
+    let (ok, stdout, _) = common::armplan(&[
+        "grid",
+        cup,
+        "--start",
+        "1,4",
+        "--goal",
+        "13,4",
+        "--algo",
+        "potential",
+        "--repulsive-gain",
+        "0",
+        "--rrd",
+        field.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert_eq!(
+        stdout.lines().next(),
+        Some("result: stuck (local minimum at 9,4)"),
+        "{stdout}"
+    );
+    let s = read_recording(&field).unwrap();
+    assert!(s.entity("grid/map").is_some() && s.entity("grid/field/potential").is_some());
+    assert!(s.entity("grid/stop").is_some() && has_strips(&s, "grid/walk"));
+
+    let wave = tmp("cli-rd");
+    let (ok, stdout, err) = common::armplan(&[
+        "grid",
+        "scenes/maps/office.txt",
+        "--start",
+        "2,2",
+        "--goal",
+        "37,15",
+        "--algo",
+        "rd",
+        "--rrd",
+        wave.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        stdout.lines().next().unwrap().starts_with("length: "),
+        "{stdout}"
+    );
+    let s = read_recording(&wave).unwrap();
+    assert!(s.entity("grid/field/wave").is_some() && has_strips(&s, "grid/path"));
+
+    let bug = tmp("cli-distbug");
+    let (ok, stdout, err) = common::armplan(&[
+        "grid",
+        cup,
+        "--start",
+        "1,4",
+        "--goal",
+        "13,4",
+        "--algo",
+        "distbug",
+        "--rrd",
+        bug.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert_eq!(stdout.lines().next(), Some("result: reached"), "{stdout}");
+    let s = read_recording(&bug).unwrap();
+    assert!(s.entity("grid/hits").is_some() && s.entity("grid/leaves").is_some());
+
+    let rt = tmp("cli-lrta");
+    let (ok, stdout, err) = common::armplan(&[
+        "grid",
+        cup,
+        "--start",
+        "1,4",
+        "--goal",
+        "13,4",
+        "--algo",
+        "lrta",
+        "--trials",
+        "4",
+        "--rrd",
+        rt.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(stdout.starts_with("trial 1: length "), "{stdout}");
+    let s = read_recording(&rt).unwrap();
+    assert_eq!(s.entity("grid/trial/path").unwrap().frames(TRIAL), 4);
+    for f in [poly, field, wave, bug, rt] {
+        std::fs::remove_file(f).ok();
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

@@ -50,7 +50,7 @@ impl std::fmt::Display for Outcome {
 }
 
 /// One trial of a real-time search.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Trial {
     /// Length of the walk from start to goal, in cells.
     pub length: f64,
@@ -58,6 +58,8 @@ pub struct Trial {
     pub steps: usize,
     /// States expanded by its lookahead searches.
     pub expansions: usize,
+    /// The walk, every cell from the start (one more than `steps`).
+    pub cells: Vec<Cell>,
 }
 
 /// The answer of a local planner.

@@ -188,6 +188,7 @@ pub(crate) fn run(
             length,
             steps,
             expansions,
+            cells: cells.clone(),
         });
         last = GridPath {
             cells,

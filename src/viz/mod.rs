@@ -42,12 +42,20 @@
 //! | `grid/explored` | explored cells (centres) | static |
 //! | `grid/path`, `grid/start`, `grid/goal` | the grid path and its ends | static |
 //! | `grid/dstar/{robot,path,changed}` | D* Lite replanning: base cell, current plan, cells sensed changed | on `replan_step` |
+//! | `grid/field/{potential,navigation,wave}` | a scalar field over the cells ([`GridField`]): potential, cost-to-goal, the reaction–diffusion front's arrival times | static |
+//! | `grid/walk`, `grid/hits`, `grid/leaves`, `grid/stop` | a local planner's walk, the Bug family's hit and leave points, where a run that failed stopped | static |
+//! | `grid/trial/path`, `grid/trial/length` | LRTA* / RTAA*: each trial's walk and length | on `trial` |
+//! | `polygon/bounds`, `polygon/obstacles`, `polygon/grown`, `polygon/grown_bounds` | a polygon map: box and obstacles as read, and grown by the robot's radius (line strips) | static |
+//! | `polygon/roadmap/edges`, `polygon/roadmap/nodes`, `polygon/cells` | what a polygon planner searched: visibility / Voronoi / portal edges, nodes, trapezoidal cells | static |
+//! | `polygon/path`, `polygon/start`, `polygon/goal` | the polygon path and its ends | static |
 //!
 //! Timelines: `time` (trajectory time, s), `plan_time` (planner clock, s),
-//! `replan_step` (sequence), `dof` (sequence, for benchmark summaries).
+//! `replan_step` (sequence), `trial` (sequence), `dof` (sequence, for
+//! benchmark summaries).
 
 mod grid;
 mod motion;
+mod polygon;
 mod read;
 mod robot;
 mod scene;
@@ -56,7 +64,7 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 
-pub use grid::DStarStep;
+pub use grid::{DStarStep, GridField};
 pub use read::{read_recording, EntitySummary, RecordingSummary};
 pub use robot::RobotReport;
 
@@ -66,6 +74,8 @@ pub const TIME: &str = "time";
 pub const PLAN_TIME: &str = "plan_time";
 /// D* Lite replanning steps (sequence).
 pub const REPLAN_STEP: &str = "replan_step";
+/// Real-time search trials (sequence, from 1).
+pub const TRIAL: &str = "trial";
 /// Degrees of freedom, the x axis of benchmark summaries (sequence).
 pub const DOF: &str = "dof";
 

@@ -178,3 +178,72 @@ fn reaction_diffusion_prints_like_the_searches() {
     let opt: f64 = field(&astar, "length: ").parse().unwrap();
     assert!(len >= opt - 1e-9 && len <= 1.1 * opt, "{len} vs {opt}");
 }
+
+/// The colour of the pixel at the centre of cell `(x, y)` in a `--png`
+/// of scale `scale` (pixels per cell).
+fn pixel(img: &image::RgbImage, (x, y): (u32, u32), scale: u32) -> [u8; 3] {
+    img.get_pixel(x * scale + scale / 2, y * scale + scale / 2)
+        .0
+}
+
+#[test]
+fn png_shades_fields_and_marks_hits_leaves_and_stops() {
+    let cup = temp_map("cup-png.txt", CUP);
+    let png = temp_map("field.png", "");
+    // 15 × 9 cells: 16 pixels a cell.
+    let args = [
+        "grid", &cup, "--start", "1,4", "--goal", "13,4", "--png", &png,
+    ];
+    let (ok, out, _) =
+        armplan(&[&args[..], &["--algo", "potential", "--repulsive-gain", "0"]].concat());
+    assert!(!ok, "{out}");
+    let img = image::open(&png).unwrap().to_rgb8();
+    assert_eq!((img.width(), img.height()), (15 * 16, 9 * 16));
+    // The stuck cell black, the goal blue, a blocked cell black, and the
+    // field's shading: free cells away from the walk are neither white nor
+    // all one colour.
+    assert_eq!(pixel(&img, (9, 4), 16), [0, 0, 0]);
+    assert_eq!(pixel(&img, (13, 4), 16), [0, 90, 230]);
+    assert_eq!(pixel(&img, (10, 3), 16), [0, 0, 0]);
+    let shades: std::collections::BTreeSet<[u8; 3]> = [(14, 0), (7, 8), (0, 0), (12, 7)]
+        .into_iter()
+        .map(|c| pixel(&img, c, 16))
+        .collect();
+    assert_eq!(shades.len(), 4, "{shades:?}");
+    assert!(!shades.contains(&[255, 255, 255]));
+    // The navigation function is shaded too; its far corner (0, 0) is
+    // higher, so shaded differently from a cell next to the goal.
+    let (ok, _, err) = armplan(&[&args[..], &["--algo", "nav"]].concat());
+    assert!(ok, "{err}");
+    let img = image::open(&png).unwrap().to_rgb8();
+    assert_ne!(pixel(&img, (0, 0), 16), pixel(&img, (13, 3), 16));
+
+    // DistBug: its hit and leave points are marked (orange, purple).
+    let (ok, out, err) = armplan(&[&args[..], &["--algo", "distbug"]].concat());
+    assert!(ok, "{err}");
+    let cells = |prefix: &str| -> Vec<(u32, u32)> {
+        field(&out, prefix)
+            .split(' ')
+            .map(|c| {
+                let (x, y) = c.split_once(',').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
+            })
+            .collect()
+    };
+    let img = image::open(&png).unwrap().to_rgb8();
+    let (hits, leaves) = (cells("hits: "), cells("leaves: "));
+    assert!(!hits.is_empty() && !leaves.is_empty(), "{out}");
+    for h in hits.iter().filter(|h| !leaves.contains(h)) {
+        assert_eq!(pixel(&img, *h, 16), [250, 140, 0], "hit {h:?}");
+    }
+    for l in &leaves {
+        assert_eq!(pixel(&img, *l, 16), [150, 40, 200], "leave {l:?}");
+    }
+
+    // Reaction–diffusion: the wave's arrival times shade the free cells.
+    let (ok, _, err) = armplan(&[&args[..], &["--algo", "rd"]].concat());
+    assert!(ok, "{err}");
+    let img = image::open(&png).unwrap().to_rgb8();
+    assert_ne!(pixel(&img, (8, 0), 16), [255, 255, 255]);
+    assert_ne!(pixel(&img, (8, 0), 16), pixel(&img, (3, 1), 16));
+}

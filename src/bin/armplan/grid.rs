@@ -20,8 +20,9 @@ use std::time::Instant;
 
 use armplan::grid::movingai::{evaluate_file, Evaluation};
 use armplan::grid::{
-    Cell, CellState, Connectivity, DStarLite, GridAlgorithm, GridPath, GridSearch, GridSettings,
-    LocalSettings, OccupancyGrid, Outcome,
+    potential_field, reaction_diffusion, Cell, CellState, Connectivity, DStarLite, GridAlgorithm,
+    GridPath, GridSearch, GridSettings, LocalRun, LocalSettings, NavigationFunction, OccupancyGrid,
+    Outcome, RdSettings,
 };
 use armplan::{Error, Result};
 
@@ -66,7 +67,8 @@ pub struct Args {
     /// Write the path (cells and world points) as JSON.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Draw the map, the explored cells and the path into a PNG.
+    /// Draw the map, the explored cells (or the field / wave of potential, nav
+    /// and rd), hit and leave points, earlier trials and the path into a PNG.
     #[arg(long)]
     png: Option<PathBuf>,
     /// Run every row of a Moving AI `.scen` file instead.
@@ -143,14 +145,25 @@ pub fn run(a: Args) -> Result<()> {
     }
     let t0 = Instant::now();
     let mut explored = vec![false; grid.width() * grid.height()];
-    let path = a.algo.run(
-        &mut GridSearch::new(),
-        &grid,
-        start,
-        goal,
-        &settings,
-        Some(&mut explored),
-    )?;
+    let mut extras = Extras::default();
+    let path = if a.algo == GridAlgorithm::Rd {
+        // As GridAlgorithm::run does it, keeping the arrival times to draw.
+        let r = reaction_diffusion(&grid, start, goal, &settings, &RdSettings::default())?;
+        for (e, t) in explored.iter_mut().zip(&r.arrival) {
+            *e = t.is_finite();
+        }
+        extras.field = Some((Field::Wave, r.arrival));
+        r.path
+    } else {
+        a.algo.run(
+            &mut GridSearch::new(),
+            &grid,
+            start,
+            goal,
+            &settings,
+            Some(&mut explored),
+        )?
+    };
     let dt = t0.elapsed().as_secs_f64();
     println!("length: {}", fmt_len(path.length));
     println!("expansions: {}", path.expansions);
@@ -159,7 +172,7 @@ pub fn run(a: Args) -> Result<()> {
         write_json(out, &grid, &path, a.algo, dt)?;
     }
     if let Some(png) = &a.png {
-        write_png(png, &grid, &path, &explored)?;
+        write_png(png, &grid, &path, &explored, &extras)?;
     }
     let walk = if blocks.is_empty() {
         None
@@ -172,7 +185,73 @@ pub fn run(a: Args) -> Result<()> {
         }
         Some(w)
     };
-    record(&a, &grid, &path, &explored, walk.as_ref())
+    record(&a, &grid, &path, &explored, walk.as_ref(), &extras)
+}
+
+/// Which field a drawing or recording shades.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(not(feature = "rerun"), allow(dead_code))] // read by the recording
+enum Field {
+    Potential,
+    Navigation,
+    Wave,
+}
+
+/// What `--png` and `--rrd` show beside the map and the path: a scalar
+/// field over the cells (row-major; infinite where undefined), the Bug
+/// family's hit and leave points, where a failed run stopped, the earlier
+/// trials of a real-time search.
+#[derive(Default)]
+struct Extras {
+    field: Option<(Field, Vec<f64>)>,
+    hits: Vec<Cell>,
+    leaves: Vec<Cell>,
+    stop: Option<Cell>,
+    earlier_trials: Vec<Vec<Cell>>,
+    /// The goal, when the path may end elsewhere (a local run).
+    goal: Option<Cell>,
+}
+
+impl Extras {
+    /// From a local run, with the field of `potential` / `nav` when a
+    /// drawing or recording wants it.
+    fn of_run(
+        a: &Args,
+        grid: &OccupancyGrid,
+        goal: Cell,
+        settings: &GridSettings,
+        ls: &LocalSettings,
+        run: &LocalRun,
+    ) -> Result<Extras> {
+        let field = match a.algo {
+            GridAlgorithm::Potential => Some((Field::Potential, potential_field(grid, goal, ls)?)),
+            GridAlgorithm::Nav => Some((
+                Field::Navigation,
+                NavigationFunction::compute(grid, goal, settings)?
+                    .costs()
+                    .to_vec(),
+            )),
+            _ => None,
+        };
+        let stop = match run.outcome {
+            Outcome::Reached => None,
+            Outcome::Stuck { at } | Outcome::Unreachable { at } | Outcome::StepLimit { at } => {
+                Some(at)
+            }
+        };
+        let n = run.trials.len();
+        Ok(Extras {
+            field,
+            hits: run.hits.clone(),
+            leaves: run.leaves.clone(),
+            stop,
+            goal: Some(goal),
+            earlier_trials: run.trials[..n.saturating_sub(1)]
+                .iter()
+                .map(|t| t.cells.clone())
+                .collect(),
+        })
+    }
 }
 
 /// A local planner's report: `result: …` (or one `trial i: …` line per
@@ -218,16 +297,21 @@ fn run_local(
         println!("hits: {}", cells(&run.hits));
         println!("leaves: {}", cells(&run.leaves));
     }
-    if let Some(png) = &a.png {
-        write_png(
-            png,
-            grid,
-            &run.path,
-            &vec![false; grid.width() * grid.height()],
-        )?;
-    }
+    // The drawing and the recording, after the report's lines.
+    let draw = || -> Result<()> {
+        if a.png.is_some() || a.viz.wanted() {
+            let extras = Extras::of_run(a, grid, goal, settings, &ls, &run)?;
+            if let Some(png) = &a.png {
+                let explored = vec![false; grid.width() * grid.height()];
+                write_png(png, grid, &run.path, &explored, &extras)?;
+            }
+            record_local(a, grid, goal, &run, &extras)?;
+        }
+        Ok(())
+    };
     if run.outcome != Outcome::Reached {
         println!("walked: {}", fmt_len(run.path.length));
+        draw()?;
         return Err(Error::NotReached {
             algorithm: a.algo.name(),
             outcome: run.outcome.to_string(),
@@ -239,7 +323,7 @@ fn run_local(
     if let Some(out) = &a.out {
         write_json(out, grid, &run.path, a.algo, dt)?;
     }
-    Ok(())
+    draw()
 }
 
 /// One step of the D* Lite walk: where the base is, its plan, what it sensed.
@@ -307,17 +391,59 @@ fn walk_dstar(
 }
 
 #[cfg(feature = "rerun")]
+fn grid_field(f: Field) -> armplan::viz::GridField {
+    match f {
+        Field::Potential => armplan::viz::GridField::Potential,
+        Field::Navigation => armplan::viz::GridField::Navigation,
+        Field::Wave => armplan::viz::GridField::Wave,
+    }
+}
+
+/// A local planner's recording: the map, its field (potential, nav), the
+/// walk with its hit / leave / stop points and the trials.
+#[cfg(feature = "rerun")]
+fn record_local(
+    a: &Args,
+    grid: &OccupancyGrid,
+    goal: Cell,
+    run: &LocalRun,
+    extras: &Extras,
+) -> Result<()> {
+    let Some(rec) = a.viz.open()? else {
+        return Ok(());
+    };
+    rec.log_grid(grid)?;
+    if let Some((f, values)) = &extras.field {
+        rec.log_grid_field(grid, grid_field(*f), values)?;
+    }
+    rec.log_local_run(grid, goal, run)?;
+    rec.finish()?;
+    println!("recording: {}", a.viz.describe());
+    Ok(())
+}
+
+#[cfg(not(feature = "rerun"))]
+fn record_local(_: &Args, _: &OccupancyGrid, _: Cell, _: &LocalRun, _: &Extras) -> Result<()> {
+    // check_available() has already refused a recording.
+    Ok(())
+}
+
+#[cfg(feature = "rerun")]
 fn record(
     a: &Args,
     grid: &OccupancyGrid,
     path: &GridPath,
     explored: &[bool],
     walk: Option<&Walk>,
+    extras: &Extras,
 ) -> Result<()> {
     let Some(rec) = a.viz.open()? else {
         return Ok(());
     };
     rec.log_grid(grid)?;
+    if let Some((f, values)) = &extras.field {
+        rec.log_grid_field(grid, grid_field(*f), values)?;
+    }
     rec.log_grid_search(grid, Some(path), explored)?;
     for (k, st) in walk.map_or(&[][..], |w| &w.steps[..]).iter().enumerate() {
         let step = armplan::viz::DStarStep {
@@ -334,7 +460,14 @@ fn record(
 }
 
 #[cfg(not(feature = "rerun"))]
-fn record(_: &Args, _: &OccupancyGrid, _: &GridPath, _: &[bool], _: Option<&Walk>) -> Result<()> {
+fn record(
+    _: &Args,
+    _: &OccupancyGrid,
+    _: &GridPath,
+    _: &[bool],
+    _: Option<&Walk>,
+    _: &Extras,
+) -> Result<()> {
     // check_available() has already refused a recording.
     Ok(())
 }
@@ -470,8 +603,52 @@ pub(crate) fn check_png_path(out: &Path) -> Result<()> {
     Ok(())
 }
 
-fn write_png(out: &Path, grid: &OccupancyGrid, p: &GridPath, explored: &[bool]) -> Result<()> {
+/// A pale colour for a field value scaled to `t` in [0, 1] (a lightened
+/// viridis: low dark blue-violet, high yellow), every twentieth of the range
+/// banded a little darker so the level sets show.
+fn field_colour(t: f64) -> [u8; 3] {
+    const STOPS: [[f64; 3]; 5] = [
+        [68.0, 1.0, 84.0],
+        [59.0, 82.0, 139.0],
+        [33.0, 145.0, 140.0],
+        [94.0, 201.0, 98.0],
+        [253.0, 231.0, 37.0],
+    ];
+    let t = t.clamp(0.0, 1.0);
+    let x = t * (STOPS.len() - 1) as f64;
+    let k = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - k as f64;
+    let band = if ((t * 20.0).floor() as i64) % 2 == 1 {
+        0.9
+    } else {
+        1.0
+    };
+    let mut c = [0u8; 3];
+    for (i, v) in c.iter_mut().enumerate() {
+        let base = STOPS[k][i] + f * (STOPS[k + 1][i] - STOPS[k][i]);
+        // Half way to white, so the path and markers stay visible on top.
+        *v = ((0.5 * base + 0.5 * 255.0) * band).round() as u8;
+    }
+    c
+}
+
+fn write_png(
+    out: &Path,
+    grid: &OccupancyGrid,
+    p: &GridPath,
+    explored: &[bool],
+    extras: &Extras,
+) -> Result<()> {
     let (w, h) = (grid.width(), grid.height());
+    let field = extras.field.as_ref().map(|(_, v)| {
+        let (lo, hi) = v
+            .iter()
+            .filter(|x| x.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            });
+        (v, lo, if hi > lo { hi - lo } else { 1.0 })
+    });
     let scale = (800 / w.max(h)).clamp(1, 16) as u32;
     let mut img = image::RgbImage::new(w as u32 * scale, h as u32 * scale);
     let fill = |x: usize, y: usize, c: [u8; 3], img: &mut image::RgbImage| {
@@ -483,43 +660,55 @@ fn write_png(out: &Path, grid: &OccupancyGrid, p: &GridPath, explored: &[bool]) 
     };
     for y in 0..h {
         for x in 0..w {
-            let c = match grid.state(x, y) {
-                Some(CellState::Free) if explored[y * w + x] => [170, 200, 255],
-                Some(CellState::Free) => [255, 255, 255],
-                Some(CellState::Occupied) => [0, 0, 0],
+            let shade = field.and_then(|(v, lo, span)| {
+                let x = v[y * w + x];
+                x.is_finite().then(|| field_colour((x - lo) / span))
+            });
+            let c = match (grid.state(x, y), shade) {
+                (Some(CellState::Free), Some(c)) => c,
+                (Some(CellState::Free), None) if explored[y * w + x] => [170, 200, 255],
+                (Some(CellState::Free), None) => [255, 255, 255],
+                (Some(CellState::Occupied), _) => [0, 0, 0],
                 _ => [128, 128, 128],
             };
             fill(x, y, c, &mut img);
         }
     }
-    // Segments between consecutive path points (any-angle paths have gaps).
-    for wnd in p.cells.windows(2) {
-        let (a, b) = (wnd[0], wnd[1]);
-        let n = (a.0.abs_diff(b.0).max(a.1.abs_diff(b.1)) * scale as usize * 2).max(1);
-        for k in 0..=n {
-            let t = k as f64 / n as f64;
-            let x = ((a.0 as f64 + 0.5) + t * (b.0 as f64 - a.0 as f64)) * scale as f64;
-            let y = ((a.1 as f64 + 0.5) + t * (b.1 as f64 - a.1 as f64)) * scale as f64;
-            let (px, py) = (x as u32, y as u32);
-            let r = (scale / 4).max(1) as i64;
-            for oy in -r..=r {
-                for ox in -r..=r {
-                    let (qx, qy) = (px as i64 + ox, py as i64 + oy);
-                    if qx >= 0 && qy >= 0 && (qx as u32) < img.width() && (qy as u32) < img.height()
-                    {
-                        img.put_pixel(qx as u32, qy as u32, image::Rgb([220, 30, 30]));
+    // Segments between consecutive path points (any-angle paths have gaps):
+    // earlier trials thin and pale, then the path.
+    let polyline = |cells: &[Cell], c: [u8; 3], r: i64, img: &mut image::RgbImage| {
+        for wnd in cells.windows(2) {
+            let (a, b) = (wnd[0], wnd[1]);
+            let n = (a.0.abs_diff(b.0).max(a.1.abs_diff(b.1)) * scale as usize * 2).max(1);
+            for k in 0..=n {
+                let t = k as f64 / n as f64;
+                let x = ((a.0 as f64 + 0.5) + t * (b.0 as f64 - a.0 as f64)) * scale as f64;
+                let y = ((a.1 as f64 + 0.5) + t * (b.1 as f64 - a.1 as f64)) * scale as f64;
+                let (px, py) = (x as u32, y as u32);
+                for oy in -r..=r {
+                    for ox in -r..=r {
+                        let (qx, qy) = (px as i64 + ox, py as i64 + oy);
+                        if qx >= 0
+                            && qy >= 0
+                            && (qx as u32) < img.width()
+                            && (qy as u32) < img.height()
+                        {
+                            img.put_pixel(qx as u32, qy as u32, image::Rgb(c));
+                        }
                     }
                 }
             }
         }
+    };
+    for t in &extras.earlier_trials {
+        polyline(t, [250, 175, 110], (scale / 8) as i64, &mut img);
     }
-    // Start (green) and goal (blue) markers, at least 6 pixels wide.
+    polyline(&p.cells, [220, 30, 30], (scale / 4).max(1) as i64, &mut img);
+    // Markers, at least 6 pixels wide: start (green), goal (blue), hit
+    // points (orange), leave points (purple), where a failed run stopped
+    // (black); the latter three a little smaller.
     let half = (scale as i64 / 2).max(3);
-    for (&&(x, y), c) in [p.cells.first(), p.cells.last()]
-        .iter()
-        .flatten()
-        .zip([[0, 170, 0], [0, 90, 230]])
-    {
+    let mark = |(x, y): Cell, c: [u8; 3], half: i64, img: &mut image::RgbImage| {
         let cx = (x as i64 * 2 + 1) * scale as i64 / 2;
         let cy = (y as i64 * 2 + 1) * scale as i64 / 2;
         for py in cy - half..cy + half {
@@ -529,6 +718,25 @@ fn write_png(out: &Path, grid: &OccupancyGrid, p: &GridPath, explored: &[bool]) 
                 }
             }
         }
+    };
+    let goal = extras.goal.or(p.cells.last().copied());
+    for (c, colour) in [p.cells.first().copied(), goal]
+        .into_iter()
+        .zip([[0, 170, 0], [0, 90, 230]])
+    {
+        if let Some(c) = c {
+            mark(c, colour, half, &mut img);
+        }
+    }
+    let small = (half * 3 / 4).max(3);
+    for &c in &extras.hits {
+        mark(c, [250, 140, 0], small, &mut img);
+    }
+    for &c in &extras.leaves {
+        mark(c, [150, 40, 200], small, &mut img);
+    }
+    if let Some(c) = extras.stop {
+        mark(c, [0, 0, 0], small, &mut img);
     }
     encode_png(out, &img)
 }

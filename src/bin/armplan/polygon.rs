@@ -1,7 +1,7 @@
 //! `armplan polygon` — plan among polygonal obstacles.
 //!
 //! `armplan polygon MAP --start X,Y --goal X,Y [--algo visibility|reduced-visibility|voronoi|cells]
-//! [--radius R] [--png path.png]`
+//! [--radius R] [--png path.png] [--rrd FILE | --spawn]`
 //!
 //! MAP is a polygon map (`.toml` / `.json`) or any map `armplan grid` reads;
 //! a grid map's blocked cells become polygons exactly (cell `(x, y)` is the
@@ -43,12 +43,16 @@ pub struct Args {
     /// Radius of the disc robot (map units; cells for a grid map): obstacles grow by it.
     #[arg(long, default_value_t = 0.0)]
     radius: f64,
-    /// Draw the obstacles, the roadmap and the path into a PNG.
+    /// Draw the obstacles (as read, and grown by --radius), the roadmap or
+    /// cells and the path into a PNG.
     #[arg(long)]
     png: Option<PathBuf>,
+    #[command(flatten)]
+    viz: crate::viz_args::VizArgs,
 }
 
 pub fn run(a: Args) -> Result<()> {
+    a.viz.check_available()?;
     if let Some(png) = &a.png {
         crate::grid::check_png_path(png)?;
     }
@@ -67,7 +71,8 @@ pub fn run(a: Args) -> Result<()> {
         let goal = cell(&a.goal, "goal", &grid)?;
         (PolygonMap::from_grid(&grid), start, goal)
     };
-    let map = map.grown(a.radius, ARC_SEGMENTS)?;
+    let original = map;
+    let map = original.grown(a.radius, ARC_SEGMENTS)?;
     let t0 = Instant::now();
     let plan = a.algo.run(&map, start, goal)?;
     let dt = t0.elapsed().as_secs_f64();
@@ -76,8 +81,26 @@ pub fn run(a: Args) -> Result<()> {
     println!("edges: {}", plan.edges.len());
     println!("time: {:.3} ms", dt * 1e3);
     if let Some(png) = &a.png {
-        write_png(png, &map, &plan, &plan.path)?;
+        write_png(png, &original, &map, &plan)?;
     }
+    record(&a, &original, &map, &plan)
+}
+
+#[cfg(feature = "rerun")]
+fn record(a: &Args, original: &PolygonMap, grown: &PolygonMap, plan: &PolygonPlan) -> Result<()> {
+    let Some(rec) = a.viz.open()? else {
+        return Ok(());
+    };
+    rec.log_polygon_map(original, (a.radius > 0.0).then_some(grown))?;
+    rec.log_polygon_plan(plan)?;
+    rec.finish()?;
+    println!("recording: {}", a.viz.describe());
+    Ok(())
+}
+
+#[cfg(not(feature = "rerun"))]
+fn record(_: &Args, _: &PolygonMap, _: &PolygonMap, _: &PolygonPlan) -> Result<()> {
+    // check_available() has already refused a recording.
     Ok(())
 }
 
@@ -109,7 +132,16 @@ fn cell(s: &str, what: &'static str, grid: &OccupancyGrid) -> Result<Point> {
     Ok((x as f64 + 0.5, y as f64 + 0.5))
 }
 
-fn write_png(out: &Path, map: &PolygonMap, plan: &PolygonPlan, path: &PolygonPath) -> Result<()> {
+/// Obstacles as read dark grey, the margin grown by the radius lighter,
+/// cell outlines green, roadmap edges blue, the path red, start green, goal
+/// blue.
+fn write_png(
+    out: &Path,
+    original: &PolygonMap,
+    map: &PolygonMap,
+    plan: &PolygonPlan,
+) -> Result<()> {
+    let path: &PolygonPath = &plan.path;
     let [x0, y0, x1, y1] = map.bounds();
     let r = map.radius();
     let (bx0, by0, bx1, by1) = (x0 - r, y0 - r, x1 + r, y1 + r);
@@ -127,8 +159,10 @@ fn write_png(out: &Path, map: &PolygonMap, plan: &PolygonPlan, path: &PolygonPat
                 bx0 + (px as f64 + 0.5) / scale,
                 by0 + (py as f64 + 0.5) / scale,
             );
-            if !map.is_free(p) {
+            if !original.is_free(p) {
                 img.put_pixel(px, py, image::Rgb([60, 60, 60]));
+            } else if !map.is_free(p) {
+                img.put_pixel(px, py, image::Rgb([175, 175, 175]));
             }
         }
     }
