@@ -67,6 +67,8 @@ pub mod docs {
     pub struct Ik;
     #[doc = include_str!("../docs/planners.md")]
     pub struct Planners;
+    #[doc = include_str!("../docs/polygon.md")]
+    pub struct Polygon;
     #[doc = include_str!("../docs/python.md")]
     pub struct Python;
     #[doc = include_str!("../docs/robots.md")]

@@ -232,6 +232,7 @@ pub(crate) fn run(
             length,
             steps,
             expansions,
+            cells: cells.clone(),
         });
         last = GridPath {
             cells,
