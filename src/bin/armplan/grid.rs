@@ -21,8 +21,8 @@ use std::time::Instant;
 use armplan::grid::movingai::{evaluate_file, Evaluation};
 use armplan::grid::{
     potential_field, reaction_diffusion, Cell, CellState, Connectivity, DStarLite, Escape,
-    GridAlgorithm, GridPath, GridSearch, GridSettings, LocalRun, LocalSettings,
-    NavigationFunction, OccupancyGrid, Outcome, RdSettings,
+    GridAlgorithm, GridPath, GridSearch, GridSettings, LocalRun, LocalSettings, NavigationFunction,
+    OccupancyGrid, Outcome, RdSettings,
 };
 use armplan::{Error, Result};
 
