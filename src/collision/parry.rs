@@ -100,7 +100,7 @@ pub fn parry_trimesh(mesh: &TriangleMesh, file: &str) -> Result<Arc<TriMesh>> {
 /// `true` when two placed parry shapes touch or overlap.
 ///
 /// parry's answer, except that an "intersecting" between two convex
-/// (support-mapped) shapes is refuted when [`separation_lower_bound`] finds
+/// (support-mapped) shapes is refuted when [`best_separation`] finds
 /// a separating plane: parry 0.31's f32 GJK reports some pairs a few
 /// millimetres apart as intersecting (cylinder–cuboid, seen at 6.5 mm), and
 /// a plane that separates them by more than 1 µm is a proof that they do
@@ -121,7 +121,7 @@ fn separated(a: &(Arc<dyn Shape>, Pose), b: &(Arc<dyn Shape>, Pose)) -> bool {
 }
 
 /// The largest support-plane gap found for two placed convex shapes: the
-/// best candidate of [`separation_lower_bound`], then, until the gap
+/// best of [`best_candidate`], then, until the gap
 /// reaches `enough`, a pattern search over the normal (steps from 0.5 down
 /// to 1e-4 along ± each axis, kept where the gap grows). The gap is concave
 /// in the normal, so the search climbs towards the largest gap, which is
@@ -179,7 +179,7 @@ fn closest_direction(a: &(Arc<dyn Shape>, Pose), b: &(Arc<dyn Shape>, Pose)) -> 
 /// (cylinder–cuboid, 200,000 random poses, against a brute-force bound).
 /// A certifier must not overestimate clearance, so for two convex
 /// (support-mapped) shapes the answer is a support-plane gap
-/// ([`separation_lower_bound`] seeded with parry's closest points, refined
+/// ([`best_candidate`] seeded with parry's closest points, refined
 /// by a search over the plane's normal where it is looser than 1 %), which
 /// is at most the distance whatever the normal. Other shapes (meshes)
 /// keep parry's distance.
@@ -213,16 +213,8 @@ fn support_gap(sa: &dyn SupportMap, pa: &Pose, sb: &dyn SupportMap, pb: &Pose, n
 /// products (the separating axes of boxes, cylinder and capsule axes), each
 /// refined by a few steps that point the normal along the vector between
 /// the two support points. `None` when either shape is not support-mapped.
-/// A lower bound on the distance: every candidate's gap is one.
-pub fn separation_lower_bound(
-    a: &(Arc<dyn Shape>, Pose),
-    b: &(Arc<dyn Shape>, Pose),
-    hint: Option<Vector>,
-) -> Option<f32> {
-    best_candidate(a, b, hint).map(|(gap, _)| gap)
-}
-
-/// [`separation_lower_bound`] and the normal that gives it.
+/// A lower bound on the distance: every candidate's gap is one. Returns
+/// the gap and the normal that gives it.
 fn best_candidate(
     a: &(Arc<dyn Shape>, Pose),
     b: &(Arc<dyn Shape>, Pose),

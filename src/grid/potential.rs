@@ -26,7 +26,7 @@
 use rand::{RngExt, SeedableRng};
 
 use super::local::{Escape, LocalRun, LocalSettings, Outcome};
-use super::{move_ok, Cell, DistanceMap, GridSettings, NavigationFunction, OccupancyGrid, DIRS};
+use super::{moves, Cell, DistanceMap, GridSettings, NavigationFunction, OccupancyGrid};
 use crate::Result;
 
 /// The potential of every cell (row-major; infinite on blocked cells).
@@ -86,21 +86,8 @@ pub fn potential_descent(
     grid.check_free("start", start)?;
     let u = potential_field(grid, goal, ls)?;
     let w = grid.width();
-    let pw = grid.pw();
-    let ndir = super::dir_count(s.connectivity);
-    // The legal neighbours of a cell.
-    let neighbours = |at: Cell| {
-        let p = grid.pidx(at.0, at.1);
-        DIRS.iter()
-            .take(ndir)
-            .filter(move |&&(dx, dy, _)| move_ok(&grid.pass, pw, p, dx, dy, s.corner_cutting))
-            .map(move |&(dx, dy, _)| {
-                (
-                    (at.0 as i64 + dx as i64) as usize,
-                    (at.1 as i64 + dy as i64) as usize,
-                )
-            })
-    };
+    // The legal neighbours of a cell, in the grid's move order.
+    let neighbours = |at: Cell| moves(grid, s, grid.pidx(at.0, at.1)).map(|(v, _)| grid.pcell(v));
     let limit = ls.step_limit(grid.width() * grid.height());
     let mut cells = vec![start];
     let mut escapes = Vec::new();

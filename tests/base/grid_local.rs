@@ -21,6 +21,31 @@ pub const CUP: &str = "...............\n\
                        ...............\n\
                        ...............\n";
 
+/// A `w × h` grid whose cells are blocked with probability `p`, and its
+/// free cells in row-major order.
+fn random_map(
+    rng: &mut impl rand::RngExt,
+    w: usize,
+    h: usize,
+    p: f64,
+) -> (OccupancyGrid, Vec<(usize, usize)>) {
+    let cells = (0..w * h)
+        .map(|_| {
+            if rng.random_bool(p) {
+                armplan::grid::CellState::Occupied
+            } else {
+                armplan::grid::CellState::Free
+            }
+        })
+        .collect();
+    let g = OccupancyGrid::from_cells(w, h, cells).unwrap();
+    let free = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .filter(|&(x, y)| g.is_free(x, y))
+        .collect();
+    (g, free)
+}
+
 fn grid(text: &str) -> OccupancyGrid {
     OccupancyGrid::from_ascii_str(text, "<test>").unwrap()
 }
@@ -305,20 +330,7 @@ fn bug1_bug2_distbug_terminate_with_the_right_answer_on_random_maps() {
     let mut counts = [0usize; 2];
     for _ in 0..300 {
         let (w, h) = (rng.random_range(3..14), rng.random_range(3..14));
-        let cells = (0..w * h)
-            .map(|_| {
-                if rng.random_bool(0.3) {
-                    armplan::grid::CellState::Occupied
-                } else {
-                    armplan::grid::CellState::Free
-                }
-            })
-            .collect();
-        let g = OccupancyGrid::from_cells(w, h, cells).unwrap();
-        let free: Vec<(usize, usize)> = (0..h)
-            .flat_map(|y| (0..w).map(move |x| (x, y)))
-            .filter(|&(x, y)| g.is_free(x, y))
-            .collect();
+        let (g, free) = random_map(&mut rng, w, h, 0.3);
         if free.len() < 2 {
             continue;
         }
@@ -462,20 +474,7 @@ fn real_time_search_converges_to_the_optimum_on_random_maps() {
     let mut rng = crate::common::rng(2006);
     for case in 0..40 {
         let (w, h) = (rng.random_range(4..12), rng.random_range(4..12));
-        let cells = (0..w * h)
-            .map(|_| {
-                if rng.random_bool(0.25) {
-                    armplan::grid::CellState::Occupied
-                } else {
-                    armplan::grid::CellState::Free
-                }
-            })
-            .collect();
-        let g = OccupancyGrid::from_cells(w, h, cells).unwrap();
-        let free: Vec<(usize, usize)> = (0..h)
-            .flat_map(|y| (0..w).map(move |x| (x, y)))
-            .filter(|&(x, y)| g.is_free(x, y))
-            .collect();
+        let (g, free) = random_map(&mut rng, w, h, 0.25);
         let s = free[rng.random_range(0..free.len())];
         let t = free[rng.random_range(0..free.len())];
         let Ok(opt) =
@@ -512,20 +511,7 @@ fn real_time_search_on_revealed_maps_converges_too() {
     let mut tested = 0;
     for case in 0..40 {
         let (w, h) = (rng.random_range(5..14), rng.random_range(5..14));
-        let cells = (0..w * h)
-            .map(|_| {
-                if rng.random_bool(0.3) {
-                    armplan::grid::CellState::Occupied
-                } else {
-                    armplan::grid::CellState::Free
-                }
-            })
-            .collect();
-        let g = OccupancyGrid::from_cells(w, h, cells).unwrap();
-        let free: Vec<(usize, usize)> = (0..h)
-            .flat_map(|y| (0..w).map(move |x| (x, y)))
-            .filter(|&(x, y)| g.is_free(x, y))
-            .collect();
+        let (g, free) = random_map(&mut rng, w, h, 0.3);
         let (s, t) = (
             free[rng.random_range(0..free.len())],
             free[rng.random_range(0..free.len())],
