@@ -89,6 +89,17 @@ impl PolygonMap {
 /// The convex polygon `p` (counter-clockwise for [`orient`], no repeated
 /// points) grown by `r`, arcs circumscribed with `segments` per full turn.
 pub(crate) fn grow_convex(p: &[Point], r: f64, segments: usize) -> Vec<Point> {
+    // A piece given the other way round would grow inwards: turn it.
+    let area: f64 = (0..p.len())
+        .map(|i| orient((0.0, 0.0), p[i], p[(i + 1) % p.len()]))
+        .sum();
+    let reversed: Vec<Point>;
+    let p = if area < 0.0 {
+        reversed = p.iter().rev().copied().collect();
+        &reversed[..]
+    } else {
+        p
+    };
     let n = p.len();
     let step = std::f64::consts::TAU / segments as f64;
     let mut out = Vec::new();

@@ -15,6 +15,9 @@
 //!   Two obstacles that overlap block the union of their interiors; two that
 //!   only share an edge leave that edge free (maps converted from grids merge
 //!   touching cells into one obstacle, so this never happens there).
+//! * [`PolygonMap::simplified`] drops corners conservatively (Douglas–Peucker
+//!   where the simplified obstacle still contains the original, at most the
+//!   tolerance beyond it): for maps converted from large grids.
 //! * From an occupancy grid ([`PolygonMap::from_grid`]), cell `(x, y)` is the
 //!   square `[x, x+1] × [y, y+1]` (y grows down the rows, as in the grid),
 //!   the box is `[0, 0, width, height]` and every occupied or unknown cell
@@ -38,6 +41,7 @@ mod from_grid;
 pub mod geometry;
 mod grow;
 mod io;
+mod simplify;
 mod visibility;
 mod voronoi;
 

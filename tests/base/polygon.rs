@@ -221,7 +221,7 @@ fn file_errors_name_file_obstacle_and_value() {
 /// of `g` — an independent test: split it where it crosses grid lines; the
 /// midpoint of each piece is interior when every cell whose closure holds it
 /// is blocked.
-fn brute_segment_free(g: &OccupancyGrid, p: (f64, f64), q: (f64, f64)) -> bool {
+pub(crate) fn brute_segment_free(g: &OccupancyGrid, p: (f64, f64), q: (f64, f64)) -> bool {
     let mut ts = vec![0.0, 1.0];
     for (a, b) in [(p.0, q.0), (p.1, q.1)] {
         if a != b {
@@ -238,7 +238,7 @@ fn brute_segment_free(g: &OccupancyGrid, p: (f64, f64), q: (f64, f64)) -> bool {
     })
 }
 
-fn interior(g: &OccupancyGrid, m: (f64, f64)) -> bool {
+pub(crate) fn interior(g: &OccupancyGrid, m: (f64, f64)) -> bool {
     let span = |v: f64| -> Vec<i64> {
         if v.fract() == 0.0 {
             vec![v as i64 - 1, v as i64]
@@ -288,7 +288,12 @@ fn brute_shortest(g: &OccupancyGrid, s: (f64, f64), t: (f64, f64)) -> Option<f64
     }
 }
 
-fn random_grid(rng: &mut impl rand::Rng, w: usize, h: usize, blocked: f64) -> OccupancyGrid {
+pub(crate) fn random_grid(
+    rng: &mut impl rand::Rng,
+    w: usize,
+    h: usize,
+    blocked: f64,
+) -> OccupancyGrid {
     let cells = (0..w * h)
         .map(|_| {
             if rng.random_bool(blocked) {
@@ -301,7 +306,7 @@ fn random_grid(rng: &mut impl rand::Rng, w: usize, h: usize, blocked: f64) -> Oc
     OccupancyGrid::from_cells(w, h, cells).unwrap()
 }
 
-fn random_free(rng: &mut impl rand::Rng, g: &OccupancyGrid) -> (usize, usize) {
+pub(crate) fn random_free(rng: &mut impl rand::Rng, g: &OccupancyGrid) -> (usize, usize) {
     loop {
         let c = (
             rng.random_range(0..g.width()),
@@ -374,6 +379,46 @@ fn visibility_never_longer_than_theta_star() {
         }
     }
     assert!(compared > 100, "{compared}");
+}
+
+#[test]
+fn grown_grid_obstacle_known_margin() {
+    // A 3 × 2 block of cells, [1, 4] × [1, 3], grown by 0.25 with 32 arc
+    // segments: blocked within 0.25 of it, free beyond 0.25 / cos(π/32)
+    // (the circumscribed arcs) — on every side and round every corner.
+    let g = OccupancyGrid::from_ascii_str(".....\n.###.\n.###.\n.....\n", "<b>").unwrap();
+    let m = PolygonMap::from_grid(&g);
+    for piece in m.obstacles()[0].pieces() {
+        // Counter-clockwise in the orient sense (the piece on the left).
+        let n = piece.len();
+        let area: f64 = (0..n)
+            .map(|i| piece[i].0 * piece[(i + 1) % n].1 - piece[(i + 1) % n].0 * piece[i].1)
+            .sum();
+        assert!(area > 0.0, "{piece:?}");
+    }
+    let r = 0.25;
+    let far = r / (std::f64::consts::PI / 32.0).cos() + 1e-6;
+    let grown = m.grown(r, 32).unwrap();
+    for (p, out) in [
+        ((0.76, 2.0), (0.74, 2.0)),
+        ((4.24, 1.5), (4.26, 1.5)),
+        ((2.5, 0.76), (2.5, 0.74)),
+        ((2.5, 3.24), (2.5, 3.26)),
+    ] {
+        assert!(!grown.is_free(p), "{p:?} is within the radius");
+        assert!(grown.is_free(out), "{out:?} is beyond it");
+    }
+    let d = std::f64::consts::FRAC_1_SQRT_2;
+    for (cx, cy, sx, sy) in [
+        (1.0, 1.0, -1.0, -1.0),
+        (4.0, 1.0, 1.0, -1.0),
+        (4.0, 3.0, 1.0, 1.0),
+        (1.0, 3.0, -1.0, 1.0),
+    ] {
+        let at = |k: f64| (cx + sx * k * d, cy + sy * k * d);
+        assert!(!grown.is_free(at(r - 1e-6)), "corner ({cx}, {cy})");
+        assert!(grown.is_free(at(far)), "corner ({cx}, {cy})");
+    }
 }
 
 #[test]

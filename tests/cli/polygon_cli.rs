@@ -157,3 +157,56 @@ fn polygon_errors_exit_non_zero() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn simplify_fills_a_notch_and_refuses_a_bad_tolerance() {
+    // A notch 1 deep in a block's top side; the start sits in it. Filled at
+    // tolerance 1 (the start is then inside the obstacle), kept at 0.5
+    // (the path leaves the notch by its corner (2, 1), runs along the top
+    // of cell (1, 1) to the block's corner (1, 1) and down to (0.5, 2.5)).
+    let map = temp("notch.txt", "......\n.#.##.\n.####.\n......\n");
+    let (ok, out, err) = armplan(&[
+        "polygon",
+        &map,
+        "--start",
+        "2,1",
+        "--goal",
+        "0,2",
+        "--simplify",
+        "0.5",
+    ]);
+    assert!(ok, "{err}");
+    let len: f64 = field(&out, "length: ").parse().unwrap();
+    let want = 0.5f64.hypot(0.5) + 1.0 + 0.5f64.hypot(1.5);
+    assert!((len - want).abs() < 1e-12, "{len} vs {want}");
+    let (ok, _, err) = armplan(&[
+        "polygon",
+        &map,
+        "--start",
+        "2,1",
+        "--goal",
+        "0,2",
+        "--simplify",
+        "1",
+    ]);
+    assert!(!ok);
+    assert!(
+        err.contains("start") && err.contains("inside obstacle"),
+        "{err}"
+    );
+    let (ok, _, err) = armplan(&[
+        "polygon",
+        &map,
+        "--start",
+        "0,0",
+        "--goal",
+        "0,2",
+        "--simplify",
+        "-1",
+    ]);
+    assert!(!ok);
+    assert!(
+        err.contains("simplification tolerance") && err.contains("-1"),
+        "{err}"
+    );
+}

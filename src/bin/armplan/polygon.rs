@@ -1,7 +1,7 @@
 //! `armplan polygon` — plan among polygonal obstacles.
 //!
 //! `armplan polygon MAP --start X,Y --goal X,Y [--algo visibility|reduced-visibility|voronoi|cells]
-//! [--radius R] [--png path.png] [--rrd FILE | --spawn]`
+//! [--radius R] [--simplify TOL] [--png path.png] [--rrd FILE | --spawn]`
 //!
 //! MAP is a polygon map (`.toml` / `.json`) or any map `armplan grid` reads;
 //! a grid map's blocked cells become polygons exactly (cell `(x, y)` is the
@@ -43,6 +43,12 @@ pub struct Args {
     /// Radius of the disc robot (map units; cells for a grid map): obstacles grow by it.
     #[arg(long, default_value_t = 0.0)]
     radius: f64,
+    /// Simplify the obstacle rings first (conservative Douglas–Peucker):
+    /// drop corners within this distance (map units; cells for a grid map)
+    /// of a chord, only where the simplified obstacle still contains the
+    /// original. 0 keeps every corner.
+    #[arg(long, default_value_t = 0.0)]
+    simplify: f64,
     /// Draw the obstacles (as read, and grown by --radius), the roadmap or
     /// cells and the path into a PNG.
     #[arg(long)]
@@ -72,7 +78,9 @@ pub fn run(a: Args) -> Result<()> {
         (PolygonMap::from_grid(&grid), start, goal)
     };
     let original = map;
-    let map = original.grown(a.radius, ARC_SEGMENTS)?;
+    let map = original
+        .simplified(a.simplify)?
+        .grown(a.radius, ARC_SEGMENTS)?;
     let t0 = Instant::now();
     let plan = a.algo.run(&map, start, goal)?;
     let dt = t0.elapsed().as_secs_f64();
@@ -91,7 +99,10 @@ fn record(a: &Args, original: &PolygonMap, grown: &PolygonMap, plan: &PolygonPla
     let Some(rec) = a.viz.open()? else {
         return Ok(());
     };
-    rec.log_polygon_map(original, (a.radius > 0.0).then_some(grown))?;
+    rec.log_polygon_map(
+        original,
+        (a.radius > 0.0 || a.simplify > 0.0).then_some(grown),
+    )?;
     rec.log_polygon_plan(plan)?;
     rec.finish()?;
     println!("recording: {}", a.viz.describe());
