@@ -33,6 +33,71 @@ pub fn nearest_linear(nodes: &[f32], dof: usize, weights: &[f32], q: &[f32]) -> 
     best_i
 }
 
+/// Nodes stored in blocks of eight, one block per coordinate: block
+/// `b * dof + k` holds coordinate `k` of nodes `8b … 8b + 7` (lanes past the
+/// last node hold `+∞`). [`nearest_lanes`] scans it eight nodes per
+/// instruction.
+pub type LaneBlock = [f32; 8];
+
+/// Appends node `q` (index `n`, the number of nodes before it) to the lane
+/// blocks `blocks` (layout of [`LaneBlock`]).
+#[inline]
+pub fn push_lanes(blocks: &mut Vec<LaneBlock>, n: usize, q: &[f32]) {
+    let dof = q.len();
+    let (b, lane) = (n / 8, n % 8);
+    if lane == 0 {
+        blocks.resize((b + 1) * dof, [f32::INFINITY; 8]);
+    }
+    for (k, &v) in q.iter().enumerate() {
+        blocks[b * dof + k][lane] = v;
+    }
+}
+
+/// [`nearest_linear`] over lane blocks ([`LaneBlock`]): the same answer (the
+/// first node of least `d²`, each `d²` summed in the same order, so equal
+/// bit for bit), eight nodes at a time (after VAMP's vectorized nearest
+/// neighbour scan, Thomason, Kingston & Kavraki, ICRA 2024).
+#[inline]
+pub fn nearest_lanes(
+    blocks: &[LaneBlock],
+    dof: usize,
+    weights: &[f32],
+    q: &[f32],
+) -> Option<usize> {
+    use wide::f32x8;
+    if dof == 0 || blocks.is_empty() {
+        return None;
+    }
+    let mut best = f32x8::splat(f32::INFINITY);
+    let mut best_block = f32x8::splat(-1.0);
+    for (b, node) in blocks.chunks_exact(dof).enumerate() {
+        let mut d = f32x8::ZERO;
+        for k in 0..dof {
+            let e = f32x8::from(node[k]) - f32x8::splat(q[k]);
+            d += f32x8::splat(weights[k]) * e * e;
+        }
+        let lt = d.simd_lt(best);
+        best = lt.bitselect(d, best);
+        best_block = lt.bitselect(f32x8::splat(b as f32), best_block);
+    }
+    let (best, best_block) = (best.to_array(), best_block.to_array());
+    let mut out: Option<(f32, usize)> = None;
+    for lane in 0..8 {
+        if best_block[lane] < 0.0 {
+            continue;
+        }
+        let i = best_block[lane] as usize * 8 + lane;
+        let better = match out {
+            None => true,
+            Some((d, j)) => best[lane] < d || (best[lane] == d && i < j),
+        };
+        if better {
+            out = Some((best[lane], i));
+        }
+    }
+    out.map(|(_, i)| i)
+}
+
 /// Weighted squared distance.
 #[inline]
 pub fn distance2(a: &[f32], b: &[f32], weights: &[f32]) -> f32 {
@@ -157,6 +222,39 @@ pub fn knn_linear(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lanes_agree_with_the_linear_scan() {
+        let mut rng = crate::util::mix64(7);
+        let mut next = || {
+            rng = crate::util::mix64(rng);
+            (rng >> 40) as f32 / (1u64 << 24) as f32 - 0.5
+        };
+        for dof in [1, 2, 7, 9] {
+            let weights: Vec<f32> = (0..dof).map(|k| 1.0 + k as f32 * 0.25).collect();
+            let (mut flat, mut blocks) = (Vec::new(), Vec::new());
+            assert_eq!(nearest_lanes(&blocks, dof, &weights, &vec![0.0; dof]), None);
+            for n in 0..70 {
+                // Duplicates too: the first of equal distances wins in both.
+                let q: Vec<f32> = if n % 10 == 9 {
+                    flat[..dof].to_vec()
+                } else {
+                    (0..dof).map(|_| next()).collect()
+                };
+                push_lanes(&mut blocks, n, &q);
+                flat.extend_from_slice(&q);
+                for _ in 0..5 {
+                    let t: Vec<f32> = (0..dof).map(|_| next()).collect();
+                    assert_eq!(
+                        nearest_lanes(&blocks, dof, &weights, &t),
+                        nearest_linear(&flat, dof, &weights, &t)
+                    );
+                }
+                let first = flat[..dof].to_vec();
+                assert_eq!(nearest_lanes(&blocks, dof, &weights, &first), Some(0));
+            }
+        }
+    }
 
     #[test]
     fn finds_the_nearest() {

@@ -132,7 +132,7 @@ impl SearchTrace {
             ..SearchTrace::default()
         };
         for (g, t) in trees.iter().enumerate() {
-            s.push_tree(&t.q, &t.parent, g as u32);
+            s.push_tree(t.configurations(), &t.parent, g as u32);
         }
         s
     }

@@ -1,26 +1,33 @@
 //! A tree of configurations in one flat `Vec<f32>` (stride = dof) with
 //! parent indices: no allocation per node beyond amortized growth.
 
-use crate::nn::nearest_linear;
+use crate::nn::{nearest_lanes, push_lanes, LaneBlock};
 
 /// Flat tree.
 #[derive(Debug, Clone)]
 pub struct Tree {
-    /// Node configurations, flat.
-    pub q: Vec<f32>,
+    /// Node configurations, flat (read only: [`Tree::push`] keeps the lane
+    /// copy in step).
+    q: Vec<f32>,
     /// Parent of each node (`u32::MAX` for the root).
     pub parent: Vec<u32>,
     /// Coordinates per node.
     pub dof: usize,
+    /// The same configurations in 8-lane blocks ([`LaneBlock`]) for the
+    /// nearest-neighbour scan.
+    lanes: Vec<LaneBlock>,
 }
 
 impl Tree {
     /// A tree with one root.
     pub fn new(root: &[f32]) -> Tree {
+        let mut lanes = Vec::new();
+        push_lanes(&mut lanes, 0, root);
         Tree {
             q: root.to_vec(),
             parent: vec![u32::MAX],
             dof: root.len(),
+            lanes,
         }
     }
 
@@ -34,6 +41,12 @@ impl Tree {
         self.parent.is_empty()
     }
 
+    /// Every node's configuration, flat (stride [`Tree::dof`]).
+    #[inline]
+    pub fn configurations(&self) -> &[f32] {
+        &self.q
+    }
+
     /// Node `i`.
     #[inline]
     pub fn node(&self, i: usize) -> &[f32] {
@@ -43,6 +56,7 @@ impl Tree {
     /// Adds a node; returns its index.
     #[inline]
     pub fn push(&mut self, q: &[f32], parent: usize) -> usize {
+        push_lanes(&mut self.lanes, self.parent.len(), q);
         self.q.extend_from_slice(q);
         self.parent.push(parent as u32);
         self.parent.len() - 1
@@ -50,6 +64,7 @@ impl Tree {
 
     /// Adds another root (a forest: a goal tree with several goals); returns its index.
     pub fn push_root(&mut self, q: &[f32]) -> usize {
+        push_lanes(&mut self.lanes, self.parent.len(), q);
         self.q.extend_from_slice(q);
         self.parent.push(u32::MAX);
         self.parent.len() - 1
@@ -64,10 +79,11 @@ impl Tree {
         k
     }
 
-    /// Nearest node to `q`.
+    /// Nearest node to `q` (the first of equal distances), eight nodes per
+    /// step ([`nearest_lanes`]).
     #[inline]
     pub fn nearest(&self, weights: &[f32], q: &[f32]) -> usize {
-        nearest_linear(&self.q, self.dof, weights, q).unwrap_or(0)
+        nearest_lanes(&self.lanes, self.dof, weights, q).unwrap_or(0)
     }
 
     /// The configurations from the root to node `i`.
