@@ -15,12 +15,22 @@
 //!
 //! `mbm: solved 699/699 planning_median_us 173.0 planning_p95_us 4200.0 simplify_median_us 990.0`
 //!
-//! `cargo run --release --example mbm [-- SEED [RANGE]]`
+//! `cargo run --release --example mbm [-- [--records FILE] [--limit N] SEED [RANGE]]`
+//!
+//! `--records FILE` writes one JSON line per problem (all 700, invalid ones
+//! included) for other tools, e.g. `benches/peers/mbm_mplib.py`:
+//! `{"set":"box","index":1,"valid":true,"solved":true,"planning_us":212.5}`
+//! (`solved` as counted in the table: certified after post-processing;
+//! `planning_us` is the planner's wall time, also for unsolved problems,
+//! `null` for invalid ones). `--limit N` runs only problems 1..=N of each set.
+//! Neither changes what is printed.
 
 #[allow(dead_code)]
 #[path = "../tests/common/data.rs"]
 mod data;
 
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -63,13 +73,42 @@ fn summary_row(name: &str, v: &mut [f64]) {
     );
 }
 
+/// One `--records` line (see the module docs).
+fn record_line(set: &str, i: usize, valid: bool, solved: bool, plan_us: Option<f64>) -> String {
+    let plan = plan_us.map_or("null".to_string(), |t| format!("{t:.1}"));
+    format!(
+        "{{\"set\":\"{set}\",\"index\":{i},\"valid\":{valid},\"solved\":{solved},\"planning_us\":{plan}}}"
+    )
+}
+
+/// `--records FILE` and `--limit N` taken out of the arguments; the rest
+/// (SEED, RANGE) stay positional.
+fn parse_args() -> (Option<PathBuf>, usize, Vec<String>) {
+    let (mut records, mut limit, mut rest) = (None, 100, Vec::new());
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--records" => records = args.next().map(PathBuf::from),
+            "--limit" => {
+                limit = args
+                    .next()
+                    .and_then(|s| s.parse().ok())
+                    .expect("--limit takes a number of problems per set")
+            }
+            _ => rest.push(a),
+        }
+    }
+    (records, limit.min(100), rest)
+}
+
 fn main() {
     let mbm = data::require_shared("benchmarks/mbm/panda");
-    let seed: u64 = std::env::args()
-        .nth(1)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1);
-    let range: Option<f64> = std::env::args().nth(2).and_then(|s| s.parse().ok());
+    let (records_path, limit, args) = parse_args();
+    let mut records = records_path.map(|p| {
+        BufWriter::new(File::create(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
+    });
+    let seed: u64 = args.first().and_then(|s| s.parse().ok()).unwrap_or(1);
+    let range: Option<f64> = args.get(1).and_then(|s| s.parse().ok());
     let discrete = std::env::var("ARMPLAN_MBM_EDGES").is_ok_and(|v| v == "dense");
     println!(
         "post-processing: {}",
@@ -93,7 +132,7 @@ fn main() {
     for set in SETS {
         let (mut plan_t, mut simp_t) = (Vec::new(), Vec::new());
         let (mut valid, mut solved) = (0, 0);
-        for i in 1..=100 {
+        for i in 1..=limit {
             let dir = format!("{mbm}/problems/{set}_panda");
             let s = Setup::load(format!("{dir}/scene{i:04}.yaml"), &opts).expect("scene");
             let req = moveit::load_motion_plan_request(
@@ -103,6 +142,9 @@ fn main() {
             .expect("request");
             let problem = Problem::new(s.checker.clone(), req.query.start, req.query.goal);
             if problem.validate().is_err() {
+                if let Some(w) = records.as_mut() {
+                    writeln!(w, "{}", record_line(set, i, false, false, None)).expect("records");
+                }
                 continue;
             }
             valid += 1;
@@ -116,7 +158,14 @@ fn main() {
                 .solve(&problem, &Stop::after(Duration::from_secs(10)))
                 .expect("valid problem");
             let plan_s = t.elapsed().as_secs_f64();
-            let Some(raw) = sol.path else { continue };
+            let mut certified = false;
+            let Some(raw) = sol.path else {
+                if let Some(w) = records.as_mut() {
+                    let line = record_line(set, i, true, false, Some(plan_s * 1e6));
+                    writeln!(w, "{line}").expect("records");
+                }
+                continue;
+            };
             let dense = Arc::new(if discrete {
                 s.checker
                     .as_ref()
@@ -140,6 +189,7 @@ fn main() {
             if let Ok(p) = path {
                 // postprocess's Ok already means every segment passed `dense`.
                 if path_certified(&s.checker, &p) {
+                    certified = true;
                     solved += 1;
                     plan_t.push(plan_s * 1e6);
                     simp_t.push(simp_s * 1e6);
@@ -147,6 +197,10 @@ fn main() {
                     all_iters.push(iters);
                     all_per_iter.push(plan_s * 1e6 / iters);
                 }
+            }
+            if let Some(w) = records.as_mut() {
+                let line = record_line(set, i, true, certified, Some(plan_s * 1e6));
+                writeln!(w, "{line}").expect("records");
             }
         }
         all_plan.extend_from_slice(&plan_t);
@@ -171,8 +225,11 @@ fn main() {
     summary_row("µs per iteration", &mut all_per_iter);
     println!(
         "solved / valid / total: {total_solved} / {total_valid} / {}",
-        SETS.len() * 100
+        SETS.len() * limit
     );
+    if let Some(mut w) = records {
+        w.flush().expect("records");
+    }
     println!(
         "{}",
         mbm_line(total_solved, total_valid, &mut all_plan, &mut all_simp)
