@@ -17,15 +17,24 @@ start to its goal configuration within `--time-limit` seconds. The planning
 time is wall time (`time.perf_counter`) around that one call. A problem
 counts as solved only when the status is "Exact solution" and the path runs
 from the start to the goal; start and goal are checked for collision first
-(a problem with either in collision is invalid and not planned for the
-counts, but mplib is still asked once to show it reports it). After timing,
+and against the joint limits (a problem failing that is invalid and left
+out of the counts; mplib is still asked, and what it answers is printed:
+0.2.1 plans from a colliding start after a warning and may report "Exact
+solution", so its status alone would not do). After timing,
 each solved path is re-checked with mplib's own checker every 0.005 rad
 (not timed; the count of paths with a colliding sample is printed).
 
 Then the same invocation runs armplan's `mbm` example with `--records` and
-the same `--limit`, and prints one row per set: problems, valid, solved by
-each, the median planning time of each over the problems it solved, and the
-ratio of the medians mplib / armplan; and a row over all problems.
+the same `--limit` and seed, and prints one row per set: problems, valid,
+solved by each (armplan's: certified after post-processing, within its 10 s;
+in brackets those planned within mplib's limit), the median planning time of
+each over the problems it solved, the ratio of those medians mplib / armplan,
+and the median of the per-problem ratios over problems both solved; then a
+row over all problems.
+
+mplib cannot load the mesh model `panda.urdf` of the set: 0.2.1 stops at
+link6's collision mesh ("Mesh Face064_002_001_002_001.001 has a face with 2
+vertices. This is not supported"), so both plan with the spheres.
 """
 
 import argparse
@@ -213,7 +222,17 @@ def run_mplib(args, robot_dir):
                 and np.allclose(path[-1], goal, atol=1e-6)
             )
             if not valid:
-                invalid_status.append((set_name, i, bad_start, bad_goal, status, ok))
+                # Ask once more with the bad configuration as the start: mplib
+                # 0.2.1 then samples a free state near it ("invalid start
+                # state!! (collision)", printed by mplib) and may answer
+                # "Exact solution" with a path that begins at the colliding
+                # start. Only the collision check before planning marks such
+                # a problem invalid; this shows what mplib says.
+                a, b = (start, goal) if bad_start else (goal, start)
+                st2, p2 = planner.planner.plan(a, [b], time=args.time_limit, range=args.range, simplify=False)
+                p2 = np.asarray(p2)
+                from_a = p2.ndim == 2 and p2.shape[0] > 0 and np.allclose(p2[0], a, atol=1e-6)
+                invalid_status.append((set_name, i, bad_start, bad_goal, status, ok, st2, p2.shape[0], from_a))
             rec = {
                 "set": set_name,
                 "index": i,
@@ -297,14 +316,24 @@ def main():
         print(row(s, [r for r in a if r["set"] == s], [r for r in m if r["set"] == s], limit_us))
     print(row("**all**", a, m, limit_us))
     print()
-    for set_name, i, bs, bg, status, ok in invalid_status:
+    for set_name, i, bs, bg, status, ok, st2, n2, from_a in invalid_status:
         what = " and ".join(w for w, b in (("start", bs), ("goal", bg)) if b)
-        print(f"invalid: {set_name} #{i}: {what} in collision or out of limits; mplib's plan() said {status!r}"
-              f"{' and returned a path' if ok else ''}")
+        print(f"invalid (not counted): {set_name} #{i}: {what} in collision or out of limits; "
+              f"mplib's plan() said {status!r}{' with a start-to-goal path' if ok else ''}; "
+              f"with the bad configuration as the start it said {st2!r}, {n2} waypoints, "
+              f"{'beginning at' if from_a else 'not beginning at'} that start")
+    a_valid = {(r["set"], r["index"]) for r in a if r["valid"]}
+    m_valid = {(r["set"], r["index"]) for r in m if r["valid"]}
+    if a_valid != m_valid:
+        print(f"validity differs: armplan only {sorted(a_valid - m_valid)}, mplib only {sorted(m_valid - a_valid)}")
+    else:
+        print(f"armplan and mplib agree on which problems are valid ({len(a_valid)})")
     if any("colliding_samples" in r for r in m):
         bad = [r for r in m if r.get("colliding_samples")]
         checked = sum("colliding_samples" in r for r in m)
-        print(f"mplib paths with a colliding sample at 0.005 rad (mplib's checker): {len(bad)} of {checked}")
+        print(f"mplib paths with a colliding sample at 0.005 rad (mplib's own checker, not timed): "
+              f"{len(bad)} of {checked} ({sum(r['colliding_samples'] for r in bad)} samples); "
+              "counted as solved all the same, as mplib reports them (armplan counts certified paths only)")
     if last:
         print(f"armplan: {last}")
 
