@@ -19,10 +19,11 @@
 //!
 //! `--records FILE` writes one JSON line per problem (all 700, invalid ones
 //! included) for other tools, e.g. `benches/peers/mbm_mplib.py`:
-//! `{"set":"box","index":1,"valid":true,"solved":true,"planning_us":212.5}`
+//! `{"set":"box","index":1,"valid":true,"solved":true,"planning_us":212.5,"planning_cpu_us":210.1}`
 //! (`solved` as counted in the table: certified after post-processing;
 //! `planning_us` is the planner's wall time, also for unsolved problems,
-//! `null` for invalid ones). `--limit N` runs only problems 1..=N of each set.
+//! `null` for invalid ones; `planning_cpu_us` the planning thread's CPU time
+//! over the same call, `null` also where the platform has no thread clock). `--limit N` runs only problems 1..=N of each set.
 //! Neither changes what is printed.
 
 #[allow(dead_code)]
@@ -73,11 +74,35 @@ fn summary_row(name: &str, v: &mut [f64]) {
     );
 }
 
-/// One `--records` line (see the module docs).
-fn record_line(set: &str, i: usize, valid: bool, solved: bool, plan_us: Option<f64>) -> String {
-    let plan = plan_us.map_or("null".to_string(), |t| format!("{t:.1}"));
+/// This thread's CPU time in seconds (Linux: `CLOCK_THREAD_CPUTIME_ID`).
+#[cfg(target_os = "linux")]
+fn thread_cpu_s() -> Option<f64> {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec for the call's duration.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    (rc == 0).then_some(ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn thread_cpu_s() -> Option<f64> {
+    None
+}
+
+/// One `--records` line (see the module docs); times in µs.
+fn record_line(
+    set: &str,
+    i: usize,
+    valid: bool,
+    solved: bool,
+    plan: Option<(f64, Option<f64>)>,
+) -> String {
+    let num = |t: Option<f64>| t.map_or("null".to_string(), |t| format!("{t:.1}"));
+    let (wall, cpu) = (num(plan.map(|p| p.0)), num(plan.and_then(|p| p.1)));
     format!(
-        "{{\"set\":\"{set}\",\"index\":{i},\"valid\":{valid},\"solved\":{solved},\"planning_us\":{plan}}}"
+        "{{\"set\":\"{set}\",\"index\":{i},\"valid\":{valid},\"solved\":{solved},\"planning_us\":{wall},\"planning_cpu_us\":{cpu}}}"
     )
 }
 
@@ -153,15 +178,17 @@ fn main() {
                 range,
                 ..Default::default()
             });
+            let cpu0 = thread_cpu_s();
             let t = Instant::now();
             let sol = planner
                 .solve(&problem, &Stop::after(Duration::from_secs(10)))
                 .expect("valid problem");
             let plan_s = t.elapsed().as_secs_f64();
+            let cpu_us = thread_cpu_s().zip(cpu0).map(|(b, a)| (b - a) * 1e6);
             let mut certified = false;
             let Some(raw) = sol.path else {
                 if let Some(w) = records.as_mut() {
-                    let line = record_line(set, i, true, false, Some(plan_s * 1e6));
+                    let line = record_line(set, i, true, false, Some((plan_s * 1e6, cpu_us)));
                     writeln!(w, "{line}").expect("records");
                 }
                 continue;
@@ -199,7 +226,7 @@ fn main() {
                 }
             }
             if let Some(w) = records.as_mut() {
-                let line = record_line(set, i, true, certified, Some(plan_s * 1e6));
+                let line = record_line(set, i, true, certified, Some((plan_s * 1e6, cpu_us)));
                 writeln!(w, "{line}").expect("records");
             }
         }

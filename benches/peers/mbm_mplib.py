@@ -14,7 +14,10 @@ mplib's planning world, the robot is the spherized Panda
 plans with) plus the scene's allowed-collision pairs, and mplib's
 RRTConnect (`OMPLPlanner.plan`, no simplification) plans from the request's
 start to its goal configuration within `--time-limit` seconds. The planning
-time is wall time (`time.perf_counter`) around that one call. A problem
+time is wall time (`time.perf_counter`) around that one call; the calling
+thread's CPU time over it too (on a loaded machine a 50-ms call is
+descheduled far more often than a 0.3-ms one, so the CPU columns are the
+fairer comparison there). A problem
 counts as solved only when the status is "Exact solution" and the path runs
 from the start to the goal; start and goal are checked for collision first
 and against the joint limits (a problem failing that is invalid and left
@@ -24,7 +27,9 @@ solution", so its status alone would not do). After timing,
 each solved path is re-checked with mplib's own checker every 0.005 rad
 (not timed; the count of paths with a colliding sample is printed).
 
-Then the same invocation runs armplan's `mbm` example with `--records` and
+The same invocation runs armplan's `mbm` example with `--records`, before
+mplib (the table's figures) and again after (its summary line printed, to
+show how the machine's load moved), with
 the same `--limit` and seed, and prints one row per set: problems, valid,
 solved by each (armplan's: certified after post-processing, within its 10 s;
 in brackets those planned within mplib's limit), the median planning time of
@@ -204,6 +209,7 @@ def run_mplib(args, robot_dir):
             valid = not (bad_start or bad_goal)
             mplib.set_global_seed(args.seed)
             planner.robot.set_qpos(start, True)
+            c = time.thread_time()
             t = time.perf_counter()
             status, path = planner.planner.plan(
                 start,
@@ -213,6 +219,7 @@ def run_mplib(args, robot_dir):
                 simplify=False,
             )
             plan_us = (time.perf_counter() - t) * 1e6
+            cpu_us = (time.thread_time() - c) * 1e6
             path = np.asarray(path)
             ok = (
                 status == "Exact solution"
@@ -239,6 +246,7 @@ def run_mplib(args, robot_dir):
                 "valid": valid,
                 "solved": bool(valid and ok),
                 "planning_us": plan_us,
+                "planning_cpu_us": cpu_us,
                 "status": status,
                 "waypoints": int(path.shape[0]) if path.ndim == 2 else 0,
             }
@@ -252,9 +260,9 @@ def run_mplib(args, robot_dir):
     return recs, invalid_status
 
 
-def run_armplan(args):
+def run_armplan(args, name):
     with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "armplan_mbm.jsonl"
+        out = Path(args.out or tmp) / f"{name}.jsonl"
         cmd = [args.armplan_bin, "--records", str(out), "--limit", str(args.limit), str(args.seed)]
         print("running:", " ".join(cmd), file=sys.stderr)
         proc = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True)
@@ -277,14 +285,17 @@ def row(name, a, m, limit_us):
     valid_m = sum(r["valid"] for r in m)
     a_sol = [r["planning_us"] for r in a if r["solved"]]
     m_sol = [r["planning_us"] for r in m if r["solved"]]
+    a_cpu = [r["planning_cpu_us"] for r in a if r["solved"] and r.get("planning_cpu_us") is not None]
+    m_cpu = [r["planning_cpu_us"] for r in m if r["solved"]]
     a_fast = sum(1 for t in a_sol if t <= limit_us)
     both = [k for k in a_by if a_by[k]["solved"] and m_by[k]["solved"]]
     ratios = [m_by[k]["planning_us"] / a_by[k]["planning_us"] for k in both]
     am, mm = med(a_sol), med(m_sol)
+    ac, mc = med(a_cpu), med(m_cpu)
     valid = f"{valid_a}" if valid_a == valid_m else f"{valid_a} / {valid_m}"
     return (
         f"| {name} | {len(a)} | {valid} | {len(a_sol)} ({a_fast}) | {len(m_sol)} "
-        f"| {am:.0f} | {mm:.0f} | {mm / am:.1f} | {med(ratios):.1f} |"
+        f"| {am:.0f} | {mm:.0f} | **{mm / am:.0f}** | {med(ratios):.0f} | {ac:.0f} | {mc:.0f} | {mc / ac:.0f} |"
     )
 
 
@@ -295,22 +306,32 @@ def main():
     ap.add_argument("--seed", type=int, default=1, help="seed of both planners (default 1)")
     ap.add_argument("--range", type=float, default=1.0, help="RRT-Connect range, rad (default 1.0: armplan's default for the Panda)")
     ap.add_argument("--no-recheck", dest="recheck", action="store_false", help="skip the 0.005-rad re-check of mplib's paths")
+    ap.add_argument("--out", help="folder for the per-problem records (armplan_before/after.jsonl, mplib.jsonl)")
     ap.add_argument("--armplan-bin", default=str(REPO / "target/release/examples/mbm"))
     ap.add_argument("--data", default=os.environ.get("ARMPLAN_DATA", str(REPO.parent / "shared")))
     args = ap.parse_args()
     args.limit = max(1, min(args.limit, 100))
     robot_dir = Path(args.data) / "benchmarks/mbm/panda"
 
-    a, last = run_armplan(args)
+    if args.out:
+        Path(args.out).mkdir(parents=True, exist_ok=True)
+    # armplan runs before and after mplib: the table uses the first run, the
+    # second shows how much the machine's load moved in between.
+    a, last = run_armplan(args, "armplan_before")
     m, invalid_status = run_mplib(args, robot_dir)
+    if args.out:
+        with open(Path(args.out) / "mplib.jsonl", "w") as f:
+            f.writelines(json.dumps(r) + "\n" for r in m)
+    a2, last2 = run_armplan(args, "armplan_after")
 
     print(f"mplib {mplib.__version__} (OMPL RRTConnect, spherized Panda, FCL), time limit {args.time_limit} s, "
           f"range {args.range} rad, seed {args.seed}; armplan RRT-Connect (10 s limit), seed {args.seed}; "
           f"problems 1..{args.limit} of each set")
     print()
     print("| set | problems | valid | armplan solved (≤ limit) | mplib solved | armplan median µs "
-          "| mplib median µs | ratio of medians mplib / armplan | median per-problem ratio |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| mplib median µs | ratio of medians mplib / armplan | median per-problem ratio "
+          "| armplan CPU median µs | mplib CPU median µs | CPU ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     limit_us = args.time_limit * 1e6
     for s in SETS:
         print(row(s, [r for r in a if r["set"] == s], [r for r in m if r["set"] == s], limit_us))
@@ -334,8 +355,12 @@ def main():
         print(f"mplib paths with a colliding sample at 0.005 rad (mplib's own checker, not timed): "
               f"{len(bad)} of {checked} ({sum(r['colliding_samples'] for r in bad)} samples); "
               "counted as solved all the same, as mplib reports them (armplan counts certified paths only)")
+    print("µs: planning wall time (CPU: the planning thread's CPU time), medians over the problems "
+          "each solved; per-problem ratio over those both solved")
     if last:
-        print(f"armplan: {last}")
+        print(f"armplan, before mplib: {last}")
+    if last2:
+        print(f"armplan, after mplib:  {last2}")
 
 
 if __name__ == "__main__":
