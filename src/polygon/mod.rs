@@ -33,11 +33,13 @@
 //! [`PolygonAlgorithm`] names them for the command line.
 
 mod algorithm;
+mod boustrophedon;
 mod cells;
 mod from_grid;
 pub mod geometry;
 mod grow;
 mod io;
+mod sweep;
 mod visibility;
 mod voronoi;
 
