@@ -29,6 +29,7 @@
 //! | [`VisibilityGraph`] (reduced) | only edges tangent at both ends (supporting and separating lines) |
 //! | [`VoronoiRoadmap`] | generalized Voronoi diagram (maximum clearance) from sampled boundaries |
 //! | [`CellDecomposition`] | trapezoidal (vertical) decomposition, path through shared-side midpoints |
+//! | [`Boustrophedon`] | boustrophedon decomposition (Choset & Pignon 1997): cells split only where the sweep line's connectivity changes; a coverage path, not a start–goal path |
 //!
 //! [`PolygonAlgorithm`] names them for the command line.
 
@@ -44,6 +45,7 @@ mod visibility;
 mod voronoi;
 
 pub use algorithm::{PolygonAlgorithm, PolygonPlan};
+pub use boustrophedon::{Boustrophedon, CoveragePath, MAX_LANES};
 pub use cells::CellDecomposition;
 pub use grow::ARC_SEGMENTS;
 pub use visibility::VisibilityGraph;

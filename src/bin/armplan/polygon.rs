@@ -3,27 +3,49 @@
 //! `armplan polygon MAP --start X,Y --goal X,Y [--algo visibility|reduced-visibility|voronoi|cells]
 //! [--radius R] [--png path.png] [--rrd FILE | --spawn]`
 //!
+//! `armplan polygon MAP --start X,Y --algo boustrophedon --spacing W [--radius R] [--png …]`
+//! covers the start's free component instead (no goal).
+//!
 //! MAP is a polygon map (`.toml` / `.json`) or any map `armplan grid` reads;
 //! a grid map's blocked cells become polygons exactly (cell `(x, y)` is the
 //! square `[x, x+1] × [y, y+1]`) and `--start` / `--goal` are cells standing
 //! for their centres; lengths are then in cells. Prints `length: …`,
-//! `nodes: …`, `edges: …` and `time: … ms`.
+//! `nodes: …`, `edges: …` and `time: … ms`; the coverage prints `cells: …`,
+//! `length: …`, `lanes: …` and `time: … ms`.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use armplan::grid::OccupancyGrid;
 use armplan::polygon::{
-    Point, PolygonAlgorithm, PolygonMap, PolygonPath, PolygonPlan, ARC_SEGMENTS,
+    Boustrophedon, Point, PolygonAlgorithm, PolygonMap, PolygonPath, PolygonPlan, ARC_SEGMENTS,
 };
 use armplan::{Error, Result};
 
-fn algo_parser() -> impl clap::builder::TypedValueParser<Value = PolygonAlgorithm> {
+/// What `--algo` names: a start–goal planner, or the coverage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Algo {
+    Plan(PolygonAlgorithm),
+    Boustrophedon,
+}
+
+const BOUSTROPHEDON: &str = "boustrophedon";
+
+fn algo_parser() -> impl clap::builder::TypedValueParser<Value = Algo> {
     use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
-    PossibleValuesParser::new(
-        PolygonAlgorithm::ALL.map(|a| PossibleValue::new(a.name()).help(a.description())),
-    )
-    .try_map(|name| PolygonAlgorithm::from_name(&name))
+    let mut values: Vec<PossibleValue> = PolygonAlgorithm::ALL
+        .map(|a| PossibleValue::new(a.name()).help(a.description()))
+        .to_vec();
+    values.push(PossibleValue::new(BOUSTROPHEDON).help(
+        "Boustrophedon decomposition: a coverage path over the start's component (needs --spacing, no --goal)",
+    ));
+    PossibleValuesParser::new(values).try_map(|name| {
+        if name == BOUSTROPHEDON {
+            Ok(Algo::Boustrophedon)
+        } else {
+            PolygonAlgorithm::from_name(&name).map(Algo::Plan)
+        }
+    })
 }
 
 /// Arguments of `armplan polygon`.
@@ -34,12 +56,16 @@ pub struct Args {
     /// Start `X,Y`: a point of a polygon map, a cell (column,row) of a grid map.
     #[arg(long, allow_hyphen_values = true)]
     start: String,
-    /// Goal `X,Y`, as --start.
+    /// Goal `X,Y`, as --start (every algorithm but boustrophedon needs one).
     #[arg(long, allow_hyphen_values = true)]
-    goal: String,
+    goal: Option<String>,
     /// Planner.
     #[arg(long, value_parser = algo_parser(), default_value = "visibility")]
-    algo: PolygonAlgorithm,
+    algo: Algo,
+    /// Lane spacing (the tool's width) of `--algo boustrophedon`, map units
+    /// (cells for a grid map).
+    #[arg(long)]
+    spacing: Option<f64>,
     /// Radius of the disc robot (map units; cells for a grid map): obstacles grow by it.
     #[arg(long, default_value_t = 0.0)]
     radius: f64,
@@ -62,24 +88,52 @@ pub fn run(a: Args) -> Result<()> {
         .and_then(|e| e.to_str())
         .unwrap_or("")
         .to_ascii_lowercase();
+    let goal_text = check_goal_and_spacing(&a)?;
     let (map, start, goal) = if ext == "toml" || ext == "json" {
         let map = PolygonMap::from_file(&a.map_file)?;
-        (map, point(&a.start, "--start")?, point(&a.goal, "--goal")?)
+        let start = point(&a.start, "--start")?;
+        let goal = goal_text.map(|g| point(g, "--goal")).transpose()?;
+        (map, start, goal)
     } else {
         let grid = OccupancyGrid::from_file(&a.map_file)?;
         let start = cell(&a.start, "start", &grid)?;
-        let goal = cell(&a.goal, "goal", &grid)?;
+        let goal = goal_text.map(|g| cell(g, "goal", &grid)).transpose()?;
         (PolygonMap::from_grid(&grid), start, goal)
     };
     let original = map;
     let map = original.grown(a.radius, ARC_SEGMENTS)?;
     let t0 = Instant::now();
-    let plan = a.algo.run(&map, start, goal)?;
-    let dt = t0.elapsed().as_secs_f64();
-    println!("length: {}", plan.path.length);
-    println!("nodes: {}", plan.nodes.len());
-    println!("edges: {}", plan.edges.len());
-    println!("time: {:.3} ms", dt * 1e3);
+    let plan = match (a.algo, goal) {
+        (Algo::Plan(algo), Some(goal)) => {
+            let plan = algo.run(&map, start, goal)?;
+            let dt = t0.elapsed().as_secs_f64();
+            println!("length: {}", plan.path.length);
+            println!("nodes: {}", plan.nodes.len());
+            println!("edges: {}", plan.edges.len());
+            println!("time: {:.3} ms", dt * 1e3);
+            plan
+        }
+        _ => {
+            let spacing = a.spacing.unwrap_or(f64::NAN);
+            let b = Boustrophedon::build(&map);
+            let cover = b.coverage(&map, start, spacing)?;
+            let dt = t0.elapsed().as_secs_f64();
+            println!("cells: {}", b.cell_count());
+            println!("length: {}", cover.length);
+            println!("lanes: {}", cover.lanes);
+            println!("time: {:.3} ms", dt * 1e3);
+            PolygonPlan {
+                path: PolygonPath {
+                    points: cover.points,
+                    length: cover.length,
+                    expansions: 0,
+                },
+                nodes: Vec::new(),
+                edges: Vec::new(),
+                cells: b.outlines(),
+            }
+        }
+    };
     if let Some(png) = &a.png {
         write_png(png, &original, &map, &plan)?;
     }
@@ -102,6 +156,52 @@ fn record(a: &Args, original: &PolygonMap, grown: &PolygonMap, plan: &PolygonPla
 fn record(_: &Args, _: &PolygonMap, _: &PolygonMap, _: &PolygonPlan) -> Result<()> {
     // check_available() has already refused a recording.
     Ok(())
+}
+
+/// The goal's text for a start–goal planner (none for the coverage), after
+/// checking that `--goal` and `--spacing` go with `--algo`.
+fn check_goal_and_spacing(a: &Args) -> Result<Option<&str>> {
+    match a.algo {
+        Algo::Plan(algo) => {
+            if let Some(s) = a.spacing {
+                return Err(Error::InvalidArgument {
+                    what: "--spacing".into(),
+                    value: s.to_string(),
+                    reason: format!("only --algo {BOUSTROPHEDON} takes a spacing"),
+                });
+            }
+            match &a.goal {
+                Some(g) => Ok(Some(g)),
+                None => Err(Error::InvalidArgument {
+                    what: "--goal".into(),
+                    value: "(none)".into(),
+                    reason: format!(
+                        "--algo {} needs a goal (only --algo {BOUSTROPHEDON} takes none)",
+                        algo.name()
+                    ),
+                }),
+            }
+        }
+        Algo::Boustrophedon => {
+            if let Some(g) = &a.goal {
+                return Err(Error::InvalidArgument {
+                    what: "--goal".into(),
+                    value: g.clone(),
+                    reason: format!(
+                        "--algo {BOUSTROPHEDON} covers the start's free space and takes no goal"
+                    ),
+                });
+            }
+            if a.spacing.is_none() {
+                return Err(Error::InvalidArgument {
+                    what: "--spacing".into(),
+                    value: "(none)".into(),
+                    reason: format!("--algo {BOUSTROPHEDON} needs the lane spacing (tool width)"),
+                });
+            }
+            Ok(None)
+        }
+    }
 }
 
 fn point(s: &str, what: &str) -> Result<Point> {
