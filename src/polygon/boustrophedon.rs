@@ -33,8 +33,8 @@
 //! The cells are visited in depth-first order over the adjacency graph from
 //! the start's cell (Choset 2000 visits them by a depth-first walk of the
 //! same graph), each entered at whichever end of its own path is nearer,
-//! with transit legs between them on the reduced visibility
-//! graph ([`super::VisibilityGraph`], shortest and free). In a cell of
+//! with transit legs between them: shortest free paths on the reduced
+//! visibility graph ([`super::VisibilityGraph`]). In a cell of
 //! width `w`, `n = ⌈w / spacing⌉` gaps put `n + 1` vertical lanes at
 //! `x0 + i·w/n`, `i = 0..=n`, each spanning the cell's whole vertical
 //! extent there. The path runs round the cell first (floor from `x0` to
@@ -50,17 +50,26 @@
 //! floor and ceiling per cell; the plain back and forth would miss the
 //! corners of cells whose floor or ceiling is steep between two lanes.
 //!
-//! Lane ends on a slanted edge are moved into the cell by `1e-9` times the
-//! map's size (at most half the cell's height there), so that the float
-//! predicates of [`PolygonMap::segment_free`] see every piece free; on
-//! axis-aligned edges and at vertices they stay exact.
+//! Each piece is checked with [`PolygonMap::segment_free`] as the path is
+//! laid; one that fails (the transit to the next cell, or, rarely, a piece
+//! at a cell's pinch that float rounding pushes out of the free space) is
+//! replaced by the shortest free detour on the visibility graph, so every
+//! segment of the path is free.
+//!
+//! Every point of the path on an obstacle's edge is moved into the cell by
+//! `1e-9` times the map's size (at most half the cell's height there), so
+//! that the float predicates of [`PolygonMap::segment_free`] see every
+//! piece free even where grown pieces overlap and event lines lie an ulp
+//! apart; points on the box's bottom and top stay exact (the box is
+//! convex, nothing rounds there). The coverage bound is then `spacing / 2`
+//! plus that inset.
 //!
 //! Only the start's component is covered: cells meet across segments of
 //! positive length, so free regions that touch at a single point are
 //! separate components (as with 4-connected grid cells).
 
 use super::geometry::dist;
-use super::sweep::{Edge, Sweep};
+use super::sweep::Sweep;
 use super::{Point, PolygonMap, VisibilityGraph};
 use crate::{Error, Result};
 
@@ -275,13 +284,27 @@ impl Boustrophedon {
                     sweep.reverse();
                 }
             }
-            let Some(&to) = sweep.first() else { continue };
-            if from != to {
+            sweep.retain(|&p| map.is_free(p));
+            for p in sweep {
+                let Some(&from) = points.last() else { break };
+                if dist(from, p) == 0.0 {
+                    continue;
+                }
+                if map.segment_free(from, p) {
+                    points.push(p);
+                    continue;
+                }
+                // A transit leg, or a piece rounding pushed out of the
+                // free space (at a cell's pinch): the shortest free detour.
                 let vg = transit.get_or_insert_with(|| VisibilityGraph::build(map, true));
-                let leg = vg.query(from, to)?;
-                points.extend(leg.points.into_iter().skip(1));
+                match vg.query(from, p) {
+                    Ok(leg) => points.extend(leg.points.into_iter().skip(1)),
+                    // Only a pinch point the float predicates disconnect:
+                    // leave it out.
+                    Err(Error::NoPath { .. }) => {}
+                    Err(e) => return Err(e),
+                }
             }
-            push_all(&mut points, sweep);
         }
         let length = super::polyline_length(&points);
         Ok(CoveragePath {
@@ -353,10 +376,10 @@ impl Boustrophedon {
         let (lo, hi) = (&self.sweep.edges[tr.lo], &self.sweep.edges[tr.hi]);
         let (f, g) = (lo.y(x), hi.y(x));
         let d = self.inset.min(0.5 * (g - f)).max(0.0);
-        let exact = |e: &Edge| e.a.1 == e.b.1 || x == e.a.0 || x == e.b.0;
+        // Edges 0 and 1 are the box's bottom and top.
         (
-            if exact(lo) { f } else { f + d },
-            if exact(hi) { g } else { g - d },
+            if tr.lo < 2 { f } else { f + d },
+            if tr.hi < 2 { g } else { g - d },
         )
     }
 

@@ -23,7 +23,7 @@ fn vis(map: &PolygonMap, reduced: bool, s: (f64, f64), g: (f64, f64)) -> Option<
     }
 }
 
-fn centre(c: (usize, usize)) -> (f64, f64) {
+pub(crate) fn centre(c: (usize, usize)) -> (f64, f64) {
     (c.0 as f64 + 0.5, c.1 as f64 + 0.5)
 }
 
@@ -288,7 +288,12 @@ fn brute_shortest(g: &OccupancyGrid, s: (f64, f64), t: (f64, f64)) -> Option<f64
     }
 }
 
-fn random_grid(rng: &mut impl rand::Rng, w: usize, h: usize, blocked: f64) -> OccupancyGrid {
+pub(crate) fn random_grid(
+    rng: &mut impl rand::Rng,
+    w: usize,
+    h: usize,
+    blocked: f64,
+) -> OccupancyGrid {
     let cells = (0..w * h)
         .map(|_| {
             if rng.random_bool(blocked) {
@@ -301,7 +306,7 @@ fn random_grid(rng: &mut impl rand::Rng, w: usize, h: usize, blocked: f64) -> Oc
     OccupancyGrid::from_cells(w, h, cells).unwrap()
 }
 
-fn random_free(rng: &mut impl rand::Rng, g: &OccupancyGrid) -> (usize, usize) {
+pub(crate) fn random_free(rng: &mut impl rand::Rng, g: &OccupancyGrid) -> (usize, usize) {
     loop {
         let c = (
             rng.random_range(0..g.width()),
