@@ -1,6 +1,7 @@
 //! `armplan polygon` contract: `length:` / `nodes:` / `edges:` / `time:`
 //! lines on polygon files and grid maps, `--radius`, `--png`, and errors on
-//! stderr with a non-zero exit.
+//! stderr with a non-zero exit; `--algo boustrophedon --spacing W` (no
+//! `--goal`) prints `cells:` / `length:` / `lanes:` / `time:`.
 
 use crate::common::armplan;
 
@@ -149,6 +150,147 @@ fn polygon_errors_exit_non_zero() {
                 "37,15",
             ],
             "whole numbers",
+        ),
+    ];
+    for (args, want) in cases {
+        let (ok, out, err) = armplan(&args);
+        assert!(!ok, "{args:?}: {out}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn polygon_boustrophedon_prints_cells_and_the_coverage_length() {
+    // A 10 × 4 box, spacing 3: 4 gaps of 2.5, round the box (28) and three
+    // inner lanes of 4 with joins of 2.5: 47.5; one cell, 5 lanes.
+    let empty = temp("empty.toml", "bounds = [0, 0, 10, 4]\n");
+    let (ok, out, err) = armplan(&[
+        "polygon",
+        &empty,
+        "--start",
+        "0,0",
+        "--algo",
+        "boustrophedon",
+        "--spacing",
+        "3",
+    ]);
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 4, "{out}");
+    assert_eq!(lines[0], "cells: 1");
+    assert_eq!(lines[1], "length: 47.5");
+    assert_eq!(lines[2], "lanes: 5");
+    assert!(lines[3].starts_with("time: ") && lines[3].ends_with(" ms"));
+    // The square in a box: left, below, above, right; with --png and --radius.
+    let map = temp("square-cover.toml", SQUARE);
+    let png = temp("square-cover.png", "");
+    let (ok, out, err) = armplan(&[
+        "polygon",
+        &map,
+        "--start",
+        "1,1",
+        "--algo",
+        "boustrophedon",
+        "--spacing",
+        "0.5",
+        "--png",
+        &png,
+    ]);
+    assert!(ok, "{err}");
+    assert_eq!(field(&out, "cells: "), "4");
+    assert!(image::open(&png).unwrap().width() >= 100);
+    let (ok, out, err) = armplan(&[
+        "polygon",
+        &map,
+        "--start",
+        "1,1",
+        "--algo",
+        "boustrophedon",
+        "--spacing",
+        "0.5",
+        "--radius",
+        "0.5",
+    ]);
+    assert!(ok, "{err}");
+    let len: f64 = field(&out, "length: ").parse().unwrap();
+    assert!(len > 100.0, "{len}");
+    // A grid map: cells stand for their centres.
+    let (ok, out, err) = armplan(&[
+        "polygon",
+        "scenes/maps/office.txt",
+        "--start",
+        "2,2",
+        "--algo",
+        "boustrophedon",
+        "--spacing",
+        "1",
+    ]);
+    assert!(ok, "{err}");
+    assert!(field(&out, "cells: ").parse::<usize>().unwrap() > 1);
+}
+
+#[test]
+fn polygon_goal_and_spacing_go_with_the_algorithm() {
+    let map = temp("square-args.toml", SQUARE);
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["polygon", &map, "--start", "2,5"],
+            "invalid --goal: (none) (--algo visibility needs a goal (only --algo boustrophedon takes none))",
+        ),
+        (
+            vec!["polygon", &map, "--start", "2,5", "--algo", "cells"],
+            "--algo cells needs a goal",
+        ),
+        (
+            vec![
+                "polygon", &map, "--start", "2,5", "--goal", "8,5", "--spacing", "1",
+            ],
+            "invalid --spacing: 1 (only --algo boustrophedon takes a spacing)",
+        ),
+        (
+            vec![
+                "polygon",
+                &map,
+                "--start",
+                "2,5",
+                "--goal",
+                "8,5",
+                "--algo",
+                "boustrophedon",
+                "--spacing",
+                "1",
+            ],
+            "takes no goal",
+        ),
+        (
+            vec!["polygon", &map, "--start", "2,5", "--algo", "boustrophedon"],
+            "invalid --spacing: (none)",
+        ),
+        (
+            vec![
+                "polygon",
+                &map,
+                "--start",
+                "2,5",
+                "--algo",
+                "boustrophedon",
+                "--spacing",
+                "0",
+            ],
+            "invalid spacing: 0 (must be a positive, finite number)",
+        ),
+        (
+            vec![
+                "polygon",
+                &map,
+                "--start",
+                "5,5",
+                "--algo",
+                "boustrophedon",
+                "--spacing",
+                "1",
+            ],
+            "inside obstacle 'block'",
         ),
     ];
     for (args, want) in cases {
