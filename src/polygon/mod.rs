@@ -32,20 +32,24 @@
 //! | [`VisibilityGraph`] (reduced) | only edges tangent at both ends (supporting and separating lines) |
 //! | [`VoronoiRoadmap`] | generalized Voronoi diagram (maximum clearance) from sampled boundaries |
 //! | [`CellDecomposition`] | trapezoidal (vertical) decomposition, path through shared-side midpoints |
+//! | [`Boustrophedon`] | boustrophedon decomposition (Choset & Pignon 1997): cells split only where the sweep line's connectivity changes; a coverage path, not a start–goal path |
 //!
 //! [`PolygonAlgorithm`] names them for the command line.
 
 mod algorithm;
+mod boustrophedon;
 mod cells;
 mod from_grid;
 pub mod geometry;
 mod grow;
 mod io;
 mod simplify;
+mod sweep;
 mod visibility;
 mod voronoi;
 
 pub use algorithm::{PolygonAlgorithm, PolygonPlan};
+pub use boustrophedon::{Boustrophedon, CoveragePath, MAX_LANES};
 pub use cells::CellDecomposition;
 pub use grow::ARC_SEGMENTS;
 pub use visibility::VisibilityGraph;

@@ -13,4 +13,5 @@ mod grid_movingai;
 mod grid_planners;
 mod nn;
 mod polygon;
+mod polygon_coverage;
 mod polygon_simplify;

@@ -23,7 +23,7 @@ fn vis(map: &PolygonMap, reduced: bool, s: (f64, f64), g: (f64, f64)) -> Option<
     }
 }
 
-fn centre(c: (usize, usize)) -> (f64, f64) {
+pub(crate) fn centre(c: (usize, usize)) -> (f64, f64) {
     (c.0 as f64 + 0.5, c.1 as f64 + 0.5)
 }
 
