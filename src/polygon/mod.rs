@@ -38,12 +38,14 @@ mod from_grid;
 pub mod geometry;
 mod grow;
 mod io;
+mod potential;
 mod visibility;
 mod voronoi;
 
-pub use algorithm::{PolygonAlgorithm, PolygonPlan};
+pub use algorithm::{PolygonAlgorithm, PolygonOutcome, PolygonPlan};
 pub use cells::CellDecomposition;
 pub use grow::ARC_SEGMENTS;
+pub use potential::{potential_descent, PotentialField};
 pub use visibility::VisibilityGraph;
 pub use voronoi::VoronoiRoadmap;
 
