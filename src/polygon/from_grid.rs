@@ -53,9 +53,10 @@ impl PolygonMap {
         for (x0, y0, x1, y1) in rectangles(w, h, &blocked) {
             if let Some(c) = label[y0 * w + x0] {
                 let (a, b, c2, d) = (x0 as f64, y0 as f64, x1 as f64, y1 as f64);
-                // Counter-clockwise in the sense of orient (x right, y down
-                // the rows): (x0,y0) → (x0,y1) → (x1,y1) → (x1,y0).
-                pieces[c].push(vec![(a, b), (a, d), (c2, d), (c2, b)]);
+                // Counter-clockwise in the sense of orient (orient > 0 at
+                // every corner, as grow_convex needs): (x0,y0) → (x1,y0) →
+                // (x1,y1) → (x0,y1).
+                pieces[c].push(vec![(a, b), (c2, b), (c2, d), (a, d)]);
             }
         }
         let mut first = vec![None; ncomp];

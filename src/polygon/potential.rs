@@ -33,7 +33,8 @@
 //! `|∇U| ≤ 1e-12`, when no halved step lowers `U`, or when the last 50
 //! steps moved less than `h` net (progress stalled). A step limit
 //! ([`LocalSettings::max_steps`]; default `20 ×` the box diagonal over
-//! `h`, clamped to 10 000 – 1 000 000) ends every run.
+//! `h`, clamped to 10 000 – 1 000 000, plus `steps × tries` of a random-walk
+//! escape) ends every run.
 //!
 //! **Escapes** ([`LocalSettings::escape`]): [`Escape::RandomWalk`] walks
 //! `steps` random steps of length `h` from the minimum (directions from the
@@ -243,8 +244,8 @@ fn segment_closest(a: Point, b: Point, p: Point) -> Point {
 /// limit and escape. A run that stops short of the goal is `Ok`, with the
 /// outcome and the walk so far; errors are for bad input:
 /// [`Error::InvalidArgument`] for a gain ([`LocalSettings::validate`]), a
-/// start or goal outside the box or inside an obstacle, or a start on an
-/// obstacle's boundary, where the repulsion is infinite.
+/// start or goal outside the box or inside an obstacle, or a start where
+/// `U` is not finite (on a boundary, with repulsion; gains that overflow).
 ///
 /// ```
 /// use armplan::grid::LocalSettings;
@@ -264,11 +265,17 @@ pub fn potential_descent(
 ) -> Result<PolygonPlan> {
     map.check_free("start", start)?;
     let field = PotentialField::new(map, goal, ls)?;
-    if !field.value(start).is_finite() {
+    let at_start = field.eval(start, 0.0);
+    if !at_start.u.is_finite() {
+        let reason = if at_start.clearance <= 0.0 {
+            "on the boundary of an obstacle or of the box, where the repulsion is infinite"
+        } else {
+            "the potential is not finite there (gains too large)"
+        };
         return Err(Error::InvalidArgument {
             what: "start".into(),
             value: format!("({}, {})", start.0, start.1),
-            reason: "on an obstacle's boundary, where the repulsive potential is infinite".into(),
+            reason: reason.into(),
         });
     }
     let h = field.step();
@@ -277,11 +284,16 @@ pub fn potential_descent(
     } else {
         let [x0, y0, x1, y1] = map.bounds();
         let steps = 20.0 * (x1 - x0).hypot(y1 - y0) / h;
-        if steps.is_finite() {
+        let descents = if steps.is_finite() {
             steps.clamp(1e4, 1e6) as usize
         } else {
             1_000_000
-        }
+        };
+        let walks = match ls.escape {
+            Escape::RandomWalk { steps, tries, .. } => steps.saturating_mul(tries),
+            _ => 0,
+        };
+        descents.saturating_add(walks)
     };
     let mut rng = match ls.escape {
         Escape::RandomWalk { seed, .. } => {
@@ -375,10 +387,7 @@ fn descend(field: &PotentialField, p: Point, h: f64) -> Option<Point> {
     let mut len = h.min(0.5 * here.clearance);
     for _ in 0..HALVINGS {
         let q = (p.0 + len * dir.0, p.1 + len * dir.1);
-        if q != p
-            && field.map.is_free(q)
-            && field.map.segment_free(p, q)
-            && field.value(q) < here.u
+        if q != p && field.map.is_free(q) && field.map.segment_free(p, q) && field.value(q) < here.u
         {
             return Some(q);
         }

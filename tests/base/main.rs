@@ -13,3 +13,4 @@ mod grid_movingai;
 mod grid_planners;
 mod nn;
 mod polygon;
+mod polygon_potential;

@@ -120,6 +120,37 @@ fn grid_conversion_rings_and_pieces() {
 }
 
 #[test]
+fn grown_grid_pieces_cover_their_cells() {
+    // A column of four cells: one rectangle piece, counter-clockwise for
+    // orient (grow_convex pushes its edges out only then). Grown by 0.4 it
+    // blocks the column and 0.4 round it, and leaves 0.5 away free.
+    let g = OccupancyGrid::from_ascii_str("...\n.#.\n.#.\n.#.\n.#.\n...\n", "<col>").unwrap();
+    let m = PolygonMap::from_grid(&g);
+    let piece = &m.obstacles()[0].pieces()[0];
+    for k in 0..piece.len() {
+        let (a, b, c) = (piece[k], piece[(k + 1) % 4], piece[(k + 2) % 4]);
+        assert!(
+            armplan::polygon::geometry::orient(a, b, c) > 0.0,
+            "{piece:?}"
+        );
+    }
+    let grown = m.grown(0.4, ARC_SEGMENTS).unwrap();
+    for p in [
+        (1.5, 3.0),
+        (1.1, 1.5),
+        (1.9, 4.5),
+        (1.5, 0.7),
+        (0.7, 3.0),
+        (2.3, 3.0),
+    ] {
+        assert!(!grown.is_free(p), "{p:?}");
+    }
+    for p in [(0.5, 3.0), (2.5, 3.0)] {
+        assert!(grown.is_free(p), "{p:?}");
+    }
+}
+
+#[test]
 fn grid_map_known_length() {
     // Cells (1,1) and (2,1) blocked: the square [1,3] × [1,2]. From the
     // centre of (0,1) = (0.5,1.5) to (4,1) = (4.5,1.5): over the corner
@@ -288,7 +319,12 @@ fn brute_shortest(g: &OccupancyGrid, s: (f64, f64), t: (f64, f64)) -> Option<f64
     }
 }
 
-fn random_grid(rng: &mut impl rand::Rng, w: usize, h: usize, blocked: f64) -> OccupancyGrid {
+pub(crate) fn random_grid(
+    rng: &mut impl rand::Rng,
+    w: usize,
+    h: usize,
+    blocked: f64,
+) -> OccupancyGrid {
     let cells = (0..w * h)
         .map(|_| {
             if rng.random_bool(blocked) {
@@ -301,7 +337,7 @@ fn random_grid(rng: &mut impl rand::Rng, w: usize, h: usize, blocked: f64) -> Oc
     OccupancyGrid::from_cells(w, h, cells).unwrap()
 }
 
-fn random_free(rng: &mut impl rand::Rng, g: &OccupancyGrid) -> (usize, usize) {
+pub(crate) fn random_free(rng: &mut impl rand::Rng, g: &OccupancyGrid) -> (usize, usize) {
     loop {
         let c = (
             rng.random_range(0..g.width()),
