@@ -37,10 +37,12 @@
 //! escape) ends every run.
 //!
 //! **Escapes** ([`LocalSettings::escape`]): [`Escape::RandomWalk`] walks
-//! `steps` random steps of length `h` from the minimum (directions from the
-//! seeded RNG, each step's end and segment checked free, up to 16
-//! directions tried per step), then descends again, at most `tries` walks
-//! (Barraquand & Latombe, IJRR 10(6), 1991). [`Escape::Navigation`]
+//! `steps` random steps of length `5 h` from the minimum (0.75 with the
+//! default gains: about one grid move when lengths are cells, as the grid
+//! version's walk; directions from the seeded RNG, each step's end and
+//! segment checked free, up to 16 directions tried per step; a walk ends
+//! early within `h` of the goal), then descends again, at most `tries`
+//! walks (Barraquand & Latombe, IJRR 10(6), 1991). [`Escape::Navigation`]
 //! finishes on the exact shortest path from the minimum, the visibility
 //! graph's ([`super::VisibilityGraph`]): the polygon map's counterpart of
 //! the grid's navigation function, with no minimum but the goal
@@ -64,6 +66,8 @@ const HALVINGS: usize = 40;
 const FLAT: f64 = 1e-12;
 /// Directions tried for one random-walk step.
 const WALK_DIRECTIONS: usize = 16;
+/// A random-walk step, in descent steps `h`.
+const WALK_STRIDE: f64 = 5.0;
 
 /// The potential field of a polygon map toward one goal.
 ///
@@ -346,7 +350,7 @@ pub fn potential_descent(
                 walks += 1;
                 escapes.push(p);
                 for _ in 0..steps {
-                    let Some(q) = random_step(map, &field, p, h, rng) else {
+                    let Some(q) = random_step(map, &field, p, WALK_STRIDE * h, rng) else {
                         break;
                     };
                     p = q;
@@ -396,18 +400,18 @@ fn descend(field: &PotentialField, p: Point, h: f64) -> Option<Point> {
     None
 }
 
-/// One random step of length `h` from `p`, to a free point by a free
+/// One random step of length `len` from `p`, to a free point by a free
 /// segment where `U` is finite; `None` when no direction tried works.
 fn random_step(
     map: &PolygonMap,
     field: &PotentialField,
     p: Point,
-    h: f64,
+    len: f64,
     rng: &mut impl rand::Rng,
 ) -> Option<Point> {
     (0..WALK_DIRECTIONS).find_map(|_| {
         let a = rng.random_range(0.0..std::f64::consts::TAU);
-        let q = (p.0 + h * a.cos(), p.1 + h * a.sin());
+        let q = (p.0 + len * a.cos(), p.1 + len * a.sin());
         (map.is_free(q) && map.segment_free(p, q) && field.value(q).is_finite()).then_some(q)
     })
 }

@@ -184,20 +184,20 @@ fn cup_escapes_reach_or_report() {
     assert_eq!(plan.path.points.last(), Some(&g));
     let rest = VisibilityGraph::build(&m, false).query(minimum, g).unwrap();
     assert!((plan.path.length - (plain.path.length + rest.length)).abs() < 1e-9);
-    // Random walks of 400 steps of h (60 units walked, about 3 net), seed
-    // 3: out of the cup after 2 walks, each from the cup's minimum;
-    // deterministic. (The cup is deep for isotropic walks: with 20 walks,
-    // 3 of seeds 0–7 reach; with walks of 200 steps none does.)
-    let plan = potential_descent(&m, s, g, &walk(400, 20, 3)).unwrap();
+    // Random walks of 40 steps of 5h = 0.75 (30 units walked, about 4.7
+    // net), seed 5: out of the cup after 5 walks, each from the cup's
+    // minimum; deterministic. (Measured over seeds 0–7: 7 of 8 reach within
+    // 20 such walks, 4 of 8 within 50 walks of 20 steps.)
+    let plan = potential_descent(&m, s, g, &walk(40, 20, 5)).unwrap();
     assert_eq!(plan.outcome, PolygonOutcome::Reached, "{:?}", plan.escapes);
-    assert_eq!(plan.escapes.len(), 2);
+    assert_eq!(plan.escapes.len(), 5);
     for e in &plan.escapes {
         assert!(
             (e.0 - minimum.0).abs() < 0.01 && (e.1 - 5.0).abs() < 0.01,
             "{e:?}"
         );
     }
-    let again = potential_descent(&m, s, g, &walk(400, 20, 3)).unwrap();
+    let again = potential_descent(&m, s, g, &walk(40, 20, 5)).unwrap();
     assert_eq!(again.path.points, plan.path.points);
     // Two short walks: still in the cup, stuck, both escapes reported.
     let plan = potential_descent(&m, s, g, &walk(20, 2, 1)).unwrap();

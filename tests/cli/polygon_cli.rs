@@ -157,3 +157,160 @@ fn polygon_errors_exit_non_zero() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+/// A cup open towards −x (inside [10, 12] × [3, 7]): the field from (2, 5)
+/// to (16.5, 5) is trapped at ≈ (10.689, 5), where the back wall's push
+/// meets the conic pull (tests/base/polygon_potential.rs works it out).
+const CUP: &str = "bounds = [0, 0, 20, 10]\n[[obstacle]]\nname = \"cup\"\n\
+                   points = [[10, 2], [13, 2], [13, 8], [10, 8], [10, 7], [12, 7], [12, 3], [10, 3]]\n";
+
+/// Runs armplan: (exit code, stdout, stderr).
+fn run_code(args: &[&str]) -> (Option<i32>, String, String) {
+    let out = crate::common::command().args(args).output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn potential_field_stuck_exits_1_escapes_reach() {
+    let map = temp("cup.toml", CUP);
+    let png = temp("cup.png", "");
+    let args = [
+        "polygon",
+        &map,
+        "--start",
+        "2,5",
+        "--goal",
+        "16.5,5",
+        "--algo",
+        "potential",
+    ];
+    let (code, out, err) = run_code(&[&args[..], &["--png", &png]].concat());
+    assert_eq!(code, Some(1), "{out}{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 2, "{out}");
+    let at = lines[0]
+        .strip_prefix("result: stuck (local minimum at ")
+        .and_then(|r| r.strip_suffix(')'))
+        .unwrap_or_else(|| panic!("{out}"));
+    let (x, y) = at.split_once(',').unwrap();
+    let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+    assert!((x - 10.689).abs() < 0.01 && (y - 5.0).abs() < 1e-3, "{at}");
+    let walked: f64 = field(&out, "walked: ").parse().unwrap();
+    assert!(walked >= x - 2.0 && walked < x - 1.5, "{walked}");
+    assert!(
+        err.contains(&format!(
+            "potential did not reach the goal: stuck (local minimum at {at})"
+        )),
+        "{err}"
+    );
+    assert!(image::open(&png).unwrap().width() >= 100);
+    // Navigation escape: the visibility graph's path from the minimum.
+    let (code, out, err) = run_code(&[&args[..], &["--escape", "nav"]].concat());
+    assert_eq!(code, Some(0), "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 5, "{out}");
+    assert_eq!(lines[0], format!("escapes: {at}"));
+    assert_eq!(lines[1], "result: reached");
+    assert!(lines[2].starts_with("length: ") && lines[3].starts_with("steps: "));
+    assert!(
+        lines[4].starts_with("time: ") && lines[4].ends_with(" ms"),
+        "{out}"
+    );
+    // Random walks, seeded: the same lines twice.
+    let walk = [
+        &args[..],
+        &[
+            "--escape",
+            "walk",
+            "--walk-steps",
+            "40",
+            "--walk-tries",
+            "20",
+            "--seed",
+            "5",
+        ],
+    ]
+    .concat();
+    let (code, out, err) = run_code(&walk);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(field(&out, "escapes: ").split(' ').count(), 5, "{out}");
+    assert_eq!(field(&out, "result: "), "reached");
+    let (_, again, _) = run_code(&walk);
+    assert_eq!(field(&out, "length: "), field(&again, "length: "));
+    // Bad escape, gain or start: an error naming it, exit non-zero.
+    for (extra, want) in [
+        (vec!["--escape", "jump"], "jump"),
+        (vec!["--repulsive-gain", "NaN"], "repulsive gain"),
+        (
+            vec!["--walk-steps", "0", "--escape", "walk"],
+            "random-walk escape steps",
+        ),
+    ] {
+        let (code, _, err) = run_code(&[&args[..], &extra].concat());
+        assert!(code != Some(0) && err.contains(want), "{extra:?}: {err}");
+    }
+    let (code, _, err) = run_code(&[
+        "polygon",
+        &map,
+        "--start",
+        "12.5,5",
+        "--goal",
+        "16.5,5",
+        "--algo",
+        "potential",
+    ]);
+    assert!(
+        code == Some(1) && err.contains("inside obstacle 'cup'"),
+        "{err}"
+    );
+}
+
+#[test]
+fn potential_field_reaches_in_an_empty_box_and_on_grid_maps() {
+    let map = temp("empty.toml", "bounds = [0, 0, 20, 20]\n");
+    let (code, out, err) = run_code(&[
+        "polygon",
+        &map,
+        "--start",
+        "5,10",
+        "--goal",
+        "15,10",
+        "--algo",
+        "potential",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 4, "{out}");
+    assert_eq!(lines[0], "result: reached");
+    let len: f64 = field(&out, "length: ").parse().unwrap();
+    assert!((len - 10.0).abs() < 1e-9, "{len}");
+    assert!(lines[2].starts_with("steps: ") && lines[3].starts_with("time: "));
+    // scenes/maps/cup.txt as polygons, a disc of radius 0.3: stuck in the
+    // cup (inside x ∈ [14, 20], y ∈ [5, 11] in cells), exit 1; with the
+    // navigation escape, reached.
+    let args = [
+        "polygon",
+        "scenes/maps/cup.txt",
+        "--start",
+        "2,8",
+        "--goal",
+        "28,8",
+        "--algo",
+        "potential",
+        "--radius",
+        "0.3",
+    ];
+    let (code, out, _) = run_code(&args);
+    assert_eq!(code, Some(1), "{out}");
+    let at = field(&out, "result: stuck (local minimum at ");
+    let (x, y) = at.trim_end_matches(')').split_once(',').unwrap();
+    let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+    assert!(x > 14.0 && x < 20.0 && y > 5.0 && y < 11.0, "{at}");
+    let (code, out, err) = run_code(&[&args[..], &["--escape", "nav"]].concat());
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(field(&out, "result: "), "reached");
+}

@@ -1,20 +1,26 @@
 //! `armplan polygon` — plan among polygonal obstacles.
 //!
-//! `armplan polygon MAP --start X,Y --goal X,Y [--algo visibility|reduced-visibility|voronoi|cells]
+//! `armplan polygon MAP --start X,Y --goal X,Y [--algo visibility|reduced-visibility|voronoi|cells|potential]
 //! [--radius R] [--png path.png] [--rrd FILE | --spawn]`
+//! (`potential` also takes `--repulsive-gain`, `--influence`, `--escape
+//! none|walk|nav`, `--walk-steps`, `--walk-tries`, `--seed`, as `armplan
+//! grid` does)
 //!
 //! MAP is a polygon map (`.toml` / `.json`) or any map `armplan grid` reads;
 //! a grid map's blocked cells become polygons exactly (cell `(x, y)` is the
 //! square `[x, x+1] × [y, y+1]`) and `--start` / `--goal` are cells standing
 //! for their centres; lengths are then in cells. Prints `length: …`,
-//! `nodes: …`, `edges: …` and `time: … ms`.
+//! `nodes: …`, `edges: …` and `time: … ms`; the potential field prints
+//! `escapes: …` (when it left minima), `result: …`, then `length: …`,
+//! `steps: …`, `time: … ms` when it reached the goal, or `walked: …` and
+//! exits 1 when not.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use armplan::grid::OccupancyGrid;
+use armplan::grid::{Escape, LocalSettings, OccupancyGrid};
 use armplan::polygon::{
-    Point, PolygonAlgorithm, PolygonMap, PolygonPath, PolygonPlan, ARC_SEGMENTS,
+    Point, PolygonAlgorithm, PolygonMap, PolygonOutcome, PolygonPath, PolygonPlan, ARC_SEGMENTS,
 };
 use armplan::{Error, Result};
 
@@ -47,6 +53,26 @@ pub struct Args {
     /// cells and the path into a PNG.
     #[arg(long)]
     png: Option<PathBuf>,
+    /// Potential field: repulsive gain η (0: attraction only).
+    #[arg(long, default_value_t = 20.0)]
+    repulsive_gain: f64,
+    /// Potential field: influence distance Q* of the repulsion (map units; cells for a grid map).
+    #[arg(long, default_value_t = 3.0)]
+    influence: f64,
+    /// Potential field at a local minimum: `none` (stop and report it),
+    /// `walk` (random walks, then descend again) or `nav` (finish on the
+    /// visibility graph's shortest path).
+    #[arg(long, default_value = "none", value_parser = ["none", "walk", "nav"])]
+    escape: String,
+    /// `--escape walk`: steps per random walk (each one descent step long).
+    #[arg(long, default_value_t = 20)]
+    walk_steps: usize,
+    /// `--escape walk`: random walks per run.
+    #[arg(long, default_value_t = 50)]
+    walk_tries: usize,
+    /// `--escape walk`: seed of the walks.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
     #[command(flatten)]
     viz: crate::viz_args::VizArgs,
 }
@@ -73,17 +99,75 @@ pub fn run(a: Args) -> Result<()> {
     };
     let original = map;
     let map = original.grown(a.radius, ARC_SEGMENTS)?;
+    let ls = LocalSettings {
+        repulsive_gain: a.repulsive_gain,
+        influence: a.influence,
+        escape: match a.escape.as_str() {
+            "walk" => Escape::RandomWalk {
+                steps: a.walk_steps,
+                tries: a.walk_tries,
+                seed: a.seed,
+            },
+            "nav" => Escape::Navigation,
+            _ => Escape::None,
+        },
+        ..LocalSettings::default()
+    };
     let t0 = Instant::now();
-    let plan = a.algo.run(&map, start, goal)?;
+    let plan = a.algo.run_with(&map, start, goal, &ls)?;
     let dt = t0.elapsed().as_secs_f64();
+    if a.algo == PolygonAlgorithm::Potential {
+        return report_descent(&a, &original, &map, &plan, (start, goal), dt);
+    }
     println!("length: {}", plan.path.length);
     println!("nodes: {}", plan.nodes.len());
     println!("edges: {}", plan.edges.len());
     println!("time: {:.3} ms", dt * 1e3);
     if let Some(png) = &a.png {
-        write_png(png, &original, &map, &plan)?;
+        write_png(png, &original, &map, &plan, (start, goal))?;
     }
     record(&a, &original, &map, &plan)
+}
+
+/// The potential field's report, as `armplan grid --algo potential` gives
+/// it: `escapes:` (the minima left, if any), `result:`, then `length:`,
+/// `steps:`, `time:` at the goal; otherwise `walked:` and
+/// [`Error::NotReached`] (exit 1), after the drawing.
+fn report_descent(
+    a: &Args,
+    original: &PolygonMap,
+    map: &PolygonMap,
+    plan: &PolygonPlan,
+    ends: (Point, Point),
+    dt: f64,
+) -> Result<()> {
+    if !plan.escapes.is_empty() {
+        let at: Vec<String> = plan
+            .escapes
+            .iter()
+            .map(|p| format!("{},{}", p.0, p.1))
+            .collect();
+        println!("escapes: {}", at.join(" "));
+    }
+    println!("result: {}", plan.outcome);
+    let draw = || -> Result<()> {
+        if let Some(png) = &a.png {
+            write_png(png, original, map, plan, ends)?;
+        }
+        record(a, original, map, plan)
+    };
+    if plan.outcome != PolygonOutcome::Reached {
+        println!("walked: {}", plan.path.length);
+        draw()?;
+        return Err(Error::NotReached {
+            algorithm: a.algo.name(),
+            outcome: plan.outcome.to_string(),
+        });
+    }
+    println!("length: {}", plan.path.length);
+    println!("steps: {}", plan.path.expansions);
+    println!("time: {:.3} ms", dt * 1e3);
+    draw()
 }
 
 #[cfg(feature = "rerun")]
@@ -134,12 +218,13 @@ fn cell(s: &str, what: &'static str, grid: &OccupancyGrid) -> Result<Point> {
 
 /// Obstacles as read dark grey, the margin grown by the radius lighter,
 /// cell outlines green, roadmap edges blue, the path red, start green, goal
-/// blue.
+/// blue, the minima a potential field escaped from orange.
 fn write_png(
     out: &Path,
     original: &PolygonMap,
     map: &PolygonMap,
     plan: &PolygonPlan,
+    (start, goal): (Point, Point),
 ) -> Result<()> {
     let path: &PolygonPath = &plan.path;
     let [x0, y0, x1, y1] = map.bounds();
@@ -201,12 +286,11 @@ fn write_png(
     for wnd in path.points.windows(2) {
         line(wnd[0], wnd[1], [220, 30, 30], 1, &mut img);
     }
-    for (p, c) in [path.points.first(), path.points.last()]
-        .into_iter()
-        .flatten()
-        .zip([[0, 170, 0], [0, 90, 230]])
-    {
-        line(*p, *p, c, 3, &mut img);
+    for p in &plan.escapes {
+        line(*p, *p, [240, 140, 0], 2, &mut img);
+    }
+    for (p, c) in [(start, [0, 170, 0]), (goal, [0, 90, 230])] {
+        line(p, p, c, 3, &mut img);
     }
     crate::grid::encode_png(out, &img)
 }
