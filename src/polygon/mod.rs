@@ -1,6 +1,6 @@
 //! Planning among polygonal obstacles: polygon maps, their exact conversion
-//! from occupancy grids, a disc robot's obstacles grown by its radius, and
-//! the roadmaps that search them.
+//! from occupancy grids, a disc robot's obstacles grown by its radius, the
+//! roadmaps that search them, and a potential field that descends them.
 //!
 //! # Conventions
 //!
@@ -29,8 +29,10 @@
 //! | [`VisibilityGraph`] (reduced) | only edges tangent at both ends (supporting and separating lines) |
 //! | [`VoronoiRoadmap`] | generalized Voronoi diagram (maximum clearance) from sampled boundaries |
 //! | [`CellDecomposition`] | trapezoidal (vertical) decomposition, path through shared-side midpoints |
+//! | [`potential_descent`] ([`PotentialField`]) | artificial potential field: gradient descent, local minima reported, random-walk or visibility-graph escape (Khatib 1986; Choset et al. 2005, §4.1) |
 //!
-//! [`PolygonAlgorithm`] names them for the command line.
+//! [`PolygonAlgorithm`] names them for the command line; the potential
+//! field may stop short of the goal, which [`PolygonPlan::outcome`] says.
 
 mod algorithm;
 mod cells;
