@@ -449,6 +449,8 @@ fn polygon_maps_roadmaps_cells_and_paths() {
         rec.log_polygon_plan(&plan).unwrap();
         rec.finish().unwrap();
         let s = read_recording(&file).unwrap();
+        // The potential field searches no roadmap: nothing logged for it.
+        let roadmap = algo != PolygonAlgorithm::Potential;
         for p in [
             "polygon/bounds",
             "polygon/obstacles",
@@ -457,6 +459,10 @@ fn polygon_maps_roadmaps_cells_and_paths() {
             "polygon/roadmap/edges",
             "polygon/path",
         ] {
+            if p.starts_with("polygon/roadmap") && !roadmap {
+                assert!(s.entity(p).is_none(), "{p}");
+                continue;
+            }
             assert!(
                 has_strips(&s, p),
                 "{}: {p} in {:?}",
@@ -466,7 +472,8 @@ fn polygon_maps_roadmaps_cells_and_paths() {
             assert_eq!(s.entity(p).unwrap().static_rows, 1, "{p}");
         }
         for p in ["polygon/start", "polygon/goal", "polygon/roadmap/nodes"] {
-            assert!(s.entity(p).is_some(), "{}: {p}", algo.name());
+            let want = roadmap || !p.starts_with("polygon/roadmap");
+            assert_eq!(s.entity(p).is_some(), want, "{}: {p}", algo.name());
         }
         // Trapezoids only for the cell decomposition.
         assert_eq!(

@@ -384,7 +384,7 @@ pub fn potential_descent(
 fn descend(field: &PotentialField, p: Point, h: f64) -> Option<Point> {
     let here = field.eval(p, 2.0 * h);
     let g = here.grad.0.hypot(here.grad.1);
-    if !(g > FLAT) || !g.is_finite() {
+    if !g.is_finite() || g <= FLAT {
         return None;
     }
     let dir = (-here.grad.0 / g, -here.grad.1 / g);
