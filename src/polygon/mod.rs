@@ -1,6 +1,6 @@
 //! Planning among polygonal obstacles: polygon maps, their exact conversion
-//! from occupancy grids, a disc robot's obstacles grown by its radius, and
-//! the roadmaps that search them.
+//! from occupancy grids, a disc robot's obstacles grown by its radius, the
+//! roadmaps that search them, and a potential field that descends them.
 //!
 //! # Conventions
 //!
@@ -33,8 +33,10 @@
 //! | [`VoronoiRoadmap`] | generalized Voronoi diagram (maximum clearance) from sampled boundaries |
 //! | [`CellDecomposition`] | trapezoidal (vertical) decomposition, path through shared-side midpoints |
 //! | [`Boustrophedon`] | boustrophedon decomposition (Choset & Pignon 1997): cells split only where the sweep line's connectivity changes; a coverage path, not a start–goal path |
+//! | [`potential_descent`] ([`PotentialField`]) | artificial potential field: gradient descent, local minima reported, random-walk or visibility-graph escape (Khatib 1986; Choset et al. 2005, §4.1) |
 //!
-//! [`PolygonAlgorithm`] names them for the command line.
+//! [`PolygonAlgorithm`] names them for the command line; the potential
+//! field may stop short of the goal, which [`PolygonPlan::outcome`] says.
 
 mod algorithm;
 mod boustrophedon;
@@ -43,15 +45,17 @@ mod from_grid;
 pub mod geometry;
 mod grow;
 mod io;
+mod potential;
 mod simplify;
 mod sweep;
 mod visibility;
 mod voronoi;
 
-pub use algorithm::{PolygonAlgorithm, PolygonPlan};
+pub use algorithm::{PolygonAlgorithm, PolygonOutcome, PolygonPlan};
 pub use boustrophedon::{Boustrophedon, CoveragePath, MAX_LANES};
 pub use cells::CellDecomposition;
 pub use grow::ARC_SEGMENTS;
+pub use potential::{potential_descent, PotentialField};
 pub use visibility::VisibilityGraph;
 pub use voronoi::VoronoiRoadmap;
 

@@ -14,4 +14,5 @@ mod grid_planners;
 mod nn;
 mod polygon;
 mod polygon_coverage;
+mod polygon_potential;
 mod polygon_simplify;
