@@ -5,6 +5,7 @@ use super::local::{LocalRun, LocalSettings, Outcome};
 use super::search::Query;
 use super::{
     Cell, DStarLite, GridPath, GridSearch, GridSettings, NavigationFunction, OccupancyGrid,
+    VoronoiRoadmap,
 };
 use crate::{Error, Result};
 
@@ -60,11 +61,14 @@ pub enum GridAlgorithm {
     Rtaa,
     /// [`super::reaction_diffusion`] (FitzHugh–Nagumo wave).
     Rd,
+    /// [`VoronoiRoadmap`]: retraction onto the grid's Voronoi skeleton, the
+    /// widest then shortest skeleton path (Choset et al. 2005, §5.2).
+    Voronoi,
 }
 
 impl GridAlgorithm {
     /// Every algorithm, in the order the command line lists them.
-    pub const ALL: [GridAlgorithm; 17] = [
+    pub const ALL: [GridAlgorithm; 18] = [
         GridAlgorithm::Astar,
         GridAlgorithm::Dijkstra,
         GridAlgorithm::Bfs,
@@ -82,6 +86,7 @@ impl GridAlgorithm {
         GridAlgorithm::Lrta,
         GridAlgorithm::Rtaa,
         GridAlgorithm::Rd,
+        GridAlgorithm::Voronoi,
     ];
 
     /// The name [`GridAlgorithm::from_name`] reads (`astar`, `lazy-theta`, …).
@@ -104,6 +109,7 @@ impl GridAlgorithm {
             GridAlgorithm::Lrta => "lrta",
             GridAlgorithm::Rtaa => "rtaa",
             GridAlgorithm::Rd => "rd",
+            GridAlgorithm::Voronoi => "voronoi",
         }
     }
 
@@ -143,6 +149,9 @@ impl GridAlgorithm {
             GridAlgorithm::Rd => {
                 "Reaction-diffusion (FitzHugh-Nagumo wave), path down its arrival times"
             }
+            GridAlgorithm::Voronoi => {
+                "Voronoi roadmap: retract onto the EDT skeleton, widest then shortest path on it"
+            }
         }
     }
 
@@ -163,8 +172,9 @@ impl GridAlgorithm {
     ///
     /// With `explored`, one entry per cell (row-major: `y · width + x`),
     /// a run that finds a path also marks the cells the planner expanded:
-    /// jump points for JPS, the cells the wave reached for `Dt`; D* Lite
-    /// marks nothing (it leaves `explored` as it is).
+    /// jump points for JPS, the cells the wave reached for `Dt`, the
+    /// skeleton for `Voronoi`; D* Lite marks nothing (it leaves `explored`
+    /// as it is).
     pub fn run(
         self,
         ws: &mut GridSearch,
@@ -192,6 +202,17 @@ impl GridAlgorithm {
                 return nav.descend(grid, start);
             }
             GridAlgorithm::DstarLite => return DStarLite::new(grid, start, goal, s)?.plan(),
+            GridAlgorithm::Voronoi => {
+                let query = ws.open(grid, start, goal, s)?;
+                let roadmap = VoronoiRoadmap::new(grid);
+                let path = roadmap.plan_query(ws, &query);
+                if let (Some(explored), Ok(_)) = (explored, &path) {
+                    for (e, k) in explored.iter_mut().zip(roadmap.skeleton()) {
+                        *e = k;
+                    }
+                }
+                return path;
+            }
             GridAlgorithm::Rd => {
                 let r = super::reaction_diffusion(grid, start, goal, s, &Default::default())?;
                 if let Some(explored) = explored {

@@ -27,11 +27,13 @@ pub fn squared_distance_transform_1d(f: &[f64], d: &mut [f64]) {
     let n = f.len().min(d.len());
     let mut v = vec![0usize; n];
     let mut z = vec![0.0f64; n + 1];
-    edt_1d(&f[..n], &mut d[..n], &mut v, &mut z);
+    edt_1d(&f[..n], &mut d[..n], &mut v, &mut z, None);
 }
 
-/// The lower envelope pass with caller scratch (`v`: n, `z`: n + 1).
-fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+/// The lower envelope pass with caller scratch (`v`: n, `z`: n + 1). With
+/// `arg`, also the minimising site of every `q` (left as it is where all of
+/// `f` is infinite).
+fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64], mut arg: Option<&mut [usize]>) {
     let n = f.len();
     // Parabolas only at finite sites.
     let mut k: isize = -1;
@@ -73,7 +75,54 @@ fn edt_1d(f: &[f64], d: &mut [f64], v: &mut [usize], z: &mut [f64]) {
         let p = v[j];
         let dd = q as f64 - p as f64;
         *dq = dd * dd + f[p];
+        if let Some(a) = arg.as_deref_mut() {
+            a[q] = p;
+        }
     }
+}
+
+/// The exact feature transform of a padded passability array (`pw` × `ph`,
+/// row-major, 0 = blocked): for every index, the squared distance in cells²
+/// to the nearest blocked cell centre and that cell's padded index. The
+/// same two passes as [`DistanceMap::from_grid`] (Felzenszwalb &
+/// Huttenlocher 2012), keeping the argmin of each: the column pass finds the
+/// nearest blocked row in each column, the row pass the best column, so the
+/// site is exact (ties broken by the lower envelope's order). The padded
+/// ring is blocked, so every index has a site: the area outside the grid
+/// counts as obstacle, as do unknown cells.
+pub(crate) fn nearest_blocked(pass: &[u8], pw: usize, ph: usize) -> (Vec<f64>, Vec<u32>) {
+    let n = pw.max(ph);
+    let (mut f, mut d) = (vec![0.0; n], vec![0.0; n]);
+    let (mut v, mut z) = (vec![0usize; n], vec![0.0; n + 1]);
+    let mut arg = vec![0usize; n];
+    let mut sq = vec![f64::INFINITY; pw * ph];
+    // Nearest blocked row of each column (`row[y·pw + x]`).
+    let mut row = vec![0usize; pw * ph];
+    for x in 0..pw {
+        for y in 0..ph {
+            f[y] = if pass[y * pw + x] == 0 {
+                0.0
+            } else {
+                f64::INFINITY
+            };
+        }
+        edt_1d(&f[..ph], &mut d[..ph], &mut v, &mut z, Some(&mut arg[..ph]));
+        for y in 0..ph {
+            sq[y * pw + x] = d[y];
+            row[y * pw + x] = arg[y];
+        }
+    }
+    let mut site = vec![0u32; pw * ph];
+    for y in 0..ph {
+        f[..pw].copy_from_slice(&sq[y * pw..(y + 1) * pw]);
+        edt_1d(&f[..pw], &mut d[..pw], &mut v, &mut z, Some(&mut arg[..pw]));
+        sq[y * pw..(y + 1) * pw].copy_from_slice(&d[..pw]);
+        for x in 0..pw {
+            let cx = arg[x];
+            site[y * pw + x] = (row[y * pw + cx] * pw + cx) as u32;
+        }
+    }
+    (sq, site)
 }
 
 /// Distance from every cell centre to the nearest occupied cell centre.
@@ -121,14 +170,14 @@ impl DistanceMap {
             for y in 0..h {
                 f[y] = sq[y * w + x];
             }
-            edt_1d(&f[..h], &mut d[..h], &mut v, &mut z);
+            edt_1d(&f[..h], &mut d[..h], &mut v, &mut z, None);
             for y in 0..h {
                 sq[y * w + x] = d[y];
             }
         }
         for y in 0..h {
             f[..w].copy_from_slice(&sq[y * w..(y + 1) * w]);
-            edt_1d(&f[..w], &mut d[..w], &mut v, &mut z);
+            edt_1d(&f[..w], &mut d[..w], &mut v, &mut z, None);
             sq[y * w..(y + 1) * w].copy_from_slice(&d[..w]);
         }
         DistanceMap {

@@ -29,6 +29,7 @@
 //! | [`GridAlgorithm::LazyTheta`] | Lazy Theta* (any-angle) |
 //! | [`NavigationFunction`] | wavefront / distance-transform planning |
 //! | [`DStarLite`] | D* Lite incremental replanning |
+//! | [`VoronoiRoadmap`] | Voronoi roadmap (GVD skeleton of the exact EDT), max-clearance paths |
 //! | [`potential_descent`] | potential field descent, local minima reported |
 //! | [`bug1`], [`bug2`], [`distbug`], [`wander`] | sensor-based Bug family on a [`RangeSensor`] |
 //! | [`lrta_star`], [`rtaa_star`] | real-time search with lookahead, learning over trials |
@@ -82,8 +83,10 @@ mod search;
 mod sensor;
 mod simplify;
 mod theta;
+mod voronoi;
 mod wander;
 mod wavefront;
+mod widest;
 
 pub use algorithm::GridAlgorithm;
 pub use bug1::bug1;
@@ -101,6 +104,7 @@ pub use rtaa::rtaa_star;
 pub use search::GridSearch;
 pub use sensor::RangeSensor;
 pub use simplify::simplify_path;
+pub use voronoi::VoronoiRoadmap;
 pub use wander::wander;
 pub use wavefront::NavigationFunction;
 
