@@ -121,13 +121,22 @@ fn d2(pw: usize, a: usize, b: usize) -> i64 {
     dx * dx + dy * dy
 }
 
-/// `(a − m)·(b − m)` with `m` the middle of padded indices `s` and `n`,
-/// times 4 (doubled coordinates keep it an integer).
-fn dot_at_middle(pw: usize, a: usize, b: usize, s: usize, n: usize) -> i64 {
+/// Whether sites `a` and `b` are seen from the middle `m` of padded
+/// indices `s` and `n` under an angle wider than 60°:
+/// `(a − m)·(b − m) < ½ |a − m| |b − m|`, in doubled coordinates (so
+/// integers) and squared.
+fn wide_angle(pw: usize, a: usize, b: usize, s: usize, n: usize) -> bool {
     let c = |i: usize| ((i % pw) as i64, (i / pw) as i64);
     let ((ax, ay), (bx, by), (sx, sy), (nx, ny)) = (c(a), c(b), c(s), c(n));
     let (mx, my) = (sx + nx, sy + ny);
-    (2 * ax - mx) * (2 * bx - mx) + (2 * ay - my) * (2 * by - my)
+    let (ux, uy, vx, vy) = (2 * ax - mx, 2 * ay - my, 2 * bx - mx, 2 * by - my);
+    let dot = ux * vx + uy * vy;
+    dot <= 0 || 4 * dot * dot < (ux * ux + uy * uy) * (vx * vx + vy * vy)
+}
+
+/// Whether two blocked padded indices touch (or are one).
+fn adjacent(pw: usize, a: usize, b: usize) -> bool {
+    (a % pw).abs_diff(b % pw) <= 1 && (a / pw).abs_diff(b / pw) <= 1
 }
 
 /// The 8-connected obstacle of every blocked padded index (`u32::MAX` on
@@ -173,10 +182,10 @@ impl VoronoiRoadmap {
         let (mut sq, site) = nearest_blocked(pass, pw, ph);
         let label = obstacles(pass, pw, ph);
         let site = |i: usize| site[i] as usize;
-        // Different sides: different obstacles, or an obtuse angle at the
-        // pair's middle.
+        // Different sides: different obstacles, or two cells of one
+        // obstacle that do not touch, seen under more than 60°.
         let apart = |a: usize, b: usize, s: usize, n: usize| {
-            label[a] != label[b] || dot_at_middle(pw, a, b, s, n) < 0
+            label[a] != label[b] || (!adjacent(pw, a, b) && wide_angle(pw, a, b, s, n))
         };
         let mut skeleton = vec![false; pass.len()];
         for y in 1..=h {

@@ -11,5 +11,6 @@ mod grid_errors;
 mod grid_local;
 mod grid_movingai;
 mod grid_planners;
+mod grid_voronoi;
 mod nn;
 mod polygon;
