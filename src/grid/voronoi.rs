@@ -221,6 +221,30 @@ impl VoronoiRoadmap {
                 }
             }
         }
+        // Bridge diagonal steps, so that 4-connected moves can follow it:
+        // where two skeleton cells touch only at a corner, the clearer free
+        // one of their two common neighbours joins.
+        for y in 1..=h {
+            for x in 1..=w {
+                let s = y * pw + x;
+                if !skeleton[s] {
+                    continue;
+                }
+                for (side, down) in [(s + 1, s + pw + 1), (s - 1, s + pw - 1)] {
+                    let (c1, c2) = (side, s + pw);
+                    if !skeleton[down] || skeleton[c1] || skeleton[c2] {
+                        continue;
+                    }
+                    let pick = match (pass[c1] != 0, pass[c2] != 0) {
+                        (true, true) if sq[c2] > sq[c1] => c2,
+                        (true, _) => c1,
+                        (false, true) => c2,
+                        (false, false) => continue,
+                    };
+                    skeleton[pick] = true;
+                }
+            }
+        }
         for (v, &p) in sq.iter_mut().zip(pass) {
             if p == 0 {
                 *v = 0.0;

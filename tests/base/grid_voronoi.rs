@@ -402,6 +402,12 @@ fn random_maps_path_is_legal_and_as_clear_as_the_widest_path() {
             let p = match vor {
                 Ok(p) => p,
                 Err(Error::NoPath { .. }) => {
+                    if no_path < 6 && std::env::var("VOR_DEBUG").is_ok() {
+                        let mut pic = show(&g, &roadmap).into_bytes();
+                        pic[s.1 * (g.width() + 1) + s.0] = b'S';
+                        pic[t.1 * (g.width() + 1) + t.0] = b'T';
+                        eprintln!("{st:?}\n{}", String::from_utf8(pic).unwrap());
+                    }
                     no_path += 1;
                     continue;
                 }
