@@ -75,6 +75,7 @@ mod local;
 mod los;
 mod lrta;
 pub mod movingai;
+mod obstacle_path;
 mod potential;
 mod reaction_diffusion;
 mod realtime;

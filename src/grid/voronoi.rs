@@ -74,9 +74,10 @@
 //! goal's retraction points answers `NoPath` even where a path exists
 //! (tests/base/grid_voronoi.rs measures how often on random maps).
 
-use std::collections::VecDeque;
+use std::collections::{HashMap, VecDeque};
 
 use super::edt::nearest_blocked;
+use super::obstacle_path::{blocked_path_within, chebyshev};
 use super::search::{key, no_path, GridSearch, Query};
 use super::widest::widest_bottleneck;
 use super::{moves, polyline_length, Cell, GridPath, GridSettings, OccupancyGrid};
@@ -121,23 +122,9 @@ fn d2(pw: usize, a: usize, b: usize) -> i64 {
     dx * dx + dy * dy
 }
 
-/// Whether sites `a` and `b` are seen from the middle `m` of padded
-/// indices `s` and `n` under an angle wider than 60°:
-/// `(a − m)·(b − m) < ½ |a − m| |b − m|`, in doubled coordinates (so
-/// integers) and squared.
-fn wide_angle(pw: usize, a: usize, b: usize, s: usize, n: usize) -> bool {
-    let c = |i: usize| ((i % pw) as i64, (i / pw) as i64);
-    let ((ax, ay), (bx, by), (sx, sy), (nx, ny)) = (c(a), c(b), c(s), c(n));
-    let (mx, my) = (sx + nx, sy + ny);
-    let (ux, uy, vx, vy) = (2 * ax - mx, 2 * ay - my, 2 * bx - mx, 2 * by - my);
-    let dot = ux * vx + uy * vy;
-    dot <= 0 || 4 * dot * dot < (ux * ux + uy * uy) * (vx * vx + vy * vy)
-}
-
-/// Whether two blocked padded indices touch (or are one).
-fn adjacent(pw: usize, a: usize, b: usize) -> bool {
-    (a % pw).abs_diff(b % pw) <= 1 && (a / pw).abs_diff(b / pw) <= 1
-}
+/// How many steps longer than the straight (Chebyshev) way a path through
+/// an obstacle between two of its cells may be for them to count as one side.
+const DETOUR: usize = 2;
 
 /// The 8-connected obstacle of every blocked padded index (`u32::MAX` on
 /// free ones); the ring round the grid is blocked and so one obstacle with
@@ -183,9 +170,20 @@ impl VoronoiRoadmap {
         let label = obstacles(pass, pw, ph);
         let site = |i: usize| site[i] as usize;
         // Different sides: different obstacles, or two cells of one
-        // obstacle that do not touch, seen under more than 60°.
-        let apart = |a: usize, b: usize, s: usize, n: usize| {
-            label[a] != label[b] || (!adjacent(pw, a, b) && wide_angle(pw, a, b, s, n))
+        // obstacle with no short way between them through it.
+        let mut seen = vec![false; pass.len()];
+        let mut memo = HashMap::new();
+        let mut apart = |a: usize, b: usize| {
+            if a == b {
+                return false;
+            }
+            if label[a] != label[b] {
+                return true;
+            }
+            let limit = chebyshev(pw, a, b) + DETOUR;
+            !*memo
+                .entry((a.min(b), a.max(b)))
+                .or_insert_with(|| blocked_path_within(pass, pw, ph, a, b, limit, &mut seen))
         };
         let mut skeleton = vec![false; pass.len()];
         for y in 1..=h {
@@ -198,7 +196,7 @@ impl VoronoiRoadmap {
                 for n in [s + 1, s - 1, s + pw, s - pw] {
                     if pass[n] == 0 {
                         // Measured at s itself: the middle of (s, s).
-                        if apart(a, n, s, s) {
+                        if apart(a, n) {
                             skeleton[s] = true;
                         }
                         continue;
@@ -207,7 +205,7 @@ impl VoronoiRoadmap {
                         continue; // each free pair once
                     }
                     let b = site(n);
-                    if a == b || !apart(a, b, s, n) {
+                    if a == b || !apart(a, b) {
                         continue;
                     }
                     let stab_s = d2(pw, s, b) - d2(pw, s, a);

@@ -223,7 +223,10 @@ fn corridor_skeleton_on_the_midline_with_half_width_clearance() {
 fn two_wide_corridor_marks_both_middle_cells_and_one_wide_passage_its_cells() {
     // Corridor rows 1–2 between walls in rows 0 and 3 that reach the map's
     // sides: both rows are 1 from a wall and stand equally far from the
-    // bisector, so both are skeleton.
+    // bisector, so both are skeleton, except near the ends: there the two
+    // walls' cells (x, 0) and (x, 3) are joined round the map's edge by a
+    // path through blocked cells of 2x + 3 steps, within the straight 3 plus
+    // the 2 allowed (x ≤ 1, and x ≥ 8 on the right), so one side.
     let g = grid(
         "##########\n\
          ..........\n\
@@ -231,15 +234,14 @@ fn two_wide_corridor_marks_both_middle_cells_and_one_wide_passage_its_cells() {
          ##########\n",
     );
     let r = VoronoiRoadmap::new(&g);
-    for x in 1..9 {
-        assert!(
-            r.is_skeleton(x, 1) && r.is_skeleton(x, 2),
-            "{}",
-            show(&g, &r)
-        );
+    for x in 0..10 {
+        let inside = (2..8).contains(&x);
+        assert_eq!(r.is_skeleton(x, 1), inside, "{}", show(&g, &r));
+        assert_eq!(r.is_skeleton(x, 2), inside, "{}", show(&g, &r));
     }
     // A passage one cell wide: each of its cells has blocked cells on two
-    // opposite sides.
+    // opposite sides, (x, 0) and (x, 2), joined round the edge in 2x + 2
+    // steps: more than 2 + 2 from x = 2 to 4.
     let g = grid(
         "#######\n\
          .......\n\
@@ -247,7 +249,12 @@ fn two_wide_corridor_marks_both_middle_cells_and_one_wide_passage_its_cells() {
     );
     let r = VoronoiRoadmap::new(&g);
     for x in 0..7 {
-        assert!(r.is_skeleton(x, 1), "{}", show(&g, &r));
+        assert_eq!(
+            r.is_skeleton(x, 1),
+            (2..=4).contains(&x),
+            "{}",
+            show(&g, &r)
+        );
         assert_eq!(r.clearance(x, 1), 1.0);
     }
     let p = GridSearch::new()
@@ -402,12 +409,6 @@ fn random_maps_path_is_legal_and_as_clear_as_the_widest_path() {
             let p = match vor {
                 Ok(p) => p,
                 Err(Error::NoPath { .. }) => {
-                    if no_path < 6 && std::env::var("VOR_DEBUG").is_ok() {
-                        let mut pic = show(&g, &roadmap).into_bytes();
-                        pic[s.1 * (g.width() + 1) + s.0] = b'S';
-                        pic[t.1 * (g.width() + 1) + t.0] = b'T';
-                        eprintln!("{st:?}\n{}", String::from_utf8(pic).unwrap());
-                    }
                     no_path += 1;
                     continue;
                 }
@@ -431,23 +432,12 @@ fn random_maps_path_is_legal_and_as_clear_as_the_widest_path() {
             assert!(c >= ca - SLACK, "{c} < A* {ca}");
         }
     }
-    eprintln!("voronoi: {queries} connected queries, {no_path} NoPath, {short} below the widest path (worst by {worst})");
-}
-
-#[test]
-fn zz_debug_show() {
-    let g = corridor_map();
-    eprintln!("{}", show(&g, &VoronoiRoadmap::new(&g)));
-    let g = grid(
-        "...............\n\
-         .#########.....\n\
-         .#.............\n\
-         .#.............\n\
-         .#.............\n\
-         .#########.....\n\
-         ...............\n",
+    eprintln!(
+        "voronoi: {queries} connected queries, {no_path} NoPath, \
+         {short} below the widest path (worst by {worst})"
     );
-    eprintln!("{}", show(&g, &VoronoiRoadmap::new(&g)));
-    let g = OccupancyGrid::new(14, 9).unwrap();
-    eprintln!("{}", show(&g, &VoronoiRoadmap::new(&g)));
+    // Not a theorem of the digital skeleton (see the module notes), but
+    // none of these queries misses.
+    assert_eq!(no_path, 0);
+    assert!(queries > 1500);
 }
