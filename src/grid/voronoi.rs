@@ -19,16 +19,18 @@
 //! obstacles by 8-connectivity; the ring outside the grid is one obstacle
 //! with every obstacle that touches the border.
 //!
-//! Two sites `a`, `b` *belong to different sides* when they lie in
-//! different obstacles, or — for one obstacle that bends round a region (a
-//! U or a ring, or a maze whose walls all touch the border) — when they lie
-//! on opposite sides of the pair being compared: the vectors from the
-//! middle `m` of the pair to `a` and to `b` make an obtuse angle,
-//! `(a − m)·(b − m) < 0`. Sites of one straight or convex stretch of wall
-//! are seen from neighbouring cells under an acute angle, so a wall does
-//! not grow a spurious branch in front of it; the price is that the spur
-//! of the GVD into a concave corner (where the angle is 90°) is left out —
-//! a dead end no path needs.
+//! Two sites `a ≠ b` *belong to different sides* when they lie in
+//! different obstacles, or — for one obstacle that bends round free space
+//! (a U, a ring, a maze whose walls all touch the border) — when no
+//! 8-connected path through blocked cells joins them in at most
+//! `cheb(a, b) + 2` steps (`cheb` the Chebyshev distance, the length of the
+//! straight way; [`super::obstacle_path`]). The cells of one straight,
+//! sloped or convex stretch of wall are joined almost straight, so a wall
+//! grows no spurious branch in front of it (the digital artefact of plain
+//! "sites not adjacent" rules); the two arms of a U are joined only round
+//! its back. Near a concave corner of a thick obstacle the way through it
+//! is short too, so the GVD's spur into such a corner, a dead end, is left
+//! out.
 //!
 //! A free cell `s` is on the **skeleton** when, for one of its four
 //! orthogonal neighbours `n`:
@@ -37,8 +39,12 @@
 //!   sides, and `s` is at least as close to their bisector as `n`:
 //!   `|s − b|² − |s − a|² ≤ |n − a|² − |n − b|²` (Lau et al.'s rule; on a
 //!   tie both cells are marked, so the skeleton is one or two cells thick);
-//! * or `n` is blocked, `n` and `a` belong to different sides (measured at
-//!   `s`): `s` lies in a passage one cell wide, between two blocked cells.
+//! * or `n` is blocked and `n`, `a` belong to different sides: `s` lies in
+//!   a passage one cell wide, between two blocked cells.
+//!
+//! Where two skeleton cells touch only at a corner, the clearer free one of
+//! their two common neighbours joins the skeleton, so that 4-connected
+//! moves can follow it too.
 //!
 //! # The path
 //!
@@ -67,12 +73,17 @@
 //! # Limits
 //!
 //! The skeleton is that of cell centres: in a corridor it lies on the
-//! midline to within half a cell, and the clearance along the path can fall
-//! short of the best any path has (the widest path of the free space) by up
-//! to about a cell. The diagram's digital branches need not join where the
-//! continuous GVD's do; a roadmap that does not connect the start's and the
-//! goal's retraction points answers `NoPath` even where a path exists
-//! (tests/base/grid_voronoi.rs measures how often on random maps).
+//! midline to within half a cell, and nothing proves that the clearance
+//! along the path reaches the best any path has (the widest path of the
+//! free space) or that the digital branches join wherever the continuous
+//! GVD's do; a roadmap that does not connect the start's and the goal's
+//! retraction points answers `NoPath`. `tests/base/grid_voronoi.rs`
+//! checks both on ~1900 connected queries on random maps and maps with a
+//! known corridor (4- and 8-connected, with and without corner cutting):
+//! none misses, none falls below the widest path (the test allows one cell).
+//! The one-side test searches through obstacles, bounded by the distance
+//! between the two sites, once per pair of sites (memoised): maps with wide
+//! open areas between long walls of one obstacle cost the most.
 
 use std::collections::{HashMap, VecDeque};
 

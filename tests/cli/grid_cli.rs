@@ -222,3 +222,45 @@ fn scen_runner_prints_agreement_line() {
         .unwrap();
     assert!(n < 470 && last.ends_with("/470 within 1e-5"), "{last}");
 }
+
+#[test]
+fn voronoi_prints_length_along_the_corridor_midline() {
+    // A corridor three cells wide (rows 1–3) between walls in rows 0 and 4:
+    // the skeleton is the middle row. From (0, 1) the retraction climbs one
+    // diagonal step to (1, 2) (clearance 2), the path runs along row 2 to
+    // (7, 2) and steps down to the goal: √2 + 6 + √2 cells.
+    let map = crate::grid_local_cli::temp_map(
+        "voronoi-corridor.txt",
+        "#########\n.........\n.........\n.........\n#########\n",
+    );
+    let dir = std::env::temp_dir().join(format!("armplan-grid-cli-vor-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("p.json");
+    let (ok, out, err) = armplan(&[
+        "grid",
+        &map,
+        "--start",
+        "0,1",
+        "--goal",
+        "8,3",
+        "--algo",
+        "voronoi",
+        "--out",
+        json.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "length: 8.82842712474619", "{out}");
+    assert!(lines[1].starts_with("expansions: ") && lines[2].starts_with("time: "));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let mut cells = vec![[0, 1]];
+    cells.extend((1..=7).map(|x| [x, 2]));
+    cells.push([8, 3]);
+    assert_eq!(v["cells"], serde_json::json!(cells));
+    // A blocked start is refused like every other planner's.
+    let (ok, _, err) = armplan(&[
+        "grid", &map, "--start", "0,0", "--goal", "8,3", "--algo", "voronoi",
+    ]);
+    assert!(!ok && err.contains("start"), "{err}");
+}
