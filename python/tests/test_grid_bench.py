@@ -27,6 +27,10 @@ def test_empty_grid_known_length():
         elif algo == "rd":
             # Reaction-diffusion: approximate, within its documented 10 %.
             assert 6 + 3 * math.sqrt(2) - 1e-9 <= length <= 1.1 * (6 + 3 * math.sqrt(2)), algo
+        elif algo == "voronoi":
+            # Climbs the clearance diagonally to (3, 3), then along row 3:
+            # 3·√2 + 6, the octile optimum here (tests/base/grid_voronoi.rs).
+            assert length == pytest.approx(6 + 3 * math.sqrt(2)), algo
         else:
             assert length == pytest.approx(6 + 3 * math.sqrt(2)), algo
     _, four = grid.plan(occ, (0, 0), (9, 3), connectivity=4)

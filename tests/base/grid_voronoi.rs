@@ -441,3 +441,65 @@ fn random_maps_path_is_legal_and_as_clear_as_the_widest_path() {
     assert_eq!(no_path, 0);
     assert!(queries > 1500);
 }
+
+#[test]
+fn empty_grid_climbs_to_the_skeleton_then_runs_along_it() {
+    // 10 × 10, no obstacles but the map's edge: from the corner (0, 0)
+    // (clearance 1) the clearance rises along the diagonal to (3, 3)
+    // (clearance 4), and the path runs along row 3 to (9, 3): 3·√2 + 6,
+    // the octile optimum (the Python test's empty-grid expectation).
+    let g = OccupancyGrid::new(10, 10).unwrap();
+    let p = GridSearch::new()
+        .search(
+            GridAlgorithm::Voronoi,
+            &g,
+            (0, 0),
+            (9, 3),
+            &GridSettings::default(),
+        )
+        .unwrap();
+    let mut want = vec![(0, 0), (1, 1), (2, 2)];
+    want.extend((3..=9).map(|x| (x, 3)));
+    assert_eq!(p.cells, want);
+    assert!((p.length - (6.0 + 3.0 * 2f64.sqrt())).abs() < 1e-12);
+    // Start = goal: the one cell.
+    let p = GridSearch::new()
+        .search(
+            GridAlgorithm::Voronoi,
+            &g,
+            (4, 4),
+            (4, 4),
+            &GridSettings::default(),
+        )
+        .unwrap();
+    assert_eq!((p.cells, p.length), (vec![(4, 4)], 0.0));
+}
+
+#[test]
+fn roadmap_refuses_another_grid_and_bad_cells() {
+    let g = corridor_map();
+    let r = VoronoiRoadmap::new(&g);
+    let st = GridSettings::default();
+    let mut ws = GridSearch::new();
+    let other = OccupancyGrid::new(5, 5).unwrap();
+    assert!(matches!(
+        r.plan(&mut ws, &other, (0, 0), (1, 1), &st),
+        Err(Error::InvalidArgument { .. })
+    ));
+    assert!(matches!(
+        r.plan(&mut ws, &g, (21, 0), (0, 0), &st),
+        Err(Error::OutOfGrid { what: "start", .. })
+    ));
+    assert!(matches!(
+        r.plan(&mut ws, &g, (0, 0), (5, 0), &st),
+        Err(Error::BlockedCell { what: "goal", .. })
+    ));
+    // Two rooms with no way between them: NoPath, as A* says.
+    let g = grid("..#..\n..#..\n");
+    assert!(matches!(
+        ws.search(GridAlgorithm::Voronoi, &g, (0, 0), (4, 1), &st),
+        Err(Error::NoPath { .. })
+    ));
+    assert_eq!(r.clearance(99, 99), 0.0);
+    assert!(!r.is_skeleton(99, 99));
+}
