@@ -24,7 +24,7 @@
 //! (a U, a ring, a maze whose walls all touch the border) — when no
 //! 8-connected path through blocked cells joins them in at most
 //! `cheb(a, b) + 2` steps (`cheb` the Chebyshev distance, the length of the
-//! straight way; [`super::obstacle_path`]). The cells of one straight,
+//! straight way; `obstacle_path.rs`). The cells of one straight,
 //! sloped or convex stretch of wall are joined almost straight, so a wall
 //! grows no spurious branch in front of it (the digital artefact of plain
 //! "sites not adjacent" rules); the two arms of a U are joined only round
@@ -58,7 +58,7 @@
 //! least as clear as the climb's first cell, then, if none is reachable
 //! that way, through any free cells.
 //!
-//! On the skeleton, a widest-path search ([`super::widest`]) finds the
+//! On the skeleton, a widest-path search (`widest.rs`) finds the
 //! greatest bottleneck clearance `b` of a skeleton path between the two
 //! retraction points, and A* (Euclidean heuristic, the shared
 //! [`GridSearch`] records) the shortest skeleton path whose cells all have
