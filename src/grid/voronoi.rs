@@ -101,14 +101,8 @@ use crate::{Error, Result};
 /// use armplan::grid::{GridSearch, GridSettings, OccupancyGrid, VoronoiRoadmap};
 ///
 /// // A corridor three cells wide: the skeleton is its middle row.
-/// let grid = OccupancyGrid::from_ascii_str(
-///     "#########\n\
-///      .........\n\
-///      .........\n\
-///      .........\n\
-///      #########\n",
-///     "<string>",
-/// )?;
+/// let rows = ["#########", ".........", ".........", ".........", "#########"];
+/// let grid = OccupancyGrid::from_ascii_str(&rows.join("\n"), "<string>")?;
 /// let roadmap = VoronoiRoadmap::new(&grid);
 /// assert!(roadmap.is_skeleton(4, 2) && !roadmap.is_skeleton(4, 1));
 /// assert_eq!(roadmap.clearance(4, 2), 2.0);
