@@ -42,13 +42,13 @@ impl CollisionChecker {
             group[g] = k;
             g += 1;
             if g == 8 {
-                if !self.rake(a, b, n, &group, x8, q) {
+                if !self.rake(a, b, n, &group, x8) {
                     return false;
                 }
                 g = 0;
             }
         }
-        g == 0 || self.rake(a, b, n, &group[..g], x8, q)
+        g == 0 || self.rake(a, b, n, &group[..g], x8)
     }
 
     /// The states `a + (k/n)(b − a)` for the `ks` (1 to 8) in one 8-lane
@@ -60,45 +60,33 @@ impl CollisionChecker {
         n: usize,
         ks: &[usize],
         x8: &mut CheckScratchX8,
-        q: &mut [f32],
     ) -> bool {
+        use wide::f32x8;
         self.validity.fetch_add(ks.len() as u64, Ordering::Relaxed);
         self.fit_x8(x8);
-        let mut cols = [[0.0f32; 8]; 64];
         let d = a.len();
-        if d > cols.len() {
-            // More joints than the stack buffer holds: state by state.
-            return ks.iter().all(|&k| {
-                let t = k as f32 / n as f32;
-                for j in 0..d {
-                    q[j] = if k == n {
-                        b[j]
-                    } else {
-                        a[j] + t * (b[j] - a[j])
-                    };
-                }
-                self.m.robot.fk32(q, &mut x8.one.frames);
-                self.within_limits32(q) && self.collision_free(&mut x8.one)
-            });
+        if x8.lanes.len() != d || b.len() != d {
+            // Not the checker's dof: no such state is valid.
+            return false;
         }
+        // Lane `l` holds state `ks[l]` (short groups repeat their last one):
+        // its fraction t, and whether it is the far end itself (taken as `b`,
+        // not a + 1·(b − a), which may round).
+        let mut t = [0.0f32; 8];
+        let mut end = [0.0f32; 8];
         for lane in 0..8 {
             let k = ks[lane.min(ks.len() - 1)];
+            t[lane] = k as f32 / n as f32;
             if k == n {
-                // The far end itself, not a + 1·(b − a) (which may round).
-                for j in 0..d {
-                    cols[j][lane] = b[j];
-                }
-                continue;
-            }
-            let t = k as f32 / n as f32;
-            // The scalar interpolation, term for term.
-            for j in 0..d {
-                q[j] = a[j] + t * (b[j] - a[j]);
-                cols[j][lane] = q[j];
+                end[lane] = f32::NAN;
             }
         }
-        for (lane, col) in x8.lanes.iter_mut().zip(&cols[..d]) {
-            *lane = (*col).into();
+        let t = f32x8::from(t);
+        let end = f32x8::from(end).simd_ne(f32x8::from(end));
+        for (j, lane) in x8.lanes.iter_mut().enumerate() {
+            // The scalar interpolation a + t(b − a), term for term, per lane.
+            let (aj, bj) = (f32x8::splat(a[j]), f32x8::splat(b[j]));
+            *lane = end.bitselect(bj, aj + t * (bj - aj));
         }
         let lanes = std::mem::take(&mut x8.lanes);
         // Short groups repeat their last state, so every lane is wanted.

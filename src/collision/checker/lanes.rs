@@ -39,6 +39,9 @@ impl CollisionChecker {
             s.infl = vec![wide::f32x8::ZERO; nl];
             s.travel = vec![0.0; nl];
         }
+        if s.order.len() != self.m.env_links.len() {
+            s.order = (0..self.m.env_links.len() as u16).collect();
+        }
         self.fit(&mut s.one);
     }
 
@@ -126,7 +129,8 @@ impl CollisionChecker {
         self.m.robot.fk32x8(q, &mut s.frames);
         s.placed.fill(false);
         let m = &self.m.spheres;
-        for &l in &self.m.env_links {
+        for pos in 0..s.order.len() {
+            let l = self.m.env_links[s.order[pos] as usize];
             let b = &m.bounds[l];
             let c = s.frames[l].transform_point([
                 b.center[0] as f32,
@@ -159,11 +163,15 @@ impl CollisionChecker {
                     }
                     let h = self.m.world.prim_mask_x8(id, &s.spheres[k]) & need;
                     if ALL && h != 0 {
+                        s.order[..=pos].rotate_right(1);
                         return 0;
                     }
                     hit |= h;
                     need &= !h;
                 }
+            }
+            if hit != 0 {
+                s.order[..=pos].rotate_right(1);
             }
             alive &= !hit;
             if alive == 0 {

@@ -100,6 +100,11 @@ pub struct CheckScratchX8 {
     travel: Vec<f32>,
     /// Pieces `(t₀, t₁)` of the edge being certified still to test.
     pieces: std::collections::VecDeque<(f64, f64)>,
+    /// The order the 8-lane check visits the links with spheres in
+    /// (positions in the checker's list): a link found in collision moves to
+    /// the front, so the next check of a nearby state tests it first. Only
+    /// the time to the verdict depends on it, never the verdict.
+    order: Vec<u16>,
 }
 
 thread_local! {
