@@ -13,7 +13,10 @@
 //! - [`Robot::fk`] in `f64` with `nalgebra::Isometry3`, checked (length, NaN);
 //! - [`Robot::fk32`] in `f32` with row-major 3×4 matrices ([`Pose32`]), unchecked,
 //!   for planners' inner loops: axis-aligned joints (the common case) take a
-//!   two-column update instead of a full rotation product.
+//!   two-column update instead of a full rotation product, and the joint
+//!   origins are classified at load (identity, signed permutation, general;
+//!   which translation terms are non-zero) so their product skips the zero
+//!   terms — a small FK program specialized to the robot.
 
 use nalgebra::{Isometry3, Matrix6xX, Translation3, UnitQuaternion, Vector3};
 
@@ -41,12 +44,143 @@ enum Motion {
     },
 }
 
+/// How a joint origin's rotation acts on the parent frame's columns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum OriginRotation {
+    /// The identity: the columns are kept.
+    Identity,
+    /// Every column of the rotation is `±e_k` (the URDF `rpy` of multiples
+    /// of π/2, the common case): column `j` of the product is `±` column
+    /// `k[j]` of the parent, a copy with no arithmetic.
+    SignedPermutation { k: [usize; 3], negate: [bool; 3] },
+    /// Any other rotation: the full 3×3 product.
+    General,
+}
+
+/// A joint's fixed transform in `f32`, classified at load: the FK product
+/// `parent · origin` skips the terms whose factor is exactly zero and the
+/// multiplications by ±1 (Thomason et al., ICRA 2024, specialize FK to the
+/// robot the same way, in generated code; here a small program is read).
+/// Entries within 1e-12 of 0 or ±1 (the f64 rounding of `cos(π/2)` and
+/// kin) are snapped to them first, far below the f32 resolution of FK.
+#[derive(Debug, Clone, Copy)]
+struct Origin32 {
+    pose: Pose32,
+    rotation: OriginRotation,
+    /// Which translation components are non-zero.
+    shift: [bool; 3],
+}
+
+impl Origin32 {
+    fn new(iso: &Isometry3<f64>) -> Origin32 {
+        let r = iso.rotation.to_rotation_matrix();
+        let r = r.matrix();
+        let t = iso.translation.vector;
+        let snap = |x: f64| {
+            if x.abs() < 1e-12 {
+                0.0
+            } else if (x.abs() - 1.0).abs() < 1e-12 {
+                x.signum()
+            } else {
+                x
+            }
+        };
+        let mut m = Pose32::IDENTITY.m;
+        for j in 0..3 {
+            for i in 0..3 {
+                m[j][i] = snap(r[(i, j)]) as f32;
+            }
+            m[3][j] = snap(t[j]) as f32;
+        }
+        let pose = Pose32 { m };
+        // Column j is ±e_k when its one non-zero entry is ±1.
+        let unit = |j: usize| {
+            let col = &m[j][..3];
+            let nz: Vec<usize> = (0..3).filter(|&i| col[i] != 0.0).collect();
+            match nz[..] {
+                [k] if col[k].abs() == 1.0 => Some((k, col[k] < 0.0)),
+                _ => None,
+            }
+        };
+        let rotation = match (unit(0), unit(1), unit(2)) {
+            (Some((0, false)), Some((1, false)), Some((2, false))) => OriginRotation::Identity,
+            (Some(a), Some(b), Some(c)) => OriginRotation::SignedPermutation {
+                k: [a.0, b.0, c.0],
+                negate: [a.1, b.1, c.1],
+            },
+            _ => OriginRotation::General,
+        };
+        Origin32 {
+            pose,
+            rotation,
+            shift: [m[3][0] != 0.0, m[3][1] != 0.0, m[3][2] != 0.0],
+        }
+    }
+
+    /// `parent · origin`: [`Pose32::mul`] without the zero terms.
+    #[inline(always)]
+    fn apply(&self, parent: &Pose32) -> Pose32 {
+        let mut out = match self.rotation {
+            OriginRotation::Identity => *parent,
+            OriginRotation::SignedPermutation { k, negate } => {
+                let mut out = *parent;
+                for j in 0..3 {
+                    let col = parent.m[k[j]];
+                    out.m[j] = if negate[j] { col.map(|x| -x) } else { col };
+                }
+                out
+            }
+            OriginRotation::General => {
+                let mut out = parent.mul(&self.pose);
+                out.m[3] = parent.m[3];
+                out
+            }
+        };
+        for k in 0..3 {
+            if self.shift[k] {
+                axpy4(&mut out.m[3], &parent.m[k], self.pose.m[3][k]);
+            }
+        }
+        out
+    }
+
+    /// [`Origin32::apply`] on 8 lanes, operation for operation.
+    #[inline(always)]
+    fn apply_x8(&self, parent: &Pose32x8) -> Pose32x8 {
+        let mut out = match self.rotation {
+            OriginRotation::Identity => *parent,
+            OriginRotation::SignedPermutation { k, negate } => {
+                let mut out = *parent;
+                for j in 0..3 {
+                    let col = parent.m[k[j]];
+                    out.m[j] = if negate[j] { col.map(|x| -x) } else { col };
+                }
+                out
+            }
+            OriginRotation::General => {
+                let mut out = parent.mul_shared(&self.pose);
+                out.m[3] = parent.m[3];
+                out
+            }
+        };
+        for k in 0..3 {
+            if self.shift[k] {
+                let w = wide::f32x8::splat(self.pose.m[3][k]);
+                for i in 0..3 {
+                    out.m[3][i] += parent.m[k][i] * w;
+                }
+            }
+        }
+        out
+    }
+}
+
 #[derive(Debug, Clone)]
 struct Step {
     link: usize,
     parent: usize,
     joint: usize,
-    origin32: Pose32,
+    origin32: Origin32,
     motion: Motion,
     source: ValueSource,
 }
@@ -104,7 +238,7 @@ impl FkPlan {
                 link: l,
                 parent: joint.parent,
                 joint: j,
-                origin32: Pose32::from_isometry(&joint.origin),
+                origin32: Origin32::new(&joint.origin),
                 motion,
                 source,
             });
@@ -360,7 +494,7 @@ impl Robot {
         };
         for s in &plan.steps {
             let v = value32(&s.source, q);
-            let joint_frame = frames[s.parent].mul(&s.origin32);
+            let joint_frame = s.origin32.apply(&frames[s.parent]);
             frames[s.link] = apply_motion(&joint_frame, s.motion, v);
         }
     }
@@ -389,7 +523,7 @@ impl Robot {
                 }
                 None => wide::f32x8::splat(s.source.offset as f32),
             };
-            let joint_frame = frames[s.parent].mul_shared(&s.origin32);
+            let joint_frame = s.origin32.apply_x8(&frames[s.parent]);
             frames[s.link] = apply_motion_x8(&joint_frame, s.motion, v);
         }
     }
@@ -448,5 +582,68 @@ impl Robot {
             l = joint.parent;
         }
         Ok(jac)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::pose_rpy;
+    use std::f64::consts::FRAC_PI_2;
+
+    /// A parent pose with no zero entries.
+    fn parent() -> Pose32 {
+        Pose32::from_isometry(&pose_rpy([0.3, -0.7, 1.1], [0.4, -1.2, 2.5]))
+    }
+
+    fn assert_same(a: &Pose32, b: &Pose32) {
+        for j in 0..4 {
+            for i in 0..3 {
+                // == so that −0 and +0 agree (a skipped zero term keeps the sign).
+                assert!(
+                    a.m[j][i] == b.m[j][i],
+                    "({i},{j}): {} vs {}",
+                    a.m[j][i],
+                    b.m[j][i]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn origins_are_classified_and_their_products_are_the_full_product() {
+        let cases = [
+            ([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], OriginRotation::Identity),
+            ([0.0, 0.0, 0.333], [0.0, 0.0, 0.0], OriginRotation::Identity),
+            (
+                [0.0, -0.316, 0.0],
+                [FRAC_PI_2, 0.0, 0.0],
+                OriginRotation::SignedPermutation {
+                    k: [0, 2, 1],
+                    negate: [false, false, true],
+                },
+            ),
+            (
+                [0.0825, 0.0, 0.0],
+                [-FRAC_PI_2, 0.0, FRAC_PI_2],
+                OriginRotation::SignedPermutation {
+                    k: [1, 2, 0],
+                    negate: [false, true, true],
+                },
+            ),
+            ([0.1, 0.2, 0.3], [0.0, 0.0, -0.785], OriginRotation::General),
+        ];
+        let p = parent();
+        let p8 = Pose32x8::splat(&p);
+        for (xyz, rpy, kind) in cases {
+            let o = Origin32::new(&pose_rpy(xyz, rpy));
+            assert_eq!(o.rotation, kind, "rpy {rpy:?}");
+            assert_eq!(o.shift, xyz.map(|v| v != 0.0));
+            let full = p.mul(&o.pose);
+            assert_same(&o.apply(&p), &full);
+            for lane in 0..8 {
+                assert_same(&o.apply_x8(&p8).lane(lane), &full);
+            }
+        }
     }
 }
