@@ -127,6 +127,16 @@ impl Iterator for BisectionOrder {
 /// unless its largest joint change (`(t₁ − t₀) · span`) is below
 /// [`CERTIFY_FLOOR`] or more than `max_pieces` pieces were tested
 /// ([`Certification::Uncertified`]). `pieces` is the caller's reusable queue.
+///
+/// The search starts from `batch` equal pieces, not from the whole segment:
+/// a lane test costs the same whether one lane or eight are wanted, so the
+/// first call takes a full batch, and the levels of one, two and four
+/// pieces (each of which would be one call) are skipped. Soundness is the
+/// same (every piece is proved by its own grown midpoint), and so, up to
+/// f32 rounding, is what can be proved: the grown spheres of a piece's
+/// halves lie inside the piece's own (a half's midpoint moves each centre
+/// at most the difference of the growths), so a piece a coarser level
+/// would prove free has its finer pieces proved free too.
 pub(crate) fn certify_by_bisection<E>(
     span: f64,
     batch: usize,
@@ -136,7 +146,8 @@ pub(crate) fn certify_by_bisection<E>(
 ) -> std::result::Result<Certification, E> {
     let batch = batch.clamp(1, 8);
     pieces.clear();
-    pieces.push_back((0.0, 1.0));
+    let n = batch as f64;
+    pieces.extend((0..batch).map(|k| (k as f64 / n, (k + 1) as f64 / n)));
     let mut group = [(0.0, 0.0); 8];
     let mut tested = 0usize;
     loop {
