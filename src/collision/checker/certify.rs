@@ -64,11 +64,9 @@ impl CollisionChecker {
                 self.validity
                     .fetch_add(group.len() as u64, Ordering::Relaxed);
                 let want = (1u32 << group.len()) - 1;
-                let free = want & self.lanes_valid_by::<true, false>(&lanes, x8);
-                let failed = want & !free;
                 // A failed piece whose midpoint collides ends the search.
-                let colliding = failed != 0 && failed & !self.lanes_valid(&lanes, x8) != 0;
-                Ok::<_, std::convert::Infallible>((free, colliding))
+                let (free, colliding) = self.lanes_grown_and_plain(&lanes, want, x8);
+                Ok::<_, std::convert::Infallible>((free, colliding != 0))
             });
         x8.lanes = lanes;
         x8.pieces = pieces;

@@ -85,20 +85,10 @@ impl CollisionChecker {
         q: &[wide::f32x8],
         s: &mut CheckScratchX8,
     ) -> u32 {
-        use wide::f32x8;
         if q.len() != self.m.lower32.len() {
             return 0;
         }
-        let mut alive = 0xffu32;
-        for (i, &v) in q.iter().enumerate() {
-            // NaN fails every comparison, so it is invalid too.
-            alive &= v.abs().simd_lt(f32x8::splat(f32::INFINITY)).to_bitmask();
-            if self.m.bounded[i] {
-                alive &= (v.simd_ge(f32x8::splat(self.m.lower32[i]))
-                    & v.simd_le(f32x8::splat(self.m.upper32[i])))
-                .to_bitmask();
-            }
-        }
+        let alive = self.limits_alive(q);
         if alive == 0 || self.m.static_blocked || (ALL && alive != 0xff) {
             return 0;
         }
@@ -127,6 +117,74 @@ impl CollisionChecker {
             return valid;
         }
         self.m.robot.fk32x8(q, &mut s.frames);
+        self.frames_valid_by::<INFLATE, ALL>(alive, s)
+    }
+
+    /// The grown and the plain verdicts of the same 8 configurations (the
+    /// midpoints of certified pieces), sharing one FK: bit `k` of the first
+    /// mask is set when lane `k` of `want` is valid with link `l`'s spheres
+    /// grown by `s.infl[l]`; of the second, when a lane of `want` not valid
+    /// grown is not valid plainly either (its midpoint collides). The plain
+    /// test runs only on the lanes that failed grown (a lane valid grown is
+    /// valid plainly: growing only adds overlap).
+    pub(super) fn lanes_grown_and_plain(
+        &self,
+        q: &[wide::f32x8],
+        want: u32,
+        s: &mut CheckScratchX8,
+    ) -> (u32, u32) {
+        if self.m.world.has_clouds_or_meshes() || q.len() != self.m.lower32.len() {
+            let free = want & self.lanes_valid_by::<true, false>(q, s);
+            let failed = want & !free;
+            let colliding = if failed != 0 {
+                failed & !self.lanes_valid(q, s)
+            } else {
+                0
+            };
+            return (free, colliding);
+        }
+        let alive = self.limits_alive(q);
+        if alive == 0 || self.m.static_blocked {
+            return (0, want);
+        }
+        self.fit_x8(s);
+        self.m.robot.fk32x8(q, &mut s.frames);
+        let free = want & self.frames_valid_by::<true, false>(alive, s);
+        let failed = want & !free;
+        if failed == 0 {
+            return (free, 0);
+        }
+        // Lanes out of the limits are in `failed` and not in `alive`: they
+        // collide, as their plain check says.
+        let plain = self.frames_valid_by::<false, false>(alive & failed, s);
+        (free, failed & !plain)
+    }
+
+    /// Lanes of `q` that are finite and within the limits.
+    #[inline]
+    fn limits_alive(&self, q: &[wide::f32x8]) -> u32 {
+        use wide::f32x8;
+        let mut alive = 0xffu32;
+        for (i, &v) in q.iter().enumerate() {
+            // NaN fails every comparison, so it is invalid too.
+            alive &= v.abs().simd_lt(f32x8::splat(f32::INFINITY)).to_bitmask();
+            if self.m.bounded[i] {
+                alive &= (v.simd_ge(f32x8::splat(self.m.lower32[i]))
+                    & v.simd_le(f32x8::splat(self.m.upper32[i])))
+                .to_bitmask();
+            }
+        }
+        alive
+    }
+
+    /// The collision tests of [`Self::lanes_valid_by`] on the frames already
+    /// in `s.frames` (FK of the same lanes), for the lanes of `alive`.
+    fn frames_valid_by<const INFLATE: bool, const ALL: bool>(
+        &self,
+        mut alive: u32,
+        s: &mut CheckScratchX8,
+    ) -> u32 {
+        use wide::f32x8;
         s.placed.fill(false);
         let m = &self.m.spheres;
         for pos in 0..s.order.len() {
