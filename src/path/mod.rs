@@ -161,7 +161,11 @@ pub fn repair_dense(
     use crate::planners::{Planner, Problem, RrtConnect, RrtConnectSettings};
     let mut p = path.to_vec();
     let mut guard = 0;
-    while let Some(i) = first_invalid_segment(dense, &p) {
+    // Segments before `from` passed already and are kept as they are: the
+    // search resumes at the replaced one (its new pieces are checked anew).
+    let mut from = 0;
+    while let Some(i) = first_invalid_segment(dense, &p[from..]).map(|i| from + i) {
+        from = i;
         guard += 1;
         if guard > 64 || i + 1 >= p.len() {
             return Err(i);
