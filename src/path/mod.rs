@@ -101,7 +101,8 @@ pub fn shortcut(
         if space.distance(&a, &b) + 1e-9 >= s2 - s1 {
             continue;
         }
-        if checker.is_valid_f64(&a) && checker.is_motion_valid(&a, &b) {
+        // `a` is a new state: the edge check tests it with the far end.
+        if checker.is_segment_valid_f64(&a, &b) {
             let mut next = p[..=ia].to_vec();
             next.push(a);
             next.push(b);

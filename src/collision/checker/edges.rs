@@ -24,20 +24,51 @@ impl CollisionChecker {
         s: &mut CheckScratch,
         q: &mut [f32],
     ) -> bool {
+        self.edge_valid32(a, b, s, q, false)
+    }
+
+    /// [`Self::is_motion_valid32`] that tests the start `a` too, in the
+    /// first 8-lane group with the far end (for segments whose start is not
+    /// known valid, as in shortcutting): the verdict of
+    /// `is_valid32(a) && is_motion_valid32(a, b)` without the separate
+    /// single-state check.
+    pub fn is_segment_valid32(
+        &self,
+        a: &[f32],
+        b: &[f32],
+        s: &mut CheckScratch,
+        q: &mut [f32],
+    ) -> bool {
+        self.edge_valid32(a, b, s, q, true)
+    }
+
+    fn edge_valid32(
+        &self,
+        a: &[f32],
+        b: &[f32],
+        s: &mut CheckScratch,
+        q: &mut [f32],
+        with_start: bool,
+    ) -> bool {
         self.motions.fetch_add(1, Ordering::Relaxed);
         if self.edges == EdgeCheck::Certified {
+            // Certification tests both ends.
             return self.certify_motion32(a, b, s).is_free();
         }
         let n = motion_steps(a, b, self.resolution);
         if n <= 1 || q.len() != a.len() || b.len() != a.len() {
-            return self.is_valid32(b, s);
+            return (!with_start || self.is_valid32(a, s)) && self.is_valid32(b, s);
         }
-        // The far end (k = n) rides in the first 8-lane group with the
-        // coarsest interior states.
+        // The far end (k = n), and the start (k = 0) when asked, ride in the
+        // first 8-lane group with the coarsest interior states.
         let x8 = s.x8.get_or_insert_with(|| Box::new(self.scratch_x8()));
         let mut group = [0usize; 8];
         group[0] = n;
         let mut g = 1;
+        if with_start {
+            group[1] = 0;
+            g = 2;
+        }
         for k in BisectionOrder::new(n) {
             group[g] = k;
             g += 1;
@@ -93,6 +124,22 @@ impl CollisionChecker {
         let valid = self.lanes_all_valid(&lanes, x8);
         x8.lanes = lanes;
         valid
+    }
+
+    /// [`Self::is_segment_valid32`] from f64 states with a per-thread scratch:
+    /// both ends and the interior states at the resolution.
+    pub fn is_segment_valid_f64(&self, a: &[f64], b: &[f64]) -> bool {
+        if a.len() != self.m.lower.len() || b.len() != self.m.lower.len() {
+            self.motions.fetch_add(1, Ordering::Relaxed);
+            return false;
+        }
+        let a32: Vec<f32> = a.iter().map(|&v| v as f32).collect();
+        let b32: Vec<f32> = b.iter().map(|&v| v as f32).collect();
+        let mut q = a32.clone();
+        SCRATCH.with(|cell| {
+            let mut s = cell.borrow_mut();
+            self.is_segment_valid32(&a32, &b32, &mut s, &mut q)
+        })
     }
 
     /// Edge check from f64 states with a per-thread scratch.
