@@ -47,6 +47,37 @@ pub struct DisplacementBound {
     extent: f64,
     /// Link-major: `coeff[l * dof + i]`.
     coeff: Vec<f64>,
+    /// Per link: the joints above it, for [`DisplacementBound::chain`].
+    chains: Vec<LinkChain>,
+}
+
+/// The movable joints between the root and a link, for a bound taken at a
+/// configuration (the midpoint of a certified piece) rather than over all
+/// of them: `|p − o_j|` is then known at the midpoint from FK.
+///
+/// Over a piece `|t − t_m| ≤ h` of a motion with per-unit-`t` travel bound
+/// `T_l` (from the coefficients), `p − o_j` seen from joint `j`'s frame
+/// moves only with the joints below `j`, so `|p(t) − o_j(t)| ≤ |o_l(t_m) −
+/// o_j(t_m)| + reach_l + h·T_l` (`o_l` the link frame's origin, `reach_l`
+/// the model's reach from it); integrating the speed bound above,
+///
+/// ```text
+/// |p(t) − p(t_m)| ≤ h · ( Σ_rev w_j (|o_l − o_j|(t_m) + reach_l + h·T_l) + Σ_pri w_j ),
+/// ```
+///
+/// `w_j = |s_j| |b_i(j) − a_i(j)|`: the local form of the bound of
+/// Schwarzer, Saha and Latombe (2005), often much smaller than `h·T_l`
+/// (the triangle inequality along the chain assumes every offset points the
+/// same way). Either bound holds; a checker may use the smaller.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LinkChain {
+    /// Revolute and continuous joints driven by a value: `(link, value, |s|)`
+    /// with `link` the joint's child, whose frame origin lies on the axis.
+    pub revolute: Vec<(usize, usize, f64)>,
+    /// Prismatic joints driven by a value: `(value, |s|)`.
+    pub prismatic: Vec<(usize, f64)>,
+    /// Largest distance from the link's frame origin to a point of its model.
+    pub reach: f64,
 }
 
 impl DisplacementBound {
@@ -59,10 +90,12 @@ impl DisplacementBound {
         let joints = robot.joints();
         let mut coeff = vec![0.0; links.len() * dof];
         let mut extent = 0.0f64;
-        for l in 0..links.len() {
+        let mut chains = vec![LinkChain::default(); links.len()];
+        for (l, chain) in chains.iter_mut().enumerate() {
             // d bounds |p − origin of the current frame| for every point p of
             // link l's model, climbing from l towards the root.
             let mut d = reach.get(l).copied().unwrap_or(0.0).max(0.0);
+            chain.reach = d;
             let mut cur = l;
             while let Some(j) = links[cur].parent_joint {
                 let joint = &joints[j];
@@ -71,9 +104,11 @@ impl DisplacementBound {
                 match (joint.kind, src.index) {
                     (JointKind::Revolute | JointKind::Continuous, Some(i)) => {
                         coeff[l * dof + i] += src.scale.abs() * d;
+                        chain.revolute.push((cur, i, src.scale.abs()));
                     }
                     (JointKind::Prismatic, Some(i)) => {
                         coeff[l * dof + i] += src.scale.abs();
+                        chain.prismatic.push((i, src.scale.abs()));
                     }
                     _ => {}
                 }
@@ -94,7 +129,17 @@ impl DisplacementBound {
             }
             extent = extent.max(d);
         }
-        DisplacementBound { dof, extent, coeff }
+        DisplacementBound {
+            dof,
+            extent,
+            coeff,
+            chains,
+        }
+    }
+
+    /// The joints above link `l` ([`LinkChain`]).
+    pub fn chain(&self, l: usize) -> &LinkChain {
+        &self.chains[l]
     }
 
     /// Number of configuration values.

@@ -12,7 +12,7 @@ pub mod parry;
 pub mod world;
 
 pub use acm::AllowedCollisionMatrix;
-pub use bound::DisplacementBound;
+pub use bound::{DisplacementBound, LinkChain};
 pub use checker::{CheckScratch, CollisionChecker, Contact, EdgeCheck};
 pub use exact::ExactChecker;
 pub use motion::DiscreteMotionChecker;

@@ -159,6 +159,90 @@ fn displacement_bound_holds_on_random_segments() {
     }
 }
 
+/// The midpoint form of the bound (`LinkChain`, what certified pieces grow
+/// by when it is the smaller): over a piece `|t − t_m| ≤ h`, no sphere centre
+/// moves farther from its midpoint position than
+/// `h (Σ_rev w_j (|o_l − o_j|(t_m) + reach_l + h T_l) + Σ_pri w_j)`.
+#[test]
+fn midpoint_displacement_bound_holds_on_random_pieces() {
+    let mut setups = vec![
+        setup("scenes/panda_shelf.toml"),
+        setup("scenes/ur5_shelf.toml"),
+    ];
+    if common::need_shared().is_some() {
+        setups.push(setup("scenes/yumi_shelf.toml"));
+        setups.push(setup("scenes/shadowhand_grasp.toml"));
+    }
+    setups.push(setup_30dof());
+    let mut rng = common::rng(8);
+    for s in &setups {
+        let c = &s.checker;
+        let robot = c.robot();
+        let bound = c.displacement_bound();
+        let mut frames = robot.new_frames();
+        let (mut tighter, mut pieces) = (0usize, 0usize);
+        for _ in 0..200 {
+            let a = uniform(c, &mut rng);
+            let b = uniform(c, &mut rng);
+            let h: f64 = rng.random_range(0.001..0.5);
+            let tm: f64 = rng.random_range(h..=1.0 - h.min(0.5));
+            let at =
+                |t: f64| -> Vec<f64> { a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect() };
+            let qm = at(tm);
+            robot.fk(&qm, &mut frames).unwrap();
+            let mid = c.world_spheres(&qm).unwrap();
+            let n = robot.links().len();
+            let local: Vec<f64> = (0..n)
+                .map(|l| {
+                    let ch = bound.chain(l);
+                    let t_l = bound.link_travel(l, &a, &b);
+                    let ol = frames[l].translation.vector;
+                    let rev: f64 = ch
+                        .revolute
+                        .iter()
+                        .map(|&(j, i, sc)| {
+                            let d = (ol - frames[j].translation.vector).norm();
+                            sc * (b[i] - a[i]).abs() * (d + ch.reach + h * t_l)
+                        })
+                        .sum();
+                    let pri: f64 = ch
+                        .prismatic
+                        .iter()
+                        .map(|&(i, sc)| sc * (b[i] - a[i]).abs())
+                        .sum();
+                    h * (rev + pri)
+                })
+                .collect();
+            for l in 0..n {
+                let stat = h * bound.link_travel(l, &a, &b);
+                if stat > 1e-6 {
+                    pieces += 1;
+                    if local[l] < 0.9 * stat {
+                        tighter += 1;
+                    }
+                }
+            }
+            for k in 0..=16 {
+                let t = tm - h + 2.0 * h * k as f64 / 16.0;
+                for ((l, p, _), (_, p0, _)) in c.world_spheres(&at(t)).unwrap().iter().zip(&mid) {
+                    let moved = ((p[0] - p0[0]) as f64)
+                        .hypot((p[1] - p0[1]) as f64)
+                        .hypot((p[2] - p0[2]) as f64);
+                    assert!(
+                        moved <= local[*l] + 1e-5,
+                        "{}: a sphere of link {} moved {moved} m > midpoint bound {} m",
+                        robot.name(),
+                        robot.links()[*l].name,
+                        local[*l]
+                    );
+                }
+            }
+        }
+        // It is worth having: tighter than the static bound for some links.
+        assert!(tighter > 0, "{}: never tighter in {pieces}", robot.name());
+    }
+}
+
 /// Certifies `n` random segments (length up to `max_len` rad) of `s` and
 /// checks them against sampling at 1e-4 rad; returns (free, colliding, uncertified).
 fn certify_against_sampling(s: &Setup, n: usize, max_len: f64, seed: u64) -> [usize; 3] {

@@ -19,10 +19,13 @@
 
 use std::sync::atomic::Ordering;
 
+use wide::f32x8;
+
 use super::{CheckScratch, CollisionChecker, SCRATCH};
 use crate::collision::motion::{certify_by_bisection, largest_step};
 use crate::collision::{Certification, CERTIFY_MAX_PIECES};
 use crate::error::Result;
+use crate::robot::kinematics::Pose32x8;
 
 impl CollisionChecker {
     /// Certifies the straight segment `a → b` (f32, one value per active
@@ -57,15 +60,16 @@ impl CollisionChecker {
                     *lane = mid.map(|t| aj + t * dj).into();
                 }
                 let half8: wide::f32x8 = half.into();
-                let eps = wide::f32x8::splat(self.m.certify_eps);
-                for &l in &self.m.env_links {
-                    x8.infl[l] = half8 * wide::f32x8::splat(x8.travel[l]) + eps;
-                }
                 self.validity
                     .fetch_add(group.len() as u64, Ordering::Relaxed);
                 let want = (1u32 << group.len()) - 1;
+                let travel = std::mem::take(&mut x8.travel);
+                let grow = |frames: &[Pose32x8], infl: &mut [f32x8]| {
+                    self.piece_growth(a, b, half8, &travel, frames, infl)
+                };
                 // A failed piece whose midpoint collides ends the search.
-                let (free, colliding) = self.lanes_grown_and_plain(&lanes, want, x8);
+                let (free, colliding) = self.lanes_grown_and_plain(&lanes, want, x8, grow);
+                x8.travel = travel;
                 Ok::<_, std::convert::Infallible>((free, colliding != 0))
             });
         x8.lanes = lanes;
@@ -73,6 +77,49 @@ impl CollisionChecker {
         match verdict {
             Ok(v) => v,
             Err(never) => match never {},
+        }
+    }
+
+    /// Each link's growth for the pieces of half-width `half` (per lane, in
+    /// `t`) whose midpoints' frames are `frames`: the smaller of the static
+    /// bound `half · T_l` (`travel[l]`) and the bound at the midpoint
+    /// ([`crate::collision::LinkChain`]), plus the f32 slack. The midpoint
+    /// bound's distances are measured in f32 FK; they take the slack too.
+    fn piece_growth(
+        &self,
+        a: &[f32],
+        b: &[f32],
+        half: f32x8,
+        travel: &[f32],
+        frames: &[Pose32x8],
+        infl: &mut [f32x8],
+    ) {
+        let eps = f32x8::splat(self.m.certify_eps);
+        let step = |i: usize| (b[i] as f64 - a[i] as f64).abs();
+        for &l in &self.m.env_links {
+            let t = f32x8::splat(travel[l]);
+            let fixed = half * t;
+            let chain = self.m.bound.chain(l);
+            let ol = &frames[l].m[3];
+            let reach = f32x8::splat(chain.reach as f32) + eps;
+            let (mut sum, mut w_rev) = (f32x8::ZERO, 0.0f64);
+            for &(j, i, scale) in &chain.revolute {
+                let w = scale * step(i);
+                if w == 0.0 {
+                    continue;
+                }
+                w_rev += w;
+                let oj = &frames[j].m[3];
+                let (dx, dy, dz) = (ol[0] - oj[0], ol[1] - oj[1], ol[2] - oj[2]);
+                let dist = (dx * dx + dy * dy + dz * dz).sqrt();
+                sum += f32x8::splat(w as f32) * (dist + reach);
+            }
+            let w_pri: f64 = chain.prismatic.iter().map(|&(i, s)| s * step(i)).sum();
+            let local =
+                half * (sum + half * t * f32x8::splat(w_rev as f32) + f32x8::splat(w_pri as f32));
+            // NaN-safe: a lane whose local bound is not a number keeps the static one.
+            let g = local.simd_lt(fixed).bitselect(local, fixed);
+            infl[l] = g + eps;
         }
     }
 

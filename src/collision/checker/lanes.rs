@@ -121,9 +121,10 @@ impl CollisionChecker {
     }
 
     /// The grown and the plain verdicts of the same 8 configurations (the
-    /// midpoints of certified pieces), sharing one FK: bit `k` of the first
-    /// mask is set when lane `k` of `want` is valid with link `l`'s spheres
-    /// grown by `s.infl[l]`; of the second, when a lane of `want` not valid
+    /// midpoints of certified pieces), sharing one FK: `grow` sets each
+    /// link's growth per lane (`s.infl`) from the lanes' frames; bit `k` of
+    /// the first mask is set when lane `k` of `want` is valid with link `l`'s
+    /// spheres grown by it; of the second, when a lane of `want` not valid
     /// grown is not valid plainly either (its midpoint collides). The plain
     /// test runs only on the lanes that failed grown (a lane valid grown is
     /// valid plainly: growing only adds overlap).
@@ -132,8 +133,15 @@ impl CollisionChecker {
         q: &[wide::f32x8],
         want: u32,
         s: &mut CheckScratchX8,
+        grow: impl FnOnce(&[Pose32x8], &mut [wide::f32x8]),
     ) -> (u32, u32) {
-        if self.m.world.has_clouds_or_meshes() || q.len() != self.m.lower32.len() {
+        if q.len() != self.m.lower32.len() {
+            return (0, want);
+        }
+        self.fit_x8(s);
+        self.m.robot.fk32x8(q, &mut s.frames);
+        grow(&s.frames, &mut s.infl);
+        if self.m.world.has_clouds_or_meshes() {
             let free = want & self.lanes_valid_by::<true, false>(q, s);
             let failed = want & !free;
             let colliding = if failed != 0 {
@@ -147,8 +155,6 @@ impl CollisionChecker {
         if alive == 0 || self.m.static_blocked {
             return (0, want);
         }
-        self.fit_x8(s);
-        self.m.robot.fk32x8(q, &mut s.frames);
         let free = want & self.frames_valid_by::<true, false>(alive, s);
         let failed = want & !free;
         if failed == 0 {
