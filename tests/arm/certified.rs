@@ -213,11 +213,11 @@ fn midpoint_displacement_bound_holds_on_random_pieces() {
                     h * (rev + pri)
                 })
                 .collect();
-            for l in 0..n {
+            for (l, &loc) in local.iter().enumerate() {
                 let stat = h * bound.link_travel(l, &a, &b);
                 if stat > 1e-6 {
                     pieces += 1;
-                    if local[l] < 0.9 * stat {
+                    if loc < 0.9 * stat {
                         tighter += 1;
                     }
                 }
