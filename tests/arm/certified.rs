@@ -103,18 +103,25 @@ fn sampled_valid(c: &CollisionChecker, a: &[f64], b: &[f64], step: f64) -> bool 
     true
 }
 
-#[test]
-fn displacement_bound_holds_on_random_segments() {
+/// The robots the displacement bounds are tested on: Panda, UR5, the
+/// generated 30-DoF arm, and YuMi and the Shadow Hand when ../shared is
+/// there (their scenes read them from it).
+fn bound_robots() -> Vec<Setup> {
     let mut setups = vec![
         setup("scenes/panda_shelf.toml"),
         setup("scenes/ur5_shelf.toml"),
     ];
-    // YuMi and the Shadow Hand are read from ../shared by their scenes.
     if common::need_shared().is_some() {
         setups.push(setup("scenes/yumi_shelf.toml"));
         setups.push(setup("scenes/shadowhand_grasp.toml"));
     }
     setups.push(setup_30dof());
+    setups
+}
+
+#[test]
+fn displacement_bound_holds_on_random_segments() {
+    let setups = bound_robots();
     let mut rng = common::rng(7);
     for s in &setups {
         let c = &s.checker;
@@ -165,15 +172,7 @@ fn displacement_bound_holds_on_random_segments() {
 /// `h (Σ_rev w_j (|o_l − o_j|(t_m) + reach_l + h T_l) + Σ_pri w_j)`.
 #[test]
 fn midpoint_displacement_bound_holds_on_random_pieces() {
-    let mut setups = vec![
-        setup("scenes/panda_shelf.toml"),
-        setup("scenes/ur5_shelf.toml"),
-    ];
-    if common::need_shared().is_some() {
-        setups.push(setup("scenes/yumi_shelf.toml"));
-        setups.push(setup("scenes/shadowhand_grasp.toml"));
-    }
-    setups.push(setup_30dof());
+    let setups = bound_robots();
     let mut rng = common::rng(8);
     for s in &setups {
         let c = &s.checker;

@@ -129,21 +129,16 @@ impl CollisionChecker {
     /// [`Self::is_segment_valid32`] from f64 states with a per-thread scratch:
     /// both ends and the interior states at the resolution.
     pub fn is_segment_valid_f64(&self, a: &[f64], b: &[f64]) -> bool {
-        if a.len() != self.m.lower.len() || b.len() != self.m.lower.len() {
-            self.motions.fetch_add(1, Ordering::Relaxed);
-            return false;
-        }
-        let a32: Vec<f32> = a.iter().map(|&v| v as f32).collect();
-        let b32: Vec<f32> = b.iter().map(|&v| v as f32).collect();
-        let mut q = a32.clone();
-        SCRATCH.with(|cell| {
-            let mut s = cell.borrow_mut();
-            self.is_segment_valid32(&a32, &b32, &mut s, &mut q)
-        })
+        self.edge_valid_f64(a, b, true)
     }
 
     /// Edge check from f64 states with a per-thread scratch.
     pub fn is_motion_valid_f64(&self, a: &[f64], b: &[f64]) -> bool {
+        self.edge_valid_f64(a, b, false)
+    }
+
+    /// [`Self::edge_valid32`] from f64 states: a wrong length is invalid.
+    fn edge_valid_f64(&self, a: &[f64], b: &[f64], with_start: bool) -> bool {
         if a.len() != self.m.lower.len() || b.len() != self.m.lower.len() {
             self.motions.fetch_add(1, Ordering::Relaxed);
             return false;
@@ -153,7 +148,7 @@ impl CollisionChecker {
         let mut q = a32.clone();
         SCRATCH.with(|cell| {
             let mut s = cell.borrow_mut();
-            self.is_motion_valid32(&a32, &b32, &mut s, &mut q)
+            self.edge_valid32(&a32, &b32, &mut s, &mut q, with_start)
         })
     }
 }

@@ -135,7 +135,13 @@ impl CollisionChecker {
         s: &mut CheckScratchX8,
         grow: impl FnOnce(&[Pose32x8], &mut [wide::f32x8]),
     ) -> (u32, u32) {
-        if q.len() != self.m.lower32.len() {
+        let alive = if q.len() == self.m.lower32.len() {
+            self.limits_alive(q)
+        } else {
+            0
+        };
+        if alive == 0 || self.m.static_blocked {
+            // Every lane fails both checks: no FK needed.
             return (0, want);
         }
         self.fit_x8(s);
@@ -150,10 +156,6 @@ impl CollisionChecker {
                 0
             };
             return (free, colliding);
-        }
-        let alive = self.limits_alive(q);
-        if alive == 0 || self.m.static_blocked {
-            return (0, want);
         }
         let free = want & self.frames_valid_by::<true, false>(alive, s);
         let failed = want & !free;
