@@ -35,6 +35,21 @@
 //! piece of an edge is free when, at its midpoint, every link's model is
 //! farther from everything it must not touch than the distance that link can
 //! travel over half the piece.
+//!
+//! Between two links `a` and `b` only their relative motion matters: seen
+//! from the frame of their lowest common ancestor `c`, a point of `a` moves
+//! only with the joints between `c` and `a`, so the distance between a point
+//! of `a` and a point of `b` changes by at most
+//!
+//! ```text
+//! |t₁ − t₀| · Σ_i (c_{a|c,i} + c_{b|c,i}) |b_i − a_i|
+//! ```
+//!
+//! with `c_{l|c,i}` the sum above taken only over the joints below `c`
+//! ([`DisplacementBound::pair_coefficients`]; distances do not depend on the
+//! frame they are measured in). For links on one chain (`c = b`) only the
+//! joints between them count: the wrist's links move little relative to
+//! each other while they sweep far through the world.
 
 use crate::robot::{JointKind, Robot};
 
@@ -49,6 +64,12 @@ pub struct DisplacementBound {
     coeff: Vec<f64>,
     /// Per link: the joints above it, for [`DisplacementBound::chain`].
     chains: Vec<LinkChain>,
+    /// Per link: the link itself, its parent, …, the root.
+    ancestors: Vec<Vec<usize>>,
+    /// Per link: each driven joint above it as `(depth, value, c)`, `depth`
+    /// being the position of the joint's child in the link's `ancestors`
+    /// and `c` its term of `c_{l,value}`.
+    terms: Vec<Vec<(usize, usize, f64)>>,
 }
 
 /// The movable joints between the root and a link, for a bound taken at a
@@ -91,23 +112,29 @@ impl DisplacementBound {
         let mut coeff = vec![0.0; links.len() * dof];
         let mut extent = 0.0f64;
         let mut chains = vec![LinkChain::default(); links.len()];
+        let mut ancestors = vec![Vec::new(); links.len()];
+        let mut terms = vec![Vec::new(); links.len()];
         for (l, chain) in chains.iter_mut().enumerate() {
             // d bounds |p − origin of the current frame| for every point p of
             // link l's model, climbing from l towards the root.
             let mut d = reach.get(l).copied().unwrap_or(0.0).max(0.0);
             chain.reach = d;
             let mut cur = l;
+            ancestors[l].push(l);
             while let Some(j) = links[cur].parent_joint {
                 let joint = &joints[j];
                 let src = robot.sources[j];
                 let offset = joint.origin.translation.vector.norm();
+                let depth = ancestors[l].len() - 1;
                 match (joint.kind, src.index) {
                     (JointKind::Revolute | JointKind::Continuous, Some(i)) => {
                         coeff[l * dof + i] += src.scale.abs() * d;
+                        terms[l].push((depth, i, src.scale.abs() * d));
                         chain.revolute.push((cur, i, src.scale.abs()));
                     }
                     (JointKind::Prismatic, Some(i)) => {
                         coeff[l * dof + i] += src.scale.abs();
+                        terms[l].push((depth, i, src.scale.abs()));
                         chain.prismatic.push((i, src.scale.abs()));
                     }
                     _ => {}
@@ -126,6 +153,7 @@ impl DisplacementBound {
                 }
                 d += offset;
                 cur = joint.parent;
+                ancestors[l].push(cur);
             }
             extent = extent.max(d);
         }
@@ -134,7 +162,33 @@ impl DisplacementBound {
             extent,
             coeff,
             chains,
+            ancestors,
+            terms,
         }
+    }
+
+    /// The coefficients of the bound on how much the distance between a
+    /// point of link `a` and a point of link `b` changes along a straight
+    /// motion, one per configuration value: `c_{a|c,i} + c_{b|c,i}` with `c`
+    /// the links' lowest common ancestor (see the module docs). Each is at
+    /// most `c_{a,i} + c_{b,i}`.
+    pub fn pair_coefficients(&self, a: usize, b: usize) -> Vec<f64> {
+        let mut out = vec![0.0; self.dof];
+        let (up_a, up_b) = (&self.ancestors[a], &self.ancestors[b]);
+        // Depths of the common ancestor along each chain (the root is shared).
+        let common = up_b
+            .iter()
+            .enumerate()
+            .find_map(|(kb, l)| up_a.iter().position(|x| x == l).map(|ka| (ka, kb)));
+        let (ka, kb) = common.unwrap_or((up_a.len(), up_b.len()));
+        for (l, below) in [(a, ka), (b, kb)] {
+            for &(depth, i, c) in &self.terms[l] {
+                if depth < below {
+                    out[i] += c;
+                }
+            }
+        }
+        out
     }
 
     /// The joints above link `l` ([`LinkChain`]).

@@ -166,6 +166,98 @@ fn displacement_bound_holds_on_random_segments() {
     }
 }
 
+/// The relative form of the bound for self pairs (what certified pieces
+/// grow a pair's test by when it is the smaller): along a straight motion the
+/// distance between a sphere centre of link `a` and one of link `b` changes
+/// by at most `t · Σ_i c_{pair,i} |b_i − a_i|`; the pair's coefficients never
+/// exceed the sum of the two links' own, and are smaller for some pairs.
+#[test]
+fn pair_displacement_bound_holds_on_random_segments() {
+    let setups = bound_robots();
+    let mut rng = common::rng(9);
+    for s in &setups {
+        let c = &s.checker;
+        let bound = c.displacement_bound();
+        let name = c.robot().name();
+        let links = c.robot().links();
+        let coeff: Vec<Vec<f64>> = c
+            .self_pairs()
+            .iter()
+            .map(|&(a, b)| bound.pair_coefficients(a, b))
+            .collect();
+        let mut smaller = 0;
+        for (&(a, b), pc) in c.self_pairs().iter().zip(&coeff) {
+            let (ca, cb) = (bound.coefficients(a), bound.coefficients(b));
+            for i in 0..pc.len() {
+                assert!(
+                    pc[i] <= ca[i] + cb[i] + 1e-12,
+                    "{name}: pair {a}/{b} value {i}: {} > {} + {}",
+                    pc[i],
+                    ca[i],
+                    cb[i]
+                );
+            }
+            let (sp, sl): (f64, f64) = (pc.iter().sum(), ca.iter().chain(cb).sum());
+            if sp < 0.5 * sl {
+                smaller += 1;
+            }
+        }
+        if !c.self_pairs().is_empty() {
+            assert!(
+                smaller > 0,
+                "{name}: no pair's bound below half the links' sum"
+            );
+        }
+        let mut worst = 0.0f64;
+        for _ in 0..60 {
+            let qa = uniform(c, &mut rng);
+            let qb = uniform(c, &mut rng);
+            let at =
+                |t: f64| -> Vec<f64> { qa.iter().zip(&qb).map(|(x, y)| x + t * (y - x)).collect() };
+            let start = c.world_spheres(&qa).unwrap();
+            let travel: Vec<f64> = coeff
+                .iter()
+                .map(|pc| {
+                    pc.iter()
+                        .zip(qa.iter().zip(&qb))
+                        .map(|(c, (x, y))| c * (y - x).abs())
+                        .sum()
+                })
+                .collect();
+            for k in 1..=8 {
+                let t = k as f64 / 8.0;
+                let now = c.world_spheres(&at(t)).unwrap();
+                let dist = |v: &[(usize, [f32; 3], f32)], i: usize, j: usize| {
+                    let (p, q) = (v[i].1, v[j].1);
+                    ((p[0] - q[0]) as f64)
+                        .hypot((p[1] - q[1]) as f64)
+                        .hypot((p[2] - q[2]) as f64)
+                };
+                for (pi, &(a, b)) in c.self_pairs().iter().enumerate() {
+                    let allowed = t * travel[pi];
+                    for i in (0..now.len()).filter(|&i| now[i].0 == a) {
+                        for j in (0..now.len()).filter(|&j| now[j].0 == b) {
+                            let change = (dist(&now, i, j) - dist(&start, i, j)).abs();
+                            assert!(
+                                change <= allowed + 1e-5,
+                                "{name}: spheres of {} and {} changed distance by {change} m > bound {allowed} m",
+                                links[a].name,
+                                links[b].name
+                            );
+                            if allowed > 1e-3 {
+                                worst = worst.max(change / allowed);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if !c.self_pairs().is_empty() {
+            assert!(worst > 0.05, "{name}: largest change/bound {worst}");
+        }
+    }
+}
+
 /// The midpoint form of the bound (`LinkChain`, what certified pieces grow
 /// by when it is the smaller): over a piece `|t − t_m| ≤ h`, no sphere centre
 /// moves farther from its midpoint position than

@@ -6,7 +6,11 @@
 //! by `½ (t₁ − t₀) · D_l`, where `D_l` bounds how far any sphere centre of
 //! `l` travels over the whole segment ([`crate::collision::DisplacementBound`]):
 //! every sphere's sweep over the piece lies inside its grown copy at the
-//! midpoint, so nothing the grown spheres miss can be touched. A piece that
+//! midpoint, so nothing the grown spheres miss can be touched. Self pairs
+//! are grown by the smaller of their links' two growths and the bound on
+//! their relative motion (only the joints between the links and their
+//! common ancestor count: [`crate::collision::DisplacementBound::pair_coefficients`]),
+//! since only the distance between the links matters. A piece that
 //! fails is split in two; when its midpoint itself collides the segment is
 //! [`Certification::Colliding`]; when pieces shrink below
 //! [`crate::collision::CERTIFY_FLOOR`] (a touching contact) or their number
@@ -45,6 +49,7 @@ impl CollisionChecker {
         let x8 = s.x8.get_or_insert_with(|| Box::new(self.scratch_x8()));
         self.fit_x8(x8);
         self.m.bound.travels32(a, b, &mut x8.travel);
+        self.pair_travels32(a, b, &mut x8.pair_travel);
         let mut pieces = std::mem::take(&mut x8.pieces);
         let mut lanes = std::mem::take(&mut x8.lanes);
         let verdict =
@@ -64,12 +69,15 @@ impl CollisionChecker {
                     .fetch_add(group.len() as u64, Ordering::Relaxed);
                 let want = (1u32 << group.len()) - 1;
                 let travel = std::mem::take(&mut x8.travel);
-                let grow = |frames: &[Pose32x8], infl: &mut [f32x8]| {
-                    self.piece_growth(a, b, half8, &travel, frames, infl)
+                let pair_travel = std::mem::take(&mut x8.pair_travel);
+                let grow = |frames: &[Pose32x8], infl: &mut [f32x8], adj: &mut [f32x8]| {
+                    self.piece_growth(a, b, half8, &travel, frames, infl);
+                    self.pair_growth(half8, &pair_travel, infl, adj);
                 };
                 // A failed piece whose midpoint collides ends the search.
                 let (free, colliding) = self.lanes_grown_and_plain(&lanes, want, x8, grow);
                 x8.travel = travel;
+                x8.pair_travel = pair_travel;
                 Ok::<_, std::convert::Infallible>((free, colliding != 0))
             });
         x8.lanes = lanes;
@@ -120,6 +128,37 @@ impl CollisionChecker {
             // NaN-safe: a lane whose local bound is not a number keeps the static one.
             let g = local.simd_lt(fixed).bitselect(local, fixed);
             infl[l] = g + eps;
+        }
+    }
+
+    /// Per self pair, the bound on the change of its links' distance along
+    /// `a → b` (`Σ_i c_{pair,i} |b_i − a_i|`, see
+    /// [`crate::collision::DisplacementBound::pair_coefficients`]).
+    fn pair_travels32(&self, a: &[f32], b: &[f32], out: &mut [f32]) {
+        let d = a.len();
+        for (p, o) in out.iter_mut().enumerate() {
+            let c = &self.m.pair_coeff[p * d..(p + 1) * d];
+            let t: f64 = c
+                .iter()
+                .zip(a.iter().zip(b))
+                .map(|(c, (x, y))| c * (*y as f64 - *x as f64).abs())
+                .sum();
+            *o = t as f32;
+        }
+    }
+
+    /// Each self pair's adjustment for pieces of half-width `half`: the
+    /// pair is grown by `half · pair_travel[p]` (its relative-motion bound)
+    /// plus both links' f32 slack when that is less than the sum of the
+    /// links' growths `infl` (from [`Self::piece_growth`]); `adj[p]` is the
+    /// difference, never positive.
+    fn pair_growth(&self, half: f32x8, pair_travel: &[f32], infl: &[f32x8], adj: &mut [f32x8]) {
+        let eps2 = f32x8::splat(2.0 * self.m.certify_eps);
+        for (p, &(la, lb)) in self.m.self_pairs.iter().enumerate() {
+            let rel = half * f32x8::splat(pair_travel[p]) + eps2;
+            let d = rel - (infl[la] + infl[lb]);
+            // NaN-safe: a lane whose difference is not a number keeps the links' growths.
+            adj[p] = d.simd_lt(f32x8::ZERO).bitselect(d, f32x8::ZERO);
         }
     }
 

@@ -39,6 +39,10 @@ impl CollisionChecker {
             s.infl = vec![wide::f32x8::ZERO; nl];
             s.travel = vec![0.0; nl];
         }
+        if s.pair_adj.len() != self.m.self_pairs.len() {
+            s.pair_adj = vec![wide::f32x8::ZERO; self.m.self_pairs.len()];
+            s.pair_travel = vec![0.0; self.m.self_pairs.len()];
+        }
         if s.order.len() != self.m.env_links.len() {
             s.order = (0..self.m.env_links.len() as u16).collect();
         }
@@ -122,7 +126,10 @@ impl CollisionChecker {
 
     /// The grown and the plain verdicts of the same 8 configurations (the
     /// midpoints of certified pieces), sharing one FK: `grow` sets each
-    /// link's growth per lane (`s.infl`) from the lanes' frames; bit `k` of
+    /// link's growth per lane (`s.infl`) from the lanes' frames, and each
+    /// self pair's adjustment (`s.pair_adj`, ≤ 0, 0 to grow the pair by
+    /// its links' growths; worlds with point clouds or meshes, tested lane
+    /// by lane, ignore it); bit `k` of
     /// the first mask is set when lane `k` of `want` is valid with link `l`'s
     /// spheres grown by it; of the second, when a lane of `want` not valid
     /// grown is not valid plainly either (its midpoint collides). The plain
@@ -133,7 +140,7 @@ impl CollisionChecker {
         q: &[wide::f32x8],
         want: u32,
         s: &mut CheckScratchX8,
-        grow: impl FnOnce(&[Pose32x8], &mut [wide::f32x8]),
+        grow: impl FnOnce(&[Pose32x8], &mut [wide::f32x8], &mut [wide::f32x8]),
     ) -> (u32, u32) {
         let alive = if q.len() == self.m.lower32.len() {
             self.limits_alive(q)
@@ -146,7 +153,7 @@ impl CollisionChecker {
         }
         self.fit_x8(s);
         self.m.robot.fk32x8(q, &mut s.frames);
-        grow(&s.frames, &mut s.infl);
+        grow(&s.frames, &mut s.infl, &mut s.pair_adj);
         if self.m.world.has_clouds_or_meshes() {
             let free = want & self.lanes_valid_by::<true, false>(q, s);
             let failed = want & !free;
@@ -244,10 +251,17 @@ impl CollisionChecker {
                 return 0;
             }
         }
-        for &(a, b) in &self.m.self_pairs {
+        for (p, &(a, b)) in self.m.self_pairs.iter().enumerate() {
             let (ba, bb) = (s.bounds[a], s.bounds[b]);
+            // Grown, the pair's radius sums shrink by its adjustment: the
+            // pair grows by its relative-motion bound, not both links' growths.
+            let adj = if INFLATE { s.pair_adj[p] } else { f32x8::ZERO };
             let (dx, dy, dz) = (ba.x - bb.x, ba.y - bb.y, ba.z - bb.z);
-            let rr = ba.r + bb.r;
+            let rr = if INFLATE {
+                ba.r + bb.r + adj
+            } else {
+                ba.r + bb.r
+            };
             let mut near = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & alive;
             if near == 0 {
                 continue;
@@ -259,7 +273,11 @@ impl CollisionChecker {
                 let sa = s.spheres[i];
                 // Sphere i of a against b's bounding sphere first.
                 let (dx, dy, dz) = (bb.x - sa.x, bb.y - sa.y, bb.z - sa.z);
-                let rr = bb.r + sa.r;
+                let rr = if INFLATE {
+                    bb.r + sa.r + adj
+                } else {
+                    bb.r + sa.r
+                };
                 let mut want = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & near;
                 for j in m.ranges[b].clone() {
                     if want == 0 {
@@ -267,7 +285,11 @@ impl CollisionChecker {
                     }
                     let sb = &s.spheres[j];
                     let (dx, dy, dz) = (sb.x - sa.x, sb.y - sa.y, sb.z - sa.z);
-                    let rr = sb.r + sa.r;
+                    let rr = if INFLATE {
+                        sb.r + sa.r + adj
+                    } else {
+                        sb.r + sa.r
+                    };
                     let h = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & want;
                     if ALL && h != 0 {
                         return 0;

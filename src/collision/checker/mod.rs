@@ -98,6 +98,13 @@ pub struct CheckScratchX8 {
     infl: Vec<wide::f32x8>,
     /// Per link: its displacement bound over the edge being certified (m).
     travel: Vec<f32>,
+    /// Per self pair: the bound on the change of its links' distance over
+    /// the edge being certified (m).
+    pair_travel: Vec<f32>,
+    /// Per self pair, per lane, in an inflated check: the amount (≤ 0) its
+    /// test's radius sum differs from the sum of the links' grown radii,
+    /// so the pair is grown by its relative-motion bound instead.
+    pair_adj: Vec<wide::f32x8>,
     /// Pieces `(t₀, t₁)` of the edge being certified still to test.
     pieces: std::collections::VecDeque<(f64, f64)>,
     /// The order the 8-lane check visits the links with spheres in
@@ -152,6 +159,10 @@ struct Model {
     bounded: Vec<bool>,
     /// Displacement bounds of the links' sphere centres (certified edges).
     bound: DisplacementBound,
+    /// Per self pair (in `self_pairs`' order), pair-major: the coefficients
+    /// of the bound on the change of its links' distance
+    /// ([`DisplacementBound::pair_coefficients`]).
+    pair_coeff: Vec<f64>,
     /// Slack added to every inflation: the f32 rounding of FK and kernels (m).
     certify_eps: f32,
 }
@@ -257,6 +268,10 @@ impl CollisionChecker {
             })
             .collect();
         let bound = DisplacementBound::new(&robot, &reach);
+        let pair_coeff: Vec<f64> = self_pairs
+            .iter()
+            .flat_map(|&(a, b)| bound.pair_coefficients(a, b))
+            .collect();
         // f32 FK and kernels round by a few ulps of the largest coordinate
         // (the root's offset plus the farthest any sphere can be from it) at
         // each of up to a few dozen operations: 4e-6 relative covers twice
@@ -284,6 +299,7 @@ impl CollisionChecker {
             local_batches,
             chunk_ranges,
             bound,
+            pair_coeff,
             certify_eps,
         };
         // Static pairs are tested once, here, by a checker of the model so far.
