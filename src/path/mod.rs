@@ -191,10 +191,42 @@ pub fn repair_dense(
     Ok(p)
 }
 
+/// Clearances (m) the shortcuts of [`postprocess`] keep, largest first:
+/// they are checked by the planning checker grown by the first of these
+/// that the path's start and goal have ([`CollisionChecker::with_clearance`];
+/// a shortcut from an end with less could never be valid), by the planning
+/// checker itself when they have none of them. A shortcut that grazes an
+/// obstacle is valid but takes hundreds of pieces to certify, and often
+/// fails certification and is re-planned; 3 mm cuts the post-processing
+/// work on the MotionBenchMaker problems by a fifth and gives shorter
+/// output paths (docs/benchmarks.md).
+pub const SHORTCUT_CLEARANCE: [f64; 3] = [0.003, 0.001, 0.0003];
+
+/// The checker [`postprocess`]'s shortcuts of `path` use: `coarse` grown by
+/// the first of [`SHORTCUT_CLEARANCE`] that the path's ends are valid
+/// with, else `coarse` itself.
+pub fn shortcut_checker(coarse: &CollisionChecker, path: &[Vec<f64>]) -> CollisionChecker {
+    let (Some(first), Some(last)) = (path.first(), path.last()) else {
+        return coarse.clone();
+    };
+    for margin in SHORTCUT_CLEARANCE {
+        // Building a padded model cannot fail for a checker that exists;
+        // if it did, the next margin (or `coarse`) would do.
+        if let Ok(c) = coarse.with_clearance(margin) {
+            if c.is_valid_f64(first) && c.is_valid_f64(last) {
+                return c;
+            }
+        }
+    }
+    coarse.clone()
+}
+
 /// The output pipeline: shortcut (`attempts`, unless 0) with the planning
-/// checker `coarse`, then [`repair_dense`] with `dense`, so the result passes
-/// `dense` edge by edge (segments that fail it are re-planned with it). With
-/// `dense` from [`certified_checker`] the result is certified.
+/// checker `coarse` demanding a clearance ([`shortcut_checker`]; segments of
+/// `raw` the shortcuts do not replace are kept as they are), then [`repair_dense`]
+/// with `dense`, so the result passes `dense` edge by edge (segments that
+/// fail it are re-planned with it). With `dense` from [`certified_checker`]
+/// the result is certified.
 pub fn postprocess(
     coarse: &CollisionChecker,
     dense: &std::sync::Arc<CollisionChecker>,
@@ -205,7 +237,7 @@ pub fn postprocess(
     stop: &crate::planners::Stop,
 ) -> std::result::Result<Vec<Vec<f64>>, usize> {
     let p = if attempts > 0 {
-        shortcut(coarse, space, raw, attempts, seed)
+        shortcut(&shortcut_checker(coarse, raw), space, raw, attempts, seed)
     } else {
         raw.to_vec()
     };

@@ -223,6 +223,26 @@ impl SphereModel {
         m
     }
 
+    /// A copy with the radii of the links `grow[l]` marks grown by `margin`
+    /// metres (their bounds too); the others' unchanged.
+    pub fn padded_links(&self, margin: f64, grow: &[bool]) -> SphereModel {
+        let mut m = self.clone();
+        for (l, range) in self.ranges.iter().enumerate() {
+            if !grow.get(l).copied().unwrap_or(false) {
+                continue;
+            }
+            for r in &mut m.r[range.clone()] {
+                *r += margin as f32;
+            }
+            if let Some(b) = m.bounds.get_mut(l) {
+                if b.radius > 0.0 {
+                    b.radius += margin;
+                }
+            }
+        }
+        m
+    }
+
     /// Number of spheres.
     pub fn len(&self) -> usize {
         self.x.len()

@@ -476,3 +476,86 @@ fn sphere_padding_grows_every_radius_and_is_validated() {
     let _ = std::fs::remove_file(none);
     let _ = std::fs::remove_file(bad);
 }
+
+#[test]
+fn clearance_checker_demands_the_margin_from_obstacles() {
+    // A ball beyond the arm's tip at q = 0, some centimetres clear of it.
+    let c = checker(vec![ball("ball", [1.2, 0.0, 0.1], 0.05)]);
+    let q = [0.0, 0.0];
+    assert!(c.is_valid(&q));
+    let gap = c
+        .world_spheres(&q)
+        .unwrap()
+        .iter()
+        .map(|&(_, p, r)| {
+            let d =
+                ((p[0] as f64 - 1.2).powi(2) + (p[1] as f64).powi(2) + (p[2] as f64 - 0.1).powi(2))
+                    .sqrt();
+            d - r as f64 - 0.05
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(gap > 0.01 && gap < 0.5, "gap {gap}");
+    let near = c.with_clearance(0.9 * gap).unwrap();
+    let far = c.with_clearance(1.1 * gap).unwrap();
+    assert!(near.is_valid(&q), "clearance {} < gap {gap}", 0.9 * gap);
+    assert!(!far.is_valid(&q), "clearance {} > gap {gap}", 1.1 * gap);
+    // Swung away from the ball, both pass; the plain checker is unchanged.
+    assert!(far.is_valid(&[FRAC_PI_2, 0.0]));
+    assert!(c.is_valid(&q));
+    // The same margin again shares the model built first; another builds its own.
+    assert!(!c.with_clearance(1.1 * gap).unwrap().is_valid(&q));
+    assert!(c.with_clearance(0.9 * gap).unwrap().is_valid(&q));
+    // Zero is the checker itself; negative and non-finite margins are errors.
+    assert!(c.with_clearance(0.0).unwrap().is_valid(&q));
+    for bad in [-0.01, f64::NAN, f64::INFINITY] {
+        let e = c.with_clearance(bad).unwrap_err();
+        assert!(matches!(e, Error::InvalidArgument { .. }), "{e}");
+        assert!(e.to_string().contains("clearance"), "{e}");
+    }
+}
+
+#[test]
+fn clearance_checker_keeps_twice_the_margin_between_moving_links() {
+    // One sphere per link, each 0.3 m along it.
+    let (robot, _) = planar();
+    let mut per_link = vec![Vec::new(); robot.links().len()];
+    for l in ["link1", "link2"] {
+        per_link[robot.link_index(l).unwrap()] = vec![Sphere {
+            center: [0.3, 0.0, 0.0],
+            radius: 0.07,
+        }];
+    }
+    let spheres = SphereModel::from_link_spheres(&per_link);
+    let none = AllowedCollisionMatrix::none(robot.links().len());
+    let strict = CollisionChecker::new(robot, spheres, Arc::new(World::empty()), none).unwrap();
+    // Fold link2 back over link1 until the two links' spheres are about to touch.
+    let gap_at = |q2: f64| {
+        let ws = strict.world_spheres(&[0.0, q2]).unwrap();
+        let l1 = ws[0].0;
+        let mut g = f64::INFINITY;
+        for a in ws.iter().filter(|s| s.0 == l1) {
+            for b in ws.iter().filter(|s| s.0 != l1) {
+                let d = ((a.1[0] - b.1[0]) as f64)
+                    .hypot((a.1[1] - b.1[1]) as f64)
+                    .hypot((a.1[2] - b.1[2]) as f64);
+                g = g.min(d - (a.2 + b.2) as f64);
+            }
+        }
+        g
+    };
+    let q2 = (0..=250)
+        .map(|k| k as f64 * 0.01)
+        .find(|&q2| (0.02..0.05).contains(&gap_at(q2)))
+        .expect("a fold with a 2-5 cm gap");
+    let gap = gap_at(q2);
+    assert!(strict.is_valid(&[0.0, q2]));
+    // Both links grow: a margin of a little over half the gap closes it.
+    assert!(strict
+        .with_clearance(0.45 * gap)
+        .unwrap()
+        .is_valid(&[0.0, q2]));
+    assert!(!strict
+        .with_clearance(0.55 * gap)
+        .unwrap()
+        .is_valid(&[0.0, q2]));
+}

@@ -86,7 +86,9 @@ fn every_planner_solves_every_bundled_query() {
                         seed,
                         &Stop::after(Duration::from_secs(2)),
                     )
-                    .unwrap();
+                    .unwrap_or_else(|i| {
+                        panic!("{name} {planner} seed {seed}: segment {i} not repaired")
+                    });
                     assert_eq!(first_invalid_segment(&dense, &path), None);
                     assert!(path_certified(&s.checker, &path));
                     assert_eq!(

@@ -165,6 +165,10 @@ struct Model {
     pair_coeff: Vec<f64>,
     /// Slack added to every inflation: the f32 rounding of FK and kernels (m).
     certify_eps: f32,
+    /// The models [`CollisionChecker::with_clearance`] built from this one,
+    /// with their margins (built once each, shared by the clones; at most
+    /// [`CLEARANCE_MODELS`] are kept).
+    clearance: std::sync::Mutex<Vec<(f64, Arc<Model>)>>,
 }
 
 /// How [`CollisionChecker`]'s edge checks ([`crate::collision::MotionChecker`],
@@ -191,6 +195,9 @@ impl Clone for CollisionChecker {
         }
     }
 }
+
+/// How many padded models ([`CollisionChecker::with_clearance`]) a checker keeps.
+const CLEARANCE_MODELS: usize = 4;
 
 /// Default edge resolution: largest joint change between checked states
 /// (rad); the space's ([`crate::space::DEFAULT_RESOLUTION`]).
@@ -301,6 +308,7 @@ impl CollisionChecker {
             bound,
             pair_coeff,
             certify_eps,
+            clearance: std::sync::Mutex::new(Vec::new()),
         };
         // Static pairs are tested once, here, by a checker of the model so far.
         let static_blocked = !m.static_pairs.is_empty() && {
@@ -339,6 +347,68 @@ impl CollisionChecker {
     pub fn with_resolution(mut self, resolution: f64) -> Result<Self> {
         self.resolution = Error::positive("resolution", resolution, "rad")?;
         Ok(self)
+    }
+
+    /// The same checker (resolution, edge check) demanding `margin` metres
+    /// of clearance: every sphere of a link that moves with the planned
+    /// joints is grown by `margin` (the links' bounds too), so a
+    /// configuration it passes keeps `margin` from every obstacle and from
+    /// the links that stay put, and `2 · margin` between two moving links.
+    /// [`crate::path::postprocess`]'s shortcuts use it so the paths they
+    /// make do not graze obstacles: certifying a grazing edge takes hundreds
+    /// of pieces. The model of a margin is built on its first call and
+    /// shared after (a few margins are kept). `margin` 0 gives this
+    /// checker; a negative or non-finite one is an error.
+    pub fn with_clearance(&self, margin: f64) -> Result<CollisionChecker> {
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(Error::InvalidArgument {
+                what: "clearance".into(),
+                value: margin.to_string(),
+                reason: "expected a finite margin ≥ 0 m".into(),
+            });
+        }
+        if margin == 0.0 {
+            return Ok(self.clone());
+        }
+        let build = || -> Result<Arc<Model>> {
+            let moves: Vec<bool> = (0..self.m.robot.links().len())
+                .map(|l| self.m.robot.link_moves(l))
+                .collect();
+            let padded = CollisionChecker::new(
+                self.m.robot.clone(),
+                self.m.spheres.padded_links(margin, &moves),
+                self.m.world.clone(),
+                self.m.acm.clone(),
+            )?;
+            Ok(padded.m)
+        };
+        let cached = |list: &Vec<(f64, Arc<Model>)>| {
+            list.iter()
+                .find(|(g, _)| *g == margin)
+                .map(|(_, m)| m.clone())
+        };
+        // A poisoned lock only means another thread panicked while holding
+        // it: the list itself is always whole.
+        let lock = || self.m.clearance.lock().unwrap_or_else(|e| e.into_inner());
+        let found = cached(&lock());
+        let m = match found {
+            Some(m) => m,
+            None => {
+                let m = build()?;
+                let mut list = lock();
+                if cached(&list).is_none() && list.len() < CLEARANCE_MODELS {
+                    list.push((margin, m.clone()));
+                }
+                m
+            }
+        };
+        Ok(CollisionChecker {
+            m,
+            resolution: self.resolution,
+            edges: self.edges,
+            validity: AtomicU64::new(0),
+            motions: AtomicU64::new(0),
+        })
     }
 
     /// Same checker whose edge checks are certified
