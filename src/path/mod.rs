@@ -61,16 +61,23 @@ pub fn shortcut(
     let mut p = path.to_vec();
     let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
     let dim = space.dim();
+    // Arc length at each waypoint, recomputed only when the path changes.
+    let mut cum: Vec<f64> = Vec::with_capacity(p.len() + 2);
+    let mut stale = true;
     for _ in 0..attempts {
         if p.len() < 3 {
             break;
         }
-        let cum: Vec<f64> = std::iter::once(0.0)
-            .chain(p.windows(2).scan(0.0, |acc, w| {
-                *acc += space.distance(&w[0], &w[1]);
-                Some(*acc)
-            }))
-            .collect();
+        if stale {
+            cum.clear();
+            cum.push(0.0);
+            let mut acc = 0.0;
+            for w in p.windows(2) {
+                acc += space.distance(&w[0], &w[1]);
+                cum.push(acc);
+            }
+            stale = false;
+        }
         let total = *cum.last().unwrap_or(&0.0);
         if total <= 0.0 {
             break;
@@ -103,12 +110,10 @@ pub fn shortcut(
         }
         // `a` is a new state: the edge check tests it with the far end.
         if checker.is_segment_valid_f64(&a, &b) {
-            let mut next = p[..=ia].to_vec();
-            next.push(a);
-            next.push(b);
-            next.extend_from_slice(&p[ib + 1..]);
-            next.dedup_by(|x, y| space.distance(x, y) < 1e-12);
-            p = next;
+            // p[..=ia], a, b, p[ib + 1..]: the waypoints between are cut.
+            p.splice(ia + 1..=ib, [a, b]);
+            p.dedup_by(|x, y| space.distance(x, y) < 1e-12);
+            stale = true;
         }
     }
     reduce_vertices(checker, &p)
