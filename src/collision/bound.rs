@@ -76,25 +76,32 @@ pub struct DisplacementBound {
 /// configuration (the midpoint of a certified piece) rather than over all
 /// of them: `|p − o_j|` is then known at the midpoint from FK.
 ///
-/// Over a piece `|t − t_m| ≤ h` of a motion with per-unit-`t` travel bound
-/// `T_l` (from the coefficients), `p − o_j` seen from joint `j`'s frame
-/// moves only with the joints below `j`, so `|p(t) − o_j(t)| ≤ |o_l(t_m) −
-/// o_j(t_m)| + reach_l + h·T_l` (`o_l` the link frame's origin, `reach_l`
-/// the model's reach from it); integrating the speed bound above,
+/// A revolute joint moves `p` with speed `|ω_j × (p − o_j)|`: `p`'s distance
+/// `ρ_j(p)` from the joint's axis, not from a point of it. Over a piece
+/// `|t − t_m| ≤ h` of a motion with per-unit-`t` travel bound `T_l` (from
+/// the coefficients), `p` seen from joint `j`'s frame (where the axis stays
+/// put) moves only with the joints below `j`, so
+/// `ρ_j(p(t)) ≤ ρ_j(o_l)(t_m) + reach_l + h·T_l` (`o_l` the link frame's
+/// origin, `reach_l` the model's reach from it); integrating the speed bound
+/// above,
 ///
 /// ```text
-/// |p(t) − p(t_m)| ≤ h · ( Σ_rev w_j (|o_l − o_j|(t_m) + reach_l + h·T_l) + Σ_pri w_j ),
+/// |p(t) − p(t_m)| ≤ h · ( Σ_rev w_j (ρ_j(o_l)(t_m) + reach_l + h·T_l) + Σ_pri w_j ),
 /// ```
 ///
 /// `w_j = |s_j| |b_i(j) − a_i(j)|`: the local form of the bound of
 /// Schwarzer, Saha and Latombe (2005), often much smaller than `h·T_l`
 /// (the triangle inequality along the chain assumes every offset points the
-/// same way). Either bound holds; a checker may use the smaller.
+/// same way, and counts the offsets along the axis, which a rotation about
+/// it does not move: a wrist's roll joints barely move the hand's spheres).
+/// Either bound holds; a checker may use the smaller.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct LinkChain {
     /// Revolute and continuous joints driven by a value: `(link, value, |s|)`
     /// with `link` the joint's child, whose frame origin lies on the axis.
     pub revolute: Vec<(usize, usize, f64)>,
+    /// The unit axis of each joint of `revolute`, in its child's frame.
+    pub axes: Vec<[f64; 3]>,
     /// Prismatic joints driven by a value: `(value, |s|)`.
     pub prismatic: Vec<(usize, f64)>,
     /// Largest distance from the link's frame origin to a point of its model.
@@ -131,6 +138,7 @@ impl DisplacementBound {
                         coeff[l * dof + i] += src.scale.abs() * d;
                         terms[l].push((depth, i, src.scale.abs() * d));
                         chain.revolute.push((cur, i, src.scale.abs()));
+                        chain.axes.push([joint.axis.x, joint.axis.y, joint.axis.z]);
                     }
                     (JointKind::Prismatic, Some(i)) => {
                         coeff[l * dof + i] += src.scale.abs();

@@ -261,7 +261,8 @@ fn pair_displacement_bound_holds_on_random_segments() {
 /// The midpoint form of the bound (`LinkChain`, what certified pieces grow
 /// by when it is the smaller): over a piece `|t − t_m| ≤ h`, no sphere centre
 /// moves farther from its midpoint position than
-/// `h (Σ_rev w_j (|o_l − o_j|(t_m) + reach_l + h T_l) + Σ_pri w_j)`.
+/// `h (Σ_rev w_j (ρ_j(o_l)(t_m) + reach_l + h T_l) + Σ_pri w_j)`, `ρ_j` the
+/// distance from joint `j`'s axis.
 #[test]
 fn midpoint_displacement_bound_holds_on_random_pieces() {
     let setups = bound_robots();
@@ -291,8 +292,12 @@ fn midpoint_displacement_bound_holds_on_random_pieces() {
                     let rev: f64 = ch
                         .revolute
                         .iter()
-                        .map(|&(j, i, sc)| {
-                            let d = (ol - frames[j].translation.vector).norm();
+                        .zip(&ch.axes)
+                        .map(|(&(j, i, sc), ax)| {
+                            // The link origin's distance from the joint's axis.
+                            let u =
+                                frames[j].rotation * nalgebra::Vector3::new(ax[0], ax[1], ax[2]);
+                            let d = (ol - frames[j].translation.vector).cross(&u).norm();
                             sc * (b[i] - a[i]).abs() * (d + ch.reach + h * t_l)
                         })
                         .sum();

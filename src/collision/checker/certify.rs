@@ -70,14 +70,16 @@ impl CollisionChecker {
                 let want = (1u32 << group.len()) - 1;
                 let travel = std::mem::take(&mut x8.travel);
                 let pair_travel = std::mem::take(&mut x8.pair_travel);
+                let mut axes = std::mem::take(&mut x8.axes);
                 let grow = |frames: &[Pose32x8], infl: &mut [f32x8], adj: &mut [f32x8]| {
-                    self.piece_growth(a, b, half8, &travel, frames, infl);
+                    self.piece_growth((a, b), half8, &travel, frames, &mut axes, infl);
                     self.pair_growth(half8, &pair_travel, infl, adj);
                 };
                 // A failed piece whose midpoint collides ends the search.
                 let (free, colliding) = self.lanes_grown_and_plain(&lanes, want, x8, grow);
                 x8.travel = travel;
                 x8.pair_travel = pair_travel;
+                x8.axes = axes;
                 Ok::<_, std::convert::Infallible>((free, colliding != 0))
             });
         x8.lanes = lanes;
@@ -91,19 +93,36 @@ impl CollisionChecker {
     /// Each link's growth for the pieces of half-width `half` (per lane, in
     /// `t`) whose midpoints' frames are `frames`: the smaller of the static
     /// bound `half · T_l` (`travel[l]`) and the bound at the midpoint
-    /// ([`crate::collision::LinkChain`]), plus the f32 slack. The midpoint
-    /// bound's distances are measured in f32 FK; they take the slack too.
+    /// ([`crate::collision::LinkChain`]: each revolute joint's lever is the
+    /// link origin's distance from the joint's axis), plus the f32 slack.
+    /// The midpoint bound's distances are measured in f32 FK; they take the
+    /// slack too.
     fn piece_growth(
         &self,
-        a: &[f32],
-        b: &[f32],
+        (a, b): (&[f32], &[f32]),
         half: f32x8,
         travel: &[f32],
         frames: &[Pose32x8],
+        axes: &mut [[f32x8; 3]],
         infl: &mut [f32x8],
     ) {
         let eps = f32x8::splat(self.m.certify_eps);
         let step = |i: usize| (b[i] as f64 - a[i] as f64).abs();
+        // Each revolute joint's axis in the world, once per call: its child
+        // frame's rotation applied to the axis in that frame.
+        for &(j, ax) in &self.m.rev_axes {
+            let f = &frames[j].m;
+            let (x, y, z) = (
+                f32x8::splat(ax[0]),
+                f32x8::splat(ax[1]),
+                f32x8::splat(ax[2]),
+            );
+            axes[j] = [
+                f[0][0] * x + f[1][0] * y + f[2][0] * z,
+                f[0][1] * x + f[1][1] * y + f[2][1] * z,
+                f[0][2] * x + f[1][2] * y + f[2][2] * z,
+            ];
+        }
         for &l in &self.m.env_links {
             let t = f32x8::splat(travel[l]);
             let fixed = half * t;
@@ -118,9 +137,16 @@ impl CollisionChecker {
                 }
                 w_rev += w;
                 let oj = &frames[j].m[3];
+                let u = &axes[j];
+                // o_l's distance from the axis: |(o_l − o_j) × u|.
                 let (dx, dy, dz) = (ol[0] - oj[0], ol[1] - oj[1], ol[2] - oj[2]);
-                let dist = (dx * dx + dy * dy + dz * dz).sqrt();
-                sum += f32x8::splat(w as f32) * (dist + reach);
+                let (cx, cy, cz) = (
+                    dy * u[2] - dz * u[1],
+                    dz * u[0] - dx * u[2],
+                    dx * u[1] - dy * u[0],
+                );
+                let rho = (cx * cx + cy * cy + cz * cz).sqrt();
+                sum += f32x8::splat(w as f32) * (rho + reach);
             }
             let w_pri: f64 = chain.prismatic.iter().map(|&(i, s)| s * step(i)).sum();
             let local =

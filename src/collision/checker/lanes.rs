@@ -38,6 +38,7 @@ impl CollisionChecker {
         if s.infl.len() != nl {
             s.infl = vec![wide::f32x8::ZERO; nl];
             s.travel = vec![0.0; nl];
+            s.axes = vec![[wide::f32x8::ZERO; 3]; nl];
         }
         if s.pair_adj.len() != self.m.self_pairs.len() {
             s.pair_adj = vec![wide::f32x8::ZERO; self.m.self_pairs.len()];

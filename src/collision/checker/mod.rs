@@ -98,6 +98,9 @@ pub struct CheckScratchX8 {
     infl: Vec<wide::f32x8>,
     /// Per link: its displacement bound over the edge being certified (m).
     travel: Vec<f32>,
+    /// Per link that is the child of a revolute joint: the joint's axis in
+    /// the world, per lane (midpoint bound of certified pieces).
+    axes: Vec<[wide::f32x8; 3]>,
     /// Per self pair: the bound on the change of its links' distance over
     /// the edge being certified (m).
     pair_travel: Vec<f32>,
@@ -159,6 +162,9 @@ struct Model {
     bounded: Vec<bool>,
     /// Displacement bounds of the links' sphere centres (certified edges).
     bound: DisplacementBound,
+    /// The revolute joints of the bound's chains: `(child link, unit axis in
+    /// the child's frame)`, each once, for the midpoint bound's levers.
+    rev_axes: Vec<(usize, [f32; 3])>,
     /// Per self pair (in `self_pairs`' order), pair-major: the coefficients
     /// of the bound on the change of its links' distance
     /// ([`DisplacementBound::pair_coefficients`]).
@@ -275,6 +281,15 @@ impl CollisionChecker {
             })
             .collect();
         let bound = DisplacementBound::new(&robot, &reach);
+        let mut rev_axes: Vec<(usize, [f32; 3])> = Vec::new();
+        for l in 0..n {
+            let ch = bound.chain(l);
+            for (&(j, _, _), a) in ch.revolute.iter().zip(&ch.axes) {
+                if !rev_axes.iter().any(|e| e.0 == j) {
+                    rev_axes.push((j, a.map(|v| v as f32)));
+                }
+            }
+        }
         let pair_coeff: Vec<f64> = self_pairs
             .iter()
             .flat_map(|&(a, b)| bound.pair_coefficients(a, b))
@@ -306,6 +321,7 @@ impl CollisionChecker {
             local_batches,
             chunk_ranges,
             bound,
+            rev_axes,
             pair_coeff,
             certify_eps,
             clearance: std::sync::Mutex::new(Vec::new()),
