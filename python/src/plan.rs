@@ -125,13 +125,23 @@ pub fn plan_impl(
             sol.stats.nodes
         )));
     };
+    // A cancelled call ends as cancelled, whether or not a path was found
+    // and whatever post-processing would make of it: the answer must not
+    // depend on how far the work got when Ctrl-C came.
+    let cancelled = || cancel.load(std::sync::atomic::Ordering::Relaxed);
+    if cancelled() {
+        return Err(PlanFail::NoPlan(format!(
+            "cancelled after {:.4} s of planning ({} iterations, {} nodes; a path was found but is not certified yet)",
+            sol.stats.time_s, sol.stats.iterations, sol.stats.nodes
+        )));
+    }
     let t = Instant::now();
     let certified = Arc::new(certified_checker(checker));
     let attempts = if o.simplify { o.shortcuts } else { 0 };
     let stop = Stop::after(limit).with_cancel(cancel.clone());
     let path = postprocess(checker, &certified, &problem.space, &raw, attempts, o.seed, &stop)
         .map_err(|seg| {
-            PlanFail::NoPlan(if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+            PlanFail::NoPlan(if cancelled() {
                 "cancelled during post-processing (the path found is not certified yet)".into()
             } else {
                 format!(
@@ -139,6 +149,11 @@ pub fn plan_impl(
                 )
             })
         })?;
+    if cancelled() {
+        return Err(PlanFail::NoPlan(
+            "cancelled during post-processing (the certified path is dropped)".into(),
+        ));
+    }
     let path = if o.smooth > 0 {
         armplan::path::smooth_chaikin(&certified, &problem.space, &path, o.smooth)
     } else {
