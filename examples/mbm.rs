@@ -15,7 +15,12 @@
 //!
 //! `mbm: solved 699/699 planning_median_us 173.0 planning_p95_us 4200.0 simplify_median_us 990.0`
 //!
-//! `cargo run --release --example mbm [-- [--records FILE] [--limit N] SEED [RANGE]]`
+//! `cargo run --release --example mbm [-- [--records FILE] [--limit N] [--halton] [--dynamic-domain] [--balance R | --turns] SEED [RANGE]]`
+//!
+//! `--halton`, `--dynamic-domain` (VAMP's radii) and `--balance R` set
+//! RRT-Connect's `sampling`, `dynamic_domain` and `balance` (defaults:
+//! uniform, none, `DEFAULT_BALANCE`); `--turns`: no balance (the trees take
+//! strict turns, the default before 2026-12-22).
 //!
 //! `--records FILE` writes one JSON line per problem (all 700, invalid ones
 //! included) for other tools, e.g. `benches/peers/mbm_mplib.py`:
@@ -38,8 +43,11 @@ use std::time::{Duration, Instant};
 
 use armplan::bench::report::{mbm_line, median, percentile};
 use armplan::path::{certified_checker, path_certified, postprocess, DENSE_RESOLUTION};
-use armplan::planners::{Planner, Problem, RrtConnect, RrtConnectSettings, Stop};
+use armplan::planners::{
+    DynamicDomain, Planner, Problem, RrtConnect, RrtConnectSettings, Stop, DEFAULT_BALANCE,
+};
 use armplan::scene::{moveit, Setup, SetupOptions};
+use armplan::space::Sampling;
 
 const SETS: [&str; 7] = [
     "bookshelf_small",
@@ -106,14 +114,35 @@ fn record_line(
     )
 }
 
-/// `--records FILE` and `--limit N` taken out of the arguments; the rest
-/// (SEED, RANGE) stay positional.
-fn parse_args() -> (Option<PathBuf>, usize, Vec<String>) {
+/// The options taken out of the arguments.
+struct Options {
+    records: Option<PathBuf>,
+    limit: usize,
+    sampling: Sampling,
+    domain: Option<DynamicDomain>,
+    balance: Option<f64>,
+}
+
+/// `--records FILE`, `--limit N`, `--halton`, `--dynamic-domain` and
+/// `--balance R`, `--turns` taken out of the arguments; the rest (SEED, RANGE) stay
+/// positional.
+fn parse_args() -> (Options, Vec<String>) {
     let (mut records, mut limit, mut rest) = (None, 100, Vec::new());
+    let (mut sampling, mut domain, mut balance) = (Sampling::Uniform, None, DEFAULT_BALANCE);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--records" => records = args.next().map(PathBuf::from),
+            "--halton" => sampling = Sampling::Halton,
+            "--dynamic-domain" => domain = Some(DynamicDomain::default()),
+            "--turns" => balance = None,
+            "--balance" => {
+                balance = Some(
+                    args.next()
+                        .and_then(|s| s.parse().ok())
+                        .expect("--balance takes a ratio"),
+                )
+            }
             "--limit" => {
                 limit = args
                     .next()
@@ -123,13 +152,21 @@ fn parse_args() -> (Option<PathBuf>, usize, Vec<String>) {
             _ => rest.push(a),
         }
     }
-    (records, limit.min(100), rest)
+    let options = Options {
+        records,
+        limit: limit.min(100),
+        sampling,
+        domain,
+        balance,
+    };
+    (options, rest)
 }
 
 fn main() {
     let mbm = data::require_shared("benchmarks/mbm/panda");
-    let (records_path, limit, args) = parse_args();
-    let mut records = records_path.map(|p| {
+    let (options, args) = parse_args();
+    let limit = options.limit;
+    let mut records = options.records.clone().map(|p| {
         BufWriter::new(File::create(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
     });
     let seed: u64 = args.first().and_then(|s| s.parse().ok()).unwrap_or(1);
@@ -176,6 +213,9 @@ fn main() {
             let planner = RrtConnect::new(RrtConnectSettings {
                 seed,
                 range,
+                sampling: options.sampling,
+                dynamic_domain: options.domain,
+                balance: options.balance,
                 ..Default::default()
             });
             let cpu0 = thread_cpu_s();

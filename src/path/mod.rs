@@ -153,11 +153,20 @@ pub fn first_invalid_segment(checker: &CollisionChecker, path: &[Vec<f64>]) -> O
         .position(|w| !checker.is_motion_valid(&w[0], &w[1]))
 }
 
+/// Iterations the first re-planning of a failing segment gets in
+/// [`repair_dense`]; each widening of the re-planned window gets 4× more.
+pub const REPAIR_ITERATIONS: u64 = 2000;
+
 /// Makes `path` pass `dense`'s edge checks (certified ones for a checker
-/// from [`certified_checker`]): each failing segment is replaced
-/// by an RRT-Connect path planned between its ends with `dense` itself, until
+/// from [`certified_checker`]): each failing segment is replaced by an
+/// RRT-Connect path planned between its ends with `dense` itself, until
 /// every segment passes or `stop` fires (then the failing segment's index is
-/// returned as the error).
+/// returned as the error). Start and goal are kept; interior waypoints are
+/// not sacred: when a segment cannot be re-planned within
+/// [`REPAIR_ITERATIONS`] (a waypoint of the planner's tree may sit so close
+/// to an obstacle — micrometres — that no edge from it can be certified),
+/// the window grows by one waypoint on each side, with 4× the iterations,
+/// until it spans the whole path, which then has the rest of `stop`.
 pub fn repair_dense(
     dense: &std::sync::Arc<CollisionChecker>,
     path: &[Vec<f64>],
@@ -168,30 +177,39 @@ pub fn repair_dense(
     let mut p = path.to_vec();
     let mut guard = 0;
     // Segments before `from` passed already and are kept as they are: the
-    // search resumes at the replaced one (its new pieces are checked anew).
+    // search resumes at the replaced window (its new pieces are checked anew).
     let mut from = 0;
     while let Some(i) = first_invalid_segment(dense, &p[from..]).map(|i| from + i) {
-        from = i;
-        guard += 1;
-        if guard > 64 || i + 1 >= p.len() {
+        if i + 1 >= p.len() {
             return Err(i);
         }
-        let problem = Problem::new(dense.clone(), p[i].clone(), p[i + 1].clone());
-        let planner = RrtConnect::new(RrtConnectSettings {
-            seed: seed + guard as u64,
-            try_direct: false,
-            ..Default::default()
-        });
-        match planner.solve(&problem, stop) {
-            Ok(sol) if sol.path.is_some() => {
-                let sub = sol.path.unwrap_or_default();
-                let mut next = p[..i].to_vec();
-                next.extend(sub);
-                next.extend_from_slice(&p[i + 2..]);
-                p = next;
+        let (mut lo, mut hi, mut cap) = (i, i + 1, REPAIR_ITERATIONS);
+        let sub = loop {
+            guard += 1;
+            if guard > 64 {
+                return Err(i);
             }
-            _ => return Err(i),
-        }
+            let whole = lo == 0 && hi + 1 == p.len();
+            let problem = Problem::new(dense.clone(), p[lo].clone(), p[hi].clone());
+            let planner = RrtConnect::new(RrtConnectSettings {
+                seed: seed + guard as u64,
+                try_direct: false,
+                ..Default::default()
+            });
+            let share = stop.capped(if whole { u64::MAX } else { cap });
+            match planner.solve(&problem, &share) {
+                Ok(sol) if sol.path.is_some() => break sol.path.unwrap_or_default(),
+                // Out of time, cancelled, or nothing left to widen.
+                _ if whole || stop.reason(0).is_some() => return Err(i),
+                _ => {
+                    lo = lo.saturating_sub(1);
+                    hi = (hi + 1).min(p.len() - 1);
+                    cap = cap.saturating_mul(4);
+                }
+            }
+        };
+        p.splice(lo..=hi, sub);
+        from = lo;
     }
     Ok(p)
 }

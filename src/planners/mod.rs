@@ -40,7 +40,7 @@ pub use prm::prm_star::PrmStar;
 pub use prm::{PrmSettings, Roadmap};
 pub use rrt::parallel_rrt_connect::{ParallelRrtConnect, ParallelRrtConnectSettings};
 pub use rrt::rrt::{Rrt, RrtSettings};
-pub use rrt::rrt_connect::{RrtConnect, RrtConnectSettings};
+pub use rrt::rrt_connect::{DynamicDomain, RrtConnect, RrtConnectSettings, DEFAULT_BALANCE};
 pub use rrt::rrt_star::{NearSet, RrtStar, RrtStarSettings};
 pub use trace::{SearchGraph, SearchKind, SearchRecord, SearchTrace};
 
@@ -175,6 +175,15 @@ impl Stop {
             },
             flag,
         )
+    }
+
+    /// A child ([`Stop::child`]) that also fires after `n` iterations, or
+    /// after `self`'s cap if that is smaller: a share of the work of a
+    /// larger task, under the task's own deadline and cancel flag.
+    pub fn capped(&self, n: u64) -> Stop {
+        let (mut s, _) = self.child();
+        s.max_iterations = Some(self.max_iterations.map_or(n, |m| m.min(n)));
+        s
     }
 
     /// The deadline, if any.

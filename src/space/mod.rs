@@ -15,7 +15,9 @@
 use rand::RngExt;
 
 mod lanes;
+mod sampler;
 pub use lanes::Space32;
+pub use sampler::{radical_inverse, Sampler, Sampling};
 
 use crate::error::{Error, Result};
 use crate::robot::{JointKind, Robot};

@@ -587,3 +587,60 @@ fn no_planner_returns_a_path_through_the_thin_plate() {
         }
     }
 }
+
+/// Interior waypoints are the planner's, not the user's: one in collision,
+/// or one so close to an obstacle (on the boundary of the free space, found
+/// by bisection) that no edge from it can be certified, is replaced, and the
+/// repaired path keeps start and goal and is certified. Before, a segment
+/// whose end could not be left was re-planned until the deadline and failed.
+#[test]
+fn repair_replaces_interior_waypoints_that_cannot_be_certified() {
+    use armplan::path::{certified_checker, path_certified, repair_dense};
+    use armplan::planners::Stop;
+    use rand::SeedableRng;
+    use std::time::Duration;
+    let s = setup("scenes/panda_table.toml");
+    let q = &s.scene.queries[0];
+    let certified = Arc::new(certified_checker(&s.checker));
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    let colliding = loop {
+        let c = uniform(&s.checker, &mut rng);
+        if !s.checker.is_valid_f64(&c) {
+            break c;
+        }
+    };
+    // The last valid state on the straight line from a valid one to the
+    // colliding one, to within 2^-50 of the line: micrometres from contact.
+    let free = valid_sample(&s.checker, &mut rng);
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    let at = |t: f64| -> Vec<f64> {
+        free.iter()
+            .zip(&colliding)
+            .map(|(a, b)| a + t * (b - a))
+            .collect()
+    };
+    for _ in 0..50 {
+        let mid = 0.5 * (lo + hi);
+        if s.checker.is_valid_f64(&at(mid)) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let grazing = at(lo);
+    assert!(s.checker.is_valid_f64(&grazing));
+    assert!(!s
+        .checker
+        .with_clearance(1e-5)
+        .unwrap()
+        .is_valid_f64(&grazing));
+    for bad in [colliding, grazing] {
+        let path = vec![q.start.clone(), bad.clone(), q.goal.clone()];
+        let out = repair_dense(&certified, &path, 3, &Stop::after(Duration::from_secs(20)))
+            .unwrap_or_else(|i| panic!("segment {i} not repaired"));
+        assert_eq!(out.first(), Some(&q.start));
+        assert_eq!(out.last(), Some(&q.goal));
+        assert!(path_certified(&s.checker, &out));
+        assert!(!out.contains(&bad) || s.checker.is_valid_f64(&bad));
+    }
+}

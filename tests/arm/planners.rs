@@ -330,3 +330,79 @@ fn smoothing_cuts_corners_and_stays_valid() {
         max_turn(&path)
     );
 }
+
+/// RRT-Connect's optional growth settings (Halton samples, dynamic domain,
+/// tree balance, each alone and together) solve every bundled query on
+/// most seeds with valid waypoints and edges, exact endpoints, and the same
+/// path for the same seed; the goal-set form (one goal tree rooted at
+/// several goals) likewise.
+#[test]
+fn rrt_connect_growth_settings_solve_and_repeat() {
+    use armplan::collision::MotionChecker;
+    use armplan::planners::{DynamicDomain, Goal, Planner, RrtConnect, RrtConnectSettings};
+    use armplan::space::Sampling;
+    let _one = serial();
+    let variants = [
+        (Sampling::Halton, None, None),
+        (Sampling::Uniform, Some(DynamicDomain::default()), None),
+        (Sampling::Uniform, None, Some(0.5)),
+        (Sampling::Halton, Some(DynamicDomain::default()), Some(0.0)),
+    ];
+    for name in SCENES {
+        let s = setup(name);
+        for query in &s.scene.queries {
+            for &(sampling, dynamic_domain, balance) in &variants {
+                let planner = |seed| {
+                    RrtConnect::new(RrtConnectSettings {
+                        seed,
+                        sampling,
+                        dynamic_domain,
+                        balance,
+                        try_direct: false,
+                        ..Default::default()
+                    })
+                };
+                let problem =
+                    Problem::new(s.checker.clone(), query.start.clone(), query.goal.clone());
+                let stop = || Stop::after(Duration::from_secs(2));
+                let what = format!(
+                    "{name}/{} {sampling:?} {dynamic_domain:?} {balance:?}",
+                    query.name
+                );
+                let mut solved = 0;
+                for seed in 0..10 {
+                    let Some(path) = planner(seed).solve(&problem, &stop()).unwrap().path else {
+                        continue;
+                    };
+                    solved += 1;
+                    assert_eq!(path.first(), Some(&query.start), "{what}");
+                    assert_eq!(path.last(), Some(&query.goal), "{what}");
+                    assert!(path.iter().all(|q| problem.space.contains(q)), "{what}");
+                    assert!(path.iter().all(|q| s.checker.is_valid_f64(q)), "{what}");
+                    assert!(
+                        path.windows(2)
+                            .all(|w| s.checker.is_motion_valid(&w[0], &w[1])),
+                        "{what} seed {seed}: edges"
+                    );
+                    if seed < 2 {
+                        let again = planner(seed).solve(&problem, &stop()).unwrap().path;
+                        assert_eq!(again.as_ref(), Some(&path), "{what} seed {seed}: repeat");
+                    }
+                }
+                assert!(solved >= 9, "{what}: {solved}/10");
+                // Every query's goal of the scene: the plan ends exactly at one.
+                let goals: Vec<Vec<f64>> = s.scene.queries.iter().map(|q| q.goal.clone()).collect();
+                let far = Problem::new(s.checker.clone(), query.start.clone(), query.goal.clone());
+                let r = planner(1)
+                    .solve_goal(&far, &Goal::Set(goals.clone()), &stop())
+                    .unwrap();
+                if let Some(path) = r.solution.path {
+                    assert!(goals.contains(path.last().unwrap()), "{what}: goal set");
+                    assert!(path
+                        .windows(2)
+                        .all(|w| s.checker.is_motion_valid(&w[0], &w[1])));
+                }
+            }
+        }
+    }
+}

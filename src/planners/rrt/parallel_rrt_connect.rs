@@ -21,7 +21,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::error::Result;
-use crate::planners::rrt::rrt_connect::{ConnectRun, RunState};
+use crate::planners::rrt::rrt_connect::{ConnectRun, Growth, RunState, DEFAULT_BALANCE};
 use crate::planners::solve::{self, Checks};
 use crate::planners::{Planner, Problem, SearchGraph, Solution, Stop, Termination};
 use crate::util::splitmix64;
@@ -46,6 +46,9 @@ pub struct ParallelRrtConnectSettings {
     pub solo: u64,
     /// Try the straight edge start → goal first.
     pub try_direct: bool,
+    /// Each search's tree balance, as [`crate::planners::RrtConnectSettings::balance`]
+    /// (default [`DEFAULT_BALANCE`]).
+    pub balance: Option<f64>,
 }
 
 impl Default for ParallelRrtConnectSettings {
@@ -57,6 +60,7 @@ impl Default for ParallelRrtConnectSettings {
             round: 32,
             solo: 64,
             try_direct: true,
+            balance: DEFAULT_BALANCE,
         }
     }
 }
@@ -119,7 +123,11 @@ impl Planner for ParallelRrtConnect {
                     .take()
                     .unwrap_or_else(|| problem.checker.as_ref().clone());
                 Slot {
-                    run: ConnectRun::new(checker, problem, self.settings.range, seed),
+                    run: ConnectRun::new(
+                        checker,
+                        problem,
+                        Growth::uniform(self.settings.range, seed, self.settings.balance),
+                    ),
                     stop: stop.child().0,
                     state: RunState::Running,
                 }

@@ -2,15 +2,15 @@
 //! single-query path planning", ICRA 2000).
 //!
 //! Two trees, rooted at start and goal, take turns: one EXTENDs by at most
-//! `range` towards a uniform sample, the other CONNECTs greedily towards the
+//! `range` towards a sample, the other CONNECTs greedily towards the
 //! new node, step after step, until it reaches it (a path) or is blocked.
-//! Before the loop the direct edge start → goal is tried. Nodes live in flat
+//! Before the loop the direct edge start → goal is tried. By default the
+//! turns are balanced ([`DEFAULT_BALANCE`]: a tree far larger than the
+//! other waits); samples are uniform or Halton ([`crate::space::Sampling`]),
+//! optionally filtered by a dynamic domain ([`DynamicDomain`]). Nodes live in flat
 //! f32 arenas with parent indices; nearest neighbours are a linear scan;
 //! edges are checked 8 states at a time, the far end in the first group,
 //! then coarse to fine.
-
-use rand::SeedableRng;
-use rand_xoshiro::Xoshiro256PlusPlus;
 
 use crate::collision::CollisionChecker;
 use crate::error::Result;
@@ -21,6 +21,7 @@ use crate::planners::solve;
 use crate::planners::{
     default_range, Goal, GoalSolution, Planner, Problem, SearchGraph, Solution, Stop, Termination,
 };
+use crate::space::{Sampler, Sampling};
 
 /// Settings of [`RrtConnect`].
 #[derive(Debug, Clone, PartialEq)]
@@ -31,7 +32,26 @@ pub struct RrtConnectSettings {
     pub seed: u64,
     /// Try the straight edge start → goal first.
     pub try_direct: bool,
+    /// The samples' sequence: uniform (the default) or Halton.
+    pub sampling: Sampling,
+    /// Dynamic-domain sampling ([`DynamicDomain`]); `None` (the default):
+    /// every sample is extended toward.
+    pub dynamic_domain: Option<DynamicDomain>,
+    /// Tree balance: with `Some(r)`, a tree with more than `1 + r` times
+    /// the other's nodes does not extend until the other catches up (the
+    /// smaller one extends every iteration); `None`: the trees take turns.
+    /// Default [`DEFAULT_BALANCE`].
+    pub balance: Option<f64>,
 }
+
+/// RRT-Connect's default tree balance: the trees take turns while neither
+/// has more than 1.5 times the other's nodes, else the smaller extends (the
+/// balanced form of Kuffner & LaValle 2000; VAMP balances too, at 2×).
+/// On the 700 MotionBenchMaker Panda problems (seeds 1–3) it cut the
+/// planning median by 31–44 %, the p95 by 68–78 % and the mean by 66–74 %
+/// against strict turns, with fewer iterations (median 51 → 34, seed 1;
+/// docs/benchmarks.md).
+pub const DEFAULT_BALANCE: Option<f64> = Some(0.5);
 
 impl Default for RrtConnectSettings {
     fn default() -> Self {
@@ -39,7 +59,110 @@ impl Default for RrtConnectSettings {
             range: None,
             seed: 1,
             try_direct: true,
+            sampling: Sampling::Uniform,
+            dynamic_domain: None,
+            balance: DEFAULT_BALANCE,
         }
+    }
+}
+
+/// Dynamic-domain sampling (Yershova, Jaillet, Siméon & LaValle,
+/// "Dynamic-Domain RRTs: Efficient Exploration by Controlling the Sampling
+/// Domain", ICRA 2005), with the adaptive radius of Jaillet, Yershova,
+/// LaValle & Siméon ("Adaptive Tuning of the Sampling Domain for
+/// Dynamic-Domain RRTs", IROS 2005).
+///
+/// Every node has a radius, infinite at first. A sample farther than its
+/// nearest node's radius from it is dropped (that iteration extends
+/// nothing), so nodes next to obstacles stop drawing extensions from the
+/// whole space's Voronoi region. When an extension from a node collides,
+/// its radius becomes `radius`, or shrinks by the factor `1 − alpha` (not
+/// below `min_radius`) if it was already finite; when one succeeds from a
+/// node with a finite radius, the radius grows by `1 + alpha`. The defaults
+/// are VAMP's (`radius` 4, `alpha` 1e-4, `min_radius` 1; KavrakiLab/vamp,
+/// `rrtc_settings.hh`), in the joint-space metric (rad for arms).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DynamicDomain {
+    /// Radius a node gets at its first failed extension.
+    pub radius: f64,
+    /// Relative change of a finite radius per extension.
+    pub alpha: f64,
+    /// Smallest radius.
+    pub min_radius: f64,
+}
+
+impl Default for DynamicDomain {
+    fn default() -> Self {
+        DynamicDomain {
+            radius: 4.0,
+            alpha: 1e-4,
+            min_radius: 1.0,
+        }
+    }
+}
+
+impl DynamicDomain {
+    /// The f32 form the trees use.
+    fn lanes(&self) -> Domain32 {
+        Domain32 {
+            radius: self.radius as f32,
+            shrink: (1.0 - self.alpha) as f32,
+            grow: (1.0 + self.alpha) as f32,
+            min_radius: self.min_radius as f32,
+        }
+    }
+}
+
+/// [`DynamicDomain`] in f32, as factors.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Domain32 {
+    radius: f32,
+    shrink: f32,
+    grow: f32,
+    min_radius: f32,
+}
+
+/// How an RRT-Connect search grows: extension range, seed, sampling,
+/// dynamic domain and balance ([`RrtConnectSettings`] less `try_direct`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Growth {
+    pub range: Option<f64>,
+    pub seed: u64,
+    pub sampling: Sampling,
+    pub domain: Option<DynamicDomain>,
+    pub balance: Option<f64>,
+}
+
+impl Growth {
+    /// Uniform samples, no dynamic domain, `balance`.
+    pub fn uniform(range: Option<f64>, seed: u64, balance: Option<f64>) -> Growth {
+        Growth {
+            range,
+            seed,
+            sampling: Sampling::Uniform,
+            domain: None,
+            balance,
+        }
+    }
+
+    fn of(s: &RrtConnectSettings) -> Growth {
+        Growth {
+            range: s.range,
+            seed: s.seed,
+            sampling: s.sampling,
+            domain: s.dynamic_domain,
+            balance: s.balance,
+        }
+    }
+}
+
+/// Whether the trees swap roles after an iteration: always, unless
+/// balancing and the tree that just extended (`a` nodes) is the one far
+/// behind the other (`b`).
+fn swap_after(balance: Option<f64>, a: usize, b: usize) -> bool {
+    match balance {
+        Some(r) => (b as f64) <= (1.0 + r) * a as f64,
+        None => true,
     }
 }
 
@@ -61,13 +184,29 @@ enum Step {
     Reached(usize),
     Advanced(usize),
     Trapped,
+    /// Outside the nearest node's dynamic domain: nothing tried.
+    Dropped,
 }
 
-fn extend(ctx: &mut Ctx, tree: &mut Tree, target: &[f32]) -> Step {
+fn extend(ctx: &mut Ctx, tree: &mut Tree, target: &[f32], domain: Option<Domain32>) -> Step {
     let near = tree.nearest(ctx.space.weights(), target);
+    let r = tree.radius[near];
+    if domain.is_some() && r.is_finite() && ctx.space.distance(tree.node(near), target) > r {
+        return Step::Dropped;
+    }
     let Some(reached) = ctx.advance(tree.node(near), target) else {
+        if let Some(d) = domain {
+            tree.radius[near] = if r.is_finite() {
+                (r * d.shrink).max(d.min_radius)
+            } else {
+                d.radius
+            };
+        }
         return Step::Trapped;
     };
+    if let (Some(d), true) = (domain, r.is_finite()) {
+        tree.radius[near] = r * d.grow;
+    }
     let i = tree.push(&ctx.q_new, near);
     if reached {
         Step::Reached(i)
@@ -102,7 +241,9 @@ pub(crate) enum RunState {
 /// (the parallel planner runs several in lock-step rounds).
 pub(crate) struct ConnectRun {
     pub ctx: Ctx,
-    rng: Xoshiro256PlusPlus,
+    sampler: Sampler,
+    domain: Option<Domain32>,
+    balance: Option<f64>,
     ta: Tree,
     tb: Tree,
     a_is_start: bool,
@@ -112,21 +253,20 @@ pub(crate) struct ConnectRun {
 }
 
 impl ConnectRun {
-    /// A run checking (and counting) on `checker`, extending by at most
-    /// `range` ([`default_range`] when `None`), trees at start and goal.
-    pub fn new(
-        checker: CollisionChecker,
-        problem: &Problem,
-        range: Option<f64>,
-        seed: u64,
-    ) -> ConnectRun {
-        let range = range.unwrap_or_else(|| default_range(&problem.space));
+    /// A run checking (and counting) on `checker`, growing as `growth`
+    /// says (range [`default_range`] when `None`), trees at start and goal.
+    pub fn new(checker: CollisionChecker, problem: &Problem, growth: Growth) -> ConnectRun {
+        let range = growth
+            .range
+            .unwrap_or_else(|| default_range(&problem.space));
         let ctx = Ctx::new(checker, problem, range);
         let start: Vec<f32> = problem.start.iter().map(|&v| v as f32).collect();
         let goal: Vec<f32> = problem.goal.iter().map(|&v| v as f32).collect();
         ConnectRun {
             ctx,
-            rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+            sampler: Sampler::new(growth.sampling, growth.seed, start.len()),
+            domain: growth.domain.map(|d| d.lanes()),
+            balance: growth.balance,
             ta: Tree::new(&start),
             tb: Tree::new(&goal),
             a_is_start: true,
@@ -157,9 +297,9 @@ impl ConnectRun {
                 return RunState::Stopped(t);
             }
             self.iter += 1;
-            self.ctx.sample(&mut self.rng, &mut self.sample);
-            let new = match extend(&mut self.ctx, &mut self.ta, &self.sample) {
-                Step::Trapped => None,
+            self.sampler.sample(&self.ctx.space, &mut self.sample);
+            let new = match extend(&mut self.ctx, &mut self.ta, &self.sample, self.domain) {
+                Step::Trapped | Step::Dropped => None,
                 Step::Reached(i) | Step::Advanced(i) => Some(i),
             };
             if let Some(i) = new {
@@ -177,8 +317,10 @@ impl ConnectRun {
                     return RunState::Solved(pa);
                 }
             }
-            std::mem::swap(&mut self.ta, &mut self.tb);
-            self.a_is_start = !self.a_is_start;
+            if swap_after(self.balance, self.ta.len(), self.tb.len()) {
+                std::mem::swap(&mut self.ta, &mut self.tb);
+                self.a_is_start = !self.a_is_start;
+            }
         }
         RunState::Running
     }
@@ -234,7 +376,9 @@ impl RrtConnect {
             .range
             .unwrap_or_else(|| default_range(&p0.space));
         let mut ctx = Ctx::new(checker, &p0, range);
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(self.settings.seed);
+        let growth = Growth::of(&self.settings);
+        let mut sampler = Sampler::new(growth.sampling, growth.seed, p0.start.len());
+        let domain = growth.domain.map(|d| d.lanes());
         let mut ta = Tree::new(&to32(&p0.start));
         let mut tb = Tree::new(&to32(&goals[0]));
         // Root node of each goal configuration, in the goal tree.
@@ -258,10 +402,10 @@ impl RrtConnect {
                 }
                 draws += 1;
             }
-            ctx.sample(&mut rng, &mut sample);
+            sampler.sample(&ctx.space, &mut sample);
             let target = sample.clone();
-            let new = match extend(&mut ctx, &mut ta, &target) {
-                Step::Trapped => None,
+            let new = match extend(&mut ctx, &mut ta, &target, domain) {
+                Step::Trapped | Step::Dropped => None,
                 Step::Reached(i) | Step::Advanced(i) => Some(i),
             };
             if let Some(i) = new {
@@ -288,8 +432,10 @@ impl RrtConnect {
                     break (Some(pa), Some(k), Termination::Exact);
                 }
             }
-            std::mem::swap(&mut ta, &mut tb);
-            a_is_start = !a_is_start;
+            if swap_after(growth.balance, ta.len(), tb.len()) {
+                std::mem::swap(&mut ta, &mut tb);
+                a_is_start = !a_is_start;
+            }
         };
         let stats = solve::stats(started, iter, ta.len() + tb.len(), ctx.checks());
         let trees = if a_is_start { [ta, tb] } else { [tb, ta] };
@@ -317,7 +463,7 @@ impl Planner for RrtConnect {
         if let Some(s) = solve::direct(problem, &checker, started, self.settings.try_direct) {
             return Ok(s);
         }
-        let mut run = ConnectRun::new(checker, problem, self.settings.range, self.settings.seed);
+        let mut run = ConnectRun::new(checker, problem, Growth::of(&self.settings));
         let (path, termination) = loop {
             match run.advance(problem, stop, u64::MAX) {
                 RunState::Running => continue,
@@ -328,5 +474,108 @@ impl Planner for RrtConnect {
         let stats = solve::stats(started, run.iter, run.nodes(), run.ctx.checks());
         let trees = SearchGraph::Trees(run.into_trees().into());
         Ok(solve::searched(path, termination, stats, trees))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::*;
+    use crate::collision::world::{Obstacle, ObstacleShape};
+    use crate::collision::{AllowedCollisionMatrix, World};
+    use crate::math::pose_rpy;
+    use crate::robot::generate::{generate_arm, ArmKind, ArmSpec};
+    use crate::robot::{Robot, Sphere, SphereModel};
+
+    /// A planar 2-link arm whose first link hits a ball at angle 0.
+    fn walled_planar() -> Arc<CollisionChecker> {
+        let text = generate_arm(&ArmSpec {
+            dof: 2,
+            kind: ArmKind::Planar,
+            reach: 1.0,
+        })
+        .unwrap();
+        let robot = Arc::new(Robot::from_urdf_str(&text, ".").unwrap());
+        let mut per_link = vec![Vec::new(); robot.links().len()];
+        for l in ["link1", "link2"] {
+            per_link[robot.link_index(l).unwrap()] = vec![Sphere {
+                center: [0.25, 0.0, 0.0],
+                radius: 0.13,
+            }];
+        }
+        let spheres = SphereModel::from_link_spheres(&per_link);
+        let acm = AllowedCollisionMatrix::adjacent(&robot, |l| !spheres.ranges[l].is_empty());
+        let wall = Obstacle::new(
+            "wall",
+            pose_rpy([0.25, 0.0, 0.0], [0.0; 3]),
+            ObstacleShape::Sphere { radius: 0.05 },
+        );
+        let world = Arc::new(World::new(vec![wall], "<test>").unwrap());
+        Arc::new(CollisionChecker::new(robot, spheres, world, acm).unwrap())
+    }
+
+    /// Known radii: infinite at first; `radius` at the first failed
+    /// extension; a sample beyond it dropped without a check; shrunk by
+    /// `1 − alpha` (not below `min_radius`) at the next failure, grown by
+    /// `1 + alpha` at a success; new nodes infinite.
+    #[test]
+    fn dynamic_domain_radii_follow_the_extensions() {
+        let checker = walled_planar();
+        let problem = Problem::new(checker.clone(), vec![1.0, 0.0], vec![2.0, 0.0]);
+        let mut ctx = Ctx::new(checker.as_ref().clone(), &problem, 1.0);
+        let mut tree = Tree::new(&[1.0, 0.0]);
+        let d = DynamicDomain {
+            radius: 4.0,
+            alpha: 0.5,
+            min_radius: 2.5,
+        }
+        .lanes();
+        // 1 rad toward −1: link 1 at angle 0, in the ball.
+        assert!(matches!(
+            extend(&mut ctx, &mut tree, &[-1.0, 0.0], Some(d)),
+            Step::Trapped
+        ));
+        assert_eq!(tree.radius[0], 4.0);
+        let checks = ctx.checks();
+        // Distance √(3.5² + 3²) ≈ 4.6 > 4: dropped, nothing checked.
+        assert!(matches!(
+            extend(&mut ctx, &mut tree, &[-2.5, -3.0], Some(d)),
+            Step::Dropped
+        ));
+        assert_eq!(ctx.checks(), checks);
+        assert!(matches!(
+            extend(&mut ctx, &mut tree, &[-1.0, 0.0], Some(d)),
+            Step::Trapped
+        ));
+        assert_eq!(tree.radius[0], 2.5); // max(4 · 0.5, 2.5)
+        assert!(matches!(
+            extend(&mut ctx, &mut tree, &[1.8, 0.5], Some(d)),
+            Step::Reached(1)
+        ));
+        assert_eq!(tree.radius, vec![3.75, f32::INFINITY]);
+        // Without a domain nothing is dropped and no radius changes.
+        let mut plain = Tree::new(&[1.0, 0.0]);
+        assert!(matches!(
+            extend(&mut ctx, &mut plain, &[-1.0, 0.0], None),
+            Step::Trapped
+        ));
+        assert!(matches!(
+            extend(&mut ctx, &mut plain, &[-1.0, 0.0], None),
+            Step::Trapped
+        ));
+        assert_eq!(plain.radius, vec![f32::INFINITY]);
+    }
+
+    #[test]
+    fn balance_keeps_the_smaller_tree_extending() {
+        // Turns without balance; with it, the tree that just extended goes
+        // on only while the other has more than (1 + r) times its nodes.
+        assert!(swap_after(None, 1, 100));
+        assert!(swap_after(Some(0.0), 5, 5));
+        assert!(swap_after(Some(0.0), 6, 5));
+        assert!(!swap_after(Some(0.0), 5, 6));
+        assert!(swap_after(Some(1.0), 5, 10));
+        assert!(!swap_after(Some(1.0), 5, 11));
     }
 }

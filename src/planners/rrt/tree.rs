@@ -16,6 +16,9 @@ pub struct Tree {
     /// The same configurations in 8-lane blocks ([`LaneBlock`]) for the
     /// nearest-neighbour scan.
     lanes: Vec<LaneBlock>,
+    /// Dynamic-domain radius of each node (`f32::INFINITY` until an
+    /// extension from it fails; see [`crate::planners::DynamicDomain`]).
+    pub radius: Vec<f32>,
 }
 
 impl Tree {
@@ -28,6 +31,7 @@ impl Tree {
             parent: vec![u32::MAX],
             dof: root.len(),
             lanes,
+            radius: vec![f32::INFINITY],
         }
     }
 
@@ -59,6 +63,7 @@ impl Tree {
         push_lanes(&mut self.lanes, self.parent.len(), q);
         self.q.extend_from_slice(q);
         self.parent.push(parent as u32);
+        self.radius.push(f32::INFINITY);
         self.parent.len() - 1
     }
 
@@ -67,6 +72,7 @@ impl Tree {
         push_lanes(&mut self.lanes, self.parent.len(), q);
         self.q.extend_from_slice(q);
         self.parent.push(u32::MAX);
+        self.radius.push(f32::INFINITY);
         self.parent.len() - 1
     }
 
