@@ -10,7 +10,8 @@
 //!
 //! Output: the per-set table, then VAMP's summary table over all solved
 //! problems (planning, simplification and total time; planning iterations
-//! and time per iteration: mean, std, min, 25/50/75/95th percentile, max),
+//! and time per iteration, output path length: mean, std, min, 25/50/75/95th
+//! percentile, max),
 //! then one line other tools parse, in exactly this form:
 //!
 //! `mbm: solved 699/699 planning_median_us 173.0 planning_p95_us 4200.0 simplify_median_us 990.0`
@@ -42,7 +43,9 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use armplan::bench::report::{mbm_line, median, percentile};
-use armplan::path::{certified_checker, path_certified, postprocess, DENSE_RESOLUTION};
+use armplan::path::{
+    certified_checker, path_certified, path_length, postprocess, DENSE_RESOLUTION,
+};
 use armplan::planners::{
     DynamicDomain, Planner, Problem, RrtConnect, RrtConnectSettings, Stop, DEFAULT_BALANCE,
 };
@@ -68,7 +71,7 @@ fn stats(v: &mut [f64]) -> (f64, f64, f64) {
 }
 
 /// One row of VAMP's summary table: mean, std, min, 25 %, 50 %, 75 %, 95 %, max.
-fn summary_row(name: &str, v: &mut [f64]) {
+fn summary_row(name: &str, v: &mut [f64], dp: usize) {
     v.sort_by(f64::total_cmp);
     let n = v.len().max(1) as f64;
     let mean = v.iter().sum::<f64>() / n;
@@ -78,7 +81,7 @@ fn summary_row(name: &str, v: &mut [f64]) {
     let [p25, p75, p95] = [25.0, 75.0, 95.0].map(|p| percentile(v, p).unwrap_or(f64::NAN));
     let p50 = median(v).unwrap_or(f64::NAN);
     println!(
-        "| {name} | {mean:.1} | {std:.1} | {min:.1} | {p25:.1} | {p50:.1} | {p75:.1} | {p95:.1} | {max:.1} |"
+        "| {name} | {mean:.dp$} | {std:.dp$} | {min:.dp$} | {p25:.dp$} | {p50:.dp$} | {p75:.dp$} | {p95:.dp$} | {max:.dp$} |"
     );
 }
 
@@ -188,6 +191,7 @@ fn main() {
     };
     let (mut all_plan, mut all_simp) = (Vec::new(), Vec::new());
     let (mut all_iters, mut all_per_iter) = (Vec::new(), Vec::new());
+    let mut all_len = Vec::new();
     let (mut total_valid, mut total_solved) = (0, 0);
     println!("| set | solved / valid | plan median (µs) | plan mean (µs) | plan p95 (µs) | simplify median (µs) |");
     println!("|---|---|---|---|---|---|");
@@ -263,6 +267,7 @@ fn main() {
                     let iters = sol.stats.iterations.max(1) as f64;
                     all_iters.push(iters);
                     all_per_iter.push(plan_s * 1e6 / iters);
+                    all_len.push(path_length(&problem.space, &p));
                 }
             }
             if let Some(w) = records.as_mut() {
@@ -285,11 +290,12 @@ fn main() {
     println!();
     println!("| all {total_solved} solved | mean | std | min | 25% | 50% | 75% | 95% | max |");
     println!("|---|---|---|---|---|---|---|---|---|");
-    summary_row("planning (µs)", &mut all_plan);
-    summary_row("simplification (µs)", &mut all_simp);
-    summary_row("total (µs)", &mut all_total);
-    summary_row("planning iterations", &mut all_iters);
-    summary_row("µs per iteration", &mut all_per_iter);
+    summary_row("planning (µs)", &mut all_plan, 1);
+    summary_row("simplification (µs)", &mut all_simp, 1);
+    summary_row("total (µs)", &mut all_total, 1);
+    summary_row("planning iterations", &mut all_iters, 1);
+    summary_row("µs per iteration", &mut all_per_iter, 1);
+    summary_row("output path length (rad)", &mut all_len, 3);
     println!(
         "solved / valid / total: {total_solved} / {total_valid} / {}",
         SETS.len() * limit

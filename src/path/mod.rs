@@ -47,10 +47,20 @@ pub fn reduce_vertices(checker: &CollisionChecker, path: &[Vec<f64>]) -> Vec<Vec
     out
 }
 
+/// Least gain of a shortcut, as a share of the path's length: a pair of
+/// points whose straight edge would save less is not checked. Late in a
+/// run most attempts shave a corner by a hair at the cost of a full edge
+/// check; on the 700 MotionBenchMaker problems 0.2 % cut the simplification
+/// median by 37 % for output paths 0.26 % longer on average, the median
+/// length unchanged (0.1 %: −28 % and +0.1 %; 1 %: −44 % and +0.9 %;
+/// docs/benchmarks.md).
+pub const SHORTCUT_MIN_GAIN: f64 = 0.002;
+
 /// Randomized shortcutting (Geraerts & Overmars, "Creating high-quality
 /// paths for motion planning", IJRR 2007): `attempts` times, pick two points
 /// at random arc lengths, and splice in the straight edge between them when
-/// it is valid and shorter. Deterministic for a seed.
+/// it is valid and shorter by at least [`SHORTCUT_MIN_GAIN`] of the path's
+/// length. Deterministic for a seed.
 pub fn shortcut(
     checker: &CollisionChecker,
     space: &JointSpace,
@@ -105,7 +115,8 @@ pub fn shortcut(
         };
         let a = at(ia, s1);
         let b = at(ib, s2);
-        if space.distance(&a, &b) + 1e-9 >= s2 - s1 {
+        // Too little gain for an edge check: see SHORTCUT_MIN_GAIN.
+        if space.distance(&a, &b) + 1e-9 + SHORTCUT_MIN_GAIN * total >= s2 - s1 {
             continue;
         }
         // `a` is a new state: the edge check tests it with the far end.

@@ -96,6 +96,12 @@ impl Problem {
                     upper,
                 });
             }
+            // The full contact report only for a state the planners' own
+            // check rejects (it costs as much as a few hundred checks); the
+            // check is counted on a copy, not on the caller's checker.
+            if self.checker.as_ref().clone().is_valid_f64(q) {
+                continue;
+            }
             let contacts = self.checker.contacts(q)?;
             if !contacts.is_empty() {
                 let list: Vec<String> = contacts.iter().map(|c| c.to_string()).collect();

@@ -124,7 +124,11 @@ fn first_primes(k: usize) -> Vec<u64> {
     let mut out: Vec<u64> = Vec::with_capacity(k);
     let mut c = 2u64;
     while out.len() < k {
-        if out.iter().take_while(|&&p| p * p <= c).all(|&p| !c.is_multiple_of(p)) {
+        if out
+            .iter()
+            .take_while(|&&p| p * p <= c)
+            .all(|&p| !c.is_multiple_of(p))
+        {
             out.push(c);
         }
         c += 1;

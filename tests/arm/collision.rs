@@ -559,3 +559,63 @@ fn clearance_checker_keeps_twice_the_margin_between_moving_links() {
         .unwrap()
         .is_valid(&[0.0, q2]));
 }
+
+/// A link that no planned joint moves is tested against the world once, when
+/// the checker is built: touching an obstacle, it makes every configuration
+/// invalid in the single, batch and certified checks (and the contact is
+/// named); clear of it, the same configurations are valid as before.
+#[test]
+fn a_link_that_does_not_move_is_tested_against_the_world_once() {
+    use rand::{RngExt, SeedableRng};
+    let s = Setup::load(
+        format!("{ROOT}/scenes/panda_table.toml"),
+        &SetupOptions::default(),
+    )
+    .unwrap();
+    let robot = s.checker.robot().clone();
+    let q0 = s.scene.queries[0].start.clone();
+    let (link, centre, _) = s
+        .checker
+        .world_spheres(&q0)
+        .unwrap()
+        .into_iter()
+        .find(|&(l, _, _)| !robot.link_moves(l))
+        .expect("a sphere on a link that does not move");
+    let c = centre.map(|v| v as f64);
+    let mut touching = s.scene.clone();
+    touching.obstacles.push(Obstacle::new(
+        "at_the_base",
+        pose_rpy(c, [0.0; 3]),
+        ObstacleShape::Sphere { radius: 0.005 },
+    ));
+    let blocked = Setup::new(touching, &SetupOptions::default()).unwrap();
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(9);
+    let lim = robot.position_limits();
+    let qs: Vec<Vec<f64>> = (0..64)
+        .map(|_| lim.iter().map(|&(a, b)| rng.random_range(a..=b)).collect())
+        .collect();
+    let free_before = qs.iter().filter(|q| s.checker.is_valid_f64(q)).count();
+    assert!(free_before > 0);
+    assert!(qs.iter().all(|q| !blocked.checker.is_valid_f64(q)));
+    let flat: Vec<f32> = qs.iter().flatten().map(|&v| v as f32).collect();
+    let mut out = vec![true; qs.len()];
+    let mut x8 = blocked.checker.scratch_x8();
+    blocked.checker.valid_batch32(&flat, &mut out, &mut x8);
+    assert!(out.iter().all(|v| !v));
+    assert!(!blocked.checker.is_motion_valid(&qs[0], &qs[1]));
+    assert!(blocked
+        .checker
+        .contacts(&q0)
+        .unwrap()
+        .contains(&Contact::World {
+            link: robot.links()[link].name.clone(),
+            obstacle: "at_the_base".into(),
+        }));
+    // The same configurations, the batch and the single check agreeing.
+    let mut out = vec![false; qs.len()];
+    let mut x8 = s.checker.scratch_x8();
+    s.checker.valid_batch32(&flat, &mut out, &mut x8);
+    for (q, v) in qs.iter().zip(&out) {
+        assert_eq!(*v, s.checker.is_valid_f64(q));
+    }
+}

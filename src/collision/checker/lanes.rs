@@ -222,6 +222,9 @@ impl CollisionChecker {
                 },
             };
             s.bounds[l] = bound;
+            if self.m.world_fixed[l] {
+                continue;
+            }
             s.cands.clear();
             self.m.world.prim_candidates_x8(&bound, alive, &mut s.cands);
             if s.cands.is_empty() {

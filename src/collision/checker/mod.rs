@@ -149,8 +149,14 @@ struct Model {
     self_pairs: Vec<(usize, usize)>,
     /// Checked link pairs of which neither link moves: tested once, at construction.
     static_pairs: Vec<(usize, usize)>,
-    /// Set when a static pair collides: then every configuration is in collision.
+    /// Set when a static pair collides, or a link that does not move
+    /// touches the world: then every configuration is in collision.
     static_blocked: bool,
+    /// Per link: it does not move with the planned joints, so its world
+    /// test (whose answer cannot change) was made once, at construction,
+    /// and the checks skip it (its self pairs with moving links are still
+    /// tested).
+    world_fixed: Vec<bool>,
     /// Link-frame sphere batches (chunks of ≤ 8 spheres per link).
     local_batches: Vec<SphereBatch>,
     /// Per link, its range of chunks in `local_batches`.
@@ -318,6 +324,7 @@ impl CollisionChecker {
             self_pairs,
             static_pairs,
             static_blocked: false,
+            world_fixed: vec![false; n],
             local_batches,
             chunk_ranges,
             bound,
@@ -326,8 +333,10 @@ impl CollisionChecker {
             certify_eps,
             clearance: std::sync::Mutex::new(Vec::new()),
         };
-        // Static pairs are tested once, here, by a checker of the model so far.
-        let static_blocked = !m.static_pairs.is_empty() && {
+        // Static pairs, and links that do not move against the world, are
+        // tested once, here, by a checker of the model so far.
+        let fixed: Vec<usize> = m.env_links.iter().copied().filter(|&l| !moves[l]).collect();
+        let static_blocked = (!m.static_pairs.is_empty() || !fixed.is_empty()) && {
             let probe = CollisionChecker::of(Arc::new(Model {
                 static_blocked: false,
                 ..m
@@ -336,14 +345,27 @@ impl CollisionChecker {
             let q = vec![0f32; probe.m.lower.len()];
             probe.m.robot.fk32(&q, &mut s.frames);
             probe.place_all_spheres(&mut s);
+            let sp = &probe.m.spheres;
             let blocked = probe
                 .m
                 .static_pairs
                 .iter()
-                .any(|&(a, b)| probe.link_pair_hits(&s, a, b));
+                .any(|&(a, b)| probe.link_pair_hits(&s, a, b))
+                || fixed.iter().any(|&l| {
+                    sp.ranges[l].clone().any(|i| {
+                        !probe
+                            .m
+                            .world
+                            .all_hits([s.wx[i], s.wy[i], s.wz[i]], sp.r[i])
+                            .is_empty()
+                    })
+                });
             m = Arc::try_unwrap(probe.m).expect("the probe's model is not shared");
             blocked
         };
+        for &l in &fixed {
+            m.world_fixed[l] = true;
+        }
         m.static_blocked = static_blocked;
         let checker = CollisionChecker::of(Arc::new(m));
         Ok(checker)

@@ -62,7 +62,7 @@ impl CollisionChecker {
                     },
                 };
             }
-            if self.m.world.link_hits_batches(bound, &s.batches[range]) {
+            if !self.m.world_fixed[l] && self.m.world.link_hits_batches(bound, &s.batches[range]) {
                 return false;
             }
         }
