@@ -125,6 +125,9 @@ pub struct World {
     prim_bound_batches: Vec<SphereBatch>,
     /// Obstacle index (into `prims`) of each bounding sphere.
     prim_ids: Vec<usize>,
+    /// `prim_bounds` and `prim_ids` side by side, the coarse pass's one
+    /// array to walk.
+    prim_coarse: Vec<([f32; 3], f32, u32)>,
 }
 
 impl std::fmt::Debug for World {
@@ -327,6 +330,7 @@ impl World {
             if let Some(b) = b {
                 w.prim_bounds.push(b);
                 w.prim_ids.push(id);
+                w.prim_coarse.push((b.0, b.1, id as u32));
             }
         }
         w.prim_bound_batches = w
@@ -436,14 +440,14 @@ impl World {
         alive: u32,
         out: &mut Vec<(u32, u32)>,
     ) {
-        for (&(c, r), &id) in self.prim_bounds.iter().zip(&self.prim_ids) {
+        for &(c, r, id) in &self.prim_coarse {
             let mut m = sphere_mask_vs_batch(c, r, bound) & alive;
             if m != 0 {
                 // The link's bounding sphere against the primitive itself:
                 // long thin boxes and cylinders have loose bounding spheres.
-                m &= self.prims[id].mask(bound);
+                m &= self.prims[id as usize].mask(bound);
                 if m != 0 {
-                    out.push((id as u32, m));
+                    out.push((id, m));
                 }
             }
         }

@@ -619,3 +619,83 @@ fn a_link_that_does_not_move_is_tested_against_the_world_once() {
         assert_eq!(*v, s.checker.is_valid_f64(q));
     }
 }
+
+/// The padded model of `with_clearance` (built from the checker's own, only
+/// the moving links' radii changed) gives the verdicts of a checker built
+/// from scratch with the padded spheres: single and batch checks, edges,
+/// certification, on a scene whose base link does not move.
+#[test]
+fn clearance_checker_equals_a_checker_built_from_the_padded_spheres() {
+    use armplan::collision::Certification;
+    use rand::{RngExt, SeedableRng};
+    let s = Setup::load(
+        format!("{ROOT}/scenes/panda_shelf.toml"),
+        &SetupOptions::default(),
+    )
+    .unwrap();
+    let robot = s.checker.robot().clone();
+    // (3 mm would already bring the bundled Panda's link5 and hand together.)
+    let margin = 0.001;
+    let moves: Vec<bool> = (0..robot.links().len())
+        .map(|l| robot.link_moves(l))
+        .collect();
+    assert!(moves.iter().any(|m| !m) && moves.iter().any(|&m| m));
+    let fresh = CollisionChecker::new(
+        robot.clone(),
+        s.checker.spheres().padded_links(margin, &moves),
+        s.checker.world().clone(),
+        s.checker.acm().clone(),
+    )
+    .unwrap();
+    let padded = s.checker.with_clearance(margin).unwrap();
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(4);
+    let lim = robot.position_limits();
+    // Around the queries' ends (mostly free) and uniform (mostly not).
+    let ends: Vec<&Vec<f64>> = s
+        .scene
+        .queries
+        .iter()
+        .flat_map(|q| [&q.start, &q.goal])
+        .collect();
+    let qs: Vec<Vec<f64>> = (0..300)
+        .map(|i| {
+            let e = ends[i % ends.len()];
+            lim.iter()
+                .zip(e)
+                .map(|(&(a, b), &v)| {
+                    if i % 3 == 0 {
+                        rng.random_range(a..=b)
+                    } else {
+                        (v + rng.random_range(-0.3..0.3)).clamp(a, b)
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let mut both = [0usize; 2];
+    for q in &qs {
+        let v = fresh.is_valid_f64(q);
+        assert_eq!(padded.is_valid_f64(q), v);
+        both[v as usize] += 1;
+    }
+    assert!(both[0] > 0 && both[1] > 0, "{both:?}");
+    let flat: Vec<f32> = qs.iter().flatten().map(|&v| v as f32).collect();
+    let (mut a, mut b) = (vec![false; qs.len()], vec![false; qs.len()]);
+    fresh.valid_batch32(&flat, &mut a, &mut fresh.scratch_x8());
+    padded.valid_batch32(&flat, &mut b, &mut padded.scratch_x8());
+    assert_eq!(a, b);
+    for w in qs.windows(2).take(60) {
+        assert_eq!(
+            padded.is_motion_valid(&w[0], &w[1]),
+            fresh.is_motion_valid(&w[0], &w[1])
+        );
+        let (cp, cf) = (
+            padded.certify_motion(&w[0], &w[1]).unwrap(),
+            fresh.certify_motion(&w[0], &w[1]).unwrap(),
+        );
+        assert_eq!(cp, cf);
+        assert!(
+            cp != Certification::Free || s.checker.certify_motion(&w[0], &w[1]).unwrap().is_free()
+        );
+    }
+}

@@ -324,21 +324,25 @@ impl CollisionChecker {
         s.placed[l] = true;
         let t = &s.frames[l].m;
         let m = &self.m.spheres;
-        for k in m.ranges[l].clone() {
-            let (lx, ly, lz) = (
-                f32x8::splat(m.x[k]),
-                f32x8::splat(m.y[k]),
-                f32x8::splat(m.z[k]),
-            );
+        let range = m.ranges[l].clone();
+        let grow = s.infl[l];
+        // Zipped slices: one bounds check per link, not four per sphere.
+        let local = m.x[range.clone()]
+            .iter()
+            .zip(&m.y[range.clone()])
+            .zip(&m.z[range.clone()])
+            .zip(&m.r[range.clone()]);
+        for (out, (((&x, &y), &z), &r)) in s.spheres[range].iter_mut().zip(local) {
+            let (lx, ly, lz) = (f32x8::splat(x), f32x8::splat(y), f32x8::splat(z));
             // The scalar batch formula, term for term.
-            s.spheres[k] = SphereBatch {
+            *out = SphereBatch {
                 x: t[0][0] * lx + t[1][0] * ly + t[2][0] * lz + t[3][0],
                 y: t[0][1] * lx + t[1][1] * ly + t[2][1] * lz + t[3][1],
                 z: t[0][2] * lx + t[1][2] * ly + t[2][2] * lz + t[3][2],
                 r: if INFLATE {
-                    f32x8::splat(m.r[k]) + s.infl[l]
+                    f32x8::splat(r) + grow
                 } else {
-                    f32x8::splat(m.r[k])
+                    f32x8::splat(r)
                 },
             };
         }

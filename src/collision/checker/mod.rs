@@ -208,6 +208,64 @@ impl Clone for CollisionChecker {
     }
 }
 
+/// The link-frame sphere batches of every link (chunks of ≤ 8 spheres) and
+/// each link's range of chunks.
+fn link_batches(spheres: &SphereModel) -> (Vec<SphereBatch>, Vec<std::ops::Range<usize>>) {
+    let mut local_batches = Vec::new();
+    let mut chunk_ranges = Vec::with_capacity(spheres.ranges.len());
+    for r in &spheres.ranges {
+        let first = local_batches.len();
+        let (x, y, z, rr) = (
+            &spheres.x[r.clone()],
+            &spheres.y[r.clone()],
+            &spheres.z[r.clone()],
+            &spheres.r[r.clone()],
+        );
+        let mut start = 0;
+        while start < x.len() {
+            local_batches.push(SphereBatch::load(x, y, z, rr, start));
+            start += 8;
+        }
+        chunk_ranges.push(first..local_batches.len());
+    }
+    (local_batches, chunk_ranges)
+}
+
+impl Model {
+    /// The same model with `spheres` for its own: the same spheres with the
+    /// radii of moving links grown ([`SphereModel::padded_links`]). Nothing
+    /// else depends on those radii — the pairs (the same links have
+    /// spheres), the displacement bounds (the same centres), the tests made
+    /// at construction (links that do not move keep their radii) — so it
+    /// carries over instead of being built again.
+    fn with_moving_radii(&self, spheres: SphereModel) -> Model {
+        let (local_batches, chunk_ranges) = link_batches(&spheres);
+        Model {
+            robot: self.robot.clone(),
+            spheres,
+            world: self.world.clone(),
+            acm: self.acm.clone(),
+            env_links: self.env_links.clone(),
+            self_pairs: self.self_pairs.clone(),
+            static_pairs: self.static_pairs.clone(),
+            static_blocked: self.static_blocked,
+            world_fixed: self.world_fixed.clone(),
+            local_batches,
+            chunk_ranges,
+            lower: self.lower.clone(),
+            upper: self.upper.clone(),
+            lower32: self.lower32.clone(),
+            upper32: self.upper32.clone(),
+            bounded: self.bounded.clone(),
+            bound: self.bound.clone(),
+            rev_axes: self.rev_axes.clone(),
+            pair_coeff: self.pair_coeff.clone(),
+            certify_eps: self.certify_eps,
+            clearance: std::sync::Mutex::new(Vec::new()),
+        }
+    }
+}
+
 /// How many padded models ([`CollisionChecker::with_clearance`]) a checker keeps.
 const CLEARANCE_MODELS: usize = 4;
 
@@ -250,24 +308,7 @@ impl CollisionChecker {
                 }
             }
         }
-        let mut local_batches = Vec::new();
-        let mut chunk_ranges = Vec::with_capacity(n);
-        for l in 0..n {
-            let r = spheres.ranges[l].clone();
-            let first = local_batches.len();
-            let (x, y, z, rr) = (
-                &spheres.x[r.clone()],
-                &spheres.y[r.clone()],
-                &spheres.z[r.clone()],
-                &spheres.r[r],
-            );
-            let mut start = 0;
-            while start < x.len() {
-                local_batches.push(SphereBatch::load(x, y, z, rr, start));
-                start += 8;
-            }
-            chunk_ranges.push(first..local_batches.len());
-        }
+        let (local_batches, chunk_ranges) = link_batches(&spheres);
         let limits = robot.position_limits();
         // Reach of each link's sphere centres from its frame origin, for the
         // displacement bound of certified edges.
@@ -412,13 +453,8 @@ impl CollisionChecker {
             let moves: Vec<bool> = (0..self.m.robot.links().len())
                 .map(|l| self.m.robot.link_moves(l))
                 .collect();
-            let padded = CollisionChecker::new(
-                self.m.robot.clone(),
-                self.m.spheres.padded_links(margin, &moves),
-                self.m.world.clone(),
-                self.m.acm.clone(),
-            )?;
-            Ok(padded.m)
+            let padded = self.m.spheres.padded_links(margin, &moves);
+            Ok(Arc::new(self.m.with_moving_radii(padded)))
         };
         let cached = |list: &Vec<(f64, Arc<Model>)>| {
             list.iter()
