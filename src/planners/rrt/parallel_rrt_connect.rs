@@ -103,6 +103,12 @@ impl Planner for ParallelRrtConnect {
     }
 
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
+        Growth::uniform(
+            self.settings.range,
+            self.settings.seed,
+            self.settings.balance,
+        )
+        .check()?;
         let (started, checker) = solve::open(problem)?;
         if let Some(s) = solve::direct(problem, &checker, started, self.settings.try_direct) {
             return Ok(s);

@@ -145,6 +145,48 @@ impl Growth {
         }
     }
 
+    /// Errors ([`crate::Error::InvalidArgument`], naming the setting and
+    /// its value) for a range that is not a positive number, a balance
+    /// that is not a finite number ≥ 0, and a dynamic domain whose radii
+    /// are not positive numbers or whose `alpha` is outside `[0, 1)`.
+    pub fn check(&self) -> Result<()> {
+        let bad = |what: &str, value: f64, reason: &str| {
+            Err(crate::Error::InvalidArgument {
+                what: format!("RRT-Connect setting '{what}'"),
+                value: value.to_string(),
+                reason: reason.into(),
+            })
+        };
+        if let Some(r) = self.range {
+            if !(r.is_finite() && r > 0.0) {
+                return bad("range", r, "expected a finite number > 0");
+            }
+        }
+        if let Some(b) = self.balance {
+            if !(b.is_finite() && b >= 0.0) {
+                return bad("balance", b, "expected a finite number ≥ 0");
+            }
+        }
+        if let Some(d) = self.domain {
+            for (what, v) in [
+                ("dynamic_domain.radius", d.radius),
+                ("dynamic_domain.min_radius", d.min_radius),
+            ] {
+                if !(v.is_finite() && v > 0.0) {
+                    return bad(what, v, "expected a finite number > 0");
+                }
+            }
+            if !(0.0..1.0).contains(&d.alpha) {
+                return bad(
+                    "dynamic_domain.alpha",
+                    d.alpha,
+                    "expected a number in [0, 1)",
+                );
+            }
+        }
+        Ok(())
+    }
+
     fn of(s: &RrtConnectSettings) -> Growth {
         Growth {
             range: s.range,
@@ -341,6 +383,7 @@ impl RrtConnect {
         goal: &Goal,
         stop: &Stop,
     ) -> Result<GoalSolution> {
+        Growth::of(&self.settings).check()?;
         let (mut goals, mut draws) = initial_goals(problem, goal, stop)?;
         let Some(first) = goals.first().cloned() else {
             problem
@@ -459,6 +502,7 @@ impl Planner for RrtConnect {
     }
 
     fn solve(&self, problem: &Problem, stop: &Stop) -> Result<Solution> {
+        Growth::of(&self.settings).check()?;
         let (started, checker) = solve::open(problem)?;
         if let Some(s) = solve::direct(problem, &checker, started, self.settings.try_direct) {
             return Ok(s);
@@ -565,6 +609,92 @@ mod tests {
             Step::Trapped
         ));
         assert_eq!(plain.radius, vec![f32::INFINITY]);
+    }
+
+    #[test]
+    fn bad_settings_are_named_errors() {
+        let checker = walled_planar();
+        let problem = Problem::new(checker, vec![1.0, 0.0], vec![2.0, 0.0]);
+        let stop = Stop::iterations(10);
+        let cases: Vec<(RrtConnectSettings, &str)> = vec![
+            (
+                RrtConnectSettings {
+                    range: Some(0.0),
+                    ..Default::default()
+                },
+                "'range'",
+            ),
+            (
+                RrtConnectSettings {
+                    range: Some(f64::NAN),
+                    ..Default::default()
+                },
+                "'range'",
+            ),
+            (
+                RrtConnectSettings {
+                    balance: Some(-0.5),
+                    ..Default::default()
+                },
+                "'balance'",
+            ),
+            (
+                RrtConnectSettings {
+                    balance: Some(f64::INFINITY),
+                    ..Default::default()
+                },
+                "'balance'",
+            ),
+            (
+                RrtConnectSettings {
+                    dynamic_domain: Some(DynamicDomain {
+                        radius: -1.0,
+                        ..Default::default()
+                    }),
+                    ..Default::default()
+                },
+                "'dynamic_domain.radius'",
+            ),
+            (
+                RrtConnectSettings {
+                    dynamic_domain: Some(DynamicDomain {
+                        min_radius: 0.0,
+                        ..Default::default()
+                    }),
+                    ..Default::default()
+                },
+                "'dynamic_domain.min_radius'",
+            ),
+            (
+                RrtConnectSettings {
+                    dynamic_domain: Some(DynamicDomain {
+                        alpha: 1.0,
+                        ..Default::default()
+                    }),
+                    ..Default::default()
+                },
+                "'dynamic_domain.alpha'",
+            ),
+        ];
+        for (settings, name) in cases {
+            let p = RrtConnect::new(settings);
+            for e in [
+                p.solve(&problem, &stop).unwrap_err(),
+                p.solve_goal(&problem, &Goal::Configuration(vec![2.0, 0.0]), &stop)
+                    .unwrap_err(),
+            ] {
+                assert!(matches!(e, crate::Error::InvalidArgument { .. }), "{e}");
+                assert!(e.to_string().contains(name), "{e}");
+            }
+        }
+        // The defaults and every option within bounds are fine.
+        let ok = RrtConnectSettings {
+            sampling: Sampling::Halton,
+            dynamic_domain: Some(DynamicDomain::default()),
+            balance: Some(0.0),
+            ..Default::default()
+        };
+        assert!(RrtConnect::new(ok).solve(&problem, &stop).is_ok());
     }
 
     #[test]
