@@ -117,17 +117,13 @@ pub struct World {
     mesh_ids: Vec<usize>,
     /// The kernel form of every obstacle, indexed like `obstacles`.
     prims: Vec<Primitive>,
-    /// Bounding spheres `(centre, radius)` of the sphere-kernel primitives,
-    /// in the order of `prim_ids`.
-    prim_bounds: Vec<([f32; 3], f32)>,
+    /// The sphere-kernel primitives' bounding spheres with their obstacle
+    /// index (into `prims`): `(centre, radius, index)`, the coarse pass's
+    /// one array to walk.
+    prim_coarse: Vec<([f32; 3], f32, u32)>,
     /// The same bounding spheres, 8 per batch, for the coarse pass of
     /// [`World::link_hits_batches`].
     prim_bound_batches: Vec<SphereBatch>,
-    /// Obstacle index (into `prims`) of each bounding sphere.
-    prim_ids: Vec<usize>,
-    /// `prim_bounds` and `prim_ids` side by side, the coarse pass's one
-    /// array to walk.
-    prim_coarse: Vec<([f32; 3], f32, u32)>,
 }
 
 impl std::fmt::Debug for World {
@@ -327,16 +323,17 @@ impl World {
                 )),
                 Primitive::Cloud(_) | Primitive::Mesh => None,
             };
-            if let Some(b) = b {
-                w.prim_bounds.push(b);
-                w.prim_ids.push(id);
-                w.prim_coarse.push((b.0, b.1, id as u32));
+            if let Some((c, r)) = b {
+                w.prim_coarse.push((c, r, id as u32));
             }
         }
         w.prim_bound_batches = w
-            .prim_bounds
+            .prim_coarse
             .chunks(LANES)
-            .map(SphereBatch::from_spheres)
+            .map(|chunk| {
+                let spheres: Vec<([f32; 3], f32)> = chunk.iter().map(|&(c, r, _)| (c, r)).collect();
+                SphereBatch::from_spheres(&spheres)
+            })
             .collect();
         w.obstacles = obstacles;
         Ok(w)
@@ -392,7 +389,7 @@ impl World {
             while m != 0 {
                 let lane = m.trailing_zeros() as usize;
                 m &= m - 1;
-                let prim = &self.prims[self.prim_ids[blk * LANES + lane]];
+                let prim = &self.prims[self.prim_coarse[blk * LANES + lane].2 as usize];
                 // The link's bounding sphere against the primitive itself
                 // (bounding spheres of long boxes and cylinders are loose),
                 // then the link's spheres.

@@ -597,12 +597,11 @@ fn no_planner_returns_a_path_through_the_thin_plate() {
 fn repair_replaces_interior_waypoints_that_cannot_be_certified() {
     use armplan::path::{certified_checker, path_certified, repair_dense};
     use armplan::planners::Stop;
-    use rand::SeedableRng;
     use std::time::Duration;
     let s = setup("scenes/panda_table.toml");
     let q = &s.scene.queries[0];
     let certified = Arc::new(certified_checker(&s.checker));
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    let mut rng = common::rng(5);
     let colliding = loop {
         let c = uniform(&s.checker, &mut rng);
         if !s.checker.is_valid_f64(&c) {

@@ -29,6 +29,19 @@ fn tmp(name: &str, text: &str) -> PathBuf {
     p
 }
 
+/// `n` configurations of `robot` drawn by its joint space's sampler.
+fn samples(robot: &Robot, n: usize, seed: u64) -> Vec<Vec<f64>> {
+    let space = JointSpace::of_robot(robot);
+    let mut rng = common::rng(seed);
+    (0..n)
+        .map(|_| {
+            let mut q = vec![0.0; space.dim()];
+            space.sample(&mut rng, &mut q);
+            q
+        })
+        .collect()
+}
+
 /// A planar 2-link arm (links along x, 0.5 m each) with one sphere per half link.
 fn planar() -> (Arc<Robot>, SphereModel) {
     let text = generate_arm(&ArmSpec {
@@ -566,7 +579,6 @@ fn clearance_checker_keeps_twice_the_margin_between_moving_links() {
 /// named); clear of it, the same configurations are valid as before.
 #[test]
 fn a_link_that_does_not_move_is_tested_against_the_world_once() {
-    use rand::{RngExt, SeedableRng};
     let s = Setup::load(
         format!("{ROOT}/scenes/panda_table.toml"),
         &SetupOptions::default(),
@@ -589,11 +601,7 @@ fn a_link_that_does_not_move_is_tested_against_the_world_once() {
         ObstacleShape::Sphere { radius: 0.005 },
     ));
     let blocked = Setup::new(touching, &SetupOptions::default()).unwrap();
-    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(9);
-    let lim = robot.position_limits();
-    let qs: Vec<Vec<f64>> = (0..64)
-        .map(|_| lim.iter().map(|&(a, b)| rng.random_range(a..=b)).collect())
-        .collect();
+    let qs = samples(&robot, 64, 9);
     let free_before = qs.iter().filter(|q| s.checker.is_valid_f64(q)).count();
     assert!(free_before > 0);
     assert!(qs.iter().all(|q| !blocked.checker.is_valid_f64(q)));
@@ -627,7 +635,7 @@ fn a_link_that_does_not_move_is_tested_against_the_world_once() {
 #[test]
 fn clearance_checker_equals_a_checker_built_from_the_padded_spheres() {
     use armplan::collision::Certification;
-    use rand::{RngExt, SeedableRng};
+    use rand::RngExt;
     let s = Setup::load(
         format!("{ROOT}/scenes/panda_shelf.toml"),
         &SetupOptions::default(),
@@ -648,30 +656,19 @@ fn clearance_checker_equals_a_checker_built_from_the_padded_spheres() {
     )
     .unwrap();
     let padded = s.checker.with_clearance(margin).unwrap();
-    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(4);
+    // Uniform (mostly colliding) and around the queries' ends (mostly free).
+    let mut qs = samples(&robot, 100, 4);
+    let mut rng = common::rng(4);
     let lim = robot.position_limits();
-    // Around the queries' ends (mostly free) and uniform (mostly not).
-    let ends: Vec<&Vec<f64>> = s
-        .scene
-        .queries
-        .iter()
-        .flat_map(|q| [&q.start, &q.goal])
-        .collect();
-    let qs: Vec<Vec<f64>> = (0..300)
-        .map(|i| {
-            let e = ends[i % ends.len()];
-            lim.iter()
-                .zip(e)
-                .map(|(&(a, b), &v)| {
-                    if i % 3 == 0 {
-                        rng.random_range(a..=b)
-                    } else {
-                        (v + rng.random_range(-0.3..0.3)).clamp(a, b)
-                    }
-                })
-                .collect()
-        })
-        .collect();
+    let ends = s.scene.queries.iter().flat_map(|q| [&q.start, &q.goal]);
+    for e in ends.cycle().take(200) {
+        qs.push(
+            e.iter()
+                .zip(&lim)
+                .map(|(&v, &(a, b))| (v + rng.random_range(-0.3..0.3)).clamp(a, b))
+                .collect(),
+        );
+    }
     let mut both = [0usize; 2];
     for q in &qs {
         let v = fresh.is_valid_f64(q);

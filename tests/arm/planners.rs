@@ -392,9 +392,8 @@ fn rrt_connect_growth_settings_solve_and_repeat() {
                 assert!(solved >= 9, "{what}: {solved}/10");
                 // Every query's goal of the scene: the plan ends exactly at one.
                 let goals: Vec<Vec<f64>> = s.scene.queries.iter().map(|q| q.goal.clone()).collect();
-                let far = Problem::new(s.checker.clone(), query.start.clone(), query.goal.clone());
                 let r = planner(1)
-                    .solve_goal(&far, &Goal::Set(goals.clone()), &stop())
+                    .solve_goal(&problem, &Goal::Set(goals.clone()), &stop())
                     .unwrap();
                 if let Some(path) = r.solution.path {
                     assert!(goals.contains(path.last().unwrap()), "{what}: goal set");

@@ -260,12 +260,9 @@ impl CollisionChecker {
             // Grown, the pair's radius sums shrink by its adjustment: the
             // pair grows by its relative-motion bound, not both links' growths.
             let adj = if INFLATE { s.pair_adj[p] } else { f32x8::ZERO };
+            let reach = |sum: f32x8| if INFLATE { sum + adj } else { sum };
             let (dx, dy, dz) = (ba.x - bb.x, ba.y - bb.y, ba.z - bb.z);
-            let rr = if INFLATE {
-                ba.r + bb.r + adj
-            } else {
-                ba.r + bb.r
-            };
+            let rr = reach(ba.r + bb.r);
             let mut near = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & alive;
             if near == 0 {
                 continue;
@@ -277,11 +274,7 @@ impl CollisionChecker {
                 let sa = s.spheres[i];
                 // Sphere i of a against b's bounding sphere first.
                 let (dx, dy, dz) = (bb.x - sa.x, bb.y - sa.y, bb.z - sa.z);
-                let rr = if INFLATE {
-                    bb.r + sa.r + adj
-                } else {
-                    bb.r + sa.r
-                };
+                let rr = reach(bb.r + sa.r);
                 let mut want = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & near;
                 for j in m.ranges[b].clone() {
                     if want == 0 {
@@ -289,11 +282,7 @@ impl CollisionChecker {
                     }
                     let sb = &s.spheres[j];
                     let (dx, dy, dz) = (sb.x - sa.x, sb.y - sa.y, sb.z - sa.z);
-                    let rr = if INFLATE {
-                        sb.r + sa.r + adj
-                    } else {
-                        sb.r + sa.r
-                    };
+                    let rr = reach(sb.r + sa.r);
                     let h = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & want;
                     if ALL && h != 0 {
                         return 0;

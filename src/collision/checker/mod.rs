@@ -449,12 +449,12 @@ impl CollisionChecker {
         if margin == 0.0 {
             return Ok(self.clone());
         }
-        let build = || -> Result<Arc<Model>> {
+        let build = || {
             let moves: Vec<bool> = (0..self.m.robot.links().len())
                 .map(|l| self.m.robot.link_moves(l))
                 .collect();
             let padded = self.m.spheres.padded_links(margin, &moves);
-            Ok(Arc::new(self.m.with_moving_radii(padded)))
+            Arc::new(self.m.with_moving_radii(padded))
         };
         let cached = |list: &Vec<(f64, Arc<Model>)>| {
             list.iter()
@@ -468,7 +468,7 @@ impl CollisionChecker {
         let m = match found {
             Some(m) => m,
             None => {
-                let m = build()?;
+                let m = build();
                 let mut list = lock();
                 if cached(&list).is_none() && list.len() < CLEARANCE_MODELS {
                     list.push((margin, m.clone()));
