@@ -1,5 +1,5 @@
 //! Forward kinematics of every link frame: shipped Panda (f64 checked, f64
-//! unchecked, f32 fast path) and generated spatial arms of 2..30 DoF (f32).
+//! unchecked, f32 fast path, 8 configurations at once) and generated spatial arms of 2..30 DoF (f32).
 
 use std::hint::black_box;
 
@@ -22,6 +22,21 @@ fn panda(c: &mut Criterion) {
         b.iter(|| r.fk_unchecked(black_box(&q), &mut frames))
     });
     g.bench_function("f32", |b| b.iter(|| r.fk32(black_box(&q32), &mut frames32)));
+    // Eight configurations per call (the checker's lanes): divide by 8 for
+    // the cost per configuration.
+    let q8: Vec<wide::f32x8> = q32
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            wide::f32x8::from(std::array::from_fn::<f32, 8, _>(|k| {
+                v + 0.01 * (k + i) as f32
+            }))
+        })
+        .collect();
+    let mut frames8 = vec![armplan::robot::Pose32x8::IDENTITY; frames32.len()];
+    g.bench_function("f32x8", |b| {
+        b.iter(|| r.fk32x8(black_box(&q8), &mut frames8))
+    });
     g.finish();
 }
 

@@ -371,6 +371,100 @@ impl World {
             .find(|&i| self.mesh_hit_one(i, c, r))
     }
 
+    /// The primitive obstacles a ball of radius `reach` about `anchor` can
+    /// come near, for a link whose every sphere stays in that ball whatever
+    /// the configuration ([`Reachable`]): each primitive's gap, its distance
+    /// from `anchor` less `reach` and [`REACH_MARGIN`] (found by bisection
+    /// on the primitive's own overlap test, from below, so it never exceeds
+    /// the true gap), in ascending order. A non-finite `reach` gives every
+    /// primitive gap −∞.
+    pub(crate) fn reachable(&self, anchor: [f32; 3], reach: f32) -> Reachable {
+        let mut near: Vec<(u32, f32)> = self
+            .prim_coarse
+            .iter()
+            .enumerate()
+            .map(|(k, &(c, r, id))| {
+                let gap = if reach.is_finite() && anchor.iter().all(|v| v.is_finite()) {
+                    let prim = &self.prims[id as usize];
+                    // The primitive's centre lies in it: touching at `hi`.
+                    let d = ((0..3).map(|m| (anchor[m] - c[m]).powi(2)).sum::<f32>()).sqrt();
+                    let (mut lo, mut hi) = (0.0f32, d + r + 1.0);
+                    if prim.touches(anchor, 0.0) {
+                        hi = 0.0;
+                    }
+                    // lo: a radius that does not touch (0 unless it does at once).
+                    // To a millimetre: a smaller gap only tests more.
+                    for _ in 0..40 {
+                        if hi - lo <= 1e-3 {
+                            break;
+                        }
+                        let mid = 0.5 * (lo + hi);
+                        if prim.touches(anchor, mid) {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    lo - reach - REACH_MARGIN
+                } else {
+                    f32::NEG_INFINITY
+                };
+                (k as u32, gap)
+            })
+            .collect();
+        near.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        self.reachable_from(near)
+    }
+
+    /// `reach` for a link whose bound grew by `by` metres: every gap that
+    /// much smaller.
+    pub(crate) fn reachable_grown(&self, reach: &Reachable, by: f32) -> Reachable {
+        self.reachable_from(reach.near.iter().map(|&(k, g)| (k, g - by)).collect())
+    }
+
+    /// The [`Reachable`] of gaps `near` (ascending).
+    fn reachable_from(&self, near: Vec<(u32, f32)>) -> Reachable {
+        let within = near.iter().take_while(|e| e.1 <= 0.0);
+        let close: Vec<([f32; 3], f32)> = within
+            .clone()
+            .map(|e| {
+                let (c, r, _) = self.prim_coarse[e.0 as usize];
+                (c, r)
+            })
+            .collect();
+        Reachable {
+            close_ids: within.map(|e| e.0).collect(),
+            close_batches: close.chunks(LANES).map(SphereBatch::from_spheres).collect(),
+            near,
+        }
+    }
+
+    /// [`World::link_hits_batches`] for a link whose reachable primitives
+    /// are `reach`: only those whose gap is not positive are tested (the
+    /// others cannot touch the link's spheres, unless grown).
+    #[inline]
+    pub(crate) fn link_hits_batches_near(
+        &self,
+        bound: [f32; 4],
+        batches: &[crate::collision::kernels::SphereBatch],
+        reach: &Reachable,
+    ) -> bool {
+        let c = [bound[0], bound[1], bound[2]];
+        for (blk, bb) in reach.close_batches.iter().enumerate() {
+            let mut m = sphere_mask_vs_batch(c, bound[3], bb);
+            while m != 0 {
+                let lane = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let k = reach.close_ids[blk * LANES + lane] as usize;
+                let prim = &self.prims[self.prim_coarse[k].2 as usize];
+                if prim.touches(c, bound[3]) && batches.iter().any(|b| prim.mask(b) != 0) {
+                    return true;
+                }
+            }
+        }
+        self.link_hits_clouds_meshes(c, bound[3], batches)
+    }
+
     /// `true` when any of a link's spheres touches an obstacle; the spheres
     /// come in 8-lane batches (world frame, padding lanes have radius −1).
     /// Coarse to fine: the link's bounding sphere `bound` (`[x, y, z, r]`)
@@ -398,6 +492,17 @@ impl World {
                 }
             }
         }
+        self.link_hits_clouds_meshes(c, bound[3], batches)
+    }
+
+    /// The point-cloud and mesh part of [`World::link_hits_batches`]: the
+    /// link's bound `(c, r)` first, then each sphere.
+    fn link_hits_clouds_meshes(
+        &self,
+        c: [f32; 3],
+        r: f32,
+        batches: &[crate::collision::kernels::SphereBatch],
+    ) -> bool {
         let lanes = |f: &dyn Fn([f32; 3], f32) -> bool| {
             batches.iter().any(|b| {
                 let (x, y, z, r) = (
@@ -410,11 +515,11 @@ impl World {
             })
         };
         for (_, pc) in &self.clouds {
-            if pc.may_touch(c, bound[3]) && lanes(&|p, r| pc.any(p, r)) {
+            if pc.may_touch(c, r) && lanes(&|p, r| pc.any(p, r)) {
                 return true;
             }
         }
-        if !self.mesh_ids.is_empty() && self.mesh_hit(c, bound[3]).is_some() {
+        if !self.mesh_ids.is_empty() && self.mesh_hit(c, r).is_some() {
             return lanes(&|p, r| self.mesh_hit(p, r).is_some());
         }
         false
@@ -430,14 +535,24 @@ impl World {
     /// configurations (`bound`, one lane each), pushes `(primitive, lanes)`
     /// for every primitive obstacle it touches in a lane of `alive` (the
     /// primitive's bounding sphere first, then the primitive itself).
+    ///
+    /// Only the primitives of `reach` whose gap is at most `growth` (the
+    /// most any lane's bound radius was grown beyond the model's) are
+    /// visited: the others are out of the link's reach.
     #[inline]
     pub(crate) fn prim_candidates_x8(
         &self,
         bound: &crate::collision::kernels::SphereBatch,
         alive: u32,
+        reach: &Reachable,
+        growth: f32,
         out: &mut Vec<(u32, u32)>,
     ) {
-        for &(c, r, id) in &self.prim_coarse {
+        for &(k, gap) in &reach.near {
+            if gap > growth {
+                break;
+            }
+            let (c, r, id) = self.prim_coarse[k as usize];
             let mut m = sphere_mask_vs_batch(c, r, bound) & alive;
             if m != 0 {
                 // The link's bounding sphere against the primitive itself:
@@ -485,6 +600,29 @@ impl World {
             .map(|s| crate::collision::parry::intersects(&ball, s))
             .unwrap_or(false)
     }
+}
+
+/// Slack (m) between a primitive's distance from a link's reach ball and
+/// the gap [`World::reachable`] reports, far above the f32 rounding of FK
+/// and of the overlap tests: a primitive within it is always tested.
+pub(crate) const REACH_MARGIN: f32 = 1e-4;
+
+/// The primitive obstacles of a world as one link can meet them: its
+/// spheres stay within a ball about a point fixed in the world (the origin
+/// of the first joint that moves it, [`World::reachable`]), so a primitive
+/// farther from that point than the ball's radius can never touch them.
+/// Links near the base of an arm reach little of a scene; the coarse pass
+/// skips the rest (same verdicts, fewer tests).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Reachable {
+    /// `(index into the coarse array, gap)`, by gap ascending: the
+    /// primitive is out of reach unless the link's bound grows by more than
+    /// the gap (m; ≤ 0: within reach).
+    pub(crate) near: Vec<(u32, f32)>,
+    /// Bounding spheres of the primitives within reach, 8 per batch.
+    close_batches: Vec<SphereBatch>,
+    /// Their indices into the coarse array.
+    close_ids: Vec<u32>,
 }
 
 /// The f32 kernel form of one obstacle. Sphere-kernel shapes answer

@@ -696,3 +696,121 @@ fn clearance_checker_equals_a_checker_built_from_the_padded_spheres() {
         );
     }
 }
+
+/// A two-link arm on a 3 m rail (a prismatic joint, then a mimic of it
+/// carrying a second arm half as far): links near the base reach a ball of
+/// obstacles that the rail's travel grows.
+const RAIL_URDF: &str = r#"<robot name="rail">
+  <link name="world"/>
+  <link name="cart"/><link name="upper"/><link name="fore"/><link name="slave"/>
+  <joint name="rail" type="prismatic"><parent link="world"/><child link="cart"/>
+    <origin xyz="0 0 0.2"/><axis xyz="1 0 0"/><limit lower="-1.5" upper="1.5" velocity="1" effort="1"/></joint>
+  <joint name="shoulder" type="revolute"><parent link="cart"/><child link="upper"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+  <joint name="elbow" type="revolute"><parent link="upper"/><child link="fore"/>
+    <origin xyz="0.4 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="1" effort="1"/></joint>
+  <joint name="follow" type="prismatic"><parent link="world"/><child link="slave"/>
+    <origin xyz="0 0.6 0.2"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" velocity="1" effort="1"/>
+    <mimic joint="rail" multiplier="-0.5" offset="0.1"/></joint>
+</robot>"#;
+
+/// Obstacles of every primitive kind scattered over the box `lo`–`hi`.
+fn scattered(n: usize, seed: u64, lo: [f64; 3], hi: [f64; 3]) -> Vec<Obstacle> {
+    use rand::RngExt;
+    let mut rng = common::rng(seed);
+    (0..n)
+        .map(|i| {
+            let at: [f64; 3] = std::array::from_fn(|k| rng.random_range(lo[k]..hi[k]));
+            let rpy = [
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-3.0..3.0),
+                0.0,
+            ];
+            let s = rng.random_range(0.02..0.15);
+            let shape = match i % 4 {
+                0 => ObstacleShape::Sphere { radius: s },
+                1 => ObstacleShape::Cuboid {
+                    size: [2.0 * s, 0.5 * s, 6.0 * s],
+                },
+                2 => ObstacleShape::Capsule {
+                    radius: 0.3 * s,
+                    length: 4.0 * s,
+                },
+                _ => ObstacleShape::Cylinder {
+                    radius: 0.5 * s,
+                    length: 5.0 * s,
+                },
+            };
+            Obstacle::new(format!("o{i}"), pose_rpy(at, rpy), shape)
+        })
+        .collect()
+}
+
+/// The coarse pass skips the primitives a link cannot reach from the first
+/// joint that moves it (its reach ball, the rail's travel included): the
+/// verdicts are those of the complete contact report, in the single and
+/// the batch check and for the padded models, on the rail robot and on
+/// Panda among scattered obstacles.
+#[test]
+fn skipping_obstacles_out_of_a_links_reach_keeps_every_verdict() {
+    let rail = Arc::new(Robot::from_urdf_str(RAIL_URDF, ".").unwrap());
+    let mut per_link = vec![Vec::new(); rail.links().len()];
+    let sphere = |x: f64, r: f64| Sphere {
+        center: [x, 0.0, 0.0],
+        radius: r,
+    };
+    per_link[rail.link_index("cart").unwrap()] = vec![sphere(0.0, 0.08)];
+    per_link[rail.link_index("upper").unwrap()] = vec![sphere(0.1, 0.05), sphere(0.3, 0.05)];
+    per_link[rail.link_index("fore").unwrap()] = vec![sphere(0.15, 0.04), sphere(0.35, 0.04)];
+    per_link[rail.link_index("slave").unwrap()] = vec![sphere(0.0, 0.1)];
+    let spheres = SphereModel::from_link_spheres(&per_link);
+    let acm = AllowedCollisionMatrix::adjacent(&rail, |l| !spheres.ranges[l].is_empty());
+    // Everywhere, and crowded at the rail's ends, where the cart and the
+    // arm are at the edge of their reach.
+    let mut rail_world = scattered(80, 21, [-2.5, -1.0, 0.0], [2.5, 1.5, 1.2]);
+    for (i, x) in [(24, [1.3, 2.0]), (25, [-2.0, -1.3])] {
+        let mut end = scattered(30, i, [x[0], -0.6, 0.0], [x[1], 1.0, 0.8]);
+        for (k, o) in end.iter_mut().enumerate() {
+            o.name = format!("end{i}_{k}");
+        }
+        rail_world.extend(end);
+    }
+    let rail_checker = CollisionChecker::new(
+        rail,
+        spheres,
+        Arc::new(World::new(rail_world, "<test>").unwrap()),
+        acm,
+    )
+    .unwrap();
+    let mut scene = Setup::load(
+        format!("{ROOT}/scenes/panda_table.toml"),
+        &SetupOptions::default(),
+    )
+    .unwrap()
+    .scene;
+    scene.obstacles = scattered(20, 22, [-1.2, -1.2, 0.0], [1.2, 1.2, 1.4]);
+    let panda = Setup::new(scene, &SetupOptions::default()).unwrap().checker;
+    for (name, c) in [("rail", &rail_checker), ("panda", &*panda)] {
+        let robot = c.robot().clone();
+        let qs = samples(&robot, 600, 23);
+        let flat: Vec<f32> = qs.iter().flatten().map(|&v| v as f32).collect();
+        for checker in [c.clone(), c.with_clearance(0.003).unwrap()] {
+            let mut batch = vec![false; qs.len()];
+            checker.valid_batch32(&flat, &mut batch, &mut checker.scratch_x8());
+            let mut counts = [0usize; 2];
+            for (q, &b) in qs.iter().zip(&batch) {
+                let contacts = checker.contacts(q).unwrap();
+                let free = contacts.is_empty() && checker.limit_violations(q).unwrap().is_empty();
+                assert_eq!(
+                    checker.is_valid_f64(q),
+                    free,
+                    "{name} at {q:?}: {contacts:?}"
+                );
+                assert_eq!(b, free, "{name} batch at {q:?}");
+                let world = contacts.iter().any(|c| matches!(c, Contact::World { .. }));
+                counts[world as usize] += 1;
+            }
+            assert!(counts[0] > 50 && counts[1] > 50, "{name}: {counts:?}");
+        }
+    }
+}

@@ -226,7 +226,17 @@ impl CollisionChecker {
                 continue;
             }
             s.cands.clear();
-            self.m.world.prim_candidates_x8(&bound, alive, &mut s.cands);
+            // The most any lane's bound grew: primitives farther out of
+            // the link's reach than that are skipped.
+            let growth = if INFLATE {
+                s.infl[l].to_array().iter().fold(0.0f32, |m, &g| m.max(g))
+            } else {
+                0.0
+            };
+            let reach = &self.m.reach[l];
+            self.m
+                .world
+                .prim_candidates_x8(&bound, alive, reach, growth, &mut s.cands);
             if s.cands.is_empty() {
                 continue;
             }

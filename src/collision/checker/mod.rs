@@ -20,6 +20,7 @@ use crate::collision::world::World;
 mod certify;
 mod edges;
 mod lanes;
+mod reach;
 mod report;
 mod scalar;
 
@@ -157,6 +158,9 @@ struct Model {
     /// and the checks skip it (its self pairs with moving links are still
     /// tested).
     world_fixed: Vec<bool>,
+    /// Per link: the world's primitives its bound can reach at all
+    /// (`reach::link_reach`), for the coarse pass.
+    reach: Vec<crate::collision::world::Reachable>,
     /// Link-frame sphere batches (chunks of ≤ 8 spheres per link).
     local_batches: Vec<SphereBatch>,
     /// Per link, its range of chunks in `local_batches`.
@@ -240,7 +244,25 @@ impl Model {
     /// carries over instead of being built again.
     fn with_moving_radii(&self, spheres: SphereModel) -> Model {
         let (local_batches, chunk_ranges) = link_batches(&spheres);
+        // The bounds of moving links grew (same centres): their reach by
+        // as much.
+        let same_centres = spheres.bounds.len() == self.spheres.bounds.len()
+            && (spheres.bounds.iter().zip(&self.spheres.bounds)).all(|(a, b)| a.center == b.center);
+        let reach = if !same_centres {
+            reach::link_reach(&self.robot, &spheres, &self.world)
+        } else {
+            (self.reach.iter().enumerate())
+                .map(|(l, r)| {
+                    let by = match (spheres.bounds.get(l), self.spheres.bounds.get(l)) {
+                        (Some(new), Some(old)) => (new.radius - old.radius).max(0.0) as f32,
+                        _ => 0.0,
+                    };
+                    self.world.reachable_grown(r, by)
+                })
+                .collect()
+        };
         Model {
+            reach,
             robot: self.robot.clone(),
             spheres,
             world: self.world.clone(),
@@ -352,6 +374,7 @@ impl CollisionChecker {
             .map(|j| j.kind != JointKind::Continuous)
             .collect();
         let mut m = Model {
+            reach: reach::link_reach(&robot, &spheres, &world),
             lower: limits.iter().map(|l| l.0).collect(),
             upper: limits.iter().map(|l| l.1).collect(),
             lower32: limits.iter().map(|l| l.0 as f32).collect(),

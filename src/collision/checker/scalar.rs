@@ -62,7 +62,18 @@ impl CollisionChecker {
                     },
                 };
             }
-            if !self.m.world_fixed[l] && self.m.world.link_hits_batches(bound, &s.batches[range]) {
+            if self.m.world_fixed[l] {
+                continue;
+            }
+            let batches = &s.batches[range];
+            // Grown bounds may reach primitives beyond the link's reach.
+            let hits = if grow > 0.0 {
+                self.m.world.link_hits_batches(bound, batches)
+            } else {
+                let reach = &self.m.reach[l];
+                self.m.world.link_hits_batches_near(bound, batches, reach)
+            };
+            if hits {
                 return false;
             }
         }
