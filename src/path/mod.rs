@@ -255,9 +255,10 @@ pub fn shortcut_checker(coarse: &CollisionChecker, path: &[Vec<f64>]) -> Collisi
     coarse.clone()
 }
 
-/// The output pipeline: shortcut (`attempts`, unless 0) with the planning
+/// The output pipeline: vertex reduction ([`reduce_vertices`]) and
+/// shortcuts (`attempts`, unless 0: [`shortcut`]) with the planning
 /// checker `coarse` demanding a clearance ([`shortcut_checker`]; segments of
-/// `raw` the shortcuts do not replace are kept as they are), then [`repair_dense`]
+/// `raw` they do not replace are kept as they are), then [`repair_dense`]
 /// with `dense`, so the result passes `dense` edge by edge (segments that
 /// fail it are re-planned with it). With `dense` from [`certified_checker`]
 /// the result is certified.
@@ -271,7 +272,13 @@ pub fn postprocess(
     stop: &crate::planners::Stop,
 ) -> std::result::Result<Vec<Vec<f64>>, usize> {
     let p = if attempts > 0 {
-        shortcut(&shortcut_checker(coarse, raw), space, raw, attempts, seed)
+        // Greedy vertex reduction first: it drops most of a tree path's
+        // waypoints in a few checks, so the random shortcuts work on the
+        // few corners left (MBM: output paths 2.2 % shorter on average,
+        // 1.8 % less work; docs/benchmarks.md).
+        let checker = shortcut_checker(coarse, raw);
+        let reduced = reduce_vertices(&checker, raw);
+        shortcut(&checker, space, &reduced, attempts, seed)
     } else {
         raw.to_vec()
     };
