@@ -18,16 +18,44 @@ pub fn sin_cos_f32(x: f32) -> (f32, f32) {
     let k = (x * TWO_OVER_PI + MAGIC) - MAGIC;
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let r2 = r * r;
-    let s = r
-        * (1.0
-            + r2 * (-1.0 / 6.0
-                + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362_880.0)))));
-    let c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24.0 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40_320.0))));
+    // Horner's scheme, one fused step per coefficient.
+    let h = |cs: &[f32]| cs.iter().rev().fold(0.0f32, |acc, &k| fmadd(acc, r2, k));
+    let s = r * h(&[1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0]);
+    let c = h(&[1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0]);
     match (k as i32) & 3 {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
         _ => (-c, s),
+    }
+}
+
+/// `a·b + c` rounded once (fused multiply-add) where the CPU has FMA (the
+/// x86-64-v3 build of `.cargo/config.toml`), else `a·b` then `+ c`; always
+/// the same as each lane of [`fmadd8`], so scalar and 8-lane formulas that
+/// use them agree bit for bit.
+#[inline(always)]
+pub fn fmadd(a: f32, b: f32, c: f32) -> f32 {
+    #[cfg(target_feature = "fma")]
+    {
+        a.mul_add(b, c)
+    }
+    #[cfg(not(target_feature = "fma"))]
+    {
+        a * b + c
+    }
+}
+
+/// [`fmadd`] on 8 lanes.
+#[inline(always)]
+pub fn fmadd8(a: wide::f32x8, b: wide::f32x8, c: wide::f32x8) -> wide::f32x8 {
+    #[cfg(target_feature = "fma")]
+    {
+        a.mul_add(b, c)
+    }
+    #[cfg(not(target_feature = "fma"))]
+    {
+        a * b + c
     }
 }
 
@@ -41,16 +69,13 @@ pub fn sin_cos_f32x8(x: wide::f32x8) -> (wide::f32x8, wide::f32x8) {
         - f32x8::splat(12_582_912.0);
     let r = (x - k * f32x8::splat(1.570_312_5)) - k * f32x8::splat(4.838_268e-4);
     let r2 = r * r;
-    let one = f32x8::ONE;
-    let s = r
-        * (one
-            + r2 * (f32x8::splat(-1.0 / 6.0)
-                + r2 * (f32x8::splat(1.0 / 120.0)
-                    + r2 * (f32x8::splat(-1.0 / 5040.0) + r2 * f32x8::splat(1.0 / 362_880.0)))));
-    let c = one
-        + r2 * (f32x8::splat(-0.5)
-            + r2 * (f32x8::splat(1.0 / 24.0)
-                + r2 * (f32x8::splat(-1.0 / 720.0) + r2 * f32x8::splat(1.0 / 40_320.0))));
+    let h = |cs: &[f32]| {
+        cs.iter()
+            .rev()
+            .fold(f32x8::ZERO, |acc, &k| fmadd8(acc, r2, f32x8::splat(k)))
+    };
+    let s = r * h(&[1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0]);
+    let c = h(&[1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0]);
     // k mod 4 from the fractional parts of k/2 and k/4 (k is integral).
     let half = k * f32x8::splat(0.5);
     let swap = (half - half.floor()).simd_ne(f32x8::ZERO);

@@ -21,6 +21,7 @@
 use nalgebra::{Isometry3, Matrix6xX, Translation3, UnitQuaternion, Vector3};
 
 use crate::error::{Error, Result};
+use crate::math::{fmadd, fmadd8};
 use crate::robot::model::{JointKind, Robot, ValueSource};
 use crate::robot::pose32::axpy4;
 pub use crate::robot::pose32::{Pose32, Pose32x8};
@@ -167,7 +168,7 @@ impl Origin32 {
             if self.shift[k] {
                 let w = wide::f32x8::splat(self.pose.m[3][k]);
                 for i in 0..3 {
-                    out.m[3][i] += parent.m[k][i] * w;
+                    out.m[3][i] = fmadd8(parent.m[k][i], w, out.m[3][i]);
                 }
             }
         }
@@ -278,8 +279,8 @@ fn mix_columns<const A: usize, const B: usize>(frame: &Pose32, s: f32, c: f32) -
     let mut p = *frame;
     let (ca, cb) = (frame.m[A], frame.m[B]);
     for k in 0..4 {
-        p.m[A][k] = ca[k] * c + cb[k] * s;
-        p.m[B][k] = cb[k] * c - ca[k] * s;
+        p.m[A][k] = fmadd(ca[k], c, cb[k] * s);
+        p.m[B][k] = fmadd(cb[k], c, -(ca[k] * s));
     }
     p
 }
@@ -345,8 +346,8 @@ fn apply_motion_x8(frame: &Pose32x8, motion: Motion, v: wide::f32x8) -> Pose32x8
     let mix = |a: usize, b: usize, s: f32x8, c: f32x8| {
         let mut p = *frame;
         for k in 0..3 {
-            p.m[a][k] = frame.m[a][k] * c + frame.m[b][k] * s;
-            p.m[b][k] = frame.m[b][k] * c - frame.m[a][k] * s;
+            p.m[a][k] = fmadd8(frame.m[a][k], c, frame.m[b][k] * s);
+            p.m[b][k] = fmadd8(frame.m[b][k], c, -(frame.m[a][k] * s));
         }
         p
     };
@@ -386,7 +387,7 @@ fn apply_motion_x8(frame: &Pose32x8, motion: Motion, v: wide::f32x8) -> Pose32x8
             for (j, col) in out.iter_mut().enumerate().take(3) {
                 for (kx, &w) in rot[j].iter().enumerate() {
                     for (c, &m) in col.iter_mut().zip(&frame.m[kx]) {
-                        *c += m * w;
+                        *c = fmadd8(m, w, *c);
                     }
                 }
             }
@@ -398,7 +399,7 @@ fn apply_motion_x8(frame: &Pose32x8, motion: Motion, v: wide::f32x8) -> Pose32x8
             for (j, &kj) in k.iter().enumerate() {
                 let w = v * f32x8::splat(kj);
                 for i in 0..3 {
-                    p.m[3][i] += frame.m[j][i] * w;
+                    p.m[3][i] = fmadd8(frame.m[j][i], w, p.m[3][i]);
                 }
             }
             p

@@ -27,7 +27,7 @@ impl Default for Pose32 {
 #[inline(always)]
 pub(crate) fn axpy4(acc: &mut [f32; 4], a: &[f32; 4], s: f32) {
     for k in 0..4 {
-        acc[k] += a[k] * s;
+        acc[k] = crate::math::fmadd(a[k], s, acc[k]);
     }
 }
 
@@ -144,7 +144,7 @@ impl Pose32x8 {
             for k in 0..3 {
                 let w = f32x8::splat(o.m[j][k]);
                 for (c, &m) in col.iter_mut().zip(&self.m[k]) {
-                    *c += m * w;
+                    *c = crate::math::fmadd8(m, w, *c);
                 }
             }
         }
@@ -152,7 +152,7 @@ impl Pose32x8 {
         for k in 0..3 {
             let w = f32x8::splat(o.m[3][k]);
             for (c, &m) in out[3].iter_mut().zip(&self.m[k]) {
-                *c += m * w;
+                *c = crate::math::fmadd8(m, w, *c);
             }
         }
         Pose32x8 { m: out }
@@ -165,7 +165,7 @@ impl Pose32x8 {
         for (col, &pk) in self.m.iter().zip(&p) {
             let w = wide::f32x8::splat(pk);
             for i in 0..3 {
-                acc[i] += col[i] * w;
+                acc[i] = crate::math::fmadd8(col[i], w, acc[i]);
             }
         }
         acc

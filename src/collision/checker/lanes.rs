@@ -4,6 +4,7 @@ use std::sync::atomic::Ordering;
 
 use super::{CheckScratchX8, CollisionChecker};
 use crate::collision::kernels::SphereBatch;
+use crate::math::fmadd8;
 use crate::robot::kinematics::Pose32x8;
 
 impl CollisionChecker {
@@ -333,11 +334,16 @@ impl CollisionChecker {
             .zip(&m.r[range.clone()]);
         for (out, (((&x, &y), &z), &r)) in s.spheres[range].iter_mut().zip(local) {
             let (lx, ly, lz) = (f32x8::splat(x), f32x8::splat(y), f32x8::splat(z));
-            // The scalar batch formula, term for term.
+            // The scalar batch formula (Pose32::transform_point's order),
+            // term for term.
+            let row = |i: usize| {
+                let acc = fmadd8(t[0][i], lx, t[3][i]);
+                fmadd8(t[2][i], lz, fmadd8(t[1][i], ly, acc))
+            };
             *out = SphereBatch {
-                x: t[0][0] * lx + t[1][0] * ly + t[2][0] * lz + t[3][0],
-                y: t[0][1] * lx + t[1][1] * ly + t[2][1] * lz + t[3][1],
-                z: t[0][2] * lx + t[1][2] * ly + t[2][2] * lz + t[3][2],
+                x: row(0),
+                y: row(1),
+                z: row(2),
                 r: if INFLATE {
                     f32x8::splat(r) + grow
                 } else {

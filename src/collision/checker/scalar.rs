@@ -7,6 +7,7 @@ use super::{CheckScratch, CollisionChecker, SCRATCH};
 use crate::collision::kernels::sphere_sphere::sphere_vs_batch;
 use crate::collision::kernels::SphereBatch;
 use crate::error::Result;
+use crate::math::fmadd8;
 
 impl CollisionChecker {
     /// `true` when `q` (f32, one value per active joint) is inside the limits
@@ -49,10 +50,16 @@ impl CollisionChecker {
             let range = self.m.chunk_ranges[l].clone();
             for k in range.clone() {
                 let lb = &self.m.local_batches[k];
+                // Pose32::transform_point's order: the translation, then
+                // each column's fused term.
+                let row = |i: usize| {
+                    let acc = fmadd8(col(0, i), lb.x, col(3, i));
+                    fmadd8(col(2, i), lb.z, fmadd8(col(1, i), lb.y, acc))
+                };
                 s.batches[k] = SphereBatch {
-                    x: col(0, 0) * lb.x + col(1, 0) * lb.y + col(2, 0) * lb.z + col(3, 0),
-                    y: col(0, 1) * lb.x + col(1, 1) * lb.y + col(2, 1) * lb.z + col(3, 1),
-                    z: col(0, 2) * lb.x + col(1, 2) * lb.y + col(2, 2) * lb.z + col(3, 2),
+                    x: row(0),
+                    y: row(1),
+                    z: row(2),
                     // Padding lanes (radius −1) stay padding when inflated.
                     r: if INFLATE {
                         lb.r.simd_lt(f32x8::ZERO)

@@ -48,6 +48,14 @@ pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Se
     fn min(self, o: Self) -> Self;
     /// Square root.
     fn sqrt(self) -> Self;
+    /// `self·a + b`, fused where the CPU has FMA ([`crate::math::fmadd`]:
+    /// the scalar and the 8-lane forms round alike).
+    fn mul_add(self, a: Self, b: Self) -> Self;
+    /// `x·x + y·y + z·z`, fused from the first product on.
+    #[inline(always)]
+    fn dot3(x: [Self; 3], y: [Self; 3]) -> Self {
+        x[2].mul_add(y[2], x[1].mul_add(y[1], x[0] * y[0]))
+    }
 }
 
 impl Real for f32 {
@@ -70,6 +78,10 @@ impl Real for f32 {
     #[inline(always)]
     fn sqrt(self) -> Self {
         f32::sqrt(self)
+    }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        crate::math::fmadd(self, a, b)
     }
 }
 
@@ -94,6 +106,10 @@ impl Real for wide::f32x8 {
     fn sqrt(self) -> Self {
         wide::f32x8::sqrt(self)
     }
+    #[inline(always)]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        crate::math::fmadd8(self, a, b)
+    }
 }
 
 /// `|p − c|²` for a point `p` and a fixed point `c`.
@@ -104,7 +120,7 @@ pub(crate) fn dist2_to_point<R: Real>(p: [R; 3], c: [f32; 3]) -> R {
         p[1] - R::splat(c[1]),
         p[2] - R::splat(c[2]),
     ];
-    d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+    R::dot3(d, d)
 }
 
 /// Up to 8 robot spheres (world frame) in 8-lane registers, padded with

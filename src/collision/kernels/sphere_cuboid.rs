@@ -26,9 +26,9 @@ pub(crate) fn cuboid_dist2<T: Real>(p: [T; 3], b: &Cuboid) -> T {
     let mut dist2 = T::splat(0.0);
     for j in 0..3 {
         let a = b.axes[j];
-        let l = d[0] * T::splat(a[0]) + d[1] * T::splat(a[1]) + d[2] * T::splat(a[2]);
+        let l = T::dot3(d, a.map(T::splat));
         let q = (l.abs() - T::splat(b.half[j])).max(T::splat(0.0));
-        dist2 = dist2 + q * q;
+        dist2 = q.mul_add(q, dist2);
     }
     dist2
 }
