@@ -257,6 +257,35 @@ impl FkPlan {
     }
 }
 
+impl FkPlan {
+    /// The plan without the steps no link of `keep` (indexed like the
+    /// robot's links) depends on: the kept links and their ancestors are
+    /// computed as before, the other frames are left as they are. A
+    /// collision checker needs only the frames of links with spheres.
+    pub(crate) fn pruned(&self, keep: &[bool]) -> FkPlan {
+        let mut need = vec![false; self.n_links];
+        for (l, n) in need.iter_mut().enumerate() {
+            *n = keep.get(l).copied().unwrap_or(false);
+        }
+        // Children come after their parents: a reverse sweep marks every
+        // ancestor of a kept link.
+        for st in self.steps.iter().rev() {
+            if need[st.link] {
+                need[st.parent] = true;
+            }
+        }
+        FkPlan {
+            steps: self
+                .steps
+                .iter()
+                .filter(|st| need[st.link])
+                .cloned()
+                .collect(),
+            ..self.clone()
+        }
+    }
+}
+
 #[inline(always)]
 fn value64(s: &ValueSource, q: &[f64]) -> f64 {
     match s.index {
@@ -485,7 +514,12 @@ impl Robot {
     /// `q.len()` must equal [`Robot::dof`] and `frames.len()` the number of links.
     #[inline]
     pub fn fk32(&self, q: &[f32], frames: &mut [Pose32]) {
-        let plan = &self.fk;
+        self.fk32_by(&self.fk, q, frames)
+    }
+
+    /// [`Robot::fk32`] by `plan` (this robot's, maybe [`FkPlan::pruned`]).
+    #[inline]
+    pub(crate) fn fk32_by(&self, plan: &FkPlan, q: &[f32], frames: &mut [Pose32]) {
         debug_assert_eq!(q.len(), self.dof());
         debug_assert_eq!(frames.len(), plan.n_links);
         frames[plan.root] = if plan.root_identity {
@@ -508,7 +542,12 @@ impl Robot {
     /// `q.len()` must equal [`Robot::dof`] and `frames.len()` the number of links.
     #[inline]
     pub fn fk32x8(&self, q: &[wide::f32x8], frames: &mut [Pose32x8]) {
-        let plan = &self.fk;
+        self.fk32x8_by(&self.fk, q, frames)
+    }
+
+    /// [`Robot::fk32x8`] by `plan` (this robot's, maybe [`FkPlan::pruned`]).
+    #[inline]
+    pub(crate) fn fk32x8_by(&self, plan: &FkPlan, q: &[wide::f32x8], frames: &mut [Pose32x8]) {
         debug_assert_eq!(q.len(), self.dof());
         debug_assert_eq!(frames.len(), plan.n_links);
         frames[plan.root] = if plan.root_identity {
@@ -589,6 +628,52 @@ impl Robot {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A pruned plan computes the kept links and their ancestors exactly
+    /// as the full plan, in both forms, and leaves the other frames alone.
+    #[test]
+    fn pruned_plans_compute_the_kept_links_and_their_ancestors() {
+        let r = Robot::from_urdf_file(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/robots/panda/panda.urdf"
+        ))
+        .unwrap();
+        let n = r.links().len();
+        let l4 = r.link_index("panda_link4").unwrap();
+        let mut keep = vec![false; n];
+        keep[l4] = true;
+        let plan = r.fk.pruned(&keep);
+        let q = [0.3f32, -0.5, 0.2, -1.9, 0.4, 1.3, -0.6];
+        let (mut full, mut part) = (r.new_frames32(), r.new_frames32());
+        r.fk32(&q, &mut full);
+        r.fk32_by(&plan, &q, &mut part);
+        let q8: Vec<wide::f32x8> = q.iter().map(|&v| wide::f32x8::splat(v)).collect();
+        let mut part8 = vec![Pose32x8::IDENTITY; n];
+        r.fk32x8_by(&plan, &q8, &mut part8);
+        let mut l = l4;
+        let mut kept = vec![false; n];
+        loop {
+            kept[l] = true;
+            match r.links()[l].parent_joint {
+                Some(j) => l = r.joints()[j].parent,
+                None => break,
+            }
+        }
+        for l in 0..n {
+            if kept[l] {
+                assert_eq!(part[l], full[l], "{}", r.links()[l].name);
+                assert_eq!(part8[l].lane(3), full[l], "{}", r.links()[l].name);
+            } else {
+                assert_eq!(
+                    part[l],
+                    Pose32::IDENTITY,
+                    "{} was computed",
+                    r.links()[l].name
+                );
+            }
+        }
+        assert!(kept.iter().filter(|&&k| k).count() < n);
+    }
     use crate::math::pose_rpy;
     use std::f64::consts::FRAC_PI_2;
 

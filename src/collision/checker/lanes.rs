@@ -15,7 +15,17 @@ impl CollisionChecker {
         s
     }
 
+    #[inline]
     pub(super) fn fit_x8(&self, s: &mut CheckScratchX8) {
+        if s.fitted != self.m.id {
+            self.refit_x8(s);
+        }
+    }
+
+    /// Sizes every buffer of `s` (and of its scalar scratch) for this
+    /// checker's model.
+    fn refit_x8(&self, s: &mut CheckScratchX8) {
+        s.fitted = self.m.id;
         let nl = self.m.robot.links().len();
         let far = SphereBatch {
             x: wide::f32x8::splat(1.0e6),
@@ -113,7 +123,7 @@ impl CollisionChecker {
                         *o = g.to_array()[k];
                     }
                 }
-                self.m.robot.fk32(&s.q1, &mut s.one.frames);
+                self.m.robot.fk32_by(&self.m.fk, &s.q1, &mut s.one.frames);
                 if self.collision_free_by::<INFLATE>(&mut s.one) {
                     valid |= 1 << k;
                 } else if ALL {
@@ -122,7 +132,7 @@ impl CollisionChecker {
             }
             return valid;
         }
-        self.m.robot.fk32x8(q, &mut s.frames);
+        self.m.robot.fk32x8_by(&self.m.fk, q, &mut s.frames);
         self.frames_valid_by::<INFLATE, ALL>(alive, s)
     }
 
@@ -154,7 +164,7 @@ impl CollisionChecker {
             return (0, want);
         }
         self.fit_x8(s);
-        self.m.robot.fk32x8(q, &mut s.frames);
+        self.m.robot.fk32x8_by(&self.m.fk, q, &mut s.frames);
         grow(&s.frames, &mut s.infl, &mut s.pair_adj);
         if self.m.world.has_clouds_or_meshes() {
             let free = want & self.lanes_valid_by::<true, false>(q, s);

@@ -26,7 +26,7 @@ mod scalar;
 
 use crate::collision::{MotionChecker, StateChecker};
 use crate::error::{Error, Result};
-use crate::robot::kinematics::{Pose32, Pose32x8};
+use crate::robot::kinematics::{FkPlan, Pose32, Pose32x8};
 use crate::robot::{JointKind, Robot, SphereModel};
 
 /// One contact found by [`CollisionChecker::contacts`].
@@ -74,6 +74,8 @@ pub struct CheckScratch {
     infl: Vec<f32>,
     /// The 8-lane buffers of edge checks (made on the first edge).
     x8: Option<Box<CheckScratchX8>>,
+    /// Id of the model the buffers were last sized for (0: none).
+    fitted: u64,
 }
 
 /// Caller-owned buffers of the 8-configuration check
@@ -116,6 +118,8 @@ pub struct CheckScratchX8 {
     /// the front, so the next check of a nearby state tests it first. Only
     /// the time to the verdict depends on it, never the verdict.
     order: Vec<u16>,
+    /// Id of the model the buffers were last sized for (0: none).
+    fitted: u64,
 }
 
 thread_local! {
@@ -141,7 +145,14 @@ pub struct CollisionChecker {
 /// The part of a [`CollisionChecker`] fixed at construction.
 #[derive(Debug)]
 struct Model {
+    /// Unique among the models of this process ([`next_model_id`]): a
+    /// scratch fitted to it records it and skips the size checks next time.
+    id: u64,
     robot: Arc<Robot>,
+    /// The robot's FK plan without the links the checks never read (no
+    /// spheres, no sphere link below them, no joint axis the certified
+    /// bound needs): tool frames, grasp targets.
+    fk: FkPlan,
     spheres: SphereModel,
     world: Arc<World>,
     acm: AllowedCollisionMatrix,
@@ -235,6 +246,12 @@ fn link_batches(spheres: &SphereModel) -> (Vec<SphereBatch>, Vec<std::ops::Range
     (local_batches, chunk_ranges)
 }
 
+/// A new model id: never 0 (an unfitted scratch), never reused.
+fn next_model_id() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
 impl Model {
     /// The same model with `spheres` for its own: the same spheres with the
     /// radii of moving links grown ([`SphereModel::padded_links`]). Nothing
@@ -262,7 +279,9 @@ impl Model {
                 .collect()
         };
         Model {
+            id: next_model_id(),
             reach,
+            fk: self.fk.clone(),
             robot: self.robot.clone(),
             spheres,
             world: self.world.clone(),
@@ -373,7 +392,17 @@ impl CollisionChecker {
             .active_joints()
             .map(|j| j.kind != JointKind::Continuous)
             .collect();
+        let mut keep = vec![false; n];
+        for &l in &env_links {
+            keep[l] = true;
+        }
+        for &(j, _) in &rev_axes {
+            keep[j] = true;
+        }
+        let fk = robot.fk.pruned(&keep);
         let mut m = Model {
+            id: next_model_id(),
+            fk,
             reach: reach::link_reach(&robot, &spheres, &world),
             lower: limits.iter().map(|l| l.0).collect(),
             upper: limits.iter().map(|l| l.1).collect(),
@@ -583,7 +612,16 @@ impl CollisionChecker {
         [c[0], c[1], c[2], b.radius as f32]
     }
 
+    #[inline]
     fn fit(&self, s: &mut CheckScratch) {
+        if s.fitted != self.m.id {
+            self.refit(s);
+        }
+    }
+
+    /// Sizes every buffer of `s` for this checker's model.
+    fn refit(&self, s: &mut CheckScratch) {
+        s.fitted = self.m.id;
         let nl = self.m.robot.links().len();
         let ns = self.m.spheres.len();
         if s.frames.len() != nl {

@@ -22,7 +22,7 @@ impl CollisionChecker {
             return false;
         }
         self.fit(s);
-        self.m.robot.fk32(q, &mut s.frames);
+        self.m.robot.fk32_by(&self.m.fk, q, &mut s.frames);
         self.collision_free(s)
     }
 

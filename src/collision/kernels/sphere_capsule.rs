@@ -26,11 +26,11 @@ pub(crate) fn segment_dist2<T: Real>(p: [T; 3], c: &Capsule) -> T {
         p[2] - T::splat(c.p0[2]),
     ];
     let dv = c.d.map(T::splat);
-    let t = ((w[0] * dv[0] + w[1] * dv[1] + w[2] * dv[2]) * T::splat(inv))
+    let t = (T::dot3(w, dv) * T::splat(inv))
         .max(T::splat(0.0))
         .min(T::splat(1.0));
     let e = [w[0] - t * dv[0], w[1] - t * dv[1], w[2] - t * dv[2]];
-    e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
+    T::dot3(e, e)
 }
 
 /// Bit `k` set when sphere `k` of `batch` (a real sphere, radius ≥ 0) overlaps capsule `c`.

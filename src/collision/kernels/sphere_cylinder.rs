@@ -27,13 +27,11 @@ pub(crate) fn cylinder_dist2<T: Real>(p: [T; 3], c: &Cylinder) -> T {
         p[1] - T::splat(c.center[1]),
         p[2] - T::splat(c.center[2]),
     ];
-    let a = d[0] * T::splat(c.axis[0]) + d[1] * T::splat(c.axis[1]) + d[2] * T::splat(c.axis[2]);
-    let rho = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] - a * a)
-        .max(zero)
-        .sqrt();
+    let a = T::dot3(d, c.axis.map(T::splat));
+    let rho = (T::dot3(d, d) - a * a).max(zero).sqrt();
     let qa = (a.abs() - T::splat(c.half_length)).max(zero);
     let qr = (rho - T::splat(c.radius)).max(zero);
-    qa * qa + qr * qr
+    qr.mul_add(qr, qa * qa)
 }
 
 /// Bit `k` set when sphere `k` of `batch` (a real sphere, radius ≥ 0) overlaps cylinder `c`.
