@@ -3,7 +3,7 @@
 use std::sync::atomic::Ordering;
 
 use super::{CheckScratchX8, CollisionChecker};
-use crate::collision::kernels::SphereBatch;
+use crate::collision::kernels::{Real, SphereBatch};
 use crate::math::fmadd8;
 use crate::robot::kinematics::Pose32x8;
 
@@ -284,7 +284,9 @@ impl CollisionChecker {
             let reach = |sum: f32x8| if INFLATE { sum + adj } else { sum };
             let (dx, dy, dz) = (ba.x - bb.x, ba.y - bb.y, ba.z - bb.z);
             let rr = reach(ba.r + bb.r);
-            let mut near = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & alive;
+            // The kernels' squared distance (Real::dot3), as the scalar check.
+            let d2 = |x: f32x8, y: f32x8, z: f32x8| f32x8::dot3([x, y, z], [x, y, z]);
+            let mut near = d2(dx, dy, dz).simd_le(rr * rr).to_bitmask() & alive;
             if near == 0 {
                 continue;
             }
@@ -296,7 +298,7 @@ impl CollisionChecker {
                 // Sphere i of a against b's bounding sphere first.
                 let (dx, dy, dz) = (bb.x - sa.x, bb.y - sa.y, bb.z - sa.z);
                 let rr = reach(bb.r + sa.r);
-                let mut want = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & near;
+                let mut want = d2(dx, dy, dz).simd_le(rr * rr).to_bitmask() & near;
                 for j in m.ranges[b].clone() {
                     if want == 0 {
                         break;
@@ -304,7 +306,7 @@ impl CollisionChecker {
                     let sb = &s.spheres[j];
                     let (dx, dy, dz) = (sb.x - sa.x, sb.y - sa.y, sb.z - sa.z);
                     let rr = reach(sb.r + sa.r);
-                    let h = (dx * dx + dy * dy + dz * dz).simd_le(rr * rr).to_bitmask() & want;
+                    let h = d2(dx, dy, dz).simd_le(rr * rr).to_bitmask() & want;
                     if ALL && h != 0 {
                         return 0;
                     }

@@ -2,6 +2,7 @@
 //! contact, every sphere's position, colliding link pairs, pair statistics.
 
 use super::{always_count, CheckScratch, CollisionChecker, Contact};
+use crate::collision::kernels::Real;
 use crate::error::Result;
 
 impl CollisionChecker {
@@ -26,7 +27,7 @@ impl CollisionChecker {
             for j in 0..bx.len() {
                 let (dx, dy, dz) = (bx[j] - x, by[j] - y, bz[j] - z);
                 let rr = br[j] + r;
-                hit |= dx * dx + dy * dy + dz * dz <= rr * rr;
+                hit |= f32::dot3([dx, dy, dz], [dx, dy, dz]) <= rr * rr;
             }
             if hit {
                 return true;
@@ -158,9 +159,7 @@ impl CollisionChecker {
                 let (ba, bb) = (s.bounds[a], s.bounds[b]);
                 let d = [ba[0] - bb[0], ba[1] - bb[1], ba[2] - bb[2]];
                 let rr = ba[3] + bb[3];
-                if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= rr * rr
-                    && self.link_pair_hits(&s, a, b)
-                {
+                if f32::dot3(d, d) <= rr * rr && self.link_pair_hits(&s, a, b) {
                     counts[k] += 1;
                 }
             }

@@ -5,7 +5,7 @@ use std::sync::atomic::Ordering;
 
 use super::{CheckScratch, CollisionChecker, SCRATCH};
 use crate::collision::kernels::sphere_sphere::sphere_vs_batch;
-use crate::collision::kernels::SphereBatch;
+use crate::collision::kernels::{Real, SphereBatch};
 use crate::error::Result;
 use crate::math::fmadd8;
 
@@ -88,7 +88,8 @@ impl CollisionChecker {
             let (ba, bb) = (s.bounds[a], s.bounds[b]);
             let d = [ba[0] - bb[0], ba[1] - bb[1], ba[2] - bb[2]];
             let rr = ba[3] + bb[3];
-            if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > rr * rr {
+            // The kernels' squared distance, as the 8-lane check.
+            if f32::dot3(d, d) > rr * rr {
                 continue;
             }
             if self.batch_pair_hits(s, a, b) {
