@@ -197,3 +197,75 @@ fn fk_lanes_equal_scalar_fk_bit_for_bit() {
         }
     }
 }
+
+/// Configurations within a few f32 steps of the free-space boundary
+/// (bisection between valid and invalid samples: world and self contacts
+/// alike), where a check that rounds differently would flip: the 8-lane
+/// and the single check still agree on each.
+#[test]
+fn lanes_agree_on_the_free_space_boundary() {
+    let mut setups = vec![Setup::load(
+        format!("{ROOT}/scenes/panda_shelf.toml"),
+        &SetupOptions::default(),
+    )
+    .unwrap()];
+    if let Some(mbm) = common::data("benchmarks/mbm/panda") {
+        let opts = SetupOptions {
+            robot: Some(PathBuf::from(format!("{mbm}/panda_spherized.urdf"))),
+            srdf: Some(PathBuf::from(format!("{mbm}/panda.srdf"))),
+            group: Some("panda_arm".into()),
+            ..Default::default()
+        };
+        let dir = format!("{mbm}/problems/cage_panda");
+        setups.push(Setup::load(format!("{dir}/scene0007.yaml"), &opts).unwrap());
+    }
+    for s in &setups {
+        let c = &s.checker;
+        let d = c.robot().dof();
+        let mut sc = c.scratch();
+        let qs = samples(c, 4000, 31);
+        let lim = c.robot().position_limits();
+        let inside = |q: &[f32]| {
+            q.iter()
+                .zip(&lim)
+                .all(|(&v, &(a, b))| v.is_finite() && v as f64 >= a && v as f64 <= b)
+        };
+        let (mut free, mut hit) = (Vec::new(), Vec::new());
+        for q in qs.chunks(d).filter(|q| inside(q)) {
+            if c.is_valid32(q, &mut sc) {
+                free.push(q.to_vec());
+            } else {
+                hit.push(q.to_vec());
+            }
+        }
+        assert!(free.len() > 10 && hit.len() > 10);
+        let mut near = Vec::new();
+        for (a, b) in free.iter().zip(&hit) {
+            let (mut lo, mut hi) = (0.0f32, 1.0f32);
+            let at =
+                |t: f32| -> Vec<f32> { a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect() };
+            for k in 0..40 {
+                let mid = 0.5 * (lo + hi);
+                let q = at(mid);
+                if c.is_valid32(&q, &mut sc) {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+                if k >= 20 {
+                    near.extend(q);
+                }
+            }
+        }
+        let n = near.len() / d;
+        let mut batch = vec![false; n];
+        c.valid_batch32(&near, &mut batch, &mut c.scratch_x8());
+        let mut both = [0usize; 2];
+        for (i, &v) in batch.iter().enumerate() {
+            let q = &near[i * d..(i + 1) * d];
+            assert_eq!(c.is_valid32(q, &mut sc), v, "at {q:?}");
+            both[v as usize] += 1;
+        }
+        assert!(both[0] > 0 && both[1] > 0, "{both:?}");
+    }
+}
