@@ -433,6 +433,10 @@ impl World {
             })
             .collect();
         Reachable {
+            coarse: near
+                .iter()
+                .map(|e| self.prim_coarse[e.0 as usize])
+                .collect(),
             close_ids: within.map(|e| e.0).collect(),
             close_batches: close.chunks(LANES).map(SphereBatch::from_spheres).collect(),
             near,
@@ -548,11 +552,10 @@ impl World {
         growth: f32,
         out: &mut Vec<(u32, u32)>,
     ) {
-        for &(k, gap) in &reach.near {
+        for (&(_, gap), &(c, r, id)) in reach.near.iter().zip(&reach.coarse) {
             if gap > growth {
                 break;
             }
-            let (c, r, id) = self.prim_coarse[k as usize];
             let mut m = sphere_mask_vs_batch(c, r, bound) & alive;
             if m != 0 {
                 // The link's bounding sphere against the primitive itself:
@@ -619,6 +622,9 @@ pub(crate) struct Reachable {
     /// primitive is out of reach unless the link's bound grows by more than
     /// the gap (m; ≤ 0: within reach).
     pub(crate) near: Vec<(u32, f32)>,
+    /// The coarse array's entries of `near`, in its order (no indirection
+    /// in the 8-lane pass).
+    coarse: Vec<([f32; 3], f32, u32)>,
     /// Bounding spheres of the primitives within reach, 8 per batch.
     close_batches: Vec<SphereBatch>,
     /// Their indices into the coarse array.
