@@ -507,6 +507,9 @@ impl World {
         r: f32,
         batches: &[crate::collision::kernels::SphereBatch],
     ) -> bool {
+        if self.clouds.is_empty() && self.mesh_ids.is_empty() {
+            return false;
+        }
         let lanes = |f: &dyn Fn([f32; 3], f32) -> bool| {
             batches.iter().any(|b| {
                 let (x, y, z, r) = (

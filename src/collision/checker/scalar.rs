@@ -48,15 +48,18 @@ impl CollisionChecker {
             let c = &t.m;
             let col = |j: usize, k: usize| f32x8::splat(c[j][k]);
             let range = self.m.chunk_ranges[l].clone();
-            for k in range.clone() {
-                let lb = &self.m.local_batches[k];
+            // Zipped slices: one bounds check per link, not per chunk.
+            let chunks = s.batches[range.clone()]
+                .iter_mut()
+                .zip(&self.m.local_batches[range.clone()]);
+            for (out, lb) in chunks {
                 // Pose32::transform_point's order: the translation, then
                 // each column's fused term.
                 let row = |i: usize| {
                     let acc = fmadd8(col(0, i), lb.x, col(3, i));
                     fmadd8(col(2, i), lb.z, fmadd8(col(1, i), lb.y, acc))
                 };
-                s.batches[k] = SphereBatch {
+                *out = SphereBatch {
                     x: row(0),
                     y: row(1),
                     z: row(2),
