@@ -13,7 +13,9 @@ use crate::collision::kernels::sphere_cylinder::{
     cylinder_mask_vs_batch, sphere_cylinder_one, Cylinder,
 };
 use crate::collision::kernels::sphere_points::PointCloud;
-use crate::collision::kernels::sphere_sphere::{sphere_mask_vs_batch, sphere_sphere_one};
+use crate::collision::kernels::sphere_sphere::{
+    sphere_mask_vs_batch, sphere_mask_vs_full_batch, sphere_sphere_one,
+};
 use crate::collision::kernels::{SphereBatch, LANES};
 use crate::collision::parry::{parry_trimesh, to_parry, ParryShapeKind};
 use crate::error::{Error, Result, ResultExt};
@@ -559,7 +561,8 @@ impl World {
             if gap > growth {
                 break;
             }
-            let mut m = sphere_mask_vs_batch(c, r, bound) & alive;
+            // Link bounds have no padding lanes.
+            let mut m = sphere_mask_vs_full_batch(c, r, bound) & alive;
             if m != 0 {
                 // The link's bounding sphere against the primitive itself:
                 // long thin boxes and cylinders have loose bounding spheres.

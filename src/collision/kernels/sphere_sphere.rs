@@ -17,6 +17,15 @@ pub fn sphere_mask_vs_batch(c: [f32; 3], r: f32, batch: &SphereBatch) -> u32 {
     batch.within(d2, reach)
 }
 
+/// [`sphere_mask_vs_batch`] for a batch with no padding lanes (every lane
+/// a real sphere, as the link bounds of the 8-configuration check): the
+/// same test without the padding mask.
+#[inline(always)]
+pub(crate) fn sphere_mask_vs_full_batch(c: [f32; 3], r: f32, batch: &SphereBatch) -> u32 {
+    let (d2, reach) = overlap_terms(batch.centres(), batch.r, c, r);
+    d2.simd_le(reach * reach).to_bitmask()
+}
+
 /// Any robot sphere of `batch` overlapping the sphere `(c, r)`.
 #[inline(always)]
 pub fn sphere_vs_batch(c: [f32; 3], r: f32, batch: &SphereBatch) -> bool {
