@@ -15,17 +15,14 @@ pub fn sin_cos_f32(x: f32) -> (f32, f32) {
     const PIO2_LO: f32 = 4.838_268e-4;
     // Round to nearest by the 1.5·2²³ trick (no libm call, |x| < 2²² assumed).
     const MAGIC: f32 = 12_582_912.0;
-    let shifted = x * TWO_OVER_PI + MAGIC;
-    let k = shifted - MAGIC;
+    let k = (x * TWO_OVER_PI + MAGIC) - MAGIC;
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let r2 = r * r;
     // Horner's scheme, one fused step per coefficient.
     let h = |cs: &[f32]| cs.iter().rev().fold(0.0f32, |acc, &k| fmadd(acc, r2, k));
     let s = r * h(&[1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0]);
     let c = h(&[1.0, -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0]);
-    // The quadrant k mod 4 is in the low bits of `shifted`, whose unit in
-    // the last place is 1 (no float-to-int conversion).
-    match shifted.to_bits() & 3 {
+    match (k as i32) & 3 {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
@@ -33,8 +30,9 @@ pub fn sin_cos_f32(x: f32) -> (f32, f32) {
     }
 }
 
-/// `a·b + c` rounded once (fused multiply-add) where the CPU has FMA (the
-/// x86-64-v3 build of `.cargo/config.toml`), else `a·b` then `+ c`; always
+/// `a·b + c` rounded once (fused multiply-add) when the build targets a
+/// CPU with FMA (`target_feature = "fma"`: the x86-64-v3 build of
+/// `.cargo/config.toml`), else `a·b` then `+ c`; always
 /// the same as each lane of [`fmadd8`], so scalar and 8-lane formulas that
 /// use them agree bit for bit.
 #[inline(always)]

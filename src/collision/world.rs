@@ -407,7 +407,9 @@ impl World {
                             lo = mid;
                         }
                     }
-                    lo - reach - REACH_MARGIN
+                    // f32 rounding grows with the coordinates' magnitude.
+                    let far = (anchor.iter().map(|v| v * v).sum::<f32>()).sqrt() + reach;
+                    lo - reach - REACH_MARGIN * (1.0 + 0.1 * far)
                 } else {
                     f32::NEG_INFINITY
                 };
@@ -612,8 +614,11 @@ impl World {
 }
 
 /// Slack (m) between a primitive's distance from a link's reach ball and
-/// the gap [`World::reachable`] reports, far above the f32 rounding of FK
-/// and of the overlap tests: a primitive within it is always tested.
+/// the gap [`World::reachable`] reports, at coordinates of a metre or so;
+/// it grows by a tenth of it per metre of the anchor's distance from the
+/// world origin plus the reach (f32 steps grow with the coordinates), far
+/// above the rounding of FK and of the overlap tests: a primitive within
+/// it is always tested.
 pub(crate) const REACH_MARGIN: f32 = 1e-4;
 
 /// The primitive obstacles of a world as one link can meet them: its

@@ -814,3 +814,37 @@ fn skipping_obstacles_out_of_a_links_reach_keeps_every_verdict() {
         }
     }
 }
+
+/// A lead screw: a continuous joint drives a prismatic nut (mimic,
+/// 0.05 m per radian). Continuous values are not held to ±π, so the nut's
+/// travel has no bound and no obstacle is out of its reach: 20 rad puts it
+/// 1 m along, in a ball there, in every form of the check.
+#[test]
+fn a_nut_driven_by_a_continuous_screw_reaches_every_obstacle() {
+    let urdf = r#"<robot name="screw">
+  <link name="world"/><link name="screw"/><link name="nut"/>
+  <joint name="turn" type="continuous"><parent link="world"/><child link="screw"/>
+    <origin xyz="0 0 0.5"/><axis xyz="1 0 0"/></joint>
+  <joint name="slide" type="prismatic"><parent link="world"/><child link="nut"/>
+    <origin xyz="0 0 0.5"/><axis xyz="1 0 0"/><limit lower="-100" upper="100" velocity="1" effort="1"/>
+    <mimic joint="turn" multiplier="0.05" offset="0"/></joint>
+</robot>"#;
+    let robot = Arc::new(Robot::from_urdf_str(urdf, ".").unwrap());
+    assert_eq!(robot.dof(), 1);
+    let mut per_link = vec![Vec::new(); robot.links().len()];
+    per_link[robot.link_index("nut").unwrap()] = vec![Sphere {
+        center: [0.0; 3],
+        radius: 0.05,
+    }];
+    let spheres = SphereModel::from_link_spheres(&per_link);
+    let acm = AllowedCollisionMatrix::adjacent(&robot, |l| !spheres.ranges[l].is_empty());
+    let world = World::new(vec![ball("far", [1.0, 0.0, 0.5], 0.05)], "<test>").unwrap();
+    let c = CollisionChecker::new(robot, spheres, Arc::new(world), acm).unwrap();
+    assert!(c.is_valid_f64(&[0.0]));
+    assert!(!c.contacts(&[20.0]).unwrap().is_empty());
+    assert!(!c.is_valid_f64(&[20.0]));
+    let mut out = [true; 2];
+    c.valid_batch32(&[0.0, 20.0], &mut out, &mut c.scratch_x8());
+    assert_eq!(out, [true, false]);
+    assert!(!c.is_motion_valid(&[0.0], &[20.0]));
+}

@@ -16,8 +16,9 @@
 //! ```
 //!
 //! of `o*` (`t_j` the fixed offsets, `v_j` the prismatic values over the
-//! limits the checker enforces) — the same chain sums as the displacement
-//! bound ([`crate::collision::bound`]). A primitive farther than `R_l` from
+//! limits the checker enforces: unbounded for a prismatic joint mimicking
+//! a continuous one) — the triangle inequality along the chain, as the
+//! displacement bound ([`crate::collision::bound`]) uses it. A primitive farther than `R_l` from
 //! `o*` never meets the link's bound, whatever the configuration; a link
 //! without a driven joint above it does not move (its world test is made
 //! once, at construction) and keeps every primitive.
@@ -31,6 +32,12 @@ pub(super) fn link_reach(robot: &Robot, spheres: &SphereModel, world: &World) ->
     let links = robot.links();
     let joints = robot.joints();
     let limits = robot.position_limits();
+    // Continuous joints' values are not held to their nominal limits by
+    // the checks: a prismatic joint mimicking one travels without bound.
+    let unbounded: Vec<bool> = robot
+        .active_joints()
+        .map(|j| j.kind == JointKind::Continuous)
+        .collect();
     // Any configuration within the limits: the frames above each link's
     // highest driven joint do not depend on it.
     let q: Vec<f64> = limits
@@ -64,6 +71,7 @@ pub(super) fn link_reach(robot: &Robot, spheres: &SphereModel, world: &World) ->
                 let src = robot.sources[j];
                 if joint.kind == JointKind::Prismatic {
                     d += match src.index {
+                        Some(i) if unbounded.get(i).copied().unwrap_or(true) => f64::INFINITY,
                         Some(i) => {
                             let lo = src.scale * limits[i].0 + src.offset;
                             let hi = src.scale * limits[i].1 + src.offset;
