@@ -31,6 +31,17 @@ pub fn path_length(space: &JointSpace, path: &[Vec<f64>]) -> f64 {
 /// Greedy vertex reduction: from each kept waypoint jump to the farthest
 /// later waypoint reachable by a valid straight edge.
 pub fn reduce_vertices(checker: &CollisionChecker, path: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    reduce_vertices_within(checker, path, usize::MAX)
+}
+
+/// [`reduce_vertices`] with at most `checks` edge checks (it takes up to
+/// n²/2 on a path of n waypoints): once they are spent, the rest of the
+/// path is kept as it is.
+pub fn reduce_vertices_within(
+    checker: &CollisionChecker,
+    path: &[Vec<f64>],
+    mut checks: usize,
+) -> Vec<Vec<f64>> {
     if path.len() <= 2 {
         return path.to_vec();
     }
@@ -38,7 +49,15 @@ pub fn reduce_vertices(checker: &CollisionChecker, path: &[Vec<f64>]) -> Vec<Vec
     let mut i = 0;
     while i < path.len() - 1 {
         let mut j = path.len() - 1;
-        while j > i + 1 && !checker.is_motion_valid(&path[i], &path[j]) {
+        while j > i + 1 {
+            if checks == 0 {
+                out.extend_from_slice(&path[i + 1..]);
+                return out;
+            }
+            checks -= 1;
+            if checker.is_motion_valid(&path[i], &path[j]) {
+                break;
+            }
             j -= 1;
         }
         out.push(path[j].clone());
@@ -277,7 +296,9 @@ pub fn postprocess(
         // few corners left (MBM: output paths 2.2 % shorter on average,
         // 1.8 % less work; docs/benchmarks.md).
         let checker = shortcut_checker(coarse, raw);
-        let reduced = reduce_vertices(&checker, raw);
+        // Linear work at most: a tree path of hundreds of waypoints would
+        // take tens of thousands of checks to reduce fully.
+        let reduced = reduce_vertices_within(&checker, raw, 8 * raw.len());
         shortcut(&checker, space, &reduced, attempts, seed)
     } else {
         raw.to_vec()

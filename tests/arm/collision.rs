@@ -848,3 +848,43 @@ fn a_nut_driven_by_a_continuous_screw_reaches_every_obstacle() {
     assert_eq!(out, [true, false]);
     assert!(!c.is_motion_valid(&[0.0], &[20.0]));
 }
+
+/// Vertex reduction within a budget of edge checks: no more checks than
+/// allowed, the rest of the path kept as it is once they are spent, every
+/// new segment valid, the full reduction with an unlimited budget.
+#[test]
+fn vertex_reduction_keeps_to_its_budget_of_checks() {
+    use armplan::path::{reduce_vertices, reduce_vertices_within};
+    let c = checker(vec![ball("b", [0.7, 0.0, 0.1], 0.1)]);
+    // Around the ball: elbow bent while the shoulder swings across +x.
+    let corners = [[-2.0, 0.0], [-2.0, 2.5], [0.0, 2.5], [2.0, 2.5], [2.0, 0.0]];
+    let mut path: Vec<Vec<f64>> = Vec::new();
+    for w in corners.windows(2) {
+        for k in 0..4 {
+            let t = k as f64 / 4.0;
+            path.push((0..2).map(|i| w[0][i] + t * (w[1][i] - w[0][i])).collect());
+        }
+    }
+    path.push(corners[4].to_vec());
+    assert!(path.windows(2).all(|w| c.is_motion_valid(&w[0], &w[1])));
+    assert!(!c.is_motion_valid(&path[0], &path[path.len() - 1]));
+    let full = reduce_vertices(&c, &path);
+    assert!(full.len() < path.len());
+    assert_eq!(reduce_vertices_within(&c, &path, usize::MAX), full);
+    assert_eq!(reduce_vertices_within(&c, &path, 0), path);
+    for budget in [1, 3, 7, 15] {
+        let probe = c.clone();
+        let out = reduce_vertices_within(&probe, &path, budget);
+        assert!(probe.motion_checks() <= budget as u64, "{budget}");
+        assert_eq!((out.first(), out.last()), (path.first(), path.last()));
+        assert!(out.windows(2).all(|w| c.is_motion_valid(&w[0], &w[1])));
+        // Every kept waypoint is one of the path's, in order.
+        let mut at = 0;
+        for q in &out {
+            at += path[at..]
+                .iter()
+                .position(|p| p == q)
+                .expect("a waypoint of the path");
+        }
+    }
+}
