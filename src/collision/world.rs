@@ -123,9 +123,9 @@ pub struct World {
     /// index (into `prims`): `(centre, radius, index)`, the coarse pass's
     /// one array to walk.
     prim_coarse: Vec<([f32; 3], f32, u32)>,
-    /// The same bounding spheres, 8 per batch, for the coarse pass of
-    /// [`World::link_hits_batches`].
-    prim_bound_batches: Vec<SphereBatch>,
+    /// Every primitive within reach (gap −∞): what
+    /// [`World::link_hits_batches`] tests, for links of unknown reach.
+    everything: Reachable,
 }
 
 impl std::fmt::Debug for World {
@@ -329,14 +329,7 @@ impl World {
                 w.prim_coarse.push((c, r, id as u32));
             }
         }
-        w.prim_bound_batches = w
-            .prim_coarse
-            .chunks(LANES)
-            .map(|chunk| {
-                let spheres: Vec<([f32; 3], f32)> = chunk.iter().map(|&(c, r, _)| (c, r)).collect();
-                SphereBatch::from_spheres(&spheres)
-            })
-            .collect();
+        w.everything = w.reachable([0.0; 3], f32::INFINITY);
         w.obstacles = obstacles;
         Ok(w)
     }
@@ -447,6 +440,12 @@ impl World {
         }
     }
 
+    /// Every primitive within reach: the [`Reachable`] of a link whose reach
+    /// is not bounded.
+    pub(crate) fn everything(&self) -> &Reachable {
+        &self.everything
+    }
+
     /// [`World::link_hits_batches`] for a link whose reachable primitives
     /// are `reach`: only those whose gap is not positive are tested (the
     /// others cannot touch the link's spheres, unless grown).
@@ -465,6 +464,9 @@ impl World {
                 m &= m - 1;
                 let k = reach.close_ids[blk * LANES + lane] as usize;
                 let prim = &self.prims[self.prim_coarse[k].2 as usize];
+                // The link's bounding sphere against the primitive itself
+                // (bounding spheres of long boxes and cylinders are loose),
+                // then the link's spheres.
                 if prim.touches(c, bound[3]) && batches.iter().any(|b| prim.mask(b) != 0) {
                     return true;
                 }
@@ -485,22 +487,7 @@ impl World {
         bound: [f32; 4],
         batches: &[crate::collision::kernels::SphereBatch],
     ) -> bool {
-        let c = [bound[0], bound[1], bound[2]];
-        for (blk, bb) in self.prim_bound_batches.iter().enumerate() {
-            let mut m = sphere_mask_vs_batch(c, bound[3], bb);
-            while m != 0 {
-                let lane = m.trailing_zeros() as usize;
-                m &= m - 1;
-                let prim = &self.prims[self.prim_coarse[blk * LANES + lane].2 as usize];
-                // The link's bounding sphere against the primitive itself
-                // (bounding spheres of long boxes and cylinders are loose),
-                // then the link's spheres.
-                if prim.touches(c, bound[3]) && batches.iter().any(|b| prim.mask(b) != 0) {
-                    return true;
-                }
-            }
-        }
-        self.link_hits_clouds_meshes(c, bound[3], batches)
+        self.link_hits_batches_near(bound, batches, &self.everything)
     }
 
     /// The point-cloud and mesh part of [`World::link_hits_batches`]: the

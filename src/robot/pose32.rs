@@ -161,11 +161,19 @@ impl Pose32x8 {
     /// `R·p + t` for a point shared by all lanes (order of [`Pose32::transform_point`]).
     #[inline(always)]
     pub fn transform_point(&self, p: [f32; 3]) -> [wide::f32x8; 3] {
+        self.transform_lanes(p.map(wide::f32x8::splat))
+    }
+
+    /// `R·p + t` lane by lane, the order of [`Pose32::transform_point`]:
+    /// the translation, then each column's fused term. The one placement
+    /// formula of the sphere checks (a pose's 8 lanes applied to one point,
+    /// or one pose splat over 8 points).
+    #[inline(always)]
+    pub fn transform_lanes(&self, p: [wide::f32x8; 3]) -> [wide::f32x8; 3] {
         let mut acc = self.m[3];
         for (col, &pk) in self.m.iter().zip(&p) {
-            let w = wide::f32x8::splat(pk);
             for i in 0..3 {
-                acc[i] = crate::math::fmadd8(col[i], w, acc[i]);
+                acc[i] = crate::math::fmadd8(col[i], pk, acc[i]);
             }
         }
         acc

@@ -4,7 +4,6 @@ use std::sync::atomic::Ordering;
 
 use super::{CheckScratchX8, CollisionChecker};
 use crate::collision::kernels::{Real, SphereBatch};
-use crate::math::fmadd8;
 use crate::robot::kinematics::Pose32x8;
 
 impl CollisionChecker {
@@ -334,7 +333,7 @@ impl CollisionChecker {
             return;
         }
         s.placed[l] = true;
-        let t = &s.frames[l].m;
+        let t = &s.frames[l];
         let m = &self.m.spheres;
         let range = m.ranges[l].clone();
         let grow = s.infl[l];
@@ -346,16 +345,12 @@ impl CollisionChecker {
             .zip(&m.r[range.clone()]);
         for (out, (((&x, &y), &z), &r)) in s.spheres[range].iter_mut().zip(local) {
             let (lx, ly, lz) = (f32x8::splat(x), f32x8::splat(y), f32x8::splat(z));
-            // The scalar batch formula (Pose32::transform_point's order),
-            // term for term.
-            let row = |i: usize| {
-                let acc = fmadd8(t[0][i], lx, t[3][i]);
-                fmadd8(t[2][i], lz, fmadd8(t[1][i], ly, acc))
-            };
+            // The scalar batch formula, term for term.
+            let [x, y, z] = t.transform_lanes([lx, ly, lz]);
             *out = SphereBatch {
-                x: row(0),
-                y: row(1),
-                z: row(2),
+                x,
+                y,
+                z,
                 r: if INFLATE {
                     f32x8::splat(r) + grow
                 } else {

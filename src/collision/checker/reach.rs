@@ -59,7 +59,7 @@ pub(super) fn link_reach(robot: &Robot, spheres: &SphereModel, world: &World) ->
     (0..links.len())
         .map(|l| {
             let Some(b) = spheres.bounds.get(l) else {
-                return world.reachable([0.0; 3], f32::INFINITY);
+                return world.everything().clone();
             };
             let c = b.center;
             let mut d = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt() + b.radius.max(0.0);
@@ -92,7 +92,7 @@ pub(super) fn link_reach(robot: &Robot, spheres: &SphereModel, world: &World) ->
                 Some((o, reach)) if reach.is_finite() => {
                     world.reachable(o.map(|v| v as f32), reach as f32)
                 }
-                _ => world.reachable([0.0; 3], f32::INFINITY),
+                _ => world.everything().clone(),
             }
         })
         .collect()

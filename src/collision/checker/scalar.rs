@@ -7,7 +7,7 @@ use super::{CheckScratch, CollisionChecker, SCRATCH};
 use crate::collision::kernels::sphere_sphere::sphere_vs_batch;
 use crate::collision::kernels::{Real, SphereBatch};
 use crate::error::Result;
-use crate::math::fmadd8;
+use crate::robot::kinematics::Pose32x8;
 
 impl CollisionChecker {
     /// `true` when `q` (f32, one value per active joint) is inside the limits
@@ -45,24 +45,18 @@ impl CollisionChecker {
             let grow = if INFLATE { s.infl[l] } else { 0.0 };
             bound[3] += grow;
             s.bounds[l] = bound;
-            let c = &t.m;
-            let col = |j: usize, k: usize| f32x8::splat(c[j][k]);
+            let t8 = Pose32x8::splat(t);
             let range = self.m.chunk_ranges[l].clone();
             // Zipped slices: one bounds check per link, not per chunk.
             let chunks = s.batches[range.clone()]
                 .iter_mut()
                 .zip(&self.m.local_batches[range.clone()]);
             for (out, lb) in chunks {
-                // Pose32::transform_point's order: the translation, then
-                // each column's fused term.
-                let row = |i: usize| {
-                    let acc = fmadd8(col(0, i), lb.x, col(3, i));
-                    fmadd8(col(2, i), lb.z, fmadd8(col(1, i), lb.y, acc))
-                };
+                let [x, y, z] = t8.transform_lanes([lb.x, lb.y, lb.z]);
                 *out = SphereBatch {
-                    x: row(0),
-                    y: row(1),
-                    z: row(2),
+                    x,
+                    y,
+                    z,
                     // Padding lanes (radius −1) stay padding when inflated.
                     r: if INFLATE {
                         lb.r.simd_lt(f32x8::ZERO)
