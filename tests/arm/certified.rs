@@ -261,8 +261,10 @@ fn pair_displacement_bound_holds_on_random_segments() {
 /// The midpoint form of the bound (`LinkChain`, what certified pieces grow
 /// by when it is the smaller): over a piece `|t − t_m| ≤ h`, no sphere centre
 /// moves farther from its midpoint position than
-/// `h (Σ_rev w_j (ρ_j(o_l)(t_m) + reach_l + h T_l) + Σ_pri w_j)`, `ρ_j` the
-/// distance from joint `j`'s axis.
+/// `h (Σ_rev w_j (min(ρ_j(o_l), ρ_j(c_l) + r_l − reach_l)(t_m) + reach_l + h T_l) + Σ_pri w_j)`,
+/// `ρ_j` the distance from joint `j`'s axis, `c_l` the centre of the link's
+/// bounding sphere and `r_l` the largest distance from it to a sphere
+/// centre (the checker's second lever).
 #[test]
 fn midpoint_displacement_bound_holds_on_random_pieces() {
     let setups = bound_robots();
@@ -273,6 +275,28 @@ fn midpoint_displacement_bound_holds_on_random_pieces() {
         let bound = c.displacement_bound();
         let mut frames = robot.new_frames();
         let (mut tighter, mut pieces) = (0usize, 0usize);
+        let (mut by_centre, mut terms) = (0usize, 0usize);
+        let spheres = c.spheres();
+        // Per link: its bound's centre (link frame) and the largest distance
+        // from it to one of the link's sphere centres.
+        let centres: Vec<Option<(nalgebra::Point3<f64>, f64)>> = (0..robot.links().len())
+            .map(|l| {
+                let b = spheres.bounds.get(l)?;
+                let cb = nalgebra::Point3::from(b.center);
+                let r = spheres.ranges[l]
+                    .clone()
+                    .map(|i| {
+                        let p = nalgebra::Point3::new(
+                            spheres.x[i] as f64,
+                            spheres.y[i] as f64,
+                            spheres.z[i] as f64,
+                        );
+                        (p - cb).norm()
+                    })
+                    .fold(0.0, f64::max);
+                Some((cb, r))
+            })
+            .collect();
         for _ in 0..200 {
             let a = uniform(c, &mut rng);
             let b = uniform(c, &mut rng);
@@ -297,8 +321,22 @@ fn midpoint_displacement_bound_holds_on_random_pieces() {
                             // The link origin's distance from the joint's axis.
                             let u =
                                 frames[j].rotation * nalgebra::Vector3::new(ax[0], ax[1], ax[2]);
-                            let d = (ol - frames[j].translation.vector).cross(&u).norm();
-                            sc * (b[i] - a[i]).abs() * (d + ch.reach + h * t_l)
+                            let oj = frames[j].translation.vector;
+                            let d = (ol - oj).cross(&u).norm() + ch.reach;
+                            // The second lever: from the bound's centre.
+                            let lever = match centres[l] {
+                                Some((cb, r)) => {
+                                    let w = (frames[l] * cb).coords;
+                                    let dc = (w - oj).cross(&u).norm() + r;
+                                    if sc * (b[i] - a[i]).abs() > 0.0 {
+                                        terms += 1;
+                                        by_centre += usize::from(dc < 0.9 * d);
+                                    }
+                                    d.min(dc)
+                                }
+                                None => d,
+                            };
+                            sc * (b[i] - a[i]).abs() * (lever + h * t_l)
                         })
                         .sum();
                     let pri: f64 = ch
@@ -336,6 +374,12 @@ fn midpoint_displacement_bound_holds_on_random_pieces() {
         }
         // It is worth having: tighter than the static bound for some links.
         assert!(tighter > 0, "{}: never tighter in {pieces}", robot.name());
+        // And so is the second lever, for some joints of some links.
+        assert!(
+            by_centre > 0,
+            "{}: the centre lever was never shorter in {terms}",
+            robot.name()
+        );
     }
 }
 

@@ -93,8 +93,10 @@ impl CollisionChecker {
     /// Each link's growth for the pieces of half-width `half` (per lane, in
     /// `t`) whose midpoints' frames are `frames`: the smaller of the static
     /// bound `half · T_l` (`travel[l]`) and the bound at the midpoint
-    /// ([`crate::collision::LinkChain`]: each revolute joint's lever is the
-    /// link origin's distance from the joint's axis), plus the f32 slack.
+    /// ([`crate::collision::LinkChain`]: each revolute joint's lever is a
+    /// link point's distance from the joint's axis plus the spheres' reach
+    /// from that point — the frame origin, or the bound's centre when the
+    /// sphere centres are closer to it: `lever_points`), plus the f32 slack.
     /// The midpoint bound's distances are measured in f32 FK; they take the
     /// slack too.
     fn piece_growth(
@@ -127,8 +129,13 @@ impl CollisionChecker {
             let t = f32x8::splat(travel[l]);
             let fixed = half * t;
             let chain = self.m.bound.chain(l);
-            let ol = &frames[l].m[3];
-            let reach = f32x8::splat(chain.reach as f32) + eps;
+            // The lever's point, fixed in the link: the frame origin or the
+            // bound's centre (`lever_points`); every sphere centre is within
+            // `reach` of it. Placed in f32 like the frames, plus one more
+            // transform's rounding.
+            let (point, reach) = self.m.lever_points[l];
+            let p = frames[l].transform_point(point);
+            let reach = f32x8::splat(reach) + eps + eps;
             let (mut sum, mut w_rev) = (f32x8::ZERO, 0.0f64);
             for &(j, i, scale) in &chain.revolute {
                 let w = scale * step(i);
@@ -138,8 +145,8 @@ impl CollisionChecker {
                 w_rev += w;
                 let oj = &frames[j].m[3];
                 let u = &axes[j];
-                // o_l's distance from the axis: |(o_l − o_j) × u|.
-                let (dx, dy, dz) = (ol[0] - oj[0], ol[1] - oj[1], ol[2] - oj[2]);
+                // The point's distance from the axis: |(p − o_j) × u|.
+                let (dx, dy, dz) = (p[0] - oj[0], p[1] - oj[1], p[2] - oj[2]);
                 let (cx, cy, cz) = (
                     dy * u[2] - dz * u[1],
                     dz * u[0] - dx * u[2],

@@ -186,6 +186,10 @@ struct Model {
     /// The revolute joints of the bound's chains: `(child link, unit axis in
     /// the child's frame)`, each once, for the midpoint bound's levers.
     rev_axes: Vec<(usize, [f32; 3])>,
+    /// Per link: the point of its frame the midpoint bound's levers are
+    /// measured from, and the largest distance from it to one of the link's
+    /// sphere centres (m, rounded up) ([`lever_points`]).
+    lever_points: Vec<([f32; 3], f32)>,
     /// Per self pair (in `self_pairs`' order), pair-major: the coefficients
     /// of the bound on the change of its links' distance
     /// ([`DisplacementBound::pair_coefficients`]).
@@ -261,6 +265,7 @@ impl Model {
     /// carries over instead of being built again.
     fn with_moving_radii(&self, spheres: SphereModel) -> Model {
         let (local_batches, chunk_ranges) = link_batches(&spheres);
+        let lever_points = lever_points(&spheres, &self.bound);
         // The bounds of moving links grew (same centres): their reach by
         // as much.
         let same_centres = spheres.bounds.len() == self.spheres.bounds.len()
@@ -300,11 +305,59 @@ impl Model {
             bounded: self.bounded.clone(),
             bound: self.bound.clone(),
             rev_axes: self.rev_axes.clone(),
+            lever_points,
             pair_coeff: self.pair_coeff.clone(),
             certify_eps: self.certify_eps,
             clearance: std::sync::Mutex::new(Vec::new()),
         }
     }
+}
+
+/// Per link of `spheres`, the point of the link's frame that the midpoint
+/// bound of certified pieces measures each joint's lever from, and its
+/// reach: every sphere centre `c` of the link is within the reach of the
+/// point, so `c`'s distance from any joint axis is at most the point's plus
+/// the reach ([`DisplacementBound`]'s [`crate::collision::LinkChain`] takes
+/// the frame origin, whose reach is `chain.reach`). Of the frame origin and
+/// the centre of the link's bounding sphere, the one with the smaller reach
+/// is taken: the centre, for a link whose frame sits at one end of it (a
+/// forearm's spheres reach 0.3 m from its origin, half that from their
+/// centre). Reaches are rounded up to f32.
+fn lever_points(spheres: &SphereModel, bound: &DisplacementBound) -> Vec<([f32; 3], f32)> {
+    let up = |r: f64| {
+        let r32 = r as f32;
+        if (r32 as f64) < r {
+            r32.next_up()
+        } else {
+            r32
+        }
+    };
+    (0..spheres.ranges.len())
+        .map(|l| {
+            let origin = ([0.0f32; 3], up(bound.chain(l).reach));
+            let Some(b) = spheres.bounds.get(l) else {
+                return origin;
+            };
+            // The f32 centre the checks place, measured in f64.
+            let c = b.center.map(|v| v as f32);
+            let r = spheres.ranges[l]
+                .clone()
+                .map(|i| {
+                    let d = [
+                        spheres.x[i] as f64 - c[0] as f64,
+                        spheres.y[i] as f64 - c[1] as f64,
+                        spheres.z[i] as f64 - c[2] as f64,
+                    ];
+                    (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+                })
+                .fold(0.0, f64::max);
+            if up(r) < origin.1 {
+                (c, up(r))
+            } else {
+                origin
+            }
+        })
+        .collect()
 }
 
 /// How many padded models ([`CollisionChecker::with_clearance`]) a checker keeps.
@@ -402,6 +455,7 @@ impl CollisionChecker {
         let fk = robot.fk.pruned(&keep);
         let mut m = Model {
             id: next_model_id(),
+            lever_points: lever_points(&spheres, &bound),
             fk,
             reach: reach::link_reach(&robot, &spheres, &world),
             lower: limits.iter().map(|l| l.0).collect(),
