@@ -413,29 +413,19 @@ impl World {
         self.reachable_from(near)
     }
 
-    /// `reach` for a link whose bound grew by `by` metres: every gap that
-    /// much smaller.
-    pub(crate) fn reachable_grown(&self, reach: &Reachable, by: f32) -> Reachable {
-        self.reachable_from(reach.near.iter().map(|&(k, g)| (k, g - by)).collect())
-    }
-
     /// The [`Reachable`] of gaps `near` (ascending).
     fn reachable_from(&self, near: Vec<(u32, f32)>) -> Reachable {
-        let within = near.iter().take_while(|e| e.1 <= 0.0);
-        let close: Vec<([f32; 3], f32)> = within
-            .clone()
-            .map(|e| {
-                let (c, r, _) = self.prim_coarse[e.0 as usize];
-                (c, r)
-            })
+        let coarse: Vec<([f32; 3], f32, u32)> = near
+            .iter()
+            .map(|e| self.prim_coarse[e.0 as usize])
             .collect();
+        let spheres: Vec<([f32; 3], f32)> = coarse.iter().map(|&(c, r, _)| (c, r)).collect();
         Reachable {
-            coarse: near
-                .iter()
-                .map(|e| self.prim_coarse[e.0 as usize])
+            batches: spheres
+                .chunks(LANES)
+                .map(SphereBatch::from_spheres)
                 .collect(),
-            close_ids: within.map(|e| e.0).collect(),
-            close_batches: close.chunks(LANES).map(SphereBatch::from_spheres).collect(),
+            coarse,
             near,
         }
     }
@@ -447,23 +437,33 @@ impl World {
     }
 
     /// [`World::link_hits_batches`] for a link whose reachable primitives
-    /// are `reach`: only those whose gap is not positive are tested (the
-    /// others cannot touch the link's spheres, unless grown).
+    /// are `reach`: only the first `within` (in gap order: those whose gap
+    /// is at most the link's growth beyond the model `reach` was made for,
+    /// [`Reachable::within`]) are tested; the others cannot touch the
+    /// link's spheres.
     #[inline]
     pub(crate) fn link_hits_batches_near(
         &self,
         bound: [f32; 4],
         batches: &[crate::collision::kernels::SphereBatch],
         reach: &Reachable,
+        within: usize,
     ) -> bool {
         let c = [bound[0], bound[1], bound[2]];
-        for (blk, bb) in reach.close_batches.iter().enumerate() {
-            let mut m = sphere_mask_vs_batch(c, bound[3], bb);
+        let within = within.min(reach.coarse.len());
+        for (blk, bb) in reach.batches[..within.div_ceil(LANES)].iter().enumerate() {
+            // Lanes past `within` (in the last batch) are out of reach.
+            let rest = within - blk * LANES;
+            let lanes = if rest >= LANES {
+                u32::MAX
+            } else {
+                (1u32 << rest) - 1
+            };
+            let mut m = sphere_mask_vs_batch(c, bound[3], bb) & lanes;
             while m != 0 {
                 let lane = m.trailing_zeros() as usize;
                 m &= m - 1;
-                let k = reach.close_ids[blk * LANES + lane] as usize;
-                let prim = &self.prims[self.prim_coarse[k].2 as usize];
+                let prim = &self.prims[reach.coarse[blk * LANES + lane].2 as usize];
                 // The link's bounding sphere against the primitive itself
                 // (bounding spheres of long boxes and cylinders are loose),
                 // then the link's spheres.
@@ -487,7 +487,8 @@ impl World {
         bound: [f32; 4],
         batches: &[crate::collision::kernels::SphereBatch],
     ) -> bool {
-        self.link_hits_batches_near(bound, batches, &self.everything)
+        let every = &self.everything;
+        self.link_hits_batches_near(bound, batches, every, every.coarse.len())
     }
 
     /// The point-cloud and mesh part of [`World::link_hits_batches`]: the
@@ -623,10 +624,19 @@ pub(crate) struct Reachable {
     /// The coarse array's entries of `near`, in its order (no indirection
     /// in the 8-lane pass).
     coarse: Vec<([f32; 3], f32, u32)>,
-    /// Bounding spheres of the primitives within reach, 8 per batch.
-    close_batches: Vec<SphereBatch>,
-    /// Their indices into the coarse array.
-    close_ids: Vec<u32>,
+    /// The bounding spheres of `coarse`, in its order, 8 per batch: those
+    /// within reach of a link grown by any amount are a prefix
+    /// ([`Reachable::within`]), tested a batch at a time by the single check.
+    batches: Vec<SphereBatch>,
+}
+
+impl Reachable {
+    /// How many primitives (a prefix of the gap order) a link whose bound
+    /// grew by `by` metres beyond the model's can reach: those whose gap is
+    /// at most `by` (0: the model itself).
+    pub(crate) fn within(&self, by: f32) -> usize {
+        self.near.partition_point(|e| e.1 <= by)
+    }
 }
 
 /// The f32 kernel form of one obstacle. Sphere-kernel shapes answer

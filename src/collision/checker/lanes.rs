@@ -236,13 +236,14 @@ impl CollisionChecker {
                 continue;
             }
             s.cands.clear();
-            // The most any lane's bound grew: primitives farther out of
-            // the link's reach than that are skipped.
+            // The most any lane's bound grew, plus the padding beyond the
+            // model the reach was made for: primitives farther out of the
+            // link's reach than that are skipped.
             let growth = if INFLATE {
                 s.infl[l].to_array().iter().fold(0.0f32, |m, &g| m.max(g))
             } else {
                 0.0
-            };
+            } + self.m.reach_by[l];
             let reach = &self.m.reach[l];
             self.m
                 .world

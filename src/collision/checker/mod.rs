@@ -152,7 +152,7 @@ struct Model {
     /// The robot's FK plan without the links the checks never read (no
     /// spheres, no sphere link below them, no joint axis the certified
     /// bound needs): tool frames, grasp targets.
-    fk: FkPlan,
+    fk: Arc<FkPlan>,
     spheres: SphereModel,
     world: Arc<World>,
     acm: AllowedCollisionMatrix,
@@ -170,8 +170,15 @@ struct Model {
     /// tested).
     world_fixed: Vec<bool>,
     /// Per link: the world's primitives its bound can reach at all
-    /// (`reach::link_reach`), for the coarse pass.
-    reach: Vec<crate::collision::world::Reachable>,
+    /// (`reach::link_reach`), for the coarse pass; shared by the padded
+    /// models made from this one ([`CollisionChecker::with_clearance`]).
+    reach: Arc<Vec<crate::collision::world::Reachable>>,
+    /// Per link: how much its bound grew beyond the model `reach` was made
+    /// for (0 unless padded): primitives whose gap is within it are in reach.
+    reach_by: Vec<f32>,
+    /// Per link: how many of its `reach` primitives (a prefix) the single
+    /// check tests ([`crate::collision::world::Reachable::within`] of `reach_by`).
+    reach_within: Vec<usize>,
     /// Link-frame sphere batches (chunks of ≤ 8 spheres per link).
     local_batches: Vec<SphereBatch>,
     /// Per link, its range of chunks in `local_batches`.
@@ -182,7 +189,7 @@ struct Model {
     upper32: Vec<f32>,
     bounded: Vec<bool>,
     /// Displacement bounds of the links' sphere centres (certified edges).
-    bound: DisplacementBound,
+    bound: Arc<DisplacementBound>,
     /// The revolute joints of the bound's chains: `(child link, unit axis in
     /// the child's frame)`, each once, for the midpoint bound's levers.
     rev_axes: Vec<(usize, [f32; 3])>,
@@ -270,22 +277,29 @@ impl Model {
         // as much.
         let same_centres = spheres.bounds.len() == self.spheres.bounds.len()
             && (spheres.bounds.iter().zip(&self.spheres.bounds)).all(|(a, b)| a.center == b.center);
-        let reach = if !same_centres {
-            reach::link_reach(&self.robot, &spheres, &self.world)
+        // The primitives each link can reach are shared; a grown bound
+        // reaches those whose gap is within its growth.
+        let (reach, reach_by) = if !same_centres {
+            let reach = Arc::new(reach::link_reach(&self.robot, &spheres, &self.world));
+            (reach, vec![0.0; spheres.bounds.len()])
         } else {
-            (self.reach.iter().enumerate())
-                .map(|(l, r)| {
+            let by = (self.reach_by.iter().enumerate())
+                .map(|(l, &base)| {
                     let by = match (spheres.bounds.get(l), self.spheres.bounds.get(l)) {
                         (Some(new), Some(old)) => (new.radius - old.radius).max(0.0) as f32,
                         _ => 0.0,
                     };
-                    self.world.reachable_grown(r, by)
+                    base + by
                 })
-                .collect()
+                .collect();
+            (self.reach.clone(), by)
         };
+        let reach_within = reach_within(&reach, &reach_by);
         Model {
             id: next_model_id(),
             reach,
+            reach_by,
+            reach_within,
             fk: self.fk.clone(),
             robot: self.robot.clone(),
             spheres,
@@ -311,6 +325,14 @@ impl Model {
             clearance: std::sync::Mutex::new(Vec::new()),
         }
     }
+}
+
+/// Per link, how many of its reachable primitives a bound grown by
+/// `by[l]` reaches ([`crate::collision::world::Reachable::within`]).
+fn reach_within(reach: &[crate::collision::world::Reachable], by: &[f32]) -> Vec<usize> {
+    (reach.iter().enumerate())
+        .map(|(l, r)| r.within(by.get(l).copied().unwrap_or(0.0)))
+        .collect()
 }
 
 /// Per link of `spheres`, the point of the link's frame that the midpoint
@@ -452,12 +474,15 @@ impl CollisionChecker {
         for &(j, _) in &rev_axes {
             keep[j] = true;
         }
-        let fk = robot.fk.pruned(&keep);
+        let fk = Arc::new(robot.fk.pruned(&keep));
+        let reach_all = Arc::new(reach::link_reach(&robot, &spheres, &world));
         let mut m = Model {
             id: next_model_id(),
             lever_points: lever_points(&spheres, &bound),
             fk,
-            reach: reach::link_reach(&robot, &spheres, &world),
+            reach_by: vec![0.0; n],
+            reach_within: reach_within(&reach_all, &vec![0.0; n]),
+            reach: reach_all,
             lower: limits.iter().map(|l| l.0).collect(),
             upper: limits.iter().map(|l| l.1).collect(),
             lower32: limits.iter().map(|l| l.0 as f32).collect(),
@@ -474,7 +499,7 @@ impl CollisionChecker {
             world_fixed: vec![false; n],
             local_batches,
             chunk_ranges,
-            bound,
+            bound: Arc::new(bound),
             rev_axes,
             pair_coeff,
             certify_eps,

@@ -74,8 +74,10 @@ impl CollisionChecker {
             let hits = if grow > 0.0 {
                 self.m.world.link_hits_batches(bound, batches)
             } else {
-                let reach = &self.m.reach[l];
-                self.m.world.link_hits_batches_near(bound, batches, reach)
+                let (reach, within) = (&self.m.reach[l], self.m.reach_within[l]);
+                self.m
+                    .world
+                    .link_hits_batches_near(bound, batches, reach, within)
             };
             if hits {
                 return false;
