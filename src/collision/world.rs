@@ -564,15 +564,20 @@ impl World {
         }
     }
 
-    /// Lanes in which the robot sphere `batch` (one sphere in 8
-    /// configurations) overlaps primitive `id` (from [`World::prim_candidates_x8`]).
+    /// Lanes of `need` in which any of a link's spheres `spheres` (each
+    /// in 8 configurations) overlaps primitive `id` (from
+    /// [`World::prim_candidates_x8`]): the spheres in order, each tested
+    /// only on the lanes none before it hit, until none is left; with
+    /// `FIRST`, the lanes of the first sphere that hits. The primitive's
+    /// kind is matched once, not per sphere.
     #[inline(always)]
-    pub(crate) fn prim_mask_x8(
+    pub(crate) fn prim_mask_spheres_x8<const FIRST: bool>(
         &self,
         id: u32,
-        batch: &crate::collision::kernels::SphereBatch,
+        spheres: &[crate::collision::kernels::SphereBatch],
+        need: u32,
     ) -> u32 {
-        self.prims[id as usize].mask(batch)
+        self.prims[id as usize].spheres_mask::<FIRST>(spheres, need)
     }
 
     /// Every obstacle the sphere `(c, r)` touches (by index, ascending), for reports.
@@ -664,6 +669,42 @@ impl Primitive {
             Primitive::Capsule(k) => sphere_capsule_one(c, r, k),
             Primitive::Cylinder(k) => sphere_cylinder_one(c, r, k),
             Primitive::Cloud(_) | Primitive::Mesh => false,
+        }
+    }
+
+    /// [`World::prim_mask_spheres_x8`] for this primitive.
+    #[inline(always)]
+    fn spheres_mask<const FIRST: bool>(&self, spheres: &[SphereBatch], need: u32) -> u32 {
+        #[inline(always)]
+        fn each<const FIRST: bool>(
+            spheres: &[SphereBatch],
+            mut need: u32,
+            mask: impl Fn(&SphereBatch) -> u32,
+        ) -> u32 {
+            let mut hit = 0;
+            for b in spheres {
+                if need == 0 {
+                    break;
+                }
+                let h = mask(b) & need;
+                if FIRST && h != 0 {
+                    return h;
+                }
+                hit |= h;
+                need &= !h;
+            }
+            hit
+        }
+        match self {
+            Primitive::Sphere(pc, pr) => {
+                each::<FIRST>(spheres, need, |b| sphere_mask_vs_batch(*pc, *pr, b))
+            }
+            Primitive::Cuboid(k) => each::<FIRST>(spheres, need, |b| cuboid_mask_vs_batch(k, b)),
+            Primitive::Capsule(k) => each::<FIRST>(spheres, need, |b| capsule_mask_vs_batch(k, b)),
+            Primitive::Cylinder(k) => {
+                each::<FIRST>(spheres, need, |b| cylinder_mask_vs_batch(k, b))
+            }
+            Primitive::Cloud(_) | Primitive::Mesh => 0,
         }
     }
 

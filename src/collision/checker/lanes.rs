@@ -253,20 +253,18 @@ impl CollisionChecker {
             }
             self.place_x8::<INFLATE>(s, l);
             let mut hit = 0u32;
+            let spheres = &s.spheres[m.ranges[l].clone()];
             for &(id, lanes) in &s.cands {
-                let mut need = lanes & !hit;
-                for k in m.ranges[l].clone() {
-                    if need == 0 {
-                        break;
-                    }
-                    let h = self.m.world.prim_mask_x8(id, &s.spheres[k]) & need;
-                    if ALL && h != 0 {
-                        s.order[..=pos].rotate_right(1);
-                        return 0;
-                    }
-                    hit |= h;
-                    need &= !h;
+                let need = lanes & !hit;
+                if need == 0 {
+                    continue;
                 }
+                let h = self.m.world.prim_mask_spheres_x8::<ALL>(id, spheres, need);
+                if ALL && h != 0 {
+                    s.order[..=pos].rotate_right(1);
+                    return 0;
+                }
+                hit |= h;
             }
             if hit != 0 {
                 s.order[..=pos].rotate_right(1);
@@ -293,17 +291,19 @@ impl CollisionChecker {
             self.place_x8::<INFLATE>(s, a);
             self.place_x8::<INFLATE>(s, b);
             let mut hit = 0u32;
-            'pair: for i in m.ranges[a].clone() {
-                let sa = s.spheres[i];
+            let (sphere_a, sphere_b) = (
+                &s.spheres[m.ranges[a].clone()],
+                &s.spheres[m.ranges[b].clone()],
+            );
+            'pair: for &sa in sphere_a {
                 // Sphere i of a against b's bounding sphere first.
                 let (dx, dy, dz) = (bb.x - sa.x, bb.y - sa.y, bb.z - sa.z);
                 let rr = reach(bb.r + sa.r);
                 let mut want = d2(dx, dy, dz).simd_le(rr * rr).to_bitmask() & near;
-                for j in m.ranges[b].clone() {
+                for sb in sphere_b {
                     if want == 0 {
                         break;
                     }
-                    let sb = &s.spheres[j];
                     let (dx, dy, dz) = (sb.x - sa.x, sb.y - sa.y, sb.z - sa.z);
                     let rr = reach(sb.r + sa.r);
                     let h = d2(dx, dy, dz).simd_le(rr * rr).to_bitmask() & want;
