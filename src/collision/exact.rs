@@ -249,7 +249,7 @@ impl ExactChecker {
             .collect();
         let mut pieces = std::collections::VecDeque::new();
         let mut q = vec![0.0; a.len()];
-        certify_by_bisection(span, 1, EXACT_CERTIFY_MAX_PIECES, &mut pieces, |group| {
+        certify_by_bisection(span, 1, 1, EXACT_CERTIFY_MAX_PIECES, &mut pieces, |group| {
             let (t0, t1) = group[0];
             let (mid, half) = (0.5 * (t0 + t1), 0.5 * (t1 - t0));
             for (j, v) in q.iter_mut().enumerate() {

@@ -128,10 +128,16 @@ impl Iterator for BisectionOrder {
 /// [`CERTIFY_FLOOR`] or more than `max_pieces` pieces were tested
 /// ([`Certification::Uncertified`]). `pieces` is the caller's reusable queue.
 ///
-/// The search starts from `batch` equal pieces, not from the whole segment:
-/// a lane test costs the same whether one lane or eight are wanted, so the
-/// first call takes a full batch, and the levels of one, two and four
-/// pieces (each of which would be one call) are skipped. Soundness is the
+/// The search starts from `initial` equal pieces (at least `batch`, a
+/// multiple of it), not from the whole segment: a lane test costs the same
+/// whether one lane or eight are wanted, so the first call takes a full
+/// batch, and the levels of one, two and four pieces (each of which would
+/// be one call) are skipped; a long motion starts finer still
+/// ([`initial_pieces`]), skipping levels that would all fail. Pieces are
+/// queued in order along the segment, so the lanes of one call are
+/// neighbours: their spheres meet the same few obstacles, which the 8-lane
+/// check tests once for all of them (spreading the first pieces over the
+/// segment made the MBM repair 13 % dearer). Soundness is the
 /// same (every piece is proved by its own grown midpoint), and so, up to
 /// f32 rounding, is what can be proved: the grown spheres of a piece's
 /// halves lie inside the piece's own (a half's midpoint moves each centre
@@ -140,14 +146,16 @@ impl Iterator for BisectionOrder {
 pub(crate) fn certify_by_bisection<E>(
     span: f64,
     batch: usize,
+    initial: usize,
     max_pieces: usize,
     pieces: &mut VecDeque<(f64, f64)>,
     mut test: impl FnMut(&[(f64, f64)]) -> std::result::Result<(u32, bool), E>,
 ) -> std::result::Result<Certification, E> {
     let batch = batch.clamp(1, 8);
     pieces.clear();
-    let n = batch as f64;
-    pieces.extend((0..batch).map(|k| (k as f64 / n, (k + 1) as f64 / n)));
+    let total = initial.div_ceil(batch).max(1) * batch;
+    let n = total as f64;
+    pieces.extend((0..total).map(|k| (k as f64 / n, (k + 1) as f64 / n)));
     let mut group = [(0.0, 0.0); 8];
     let mut tested = 0usize;
     loop {
@@ -180,6 +188,29 @@ pub(crate) fn certify_by_bisection<E>(
     }
 }
 
+/// Sphere growth (m) that the first pieces of a certified edge are sized
+/// for ([`initial_pieces`]).
+pub(crate) const INITIAL_PIECE_GROWTH: f64 = 0.03;
+
+/// How many equal pieces a certified edge starts from (a multiple of
+/// `batch`, from `batch` to 64 batches): enough that, by the static bound,
+/// no piece grows its spheres by more than [`INITIAL_PIECE_GROWTH`] (half
+/// a piece's travel), `travel` being the most any sphere centre moves over
+/// the whole edge (m). Coarser pieces of a long motion grow their spheres by
+/// decimetres and fail in any cluttered scene, one call per level;
+/// starting at this size skips those levels (MBM post-processing,
+/// callgrind: the certified repair −11 %; 1 cm starts too fine, +5 %).
+pub(crate) fn initial_pieces(travel: f64, batch: usize) -> usize {
+    let batch = batch.max(1);
+    let want = if travel.is_finite() && travel > 0.0 {
+        (0.5 * travel / INITIAL_PIECE_GROWTH).ceil()
+    } else {
+        0.0
+    };
+    let batches = (want / batch as f64).ceil().clamp(1.0, 64.0) as usize;
+    batches * batch
+}
+
 /// Largest `|bᵢ − aᵢ|`: the joint change an edge's resolution and
 /// certification floor are measured in.
 pub fn largest_step(a: &[f32], b: &[f32]) -> f32 {
@@ -191,7 +222,31 @@ pub fn largest_step(a: &[f32], b: &[f32]) -> f32 {
 
 #[cfg(test)]
 mod tests {
-    use super::BisectionOrder;
+    use super::{initial_pieces, BisectionOrder, INITIAL_PIECE_GROWTH};
+
+    #[test]
+    fn initial_pieces_are_whole_batches_sized_for_the_growth() {
+        for batch in [1, 8] {
+            // Short, still and broken motions start from one batch.
+            for t in [0.0, 1e-9, 0.01, f64::NAN, f64::INFINITY, -1.0] {
+                assert_eq!(initial_pieces(t, batch), batch, "travel {t}");
+            }
+            let mut last = 0;
+            for k in 0..400 {
+                let travel = 0.05 * k as f64;
+                let n = initial_pieces(travel, batch);
+                assert_eq!(n % batch, 0);
+                assert!((batch..=64 * batch).contains(&n));
+                assert!(n >= last, "more travel, fewer pieces");
+                last = n;
+                // Each piece's half moves the spheres at most the growth,
+                // unless the cap of 64 batches is reached.
+                if n < 64 * batch {
+                    assert!(0.5 * travel / n as f64 <= INITIAL_PIECE_GROWTH + 1e-12);
+                }
+            }
+        }
+    }
 
     #[test]
     fn bisection_order_visits_each_interior_index_once_coarse_first() {

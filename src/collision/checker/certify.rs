@@ -26,7 +26,7 @@ use std::sync::atomic::Ordering;
 use wide::f32x8;
 
 use super::{CheckScratch, CollisionChecker, SCRATCH};
-use crate::collision::motion::{certify_by_bisection, largest_step};
+use crate::collision::motion::{certify_by_bisection, initial_pieces, largest_step};
 use crate::collision::{Certification, CERTIFY_MAX_PIECES};
 use crate::error::Result;
 use crate::robot::kinematics::Pose32x8;
@@ -52,8 +52,16 @@ impl CollisionChecker {
         self.pair_travels32(a, b, &mut x8.pair_travel);
         let mut pieces = std::mem::take(&mut x8.pieces);
         let mut lanes = std::mem::take(&mut x8.lanes);
-        let verdict =
-            certify_by_bisection(span as f64, 8, CERTIFY_MAX_PIECES, &mut pieces, |group| {
+        let travel = x8.travel.iter().fold(0.0f32, |m, &t| m.max(t));
+        // Long motions start from finer pieces (`initial_pieces`).
+        let initial = initial_pieces(travel as f64, 8);
+        let verdict = certify_by_bisection(
+            span as f64,
+            8,
+            initial,
+            CERTIFY_MAX_PIECES,
+            &mut pieces,
+            |group| {
                 // Short groups repeat their last piece.
                 let piece = |k: usize| group[k.min(group.len() - 1)];
                 let mid: [f32; 8] =
@@ -81,7 +89,8 @@ impl CollisionChecker {
                 x8.pair_travel = pair_travel;
                 x8.axes = axes;
                 Ok::<_, std::convert::Infallible>((free, colliding != 0))
-            });
+            },
+        );
         x8.lanes = lanes;
         x8.pieces = pieces;
         match verdict {
