@@ -190,9 +190,6 @@ struct Step {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct FkPlan {
     steps: Vec<Step>,
-    /// Per link: how many of `steps` (a prefix: parents come first) give
-    /// its frame; 0 for the root and for links the plan does not compute.
-    upto: Vec<usize>,
     n_links: usize,
     root: usize,
     root64: Isometry3<f64>,
@@ -249,7 +246,6 @@ impl FkPlan {
         }
         let root32 = Pose32::from_isometry(&robot.root_pose);
         FkPlan {
-            upto: upto(&steps, robot.links.len()),
             steps,
             n_links: robot.links.len(),
             root: robot.root,
@@ -278,42 +274,16 @@ impl FkPlan {
                 need[st.parent] = true;
             }
         }
-        let steps: Vec<Step> = self
-            .steps
-            .iter()
-            .filter(|st| need[st.link])
-            .cloned()
-            .collect();
         FkPlan {
-            upto: upto(&steps, self.n_links),
-            steps,
+            steps: self
+                .steps
+                .iter()
+                .filter(|st| need[st.link])
+                .cloned()
+                .collect(),
             ..self.clone()
         }
     }
-
-    /// How many steps (a prefix of the plan) give link `l`'s frame: after
-    /// [`Robot::fk32x8_steps`] up to it, `l` and its ancestors are computed.
-    #[inline(always)]
-    pub(crate) fn steps_upto(&self, l: usize) -> usize {
-        self.upto.get(l).copied().unwrap_or(0)
-    }
-
-    /// Number of steps of the whole plan.
-    #[inline(always)]
-    pub(crate) fn len(&self) -> usize {
-        self.steps.len()
-    }
-}
-
-/// [`FkPlan::upto`] of `steps`: one past the step that computes each link.
-fn upto(steps: &[Step], n_links: usize) -> Vec<usize> {
-    let mut upto = vec![0; n_links];
-    for (k, st) in steps.iter().enumerate() {
-        if let Some(u) = upto.get_mut(st.link) {
-            *u = k + 1;
-        }
-    }
-    upto
 }
 
 #[inline(always)]
@@ -578,31 +548,14 @@ impl Robot {
     /// [`Robot::fk32x8`] by `plan` (this robot's, maybe [`FkPlan::pruned`]).
     #[inline]
     pub(crate) fn fk32x8_by(&self, plan: &FkPlan, q: &[wide::f32x8], frames: &mut [Pose32x8]) {
-        self.fk32x8_steps(plan, q, frames, 0..plan.steps.len())
-    }
-
-    /// The steps `range` of [`Robot::fk32x8_by`] (the root's frame with
-    /// the first): FK in stages, so a check that finds a collision near
-    /// the base never computes the frames beyond it. Steps run in order,
-    /// each exactly as in the whole plan, so the frames are the same.
-    #[inline]
-    pub(crate) fn fk32x8_steps(
-        &self,
-        plan: &FkPlan,
-        q: &[wide::f32x8],
-        frames: &mut [Pose32x8],
-        range: std::ops::Range<usize>,
-    ) {
         debug_assert_eq!(q.len(), self.dof());
         debug_assert_eq!(frames.len(), plan.n_links);
-        if range.start == 0 {
-            frames[plan.root] = if plan.root_identity {
-                Pose32x8::IDENTITY
-            } else {
-                plan.root32x8
-            };
-        }
-        for s in plan.steps.get(range).unwrap_or(&[]) {
+        frames[plan.root] = if plan.root_identity {
+            Pose32x8::IDENTITY
+        } else {
+            plan.root32x8
+        };
+        for s in &plan.steps {
             let v = match s.source.index {
                 Some(i) => {
                     wide::f32x8::splat(s.source.scale as f32) * q[i]
@@ -720,41 +673,6 @@ mod tests {
             }
         }
         assert!(kept.iter().filter(|&&k| k).count() < n);
-    }
-
-    #[test]
-    fn staged_fk_gives_each_link_and_its_ancestors_then_the_whole_plan() {
-        let r = Robot::from_urdf_file(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/robots/panda/panda.urdf"
-        ))
-        .unwrap();
-        let n = r.links().len();
-        let plan = &r.fk;
-        let q: Vec<wide::f32x8> = (0..r.dof())
-            .map(|i| std::array::from_fn::<f32, 8, _>(|k| 0.3 * i as f32 - 0.2 * k as f32).into())
-            .collect();
-        let mut full = vec![Pose32x8::IDENTITY; n];
-        r.fk32x8_by(plan, &q, &mut full);
-        let same = |a: &Pose32x8, b: &Pose32x8| (0..8).all(|k| a.lane(k) == b.lane(k));
-        for l in 0..n {
-            // Up to link l only: l and every ancestor as the whole plan has them.
-            let mut part = vec![Pose32x8::IDENTITY; n];
-            r.fk32x8_steps(plan, &q, &mut part, 0..plan.steps_upto(l));
-            let mut a = l;
-            loop {
-                assert!(same(&part[a], &full[a]), "{}", r.links()[a].name);
-                match r.links()[a].parent_joint {
-                    Some(j) => a = r.joints()[j].parent,
-                    None => break,
-                }
-            }
-            // Then the rest: the whole plan.
-            r.fk32x8_steps(plan, &q, &mut part, plan.steps_upto(l)..plan.len());
-            assert!((0..n).all(|k| same(&part[k], &full[k])));
-        }
-        let hand = r.link_index("panda_hand").unwrap();
-        assert!(plan.steps_upto(r.link_index("panda_link3").unwrap()) < plan.steps_upto(hand));
     }
     use crate::math::pose_rpy;
     use std::f64::consts::FRAC_PI_2;

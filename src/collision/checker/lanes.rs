@@ -131,8 +131,8 @@ impl CollisionChecker {
             }
             return valid;
         }
-        // FK in stages: each link's frame when its test comes.
-        self.frames_valid_by::<INFLATE, ALL>(alive, s, Some(q))
+        self.m.robot.fk32x8_by(&self.m.fk, q, &mut s.frames);
+        self.frames_valid_by::<INFLATE, ALL>(alive, s)
     }
 
     /// The grown and the plain verdicts of the same 8 configurations (the
@@ -175,14 +175,14 @@ impl CollisionChecker {
             };
             return (free, colliding);
         }
-        let free = want & self.frames_valid_by::<true, false>(alive, s, None);
+        let free = want & self.frames_valid_by::<true, false>(alive, s);
         let failed = want & !free;
         if failed == 0 {
             return (free, 0);
         }
         // Lanes out of the limits are in `failed` and not in `alive`: they
         // collide, as their plain check says.
-        let plain = self.frames_valid_by::<false, false>(alive & failed, s, None);
+        let plain = self.frames_valid_by::<false, false>(alive & failed, s);
         (free, failed & !plain)
     }
 
@@ -203,38 +203,18 @@ impl CollisionChecker {
         alive
     }
 
-    /// The collision tests of [`Self::lanes_valid_by`] for the lanes of
-    /// `alive`, on the frames already in `s.frames` (FK of the same lanes),
-    /// or, with `lazy`, on those of `lazy`'s configurations, computed in
-    /// stages as the tests need them ([`Robot::fk32x8_steps`]): a rake
-    /// that collides near the base (an arm's forearm in a shelf) skips the
-    /// FK of the wrist and hand. Frames a returned verdict did not need may
-    /// be left uncomputed.
-    ///
-    /// [`Robot::fk32x8_steps`]: crate::robot::Robot
+    /// The collision tests of [`Self::lanes_valid_by`] on the frames already
+    /// in `s.frames` (FK of the same lanes), for the lanes of `alive`.
     fn frames_valid_by<const INFLATE: bool, const ALL: bool>(
         &self,
         mut alive: u32,
         s: &mut CheckScratchX8,
-        lazy: Option<&[wide::f32x8]>,
     ) -> u32 {
         use wide::f32x8;
         s.placed.fill(false);
         let m = &self.m.spheres;
-        let plan = &self.m.fk;
-        // Steps of the plan computed so far (all of them without `lazy`).
-        let mut done = if lazy.is_some() { 0 } else { plan.len() };
         for pos in 0..s.order.len() {
             let l = self.m.env_links[s.order[pos] as usize];
-            if let Some(q) = lazy {
-                let need = plan.steps_upto(l);
-                if need > done {
-                    self.m
-                        .robot
-                        .fk32x8_steps(plan, q, &mut s.frames, done..need);
-                    done = need;
-                }
-            }
             let b = &m.bounds[l];
             let c = s.frames[l].transform_point([
                 b.center[0] as f32,
@@ -292,15 +272,6 @@ impl CollisionChecker {
             alive &= !hit;
             if alive == 0 {
                 return 0;
-            }
-        }
-        if let Some(q) = lazy {
-            // Self pairs read the bounds only, all placed above; the frames
-            // are finished for the callers that read them.
-            if done < plan.len() {
-                self.m
-                    .robot
-                    .fk32x8_steps(plan, q, &mut s.frames, done..plan.len());
             }
         }
         for (p, &(a, b)) in self.m.self_pairs.iter().enumerate() {
