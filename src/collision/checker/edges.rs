@@ -143,12 +143,17 @@ impl CollisionChecker {
             self.motions.fetch_add(1, Ordering::Relaxed);
             return false;
         }
-        let a32: Vec<f32> = a.iter().map(|&v| v as f32).collect();
-        let b32: Vec<f32> = b.iter().map(|&v| v as f32).collect();
-        let mut q = a32.clone();
         SCRATCH.with(|cell| {
             let mut s = cell.borrow_mut();
-            self.edge_valid32(&a32, &b32, &mut s, &mut q, with_start)
+            // a, b and the interpolation buffer in one reused vector.
+            let mut buf = std::mem::take(&mut s.ends32);
+            buf.clear();
+            buf.extend(a.iter().chain(b).chain(a).map(|&v| v as f32));
+            let (a32, rest) = buf.split_at_mut(a.len());
+            let (b32, q) = rest.split_at_mut(a.len());
+            let valid = self.edge_valid32(a32, b32, &mut s, q, with_start);
+            s.ends32 = buf;
+            valid
         })
     }
 }

@@ -70,6 +70,9 @@ pub struct CheckScratch {
     batches: Vec<SphereBatch>,
     q32: Vec<f32>,
     q64: Vec<f64>,
+    /// An f64 edge's ends in f32 and its interpolation buffer, end to end
+    /// (`edge_valid_f64`: no allocation per edge).
+    ends32: Vec<f32>,
     /// Per link: the amount its spheres grow by in an inflated check (m).
     infl: Vec<f32>,
     /// The 8-lane buffers of edge checks (made on the first edge).
