@@ -275,7 +275,6 @@ impl Model {
     /// carries over instead of being built again.
     fn with_moving_radii(&self, spheres: SphereModel) -> Model {
         let (local_batches, chunk_ranges) = link_batches(&spheres);
-        let lever_points = lever_points(&spheres, &self.bound);
         // The bounds of moving links grew (same centres): their reach by
         // as much.
         let same_centres = spheres.bounds.len() == self.spheres.bounds.len()
@@ -322,7 +321,8 @@ impl Model {
             bounded: self.bounded.clone(),
             bound: self.bound.clone(),
             rev_axes: self.rev_axes.clone(),
-            lever_points,
+            // The same centres: the levers carry over with the bound.
+            lever_points: self.lever_points.clone(),
             pair_coeff: self.pair_coeff.clone(),
             certify_eps: self.certify_eps,
             clearance: std::sync::Mutex::new(Vec::new()),
@@ -338,17 +338,33 @@ fn reach_within(reach: &[crate::collision::world::Reachable], by: &[f32]) -> Vec
         .collect()
 }
 
+/// The largest distance (m) from `p` (in link `l`'s frame) to one of the
+/// link's sphere centres; 0 for a link without spheres.
+fn farthest_centre(spheres: &SphereModel, l: usize, p: [f64; 3]) -> f64 {
+    spheres.ranges[l]
+        .clone()
+        .map(|i| {
+            let d = [
+                spheres.x[i] as f64 - p[0],
+                spheres.y[i] as f64 - p[1],
+                spheres.z[i] as f64 - p[2],
+            ];
+            (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+        })
+        .fold(0.0, f64::max)
+}
+
 /// Per link of `spheres`, the point of the link's frame that the midpoint
 /// bound of certified pieces measures each joint's lever from, and its
 /// reach: every sphere centre `c` of the link is within the reach of the
 /// point, so `c`'s distance from any joint axis is at most the point's plus
 /// the reach ([`DisplacementBound`]'s [`crate::collision::LinkChain`] takes
-/// the frame origin, whose reach is `chain.reach`). Of the frame origin and
-/// the centre of the link's bounding sphere, the one with the smaller reach
-/// is taken: the centre, for a link whose frame sits at one end of it (a
-/// forearm's spheres reach 0.3 m from its origin, half that from their
+/// the frame origin, whose reach `origin_reach[l]` is). Of the frame origin
+/// and the centre of the link's bounding sphere, the one with the smaller
+/// reach is taken: the centre, for a link whose frame sits at one end of it
+/// (a forearm's spheres reach 0.3 m from its origin, half that from their
 /// centre). Reaches are rounded up to f32.
-fn lever_points(spheres: &SphereModel, bound: &DisplacementBound) -> Vec<([f32; 3], f32)> {
+fn lever_points(spheres: &SphereModel, origin_reach: &[f64]) -> Vec<([f32; 3], f32)> {
     let up = |r: f64| {
         let r32 = r as f32;
         if (r32 as f64) < r {
@@ -359,25 +375,15 @@ fn lever_points(spheres: &SphereModel, bound: &DisplacementBound) -> Vec<([f32; 
     };
     (0..spheres.ranges.len())
         .map(|l| {
-            let origin = ([0.0f32; 3], up(bound.chain(l).reach));
+            let origin = ([0.0f32; 3], up(origin_reach.get(l).copied().unwrap_or(0.0)));
             let Some(b) = spheres.bounds.get(l) else {
                 return origin;
             };
             // The f32 centre the checks place, measured in f64.
             let c = b.center.map(|v| v as f32);
-            let r = spheres.ranges[l]
-                .clone()
-                .map(|i| {
-                    let d = [
-                        spheres.x[i] as f64 - c[0] as f64,
-                        spheres.y[i] as f64 - c[1] as f64,
-                        spheres.z[i] as f64 - c[2] as f64,
-                    ];
-                    (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
-                })
-                .fold(0.0, f64::max);
-            if up(r) < origin.1 {
-                (c, up(r))
+            let r = up(farthest_centre(spheres, l, c.map(f64::from)));
+            if r < origin.1 {
+                (c, r)
             } else {
                 origin
             }
@@ -432,19 +438,7 @@ impl CollisionChecker {
         // Reach of each link's sphere centres from its frame origin, for the
         // displacement bound of certified edges.
         let reach: Vec<f64> = (0..n)
-            .map(|l| {
-                spheres.ranges[l]
-                    .clone()
-                    .map(|i| {
-                        let (x, y, z) = (
-                            spheres.x[i] as f64,
-                            spheres.y[i] as f64,
-                            spheres.z[i] as f64,
-                        );
-                        (x * x + y * y + z * z).sqrt()
-                    })
-                    .fold(0.0, f64::max)
-            })
+            .map(|l| farthest_centre(&spheres, l, [0.0; 3]))
             .collect();
         let bound = DisplacementBound::new(&robot, &reach);
         let mut rev_axes: Vec<(usize, [f32; 3])> = Vec::new();
@@ -479,12 +473,13 @@ impl CollisionChecker {
         }
         let fk = Arc::new(robot.fk.pruned(&keep));
         let reach_all = Arc::new(reach::link_reach(&robot, &spheres, &world));
+        let reach_by = vec![0.0; n];
         let mut m = Model {
             id: next_model_id(),
-            lever_points: lever_points(&spheres, &bound),
+            lever_points: lever_points(&spheres, &reach),
             fk,
-            reach_by: vec![0.0; n],
-            reach_within: reach_within(&reach_all, &vec![0.0; n]),
+            reach_within: reach_within(&reach_all, &reach_by),
+            reach_by,
             reach: reach_all,
             lower: limits.iter().map(|l| l.0).collect(),
             upper: limits.iter().map(|l| l.1).collect(),
