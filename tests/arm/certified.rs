@@ -469,6 +469,34 @@ fn colliding_samples_are_never_certified_and_free_sampling_mostly_is() {
     );
 }
 
+/// An edge through an obstacle between two valid ends is found colliding
+/// (a piece's midpoint in the obstacle), not bisected down to the floor and
+/// left uncertified: the plain re-test of a failed piece looks only where
+/// it failed grown, so this pins that it still finds the collisions.
+#[test]
+fn edges_through_obstacles_between_valid_ends_are_found_colliding() {
+    let s = setup("scenes/panda_shelf.toml");
+    let c = &s.checker;
+    let mut rng = common::rng(8);
+    let (mut through, mut colliding) = (0, 0);
+    for _ in 0..2_000 {
+        if through == 200 {
+            break;
+        }
+        let (a, b) = (valid_sample(c, &mut rng), valid_sample(c, &mut rng));
+        if sampled_valid(c, &a, &b, 1e-3) {
+            continue;
+        }
+        through += 1;
+        colliding += usize::from(c.certify_motion(&a, &b).unwrap() == Certification::Colliding);
+    }
+    assert_eq!(through, 200, "too few edges through obstacles");
+    assert!(
+        colliding * 100 >= through * 95,
+        "{colliding} of {through} edges through obstacles found colliding"
+    );
+}
+
 #[test]
 fn exact_certified_edges_never_hold_a_colliding_sample() {
     // 1,000 segments: the generated 7-DoF arm (primitive geometry) in its cell.

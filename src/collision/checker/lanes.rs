@@ -2,7 +2,7 @@
 
 use std::sync::atomic::Ordering;
 
-use super::{CheckScratchX8, CollisionChecker};
+use super::{CheckScratchX8, CollisionChecker, CULPRIT_PAIR};
 use crate::collision::kernels::{Real, SphereBatch};
 use crate::robot::kinematics::Pose32x8;
 
@@ -135,17 +135,24 @@ impl CollisionChecker {
         self.frames_valid_by::<INFLATE, ALL>(alive, s)
     }
 
-    /// The grown and the plain verdicts of the same 8 configurations (the
-    /// midpoints of certified pieces), sharing one FK: `grow` sets each
-    /// link's growth per lane (`s.infl`) from the lanes' frames, and each
-    /// self pair's adjustment (`s.pair_adj`, ≤ 0, 0 to grow the pair by
-    /// its links' growths; worlds with point clouds or meshes, tested lane
-    /// by lane, ignore it); bit `k` of
-    /// the first mask is set when lane `k` of `want` is valid with link `l`'s
-    /// spheres grown by it; of the second, when a lane of `want` not valid
-    /// grown is not valid plainly either (its midpoint collides). The plain
-    /// test runs only on the lanes that failed grown (a lane valid grown is
-    /// valid plainly: growing only adds overlap).
+    /// The grown verdicts of 8 configurations (the midpoints of certified
+    /// pieces) and which of those that fail collide plainly, sharing one
+    /// FK: `grow` sets each link's growth per lane (`s.infl`) from the
+    /// lanes' frames, and each self pair's adjustment (`s.pair_adj`, ≤ 0, 0
+    /// to grow the pair by its links' growths; worlds with point clouds or
+    /// meshes, tested lane by lane, ignore it); bit `k` of the first mask
+    /// is set when lane `k` of `want` is valid with link `l`'s spheres
+    /// grown by it; of the second, only when lane `k` of `want` is not
+    /// valid plainly either (its midpoint collides).
+    ///
+    /// The second mask is a subset of the colliding lanes: a failed lane is
+    /// tested plainly only at the link or self pair it failed at first
+    /// ([`CheckScratchX8::culprit`]), not at every link — on the 700
+    /// MotionBenchMaker problems 2 in 1,000 grown failures had a colliding
+    /// midpoint, so the full plain test was nearly always spent in vain.
+    /// A collision elsewhere is found at a later piece, when the growth has
+    /// shrunk; only when bisection stops on colliding edges depends on it,
+    /// never a "free" verdict.
     pub(super) fn lanes_grown_and_plain(
         &self,
         q: &[wide::f32x8],
@@ -182,8 +189,126 @@ impl CollisionChecker {
         }
         // Lanes out of the limits are in `failed` and not in `alive`: they
         // collide, as their plain check says.
-        let plain = self.frames_valid_by::<false, false>(alive & failed, s);
-        (free, failed & !plain)
+        (
+            free,
+            (failed & !alive) | self.culprits_collide(alive & failed, s),
+        )
+    }
+
+    /// Lanes of `lanes` (each failed an inflated [`Self::frames_valid_by`]
+    /// of this call) that collide plainly at their culprit: the link or
+    /// self pair they failed at first, tested with the spheres' own radii.
+    fn culprits_collide(&self, mut lanes: u32, s: &mut CheckScratchX8) -> u32 {
+        use wide::f32x8;
+        let mut colliding = 0;
+        while lanes != 0 {
+            let c = s.culprit[lanes.trailing_zeros() as usize];
+            // Every lane with the same culprit, tested at once.
+            let mut same = 0u32;
+            for k in 0..8 {
+                if lanes & (1 << k) != 0 && s.culprit[k] == c {
+                    same |= 1 << k;
+                }
+            }
+            lanes &= !same;
+            let plain_bound = |s: &CheckScratchX8, l: usize| SphereBatch {
+                r: f32x8::splat(self.m.spheres.bounds[l].radius as f32),
+                ..s.bounds[l]
+            };
+            // Placed again with their own radii (the grown ones are done with).
+            let replace = |s: &mut CheckScratchX8, l: usize| {
+                s.placed[l] = false;
+                self.place_x8::<false>(s, l);
+            };
+            if c & CULPRIT_PAIR != 0 {
+                let (a, b) = self.m.self_pairs[(c & !CULPRIT_PAIR) as usize];
+                let (ba, bb) = (plain_bound(s, a), plain_bound(s, b));
+                let near = bounds_near::<false>(&ba, &bb, f32x8::ZERO) & same;
+                if near != 0 {
+                    replace(s, a);
+                    replace(s, b);
+                    colliding |= self.pair_hits::<false, false>(a, b, &bb, f32x8::ZERO, near, s);
+                }
+            } else {
+                let l = c as usize;
+                let bound = plain_bound(s, l);
+                s.cands.clear();
+                self.m.world.prim_candidates_x8(
+                    &bound,
+                    same,
+                    &self.m.reach[l],
+                    self.m.reach_by[l],
+                    &mut s.cands,
+                );
+                if s.cands.is_empty() {
+                    continue;
+                }
+                replace(s, l);
+                let spheres = &s.spheres[self.m.spheres.ranges[l].clone()];
+                let mut hit = 0u32;
+                for &(id, cand) in &s.cands {
+                    let need = cand & !hit;
+                    if need != 0 {
+                        hit |= self
+                            .m
+                            .world
+                            .prim_mask_spheres_x8::<false>(id, spheres, need);
+                    }
+                }
+                colliding |= hit;
+            }
+        }
+        colliding
+    }
+
+    /// Lanes of `near` in which a sphere of link `a` overlaps one of link
+    /// `b` (both placed in `s.spheres`; `bb` is `b`'s bound), every radius
+    /// sum changed by `adj` when `ADJ`. With `ALL`, it returns as soon as
+    /// a lane hits (that sphere's hits only).
+    #[inline(always)]
+    fn pair_hits<const ADJ: bool, const ALL: bool>(
+        &self,
+        a: usize,
+        b: usize,
+        bb: &SphereBatch,
+        adj: wide::f32x8,
+        mut near: u32,
+        s: &CheckScratchX8,
+    ) -> u32 {
+        use wide::f32x8;
+        let m = &self.m.spheres;
+        let reach = |sum: f32x8| if ADJ { sum + adj } else { sum };
+        // The kernels' squared distance (Real::dot3), as the scalar check.
+        let d2 = |x: f32x8, y: f32x8, z: f32x8| f32x8::dot3([x, y, z], [x, y, z]);
+        let mut hit = 0u32;
+        let (sphere_a, sphere_b) = (
+            &s.spheres[m.ranges[a].clone()],
+            &s.spheres[m.ranges[b].clone()],
+        );
+        for &sa in sphere_a {
+            // Sphere i of a against b's bounding sphere first.
+            let (dx, dy, dz) = (bb.x - sa.x, bb.y - sa.y, bb.z - sa.z);
+            let rr = reach(bb.r + sa.r);
+            let mut want = d2(dx, dy, dz).simd_le(rr * rr).to_bitmask() & near;
+            for sb in sphere_b {
+                if want == 0 {
+                    break;
+                }
+                let (dx, dy, dz) = (sb.x - sa.x, sb.y - sa.y, sb.z - sa.z);
+                let rr = reach(sb.r + sa.r);
+                let h = d2(dx, dy, dz).simd_le(rr * rr).to_bitmask() & want;
+                if ALL && h != 0 {
+                    return h;
+                }
+                hit |= h;
+                near &= !h;
+                want &= !h;
+            }
+            if near == 0 {
+                break;
+            }
+        }
+        hit
     }
 
     /// Lanes of `q` that are finite and within the limits.
@@ -268,6 +393,9 @@ impl CollisionChecker {
             }
             if hit != 0 {
                 s.order[..=pos].rotate_right(1);
+                if INFLATE {
+                    set_culprit(&mut s.culprit, hit, l as u32);
+                }
             }
             alive &= !hit;
             if alive == 0 {
@@ -279,44 +407,18 @@ impl CollisionChecker {
             // Grown, the pair's radius sums shrink by its adjustment: the
             // pair grows by its relative-motion bound, not both links' growths.
             let adj = if INFLATE { s.pair_adj[p] } else { f32x8::ZERO };
-            let reach = |sum: f32x8| if INFLATE { sum + adj } else { sum };
-            let (dx, dy, dz) = (ba.x - bb.x, ba.y - bb.y, ba.z - bb.z);
-            let rr = reach(ba.r + bb.r);
-            // The kernels' squared distance (Real::dot3), as the scalar check.
-            let d2 = |x: f32x8, y: f32x8, z: f32x8| f32x8::dot3([x, y, z], [x, y, z]);
-            let mut near = d2(dx, dy, dz).simd_le(rr * rr).to_bitmask() & alive;
+            let near = bounds_near::<INFLATE>(&ba, &bb, adj) & alive;
             if near == 0 {
                 continue;
             }
             self.place_x8::<INFLATE>(s, a);
             self.place_x8::<INFLATE>(s, b);
-            let mut hit = 0u32;
-            let (sphere_a, sphere_b) = (
-                &s.spheres[m.ranges[a].clone()],
-                &s.spheres[m.ranges[b].clone()],
-            );
-            'pair: for &sa in sphere_a {
-                // Sphere i of a against b's bounding sphere first.
-                let (dx, dy, dz) = (bb.x - sa.x, bb.y - sa.y, bb.z - sa.z);
-                let rr = reach(bb.r + sa.r);
-                let mut want = d2(dx, dy, dz).simd_le(rr * rr).to_bitmask() & near;
-                for sb in sphere_b {
-                    if want == 0 {
-                        break;
-                    }
-                    let (dx, dy, dz) = (sb.x - sa.x, sb.y - sa.y, sb.z - sa.z);
-                    let rr = reach(sb.r + sa.r);
-                    let h = d2(dx, dy, dz).simd_le(rr * rr).to_bitmask() & want;
-                    if ALL && h != 0 {
-                        return 0;
-                    }
-                    hit |= h;
-                    near &= !h;
-                    want &= !h;
-                }
-                if near == 0 {
-                    break 'pair;
-                }
+            let hit = self.pair_hits::<INFLATE, ALL>(a, b, &bb, adj, near, s);
+            if ALL && hit != 0 {
+                return 0;
+            }
+            if INFLATE && hit != 0 {
+                set_culprit(&mut s.culprit, hit, CULPRIT_PAIR | p as u32);
             }
             alive &= !hit;
             if alive == 0 {
@@ -387,6 +489,29 @@ impl CollisionChecker {
                 out[start + k] = valid & (1 << k) != 0;
             }
             start += take;
+        }
+    }
+}
+
+/// Lanes in which two links' bounds `a` and `b` are within their radius
+/// sum (plus `adj` when `ADJ`; the kernels' squared distance, as the
+/// scalar check).
+#[inline(always)]
+fn bounds_near<const ADJ: bool>(a: &SphereBatch, b: &SphereBatch, adj: wide::f32x8) -> u32 {
+    use wide::f32x8;
+    let (dx, dy, dz) = (a.x - b.x, a.y - b.y, a.z - b.z);
+    let rr = if ADJ { a.r + b.r + adj } else { a.r + b.r };
+    f32x8::dot3([dx, dy, dz], [dx, dy, dz])
+        .simd_le(rr * rr)
+        .to_bitmask()
+}
+
+/// Records `what` as the culprit of every lane of `lanes`.
+#[inline]
+fn set_culprit(culprit: &mut [u32; 8], lanes: u32, what: u32) {
+    for (k, c) in culprit.iter_mut().enumerate() {
+        if lanes & (1 << k) != 0 {
+            *c = what;
         }
     }
 }

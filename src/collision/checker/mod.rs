@@ -121,9 +121,17 @@ pub struct CheckScratchX8 {
     /// the front, so the next check of a nearby state tests it first. Only
     /// the time to the verdict depends on it, never the verdict.
     order: Vec<u16>,
+    /// Per lane, in an inflated check: what it failed at first — a link
+    /// (its index) or a self pair ([`CULPRIT_PAIR`] with the pair's index);
+    /// the plain re-test of a failed certified piece tests only that.
+    culprit: [u32; 8],
     /// Id of the model the buffers were last sized for (0: none).
     fitted: u64,
 }
+
+/// Marks a self pair (by its index in the low bits) in
+/// [`CheckScratchX8::culprit`]; without it the value is a link index.
+const CULPRIT_PAIR: u32 = 1 << 31;
 
 thread_local! {
     static SCRATCH: RefCell<CheckScratch> = RefCell::new(CheckScratch::default());
