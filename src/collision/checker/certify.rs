@@ -38,8 +38,25 @@ impl CollisionChecker {
     /// every edge check of this checker. Counts one validity check per
     /// state (or grown-state) test.
     pub fn certify_motion32(&self, a: &[f32], b: &[f32], s: &mut CheckScratch) -> Certification {
+        self.certify_from32(a, b, s, true)
+    }
+
+    /// [`Self::certify_motion32`], testing the start `a` only `with_start`
+    /// (else it is assumed valid, as the discrete edge check assumes it:
+    /// along a path, each start is the end just tested).
+    pub(super) fn certify_from32(
+        &self,
+        a: &[f32],
+        b: &[f32],
+        s: &mut CheckScratch,
+        with_start: bool,
+    ) -> Certification {
         let d = self.m.lower32.len();
-        if a.len() != d || b.len() != d || !self.is_valid32(a, s) || !self.is_valid32(b, s) {
+        if a.len() != d
+            || b.len() != d
+            || (with_start && !self.is_valid32(a, s))
+            || !self.is_valid32(b, s)
+        {
             return Certification::Colliding;
         }
         let span = largest_step(a, b);

@@ -9,7 +9,8 @@ use super::{motion_steps, CheckScratch, CheckScratchX8, CollisionChecker, EdgeCh
 
 impl CollisionChecker {
     /// Edge check in f32. With [`EdgeCheck::Certified`] it is
-    /// [`Self::certify_motion32`] (free at every configuration). Otherwise
+    /// [`Self::certify_motion32`] (free at every configuration) without
+    /// testing `a` again. Otherwise
     /// (discrete): `b` (in the first group), then the interior states at the
     /// resolution, coarse to fine (states whose index has the most factors of
     /// two first, a bisection order without a queue), 8 states at a time
@@ -52,8 +53,8 @@ impl CollisionChecker {
     ) -> bool {
         self.motions.fetch_add(1, Ordering::Relaxed);
         if self.edges == EdgeCheck::Certified {
-            // Certification tests both ends.
-            return self.certify_motion32(a, b, s).is_free();
+            // The start only when asked, as the discrete check.
+            return self.certify_from32(a, b, s, with_start).is_free();
         }
         let n = motion_steps(a, b, self.resolution);
         if n <= 1 || q.len() != a.len() || b.len() != a.len() {
