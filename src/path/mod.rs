@@ -93,6 +93,8 @@ pub fn shortcut(
     // Arc length at each waypoint, recomputed only when the path changes.
     let mut cum: Vec<f64> = Vec::with_capacity(p.len() + 2);
     let mut stale = true;
+    // The two new points of an attempt (moved into the path only when kept).
+    let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
     for _ in 0..attempts {
         if p.len() < 3 {
             break;
@@ -125,15 +127,13 @@ pub fn shortcut(
         if ia == ib {
             continue;
         }
-        let at = |i: usize, s: f64| {
+        let at = |i: usize, s: f64, q: &mut [f64]| {
             let len = cum[i + 1] - cum[i];
             let t = if len > 0.0 { (s - cum[i]) / len } else { 0.0 };
-            let mut q = vec![0.0; dim];
-            space.interpolate(&p[i], &p[i + 1], t, &mut q);
-            q
+            space.interpolate(&p[i], &p[i + 1], t, q);
         };
-        let a = at(ia, s1);
-        let b = at(ib, s2);
+        at(ia, s1, &mut a);
+        at(ib, s2, &mut b);
         // Too little gain for an edge check: see SHORTCUT_MIN_GAIN.
         if space.distance(&a, &b) + 1e-9 + SHORTCUT_MIN_GAIN * total >= s2 - s1 {
             continue;
@@ -141,7 +141,7 @@ pub fn shortcut(
         // `a` is a new state: the edge check tests it with the far end.
         if checker.is_segment_valid_f64(&a, &b) {
             // p[..=ia], a, b, p[ib + 1..]: the waypoints between are cut.
-            p.splice(ia + 1..=ib, [a, b]);
+            p.splice(ia + 1..=ib, [a.clone(), b.clone()]);
             p.dedup_by(|x, y| space.distance(x, y) < 1e-12);
             stale = true;
         }
