@@ -262,6 +262,15 @@ impl FkPlan {
     /// robot's links) depends on: the kept links and their ancestors are
     /// computed as before, the other frames are left as they are. A
     /// collision checker needs only the frames of links with spheres.
+    /// Writes the root's pose into its slot of `frames` (8 lanes).
+    pub(crate) fn set_root_x8(&self, frames: &mut [Pose32x8]) {
+        frames[self.root] = if self.root_identity {
+            Pose32x8::IDENTITY
+        } else {
+            self.root32x8
+        };
+    }
+
     pub(crate) fn pruned(&self, keep: &[bool]) -> FkPlan {
         let mut need = vec![false; self.n_links];
         for (l, n) in need.iter_mut().enumerate() {
@@ -548,13 +557,17 @@ impl Robot {
     /// [`Robot::fk32x8`] by `plan` (this robot's, maybe [`FkPlan::pruned`]).
     #[inline]
     pub(crate) fn fk32x8_by(&self, plan: &FkPlan, q: &[wide::f32x8], frames: &mut [Pose32x8]) {
+        plan.set_root_x8(frames);
+        self.fk32x8_steps(plan, q, frames);
+    }
+
+    /// [`Robot::fk32x8_by`] but for the root frame, which `frames` holds
+    /// already ([`FkPlan::set_root_x8`]: it never changes, and writing its
+    /// 384 bytes was a tenth of an 8-lane FK of the Panda).
+    #[inline]
+    pub(crate) fn fk32x8_steps(&self, plan: &FkPlan, q: &[wide::f32x8], frames: &mut [Pose32x8]) {
         debug_assert_eq!(q.len(), self.dof());
         debug_assert_eq!(frames.len(), plan.n_links);
-        frames[plan.root] = if plan.root_identity {
-            Pose32x8::IDENTITY
-        } else {
-            plan.root32x8
-        };
         for s in &plan.steps {
             let v = match s.source.index {
                 Some(i) => {

@@ -37,6 +37,8 @@ impl CollisionChecker {
             s.bounds = vec![far; nl];
             s.placed = vec![false; nl];
         }
+        // The root's frame, once: the checks' FK computes the others.
+        self.m.fk.set_root_x8(&mut s.frames);
         if s.spheres.len() != self.m.spheres.len() {
             s.spheres = vec![far; self.m.spheres.len()];
         }
@@ -131,7 +133,7 @@ impl CollisionChecker {
             }
             return valid;
         }
-        self.m.robot.fk32x8_by(&self.m.fk, q, &mut s.frames);
+        self.m.robot.fk32x8_steps(&self.m.fk, q, &mut s.frames);
         self.frames_valid_by::<INFLATE, ALL>(alive, s)
     }
 
@@ -170,7 +172,7 @@ impl CollisionChecker {
             return (0, want);
         }
         self.fit_x8(s);
-        self.m.robot.fk32x8_by(&self.m.fk, q, &mut s.frames);
+        self.m.robot.fk32x8_steps(&self.m.fk, q, &mut s.frames);
         grow(&s.frames, &mut s.infl, &mut s.pair_adj);
         if self.m.world.has_clouds_or_meshes() {
             let free = want & self.lanes_valid_by::<true, false>(q, s);
