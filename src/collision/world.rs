@@ -535,22 +535,20 @@ impl World {
     /// for every primitive obstacle it touches in a lane of `alive` (the
     /// primitive's bounding sphere first, then the primitive itself).
     ///
-    /// Only the primitives of `reach` whose gap is at most `growth` (the
-    /// most any lane's bound radius was grown beyond the model's) are
-    /// visited: the others are out of the link's reach.
+    /// Only the first `within` primitives of `reach` are visited (those
+    /// whose gap is at most the most any lane's bound radius grew beyond
+    /// the model's, [`Reachable::within`]): the others are out of the
+    /// link's reach.
     #[inline]
     pub(crate) fn prim_candidates_x8(
         &self,
         bound: &crate::collision::kernels::SphereBatch,
         alive: u32,
         reach: &Reachable,
-        growth: f32,
+        within: usize,
         out: &mut Vec<(u32, u32)>,
     ) {
-        for (&(_, gap), &(c, r, id)) in reach.near.iter().zip(&reach.coarse) {
-            if gap > growth {
-                break;
-            }
+        for &(c, r, id) in &reach.coarse[..within.min(reach.coarse.len())] {
             // Link bounds have no padding lanes.
             let mut m = sphere_mask_vs_full_batch(c, r, bound) & alive;
             if m != 0 {

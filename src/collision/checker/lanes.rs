@@ -239,7 +239,7 @@ impl CollisionChecker {
                     &bound,
                     same,
                     &self.m.reach[l],
-                    self.m.reach_by[l],
+                    self.m.reach_within[l],
                     &mut s.cands,
                 );
                 if s.cands.is_empty() {
@@ -366,15 +366,16 @@ impl CollisionChecker {
             // The most any lane's bound grew, plus the padding beyond the
             // model the reach was made for: primitives farther out of the
             // link's reach than that are skipped.
-            let growth = if INFLATE {
-                s.infl[l].to_array().iter().fold(0.0f32, |m, &g| m.max(g))
-            } else {
-                0.0
-            } + self.m.reach_by[l];
             let reach = &self.m.reach[l];
+            let within = if INFLATE {
+                let grown = s.infl[l].to_array().iter().fold(0.0f32, |m, &g| m.max(g));
+                reach.within(grown + self.m.reach_by[l])
+            } else {
+                self.m.reach_within[l]
+            };
             self.m
                 .world
-                .prim_candidates_x8(&bound, alive, reach, growth, &mut s.cands);
+                .prim_candidates_x8(&bound, alive, reach, within, &mut s.cands);
             if s.cands.is_empty() {
                 continue;
             }
