@@ -283,27 +283,26 @@ impl Model {
     /// carries over instead of being built again.
     fn with_moving_radii(&self, spheres: SphereModel) -> Model {
         let (local_batches, chunk_ranges) = link_batches(&spheres);
-        // The bounds of moving links grew (same centres): their reach by
-        // as much.
-        let same_centres = spheres.bounds.len() == self.spheres.bounds.len()
-            && (spheres.bounds.iter().zip(&self.spheres.bounds)).all(|(a, b)| a.center == b.center);
+        // Only radii differ (the caller's contract: the displacement bound and
+        // the lever points below carry over because the centres are the same).
+        debug_assert!(
+            spheres.bounds.len() == self.spheres.bounds.len()
+                && (spheres.bounds.iter().zip(&self.spheres.bounds))
+                    .all(|(a, b)| a.center == b.center),
+            "with_moving_radii: sphere centres changed"
+        );
         // The primitives each link can reach are shared; a grown bound
         // reaches those whose gap is within its growth.
-        let (reach, reach_by) = if !same_centres {
-            let reach = Arc::new(reach::link_reach(&self.robot, &spheres, &self.world));
-            (reach, vec![0.0; spheres.bounds.len()])
-        } else {
-            let by = (self.reach_by.iter().enumerate())
-                .map(|(l, &base)| {
-                    let by = match (spheres.bounds.get(l), self.spheres.bounds.get(l)) {
-                        (Some(new), Some(old)) => (new.radius - old.radius).max(0.0) as f32,
-                        _ => 0.0,
-                    };
-                    base + by
-                })
-                .collect();
-            (self.reach.clone(), by)
-        };
+        let reach_by: Vec<f32> = (self.reach_by.iter().enumerate())
+            .map(|(l, &base)| {
+                let by = match (spheres.bounds.get(l), self.spheres.bounds.get(l)) {
+                    (Some(new), Some(old)) => (new.radius - old.radius).max(0.0) as f32,
+                    _ => 0.0,
+                };
+                base + by
+            })
+            .collect();
+        let reach = self.reach.clone();
         let reach_within = reach_within(&reach, &reach_by);
         Model {
             id: next_model_id(),
