@@ -472,7 +472,8 @@ impl World {
                 }
             }
         }
-        self.link_hits_clouds_meshes(c, bound[3], batches)
+        // Most worlds have neither: no call.
+        self.has_clouds_or_meshes() && self.link_hits_clouds_meshes(c, bound[3], batches)
     }
 
     /// `true` when any of a link's spheres touches an obstacle; the spheres
