@@ -493,16 +493,14 @@ impl World {
     }
 
     /// The point-cloud and mesh part of [`World::link_hits_batches`]: the
-    /// link's bound `(c, r)` first, then each sphere.
+    /// link's bound `(c, r)` first, then each sphere (called only for
+    /// worlds that have either).
     fn link_hits_clouds_meshes(
         &self,
         c: [f32; 3],
         r: f32,
         batches: &[crate::collision::kernels::SphereBatch],
     ) -> bool {
-        if self.clouds.is_empty() && self.mesh_ids.is_empty() {
-            return false;
-        }
         let lanes = |f: &dyn Fn([f32; 3], f32) -> bool| {
             batches.iter().any(|b| {
                 let (x, y, z, r) = (

@@ -93,7 +93,7 @@ pub fn shortcut(
     // Arc length at each waypoint, recomputed only when the path changes.
     let mut cum: Vec<f64> = Vec::with_capacity(p.len() + 2);
     let mut stale = true;
-    // The two new points of an attempt (moved into the path only when kept).
+    // The two new points of an attempt (copied into the path only when kept).
     let (mut a, mut b) = (vec![0.0; dim], vec![0.0; dim]);
     for _ in 0..attempts {
         if p.len() < 3 {

@@ -258,10 +258,6 @@ impl FkPlan {
 }
 
 impl FkPlan {
-    /// The plan without the steps no link of `keep` (indexed like the
-    /// robot's links) depends on: the kept links and their ancestors are
-    /// computed as before, the other frames are left as they are. A
-    /// collision checker needs only the frames of links with spheres.
     /// Writes the root's pose into its slot of `frames` (8 lanes).
     pub(crate) fn set_root_x8(&self, frames: &mut [Pose32x8]) {
         frames[self.root] = if self.root_identity {
@@ -271,6 +267,10 @@ impl FkPlan {
         };
     }
 
+    /// The plan without the steps no link of `keep` (indexed like the
+    /// robot's links) depends on: the kept links and their ancestors are
+    /// computed as before, the other frames are left as they are. A
+    /// collision checker needs only the frames of links with spheres.
     pub(crate) fn pruned(&self, keep: &[bool]) -> FkPlan {
         let mut need = vec![false; self.n_links];
         for (l, n) in need.iter_mut().enumerate() {

@@ -497,6 +497,53 @@ fn edges_through_obstacles_between_valid_ends_are_found_colliding() {
     );
 }
 
+/// The same for edges whose only collision is the robot with itself (a
+/// self pair is where the grown test fails, and where the plain re-test
+/// looks), between valid ends.
+#[test]
+fn edges_through_self_collisions_between_valid_ends_are_found_colliding() {
+    use armplan::collision::Contact;
+    let s = setup("scenes/panda_shelf.toml");
+    let c = &s.checker;
+    let mut rng = common::rng(9);
+    let (mut through, mut colliding) = (0, 0);
+    for _ in 0..20_000 {
+        if through == 50 {
+            break;
+        }
+        let (a, b) = (valid_sample(c, &mut rng), valid_sample(c, &mut rng));
+        // The first colliding state at 1e-3 rad, if any.
+        let n = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| ((y - x).abs() / 1e-3).ceil() as usize)
+            .max()
+            .unwrap_or(1)
+            .max(1);
+        let hit = (0..=n).find_map(|k| {
+            let t = k as f64 / n as f64;
+            let q: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
+            (!c.is_valid_f64(&q)).then_some(q)
+        });
+        let Some(q) = hit else { continue };
+        let contacts = c.contacts(&q).unwrap();
+        if contacts.is_empty()
+            || !contacts
+                .iter()
+                .all(|k| matches!(k, Contact::SelfCollision { .. }))
+        {
+            continue;
+        }
+        through += 1;
+        colliding += usize::from(c.certify_motion(&a, &b).unwrap() == Certification::Colliding);
+    }
+    assert_eq!(through, 50, "too few edges through self-collisions");
+    assert!(
+        colliding * 100 >= through * 95,
+        "{colliding} of {through} edges through self-collisions found colliding"
+    );
+}
+
 #[test]
 fn exact_certified_edges_never_hold_a_colliding_sample() {
     // 1,000 segments: the generated 7-DoF arm (primitive geometry) in its cell.

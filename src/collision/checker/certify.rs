@@ -52,6 +52,10 @@ impl CollisionChecker {
         with_start: bool,
     ) -> Certification {
         let d = self.m.lower32.len();
+        debug_assert!(
+            with_start || a.len() != d || self.within_limits32(a),
+            "certify_from32: a start assumed valid is out of the limits"
+        );
         if a.len() != d
             || b.len() != d
             || (with_start && !self.is_valid32(a, s))

@@ -2,7 +2,11 @@
 
 use std::sync::atomic::Ordering;
 
-use super::{CheckScratchX8, CollisionChecker, CULPRIT_PAIR};
+use super::{CheckScratchX8, CollisionChecker};
+
+/// Marks a self pair (by its index in the low bits) in
+/// [`CheckScratchX8::culprit`]; without it the value is a link index.
+const CULPRIT_PAIR: u32 = 1 << 31;
 use crate::collision::kernels::{Real, SphereBatch};
 use crate::robot::kinematics::Pose32x8;
 
@@ -150,11 +154,13 @@ impl CollisionChecker {
     /// The second mask is a subset of the colliding lanes: a failed lane is
     /// tested plainly only at the link or self pair it failed at first
     /// ([`CheckScratchX8::culprit`]), not at every link — on the 700
-    /// MotionBenchMaker problems 2 in 1,000 grown failures had a colliding
-    /// midpoint, so the full plain test was nearly always spent in vain.
-    /// A collision elsewhere is found at a later piece, when the growth has
-    /// shrunk; only when bisection stops on colliding edges depends on it,
-    /// never a "free" verdict.
+    /// MotionBenchMaker problems 45 of 19,626 batches with a failed lane
+    /// had a colliding midpoint, so the full plain test was nearly always
+    /// spent in vain. A collision elsewhere is usually found at a later,
+    /// smaller piece, once the growth has shrunk (else the edge ends
+    /// uncertified); only when bisection stops on colliding edges depends
+    /// on it, never a "free" verdict. Worlds with point clouds or meshes
+    /// (tested lane by lane) still re-test failed lanes at every link.
     pub(super) fn lanes_grown_and_plain(
         &self,
         q: &[wide::f32x8],
@@ -214,7 +220,7 @@ impl CollisionChecker {
             }
             lanes &= !same;
             let plain_bound = |s: &CheckScratchX8, l: usize| SphereBatch {
-                r: f32x8::splat(self.m.spheres.bounds[l].radius as f32),
+                r: f32x8::splat(self.m.bounds32[l][3]),
                 ..s.bounds[l]
             };
             // Placed again with their own radii (the grown ones are done with).
@@ -342,20 +348,16 @@ impl CollisionChecker {
         let m = &self.m.spheres;
         for pos in 0..s.order.len() {
             let l = self.m.env_links[s.order[pos] as usize];
-            let b = &m.bounds[l];
-            let c = s.frames[l].transform_point([
-                b.center[0] as f32,
-                b.center[1] as f32,
-                b.center[2] as f32,
-            ]);
+            let [bx, by, bz, br] = self.m.bounds32[l];
+            let c = s.frames[l].transform_point([bx, by, bz]);
             let bound = SphereBatch {
                 x: c[0],
                 y: c[1],
                 z: c[2],
                 r: if INFLATE {
-                    f32x8::splat(b.radius as f32) + s.infl[l]
+                    f32x8::splat(br) + s.infl[l]
                 } else {
-                    f32x8::splat(b.radius as f32)
+                    f32x8::splat(br)
                 },
             };
             s.bounds[l] = bound;

@@ -123,15 +123,12 @@ pub struct CheckScratchX8 {
     order: Vec<u16>,
     /// Per lane, in an inflated check: what it failed at first — a link
     /// (its index) or a self pair ([`CULPRIT_PAIR`] with the pair's index);
-    /// the plain re-test of a failed certified piece tests only that.
+    /// the plain re-test of a failed certified piece tests only that. Only
+    /// meaningful for the lanes that failed the latest inflated call.
     culprit: [u32; 8],
     /// Id of the model the buffers were last sized for (0: none).
     fitted: u64,
 }
-
-/// Marks a self pair (by its index in the low bits) in
-/// [`CheckScratchX8::culprit`]; without it the value is a link index.
-const CULPRIT_PAIR: u32 = 1 << 31;
 
 thread_local! {
     static SCRATCH: RefCell<CheckScratch> = RefCell::new(CheckScratch::default());
@@ -208,6 +205,9 @@ struct Model {
     /// measured from, and the largest distance from it to one of the link's
     /// sphere centres (m, rounded up) ([`lever_points`]).
     lever_points: Vec<([f32; 3], f32)>,
+    /// Per link: its bounding sphere in f32, `[x, y, z, r]` in the link's
+    /// frame (the model's f64 bound, rounded once instead of in every check).
+    bounds32: Vec<[f32; 4]>,
     /// Per self pair (in `self_pairs`' order), pair-major: the coefficients
     /// of the bound on the change of its links' distance
     /// ([`DisplacementBound::pair_coefficients`]).
@@ -285,8 +285,13 @@ impl Model {
         let (local_batches, chunk_ranges) = link_batches(&spheres);
         // Only radii differ (the caller's contract: the displacement bound and
         // the lever points below carry over because the centres are the same).
-        debug_assert!(
-            spheres.bounds.len() == self.spheres.bounds.len()
+        // Built once per margin and cached: the whole check is cheap.
+        assert!(
+            spheres.x == self.spheres.x
+                && spheres.y == self.spheres.y
+                && spheres.z == self.spheres.z
+                && spheres.ranges == self.spheres.ranges
+                && spheres.bounds.len() == self.spheres.bounds.len()
                 && (spheres.bounds.iter().zip(&self.spheres.bounds))
                     .all(|(a, b)| a.center == b.center),
             "with_moving_radii: sphere centres changed"
@@ -303,6 +308,7 @@ impl Model {
             })
             .collect();
         let reach = self.reach.clone();
+        let bounds32 = bounds32(&spheres);
         let reach_within = reach_within(&reach, &reach_by);
         Model {
             id: next_model_id(),
@@ -330,11 +336,26 @@ impl Model {
             rev_axes: self.rev_axes.clone(),
             // The same centres: the levers carry over with the bound.
             lever_points: self.lever_points.clone(),
+            bounds32,
             pair_coeff: self.pair_coeff.clone(),
             certify_eps: self.certify_eps,
             clearance: std::sync::Mutex::new(Vec::new()),
         }
     }
+}
+
+/// Per link, its bounding sphere rounded to f32 (`[x, y, z, r]`).
+fn bounds32(spheres: &SphereModel) -> Vec<[f32; 4]> {
+    (spheres.bounds.iter())
+        .map(|b| {
+            [
+                b.center[0] as f32,
+                b.center[1] as f32,
+                b.center[2] as f32,
+                b.radius as f32,
+            ]
+        })
+        .collect()
 }
 
 /// Per link, how many of its reachable primitives a bound grown by
@@ -484,6 +505,7 @@ impl CollisionChecker {
         let mut m = Model {
             id: next_model_id(),
             lever_points: lever_points(&spheres, &reach),
+            bounds32: bounds32(&spheres),
             fk,
             reach_within: reach_within(&reach_all, &reach_by),
             reach_by,
@@ -691,9 +713,9 @@ impl CollisionChecker {
     /// Link `l`'s bounding sphere `[x, y, z, r]` in the world, its frame being `t`.
     #[inline]
     fn link_bound(&self, t: &Pose32, l: usize) -> [f32; 4] {
-        let b = &self.m.spheres.bounds[l];
-        let c = t.transform_point([b.center[0] as f32, b.center[1] as f32, b.center[2] as f32]);
-        [c[0], c[1], c[2], b.radius as f32]
+        let [x, y, z, r] = self.m.bounds32[l];
+        let c = t.transform_point([x, y, z]);
+        [c[0], c[1], c[2], r]
     }
 
     #[inline]
