@@ -469,6 +469,32 @@ fn colliding_samples_are_never_certified_and_free_sampling_mostly_is() {
     );
 }
 
+/// Edges between random valid ends of `c` (seed `seed`) that `through`
+/// accepts, until `want` are found (at most `tries` pairs): how many were
+/// found and how many of them certify as `Colliding`.
+fn colliding_verdicts(
+    c: &CollisionChecker,
+    seed: u64,
+    want: usize,
+    tries: usize,
+    through: impl Fn(&[f64], &[f64]) -> bool,
+) -> (usize, usize) {
+    let mut rng = common::rng(seed);
+    let (mut found, mut colliding) = (0, 0);
+    for _ in 0..tries {
+        if found == want {
+            break;
+        }
+        let (a, b) = (valid_sample(c, &mut rng), valid_sample(c, &mut rng));
+        if !through(&a, &b) {
+            continue;
+        }
+        found += 1;
+        colliding += usize::from(c.certify_motion(&a, &b).unwrap() == Certification::Colliding);
+    }
+    (found, colliding)
+}
+
 /// An edge through an obstacle between two valid ends is found colliding
 /// (a piece's midpoint in the obstacle), not bisected down to the floor and
 /// left uncertified: the plain re-test of a failed piece looks only where
@@ -477,19 +503,8 @@ fn colliding_samples_are_never_certified_and_free_sampling_mostly_is() {
 fn edges_through_obstacles_between_valid_ends_are_found_colliding() {
     let s = setup("scenes/panda_shelf.toml");
     let c = &s.checker;
-    let mut rng = common::rng(8);
-    let (mut through, mut colliding) = (0, 0);
-    for _ in 0..2_000 {
-        if through == 200 {
-            break;
-        }
-        let (a, b) = (valid_sample(c, &mut rng), valid_sample(c, &mut rng));
-        if sampled_valid(c, &a, &b, 1e-3) {
-            continue;
-        }
-        through += 1;
-        colliding += usize::from(c.certify_motion(&a, &b).unwrap() == Certification::Colliding);
-    }
+    let (through, colliding) =
+        colliding_verdicts(c, 8, 200, 2_000, |a, b| !sampled_valid(c, a, b, 1e-3));
     assert_eq!(through, 200, "too few edges through obstacles");
     assert!(
         colliding * 100 >= through * 95,
@@ -505,38 +520,25 @@ fn edges_through_self_collisions_between_valid_ends_are_found_colliding() {
     use armplan::collision::Contact;
     let s = setup("scenes/panda_shelf.toml");
     let c = &s.checker;
-    let mut rng = common::rng(9);
-    let (mut through, mut colliding) = (0, 0);
-    for _ in 0..20_000 {
-        if through == 50 {
-            break;
-        }
-        let (a, b) = (valid_sample(c, &mut rng), valid_sample(c, &mut rng));
-        // The first colliding state at 1e-3 rad, if any.
-        let n = a
-            .iter()
-            .zip(&b)
+    // The first colliding state at 1e-3 rad touches only the robot itself.
+    let only_self = |a: &[f64], b: &[f64]| {
+        let n = (a.iter().zip(b))
             .map(|(x, y)| ((y - x).abs() / 1e-3).ceil() as usize)
             .max()
             .unwrap_or(1)
             .max(1);
         let hit = (0..=n).find_map(|k| {
             let t = k as f64 / n as f64;
-            let q: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + t * (y - x)).collect();
+            let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect();
             (!c.is_valid_f64(&q)).then_some(q)
         });
-        let Some(q) = hit else { continue };
-        let contacts = c.contacts(&q).unwrap();
-        if contacts.is_empty()
-            || !contacts
-                .iter()
-                .all(|k| matches!(k, Contact::SelfCollision { .. }))
-        {
-            continue;
-        }
-        through += 1;
-        colliding += usize::from(c.certify_motion(&a, &b).unwrap() == Certification::Colliding);
-    }
+        hit.is_some_and(|q| {
+            let contacts = c.contacts(&q).unwrap();
+            !contacts.is_empty()
+                && (contacts.iter()).all(|k| matches!(k, Contact::SelfCollision { .. }))
+        })
+    };
+    let (through, colliding) = colliding_verdicts(c, 9, 50, 20_000, only_self);
     assert_eq!(through, 50, "too few edges through self-collisions");
     assert!(
         colliding * 100 >= through * 95,
