@@ -619,6 +619,28 @@ fn certified_checker_edges_are_the_certified_verdict() {
     assert!(certified.motion_checks() == 300);
 }
 
+/// A certified edge check assumes its start collision-free (the end just
+/// tested along a path) but never a start out of the limits or not finite.
+#[test]
+fn certified_edges_from_a_start_out_of_the_limits_are_not_free() {
+    use armplan::collision::MotionChecker;
+    let s = setup("scenes/panda_shelf.toml");
+    let certified = s.checker.as_ref().clone().with_certified_edges();
+    let mut rng = common::rng(6);
+    let b = valid_sample(&s.checker, &mut rng);
+    let lim = s.checker.robot().position_limits();
+    let mut outside = b.clone();
+    outside[0] = lim[0].1 + 0.1;
+    let mut nan = b.clone();
+    nan[0] = f64::NAN;
+    for a in [outside, nan, vec![f64::NAN; b.len()]] {
+        assert!(!certified.is_motion_valid(&a, &b), "a = {a:?}");
+        assert!(!certified.is_segment_valid_f64(&a, &b), "a = {a:?}");
+    }
+    // And from the valid end itself the edge is free.
+    assert!(certified.is_motion_valid(&b, &b));
+}
+
 #[test]
 fn a_thin_plate_that_sampling_steps_over_is_caught() {
     use armplan::collision::MotionChecker;

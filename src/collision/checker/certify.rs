@@ -41,9 +41,11 @@ impl CollisionChecker {
         self.certify_from32(a, b, s, true)
     }
 
-    /// [`Self::certify_motion32`], testing the start `a` only `with_start`
-    /// (else it is assumed valid, as the discrete edge check assumes it:
-    /// along a path, each start is the end just tested).
+    /// [`Self::certify_motion32`], testing the start `a` for collisions only
+    /// `with_start` (else it is assumed collision-free, as the discrete edge
+    /// check assumes it: along a path, each start is the end just tested; a
+    /// start that collides would fail the first piece's grown test anyway).
+    /// A start out of the limits or not finite is `Colliding` either way.
     pub(super) fn certify_from32(
         &self,
         a: &[f32],
@@ -52,13 +54,13 @@ impl CollisionChecker {
         with_start: bool,
     ) -> Certification {
         let d = self.m.lower32.len();
-        debug_assert!(
-            with_start || a.len() != d || self.within_limits32(a),
-            "certify_from32: a start assumed valid is out of the limits"
-        );
         if a.len() != d
             || b.len() != d
-            || (with_start && !self.is_valid32(a, s))
+            || !(if with_start {
+                self.is_valid32(a, s)
+            } else {
+                self.within_limits32(a)
+            })
             || !self.is_valid32(b, s)
         {
             return Certification::Colliding;
