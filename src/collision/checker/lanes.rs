@@ -3,12 +3,12 @@
 use std::sync::atomic::Ordering;
 
 use super::{CheckScratchX8, CollisionChecker};
+use crate::collision::kernels::{Real, SphereBatch};
+use crate::robot::kinematics::Pose32x8;
 
 /// Marks a self pair (by its index in the low bits) in
 /// [`CheckScratchX8::culprit`]; without it the value is a link index.
 const CULPRIT_PAIR: u32 = 1 << 31;
-use crate::collision::kernels::{Real, SphereBatch};
-use crate::robot::kinematics::Pose32x8;
 
 impl CollisionChecker {
     /// Buffers for [`Self::valid_lanes_x8`].
@@ -252,21 +252,32 @@ impl CollisionChecker {
                     continue;
                 }
                 replace(s, l);
-                let spheres = &s.spheres[self.m.spheres.ranges[l].clone()];
-                let mut hit = 0u32;
-                for &(id, cand) in &s.cands {
-                    let need = cand & !hit;
-                    if need != 0 {
-                        hit |= self
-                            .m
-                            .world
-                            .prim_mask_spheres_x8::<false>(id, spheres, need);
-                    }
-                }
-                colliding |= hit;
+                colliding |= self.candidates_hit::<false>(s, l);
             }
         }
         colliding
+    }
+
+    /// Lanes in which link `l`'s spheres (placed in `s.spheres`) touch one
+    /// of the coarse pass's candidates `s.cands`, each tested on the lanes
+    /// it was found in that no earlier one hit. With `ALL`, it returns as
+    /// soon as a lane hits (that candidate's hits only).
+    #[inline(always)]
+    fn candidates_hit<const ALL: bool>(&self, s: &CheckScratchX8, l: usize) -> u32 {
+        let spheres = &s.spheres[self.m.spheres.ranges[l].clone()];
+        let mut hit = 0u32;
+        for &(id, lanes) in &s.cands {
+            let need = lanes & !hit;
+            if need == 0 {
+                continue;
+            }
+            let h = self.m.world.prim_mask_spheres_x8::<ALL>(id, spheres, need);
+            if ALL && h != 0 {
+                return h;
+            }
+            hit |= h;
+        }
+        hit
     }
 
     /// Lanes of `near` in which a sphere of link `a` overlaps one of link
@@ -345,7 +356,6 @@ impl CollisionChecker {
     ) -> u32 {
         use wide::f32x8;
         s.placed.fill(false);
-        let m = &self.m.spheres;
         for pos in 0..s.order.len() {
             let l = self.m.env_links[s.order[pos] as usize];
             let [bx, by, bz, br] = self.m.bounds32[l];
@@ -382,22 +392,12 @@ impl CollisionChecker {
                 continue;
             }
             self.place_x8::<INFLATE>(s, l);
-            let mut hit = 0u32;
-            let spheres = &s.spheres[m.ranges[l].clone()];
-            for &(id, lanes) in &s.cands {
-                let need = lanes & !hit;
-                if need == 0 {
-                    continue;
-                }
-                let h = self.m.world.prim_mask_spheres_x8::<ALL>(id, spheres, need);
-                if ALL && h != 0 {
-                    s.order[..=pos].rotate_right(1);
-                    return 0;
-                }
-                hit |= h;
-            }
+            let hit = self.candidates_hit::<ALL>(s, l);
             if hit != 0 {
                 s.order[..=pos].rotate_right(1);
+                if ALL {
+                    return 0;
+                }
                 if INFLATE {
                     set_culprit(&mut s.culprit, hit, l as u32);
                 }
